@@ -1,0 +1,72 @@
+#!/usr/bin/env node
+// Builds what is stale: the native core and tests, the wasm core (browser and Node
+// modules, and the wasm test runner), then the web app. CMake/ninja and Vite decide
+// what is stale; a build with nothing to do takes a few seconds.
+import fs from 'node:fs';
+import path from 'node:path';
+import { gzipSync } from 'node:zlib';
+import { StepError, buildRoot, emEnv, repoRoot, run, step } from './lib/common.mjs';
+import { opencvWasmDir } from './lib/opencv-wasm.mjs';
+
+export const generatedDir = path.join(repoRoot, 'web', 'generated');
+
+function cmakePreset(preset, env) {
+  const binaryDir = path.join(buildRoot, preset);
+  if (!fs.existsSync(path.join(binaryDir, 'build.ninja'))) {
+    run('cmake', ['--preset', preset], { cwd: repoRoot, env });
+  }
+  run('cmake', ['--build', '--preset', preset], { cwd: repoRoot, env });
+  return binaryDir;
+}
+
+export async function buildNative() {
+  await step('build native core and tests', () => {
+    cmakePreset('native', process.env);
+  });
+}
+
+export async function buildWasm() {
+  await step('build wasm core and tests', () => {
+    const env = { ...emEnv, LUMICAP_OPENCV_WASM_DIR: opencvWasmDir() };
+    if (!fs.existsSync(path.join(env.LUMICAP_OPENCV_WASM_DIR, '.install-ok'))) {
+      throw new StepError('OpenCV for wasm is not built: run npm run setup');
+    }
+    const dir = cmakePreset('wasm', env);
+    fs.mkdirSync(generatedDir, { recursive: true });
+    for (const f of ['lumicap_core.mjs', 'lumicap_core.wasm', 'lumicap_core_node.cjs', 'lumicap_core_node.wasm']) {
+      const src = path.join(dir, f);
+      const dst = path.join(generatedDir, f);
+      if (!fs.existsSync(dst) || fs.statSync(src).mtimeMs > fs.statSync(dst).mtimeMs) fs.copyFileSync(src, dst);
+    }
+    const size = (f) => {
+      const bytes = fs.readFileSync(path.join(generatedDir, f));
+      return { raw: bytes.length, gzip: gzipSync(bytes, { level: 9 }).length };
+    };
+    const info = { wasm: size('lumicap_core.wasm'), js: size('lumicap_core.mjs') };
+    fs.writeFileSync(path.join(generatedDir, 'build-info.json'), JSON.stringify(info, null, 2));
+    return `wasm ${(info.wasm.raw / 1e6).toFixed(2)} MB raw, ${(info.wasm.gzip / 1e6).toFixed(2)} MB gzip`;
+  });
+}
+
+export async function buildWeb() {
+  await step('build web app (vite)', () => {
+    run(path.join(repoRoot, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'warn'], { cwd: repoRoot });
+  });
+}
+
+export async function buildAll() {
+  await buildNative();
+  await buildWasm();
+  await buildWeb();
+}
+
+if (import.meta.url === `file://${process.argv[1]}`) {
+  const { setup } = await import('./setup.mjs');
+  try {
+    await setup();
+    await buildAll();
+  } catch (e) {
+    console.error(`\n[lumicap] build failed: ${e instanceof StepError ? e.message : e.stack}`);
+    process.exit(1);
+  }
+}

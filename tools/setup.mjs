@@ -1,0 +1,86 @@
+#!/usr/bin/env node
+// One-command set-up for a bare Debian 12 machine with Node 20 (run as root).
+// Idempotent: each step checks a stamp or the system first, so a second run takes seconds.
+//   1. Debian packages          (apt-get, only what is missing)
+//   2. OpenCV 4.6.0 for wasm    (from Debian's source package, cached outside the repo)
+//   3. npm ci                   (from the committed lockfile)
+//   4. assets                   (panoramas, glTF models, trajectory; sha256-checked, cached)
+import fs from 'node:fs';
+import path from 'node:path';
+import { buildOpenCvWasm } from './lib/opencv-wasm.mjs';
+import { fetchAssets } from './lib/assets.mjs';
+import { StepError, fmtSeconds, readStamp, repoRoot, run, sha256File, step, writeStamp } from './lib/common.mjs';
+
+export const DEBIAN_PACKAGES = [
+  'emscripten', // C++ -> WebAssembly (3.1.6 in bookworm)
+  'chromium', // headless e2e tests, eval and bench (never a Playwright browser download)
+  'libglm-dev', // maths in the core
+  'libtinygltf-dev', // glTF loading in the core
+  'nlohmann-json3-dev', // tinygltf's JSON dependency
+  'libstb-dev', // stb headers, staged for tinygltf's build
+  'libopencv-dev', // OpenCV 4.6.0 for the native tests
+  'libgtest-dev', // GoogleTest (native and, from its source, wasm)
+  'googletest',
+  'cmake',
+  'ninja-build',
+  'dpkg-dev', // dpkg-source, to unpack Debian source packages
+  'python3-pip', // pip download of PyPI assets
+  'ca-certificates',
+  'xz-utils',
+];
+
+function missingDebianPackages() {
+  return DEBIAN_PACKAGES.filter((p) => {
+    try {
+      const s = run('dpkg-query', ['-W', '-f=${Status}', p]);
+      return !s.includes('install ok installed');
+    } catch {
+      return true;
+    }
+  });
+}
+
+async function installDebianPackages() {
+  const missing = missingDebianPackages();
+  if (missing.length === 0) return `all ${DEBIAN_PACKAGES.length} present`;
+  if (process.getuid && process.getuid() !== 0) {
+    throw new StepError(`missing Debian packages: ${missing.join(' ')}. Run set-up as root, or install them with apt-get.`);
+  }
+  run('apt-get', ['update', '-q'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  run('apt-get', ['install', '-y', '-q', '--no-install-recommends', ...missing], {
+    env: { ...process.env, DEBIAN_FRONTEND: 'noninteractive' },
+  });
+  return `installed ${missing.join(' ')}`;
+}
+
+async function npmCi() {
+  const lock = path.join(repoRoot, 'package-lock.json');
+  const stamp = path.join(repoRoot, 'node_modules', '.lumicap-lock-sha256');
+  const want = sha256File(lock);
+  if (readStamp(stamp) === want) return 'node_modules up to date';
+  run('npm', ['ci', '--no-audit', '--no-fund'], { cwd: repoRoot, stdio: ['ignore', 'pipe', 'pipe'] });
+  writeStamp(stamp, want);
+  return 'installed from package-lock.json';
+}
+
+export async function setup() {
+  const t0 = Date.now();
+  await step('setup 1/4 Debian packages', installDebianPackages);
+  await step('setup 2/4 OpenCV for WebAssembly', buildOpenCvWasm);
+  await step('setup 3/4 npm ci', npmCi);
+  await step('setup 4/4 assets', fetchAssets);
+  writeStamp(path.join(repoRoot, 'build', '.setup-done'), new Date().toISOString());
+  console.log(`[lumicap] set-up complete in ${fmtSeconds(Date.now() - t0)}`);
+}
+
+/** True when set-up has run in this checkout and its inputs have not changed since. */
+export function setupLooksDone() {
+  return fs.existsSync(path.join(repoRoot, 'build', '.setup-done')) && fs.existsSync(path.join(repoRoot, 'node_modules'));
+}
+
+if (import.meta.url === `file://${process.argv[1]}`) {
+  setup().catch((e) => {
+    console.error(`\n[lumicap] set-up failed: ${e instanceof StepError ? e.message : e.stack}`);
+    process.exit(1);
+  });
+}

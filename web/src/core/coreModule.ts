@@ -1,0 +1,42 @@
+// Loads the WebAssembly core. The caller gives either a URL (browser) or the bytes
+// (Node tests); we fetch the bytes ourselves so a failure names the file and the
+// size is known exactly.
+import type { LumicapCoreFactory, LumicapCoreModule } from './lumicap_core';
+
+export const CORE_API_NAMES = ['buildInfo', 'alignEcc'] as const;
+
+export interface LoadedCore {
+  module: LumicapCoreModule;
+  wasmBytes: number;
+}
+
+export class CoreLoadError extends Error {
+  override name = 'CoreLoadError';
+}
+
+export async function loadCoreFromBytes(factory: LumicapCoreFactory, wasm: Uint8Array): Promise<LoadedCore> {
+  const logs: string[] = [];
+  let module: LumicapCoreModule;
+  try {
+    module = await factory({ wasmBinary: wasm, printErr: (t) => logs.push(t) });
+  } catch (e) {
+    throw new CoreLoadError(`the wasm core failed to start: ${String(e)} ${logs.join(' ')}`.trim());
+  }
+  for (const name of CORE_API_NAMES) {
+    if (typeof (module as unknown as Record<string, unknown>)[name] !== 'function') {
+      throw new CoreLoadError(`the wasm core has no '${name}': rebuild with npm run build`);
+    }
+  }
+  return { module, wasmBytes: wasm.byteLength };
+}
+
+export async function loadCoreFromUrl(factory: LumicapCoreFactory, wasmUrl: string): Promise<LoadedCore> {
+  let response: Response;
+  try {
+    response = await fetch(wasmUrl);
+  } catch (e) {
+    throw new CoreLoadError(`could not fetch ${wasmUrl}: ${String(e)}`);
+  }
+  if (!response.ok) throw new CoreLoadError(`could not fetch ${wasmUrl}: HTTP ${response.status}`);
+  return loadCoreFromBytes(factory, new Uint8Array(await response.arrayBuffer()));
+}
