@@ -49,6 +49,9 @@ export async function buildWasm() {
 }
 
 export async function buildWeb() {
+  await step('typecheck (tsc --strict)', () => {
+    run(path.join(repoRoot, 'node_modules', '.bin', 'tsc'), ['--noEmit', '-p', 'tsconfig.json'], { cwd: repoRoot });
+  });
   await step('build web app (vite)', () => {
     run(path.join(repoRoot, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'warn'], { cwd: repoRoot });
   });
