@@ -52,13 +52,18 @@ if(LUMICAP_SANITIZE AND NOT EMSCRIPTEN)
 endif()
 
 # ---- The core library (no emscripten headers here) ----
-add_library(lumicap_core STATIC
-  wasm-core/src/common/build_info.cpp
-  wasm-core/src/alignment/ecc_alignment.cpp)
+file(GLOB_RECURSE LUMICAP_CORE_SOURCES CONFIGURE_DEPENDS wasm-core/src/*.cpp)
+add_library(lumicap_core STATIC ${LUMICAP_CORE_SOURCES})
 target_include_directories(lumicap_core PUBLIC wasm-core/include)
 target_include_directories(lumicap_core SYSTEM PUBLIC "${LUMICAP_STAGED_INCLUDE}" ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(lumicap_core PUBLIC ${OpenCV_LIBS} PRIVATE lumicap_warnings)
 target_compile_definitions(lumicap_core PRIVATE LUMICAP_VERSION="${PROJECT_VERSION}")
+
+# ---- Native measurement tools (not tests; they print numbers) ----
+if(NOT EMSCRIPTEN)
+  add_executable(lumicap_cone_coverage tools/native/cone_coverage.cpp)
+  target_link_libraries(lumicap_cone_coverage PRIVATE lumicap_core)
+endif()
 
 # ---- WebAssembly modules ----
 if(EMSCRIPTEN)

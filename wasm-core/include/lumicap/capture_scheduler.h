@@ -1,0 +1,166 @@
+#pragma once
+// Per-frame capture decisions (thesis 3.3.4, 4.3, 4.5 and figure 4.4): which probe a
+// frame belongs to, which direction cone it falls in, whether the cone still needs
+// images and which it keeps, when to ask the source for an exposure bracket, and
+// when a probe must be (re)built.
+//
+// Build rule (thesis 3.3.4): a probe needs building when it was never built and has
+// at least N ready cones, or was built and has at least M cones that became ready
+// since. The thesis leaves N and M open; our defaults:
+//   N = 4: with the ambient fill of the extraction pass (thesis 4.5.3) a map is
+//     usable from the first build, so light arrives after about four looks around
+//     (a few seconds) instead of waiting for a face to fill;
+//   M = 4: a rebuild (accumulate every kept image, extract, prefilter) costs about
+//     the same whatever changed, so batching four new cones caps a probe at about
+//     13 rebuilds over its 54 cones while still refining the map every few seconds.
+#include <array>
+#include <bitset>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lumicap/cube_faces.h"
+#include "lumicap/direction_cones.h"
+#include "lumicap/frame.h"
+#include "lumicap/probe_grid.h"
+
+namespace lumicap {
+
+struct SchedulerParams {
+  GridParams grid;
+  double reachAngleRadians = defaultReachAngle();
+  int imagesPerCone = 3;             // Z (thesis 3.3.4)
+  double minIntervalSeconds = 0.5;   // unknown exposure: kept frames at least this far apart
+  int firstBuildReadyCones = 4;      // N
+  int rebuildNewReadyCones = 4;      // M
+  double bracketStopsEv = 2.0;       // bracket at EV -s, 0, +s around the metered exposure
+};
+
+// Why a frame was rejected; the state is unchanged for every code but Ok.
+enum class FrameStatus : int {
+  Ok = 0,
+  NonFiniteTimestamp = 1,
+  TimestampWentBackwards = 2,
+  NonFinitePosition = 3,
+  BadOrientation = 4,  // zero, non-finite or not unit length (|1 - |q|| > 1e-3)
+  BadExposure = 5,     // negative or non-finite seconds or ISO
+  BadIntrinsics = 6,   // non-positive or non-finite focal length or centre, size outside 1..16384
+  BadParams = 7,       // the scheduler was configured with invalid parameters
+};
+
+const char* frameStatusMessage(FrameStatus status);
+
+struct FrameDecision {
+  FrameStatus status = FrameStatus::Ok;
+  int probe = -1;              // the probe of the frame's grid cell
+  bool probeCreated = false;
+  bool inRadius = false;       // within the capture radius: the frame may be used
+  int cone = -1;               // cone the view direction falls in, or -1
+  bool keep = false;           // store this frame's image for the cone
+  int slot = -1;               // slot it goes into, 0 .. Z-1
+  std::int64_t replacedImageId = -1;  // image dropped from that slot, or -1
+  bool coneBecameReady = false;
+  bool buildNeeded = false;    // the probe now needs a (re)build
+  bool requestBracket = false; // ask the source for a 3-frame bracket
+  std::array<double, 3> bracketSeconds{0, 0, 0};
+};
+
+struct KeptImage {
+  std::int64_t imageId = -1;
+  double timestampSeconds = 0;
+  Pose worldFromCamera;
+  Intrinsics intrinsics;
+  Exposure exposure;
+};
+
+struct ConeImages {
+  std::vector<KeptImage> images;  // up to Z, reserved at probe creation
+};
+
+// Coarse direction grid for the coverage estimate: 16x16 texels per cube face.
+constexpr int kCoverageFaceSize = 16;
+constexpr int kCoverageTexels = kFaceCount * kCoverageFaceSize * kCoverageFaceSize;
+using CoverageBits = std::bitset<kCoverageTexels>;
+
+struct ProbeState {
+  std::array<ConeImages, kConeCount> cones;
+  std::uint64_t readyAtLastBuild = 0;   // bit per cone
+  std::uint64_t changedSinceBuild = 0;  // cones whose image set changed since the last build
+  bool built = false;
+  bool needsBuild = false;
+  int buildCount = 0;
+  double lastFrameSeconds = 0;          // last frame assigned to this probe
+  // Derived (not serialised): per-cone texels of the coverage grid seen by its images.
+  std::array<CoverageBits, kConeCount> coneCoverage;
+};
+
+struct ProbeStats {
+  int readyCones = 0;
+  int keptImages = 0;
+  int conesWithImages = 0;
+  double seenSolidAngleFraction = 0;  // share of the sphere inside some kept image (coarse grid)
+  bool built = false;
+  bool needsBuild = false;
+  int buildCount = 0;
+};
+
+struct BuildImage {
+  int cone = -1;
+  KeptImage image;
+};
+
+class CaptureScheduler {
+ public:
+  explicit CaptureScheduler(SchedulerParams params = {});
+
+  // Empty when the parameters are usable, else what is wrong with them.
+  static std::string validate(const SchedulerParams& params);
+
+  const SchedulerParams& params() const { return mParams; }
+  const ProbeGrid& grid() const { return mGrid; }
+
+  // The per-frame call. Allocates nothing except when a frame enters a new grid cell.
+  FrameDecision onFrame(const FrameInput& frame);
+
+  int probeCount() const { return mGrid.probeCount(); }
+  const ProbeState& probe(int id) const { return mProbes[static_cast<std::size_t>(id)]; }
+  bool coneReady(int probe, int cone) const;
+  std::uint64_t readyMask(int probe) const;
+  ProbeStats stats(int probe) const;
+
+  // Probes whose build is due, in id order.
+  std::vector<int> pendingBuilds() const;
+  // Every kept image of the probe (all cones, ready or not), cone by cone.
+  std::vector<BuildImage> buildPlan(int probe) const;
+  // The caller finished building the probe from buildPlan(probe).
+  void markBuilt(int probe);
+
+  // Versioned, checksummed state (see state_codec.cpp). deserialize returns an empty
+  // string on success, else why the bytes were rejected (state then unchanged).
+  std::vector<std::uint8_t> serialize() const;
+  std::string deserialize(const std::uint8_t* bytes, std::size_t size);
+
+  // Coverage texel helpers (exposed for tests): direction and solid angle of texel t.
+  static glm::dvec3 coverageTexelDirection(int texel);
+  static double coverageTexelSolidAngle(int texel);
+
+ private:
+  FrameStatus check(const FrameInput& f) const;
+  bool chooseSlot(const ConeImages& cone, const FrameInput& f, int& slot) const;
+  void recomputeConeCoverage(ProbeState& p, int cone) const;
+  void newProbe();
+
+  SchedulerParams mParams;
+  bool mParamsOk = true;
+  ProbeGrid mGrid;
+  std::vector<ProbeState> mProbes;
+  bool mHasLastFrame = false;
+  double mLastTimestamp = 0;
+  int mLastProbe = -1;
+  int mLastCone = -1;
+  double mLastMeteredSeconds = 0;  // last known exposure, centre of bracket requests
+
+  friend struct StateCodec;
+};
+
+}  // namespace lumicap
