@@ -63,6 +63,8 @@ target_compile_definitions(lumicap_core PRIVATE LUMICAP_VERSION="${PROJECT_VERSI
 if(NOT EMSCRIPTEN)
   add_executable(lumicap_cone_coverage tools/native/cone_coverage.cpp)
   target_link_libraries(lumicap_cone_coverage PRIVATE lumicap_core)
+  add_executable(lumicap_bench_core tools/native/bench_core.cpp)
+  target_link_libraries(lumicap_bench_core PRIVATE lumicap_core)
 endif()
 
 # ---- WebAssembly modules ----

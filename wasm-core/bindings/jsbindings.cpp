@@ -8,10 +8,13 @@
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
 
+#include <array>
+#include <cmath>
 #include <vector>
 
 #include "lumicap/alignment.h"
 #include "lumicap/build_info.h"
+#include "lumicap/capture_scheduler.h"
 
 using emscripten::val;
 
@@ -42,9 +45,224 @@ val alignEccJs(const val& templatePixels, const val& inputPixels, int width, int
   return out;
 }
 
+// ---- Capture scheduler ----
+// The per-frame call reads its input from, and writes its decision to, two Float64
+// arrays that live in wasm memory and are shared with JS (see frameLayout()): one call,
+// no arguments, no JS objects, no allocation.
+
+// Field names, in order: the single definition of the shared arrays' layout. The
+// TypeScript wrapper looks offsets up by name from frameLayout().
+const char* const kInputFields[] = {
+    "timestampSeconds", "imageId", "px", "py", "pz", "qx", "qy", "qz", "qw", "fx", "fy", "cx", "cy", "width", "height",
+    "exposureSeconds", "iso", "exposureSource", "canSetExposure"};
+const char* const kOutputFields[] = {
+    "status", "probe", "probeCreated", "inRadius", "cone", "keep", "slot", "replacedImageId", "coneBecameReady",
+    "buildNeeded", "requestBracket", "bracket0", "bracket1", "bracket2"};
+constexpr std::size_t kInputSize = sizeof(kInputFields) / sizeof(kInputFields[0]);
+constexpr std::size_t kOutputSize = sizeof(kOutputFields) / sizeof(kOutputFields[0]);
+
+struct SchedulerConfig {
+  double spacingMetres, captureRadiusMetres, reachAngleDegrees;
+  int imagesPerCone;
+  double minIntervalSeconds;
+  int firstBuildReadyCones, rebuildNewReadyCones;
+  double bracketStopsEv;
+};
+
+lumicap::SchedulerParams toParams(const SchedulerConfig& c) {
+  lumicap::SchedulerParams p;
+  p.grid.spacingMetres = c.spacingMetres;
+  p.grid.captureRadiusMetres = c.captureRadiusMetres;
+  p.reachAngleRadians = c.reachAngleDegrees * M_PI / 180.0;
+  p.imagesPerCone = c.imagesPerCone;
+  p.minIntervalSeconds = c.minIntervalSeconds;
+  p.firstBuildReadyCones = c.firstBuildReadyCones;
+  p.rebuildNewReadyCones = c.rebuildNewReadyCones;
+  p.bracketStopsEv = c.bracketStopsEv;
+  return p;
+}
+
+SchedulerConfig defaultSchedulerConfig() {
+  const lumicap::SchedulerParams p;
+  return {p.grid.spacingMetres, p.grid.captureRadiusMetres, p.reachAngleRadians * 180.0 / M_PI, p.imagesPerCone,
+          p.minIntervalSeconds, p.firstBuildReadyCones, p.rebuildNewReadyCones, p.bracketStopsEv};
+}
+
+std::string validateSchedulerConfig(const SchedulerConfig& c) { return lumicap::CaptureScheduler::validate(toParams(c)); }
+
+val frameLayout() {
+  val out = val::object();
+  val in = val::array(), o = val::array();
+  for (std::size_t i = 0; i < kInputSize; ++i) in.call<void>("push", std::string(kInputFields[i]));
+  for (std::size_t i = 0; i < kOutputSize; ++i) o.call<void>("push", std::string(kOutputFields[i]));
+  out.set("input", in);
+  out.set("output", o);
+  return out;
+}
+
+std::string frameStatusText(int status) { return lumicap::frameStatusMessage(static_cast<lumicap::FrameStatus>(status)); }
+
+val coneDirectionsJs() {
+  std::vector<double> flat;
+  for (const auto& d : lumicap::coneDirections()) flat.insert(flat.end(), {d.x, d.y, d.z});
+  return val::array(flat);
+}
+
+val keptImageJs(int cone, const lumicap::KeptImage& img) {
+  val o = val::object();
+  o.set("cone", cone);
+  o.set("imageId", static_cast<double>(img.imageId));
+  o.set("timestampSeconds", img.timestampSeconds);
+  const auto& p = img.worldFromCamera.position;
+  const auto& q = img.worldFromCamera.orientation;
+  o.set("position", val::array(std::vector<double>{p.x, p.y, p.z}));
+  o.set("orientation", val::array(std::vector<double>{q.x, q.y, q.z, q.w}));
+  const auto& k = img.intrinsics;
+  o.set("intrinsics", val::array(std::vector<double>{k.fx, k.fy, k.cx, k.cy, static_cast<double>(k.width), static_cast<double>(k.height)}));
+  o.set("exposureSeconds", img.exposure.seconds);
+  o.set("exposureSource", static_cast<int>(img.exposure.source));
+  return o;
+}
+
+class SchedulerBinding {
+ public:
+  explicit SchedulerBinding(const SchedulerConfig& config) : mScheduler(toParams(config)) {}
+
+  val inputView() { return val(emscripten::typed_memory_view(mIn.size(), mIn.data())); }
+  val outputView() { return val(emscripten::typed_memory_view(mOut.size(), mOut.data())); }
+
+  int onFrame() {
+    const double* in = mIn.data();
+    lumicap::FrameInput f;
+    f.timestampSeconds = in[0];
+    f.imageId = static_cast<std::int64_t>(in[1]);
+    f.worldFromCamera.position = {in[2], in[3], in[4]};
+    f.worldFromCamera.orientation = glm::dquat(in[8], in[5], in[6], in[7]);  // (w, x, y, z)
+    f.intrinsics = {in[9], in[10], in[11], in[12], toInt(in[13]), toInt(in[14])};
+    f.exposure.seconds = in[15];
+    f.exposure.iso = in[16];
+    const int source = toInt(in[17]);
+    f.exposure.source = source >= 0 && source <= 2 ? static_cast<lumicap::ExposureSource>(source) : lumicap::ExposureSource::Unknown;
+    f.capabilities.canSetExposure = in[18] != 0.0;
+    const lumicap::FrameDecision d = mScheduler.onFrame(f);
+    double* o = mOut.data();
+    o[0] = static_cast<double>(d.status);
+    o[1] = d.probe;
+    o[2] = d.probeCreated;
+    o[3] = d.inRadius;
+    o[4] = d.cone;
+    o[5] = d.keep;
+    o[6] = d.slot;
+    o[7] = static_cast<double>(d.replacedImageId);
+    o[8] = d.coneBecameReady;
+    o[9] = d.buildNeeded;
+    o[10] = d.requestBracket;
+    o[11] = d.bracketSeconds[0];
+    o[12] = d.bracketSeconds[1];
+    o[13] = d.bracketSeconds[2];
+    return static_cast<int>(d.status);
+  }
+
+  int probeCount() const { return mScheduler.probeCount(); }
+
+  val probeInfo(int probe) const {
+    if (probe < 0 || probe >= mScheduler.probeCount()) return val::null();
+    const auto s = mScheduler.stats(probe);
+    const auto& site = mScheduler.grid().site(probe);
+    val o = val::object();
+    o.set("probe", probe);
+    o.set("cell", val::array(std::vector<int>{site.cell.i, site.cell.k}));
+    o.set("centre", val::array(std::vector<double>{site.centre.x, site.centre.y, site.centre.z}));
+    o.set("readyCones", s.readyCones);
+    o.set("keptImages", s.keptImages);
+    o.set("conesWithImages", s.conesWithImages);
+    o.set("seenSolidAngleFraction", s.seenSolidAngleFraction);
+    o.set("built", s.built);
+    o.set("needsBuild", s.needsBuild);
+    o.set("buildCount", s.buildCount);
+    std::vector<int> ready;
+    for (int c = 0; c < lumicap::kConeCount; ++c) ready.push_back(mScheduler.coneReady(probe, c) ? 1 : 0);
+    o.set("readyByCone", val::array(ready));
+    return o;
+  }
+
+  val pendingBuilds() const { return val::array(mScheduler.pendingBuilds()); }
+
+  val buildPlan(int probe) const {
+    val arr = val::array();
+    if (probe < 0 || probe >= mScheduler.probeCount()) return arr;
+    for (const auto& b : mScheduler.buildPlan(probe)) arr.call<void>("push", keptImageJs(b.cone, b.image));
+    return arr;
+  }
+
+  bool markBuilt(int probe) {
+    if (probe < 0 || probe >= mScheduler.probeCount()) return false;
+    mScheduler.markBuilt(probe);
+    return true;
+  }
+
+  val nearestProbes(double x, double z, int k) const {
+    val arr = val::array();
+    for (const auto& p : mScheduler.grid().nearestProbes({x, 0.0, z}, k)) {
+      val o = val::object();
+      o.set("probe", p.probe);
+      o.set("horizontalDistance", p.horizontalDistance);
+      arr.call<void>("push", o);
+    }
+    return arr;
+  }
+
+  val serialize() const {
+    const auto bytes = mScheduler.serialize();
+    // Copy out: the view into wasm memory would not outlive this call.
+    return val::global("Uint8Array").new_(val(emscripten::typed_memory_view(bytes.size(), bytes.data())));
+  }
+
+  std::string deserialize(const val& bytes) {
+    const auto data = emscripten::convertJSArrayToNumberVector<std::uint8_t>(bytes);
+    return mScheduler.deserialize(data.data(), data.size());
+  }
+
+ private:
+  static int toInt(double v) { return std::isfinite(v) && std::abs(v) < 2e9 ? static_cast<int>(v) : -1; }
+
+  lumicap::CaptureScheduler mScheduler;
+  std::array<double, kInputSize> mIn{};
+  std::array<double, kOutputSize> mOut{};
+};
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(lumicap_core) {
+  emscripten::value_object<SchedulerConfig>("SchedulerConfig")
+      .field("spacingMetres", &SchedulerConfig::spacingMetres)
+      .field("captureRadiusMetres", &SchedulerConfig::captureRadiusMetres)
+      .field("reachAngleDegrees", &SchedulerConfig::reachAngleDegrees)
+      .field("imagesPerCone", &SchedulerConfig::imagesPerCone)
+      .field("minIntervalSeconds", &SchedulerConfig::minIntervalSeconds)
+      .field("firstBuildReadyCones", &SchedulerConfig::firstBuildReadyCones)
+      .field("rebuildNewReadyCones", &SchedulerConfig::rebuildNewReadyCones)
+      .field("bracketStopsEv", &SchedulerConfig::bracketStopsEv);
+  emscripten::function("defaultSchedulerConfig", &defaultSchedulerConfig);
+  emscripten::function("validateSchedulerConfig", &validateSchedulerConfig);
+  emscripten::function("frameLayout", &frameLayout);
+  emscripten::function("frameStatusText", &frameStatusText);
+  emscripten::function("coneDirections", &coneDirectionsJs);
+  emscripten::function("coneCoveringRadiusDegrees", +[] { return lumicap::coneCoveringRadius() * 180.0 / M_PI; });
+  emscripten::class_<SchedulerBinding>("CaptureScheduler")
+      .constructor<const SchedulerConfig&>()
+      .function("inputView", &SchedulerBinding::inputView)
+      .function("outputView", &SchedulerBinding::outputView)
+      .function("onFrame", &SchedulerBinding::onFrame)
+      .function("probeCount", &SchedulerBinding::probeCount)
+      .function("probeInfo", &SchedulerBinding::probeInfo)
+      .function("pendingBuilds", &SchedulerBinding::pendingBuilds)
+      .function("buildPlan", &SchedulerBinding::buildPlan)
+      .function("markBuilt", &SchedulerBinding::markBuilt)
+      .function("nearestProbes", &SchedulerBinding::nearestProbes)
+      .function("serialize", &SchedulerBinding::serialize)
+      .function("deserialize", &SchedulerBinding::deserialize);
+
   emscripten::value_object<lumicap::BuildInfo>("BuildInfo")
       .field("coreVersion", &lumicap::BuildInfo::coreVersion)
       .field("opencvVersion", &lumicap::BuildInfo::opencvVersion)

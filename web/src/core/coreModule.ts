@@ -3,7 +3,17 @@
 // size is known exactly.
 import type { LumicapCoreFactory, LumicapCoreModule } from './lumicap_core';
 
-export const CORE_API_NAMES = ['buildInfo', 'alignEcc'] as const;
+export const CORE_API_NAMES = [
+  'buildInfo',
+  'alignEcc',
+  'defaultSchedulerConfig',
+  'validateSchedulerConfig',
+  'frameLayout',
+  'frameStatusText',
+  'coneDirections',
+  'coneCoveringRadiusDegrees',
+  'CaptureScheduler',
+] as const;
 
 export interface LoadedCore {
   module: LumicapCoreModule;

@@ -44,3 +44,81 @@ export interface LumicapCoreFactoryOptions {
 }
 
 export type LumicapCoreFactory = (options?: LumicapCoreFactoryOptions) => Promise<LumicapCoreModule>;
+
+// ---- Capture scheduler (wasm-core/include/lumicap/capture_scheduler.h) ----
+
+export interface SchedulerConfig {
+  spacingMetres: number;
+  captureRadiusMetres: number;
+  reachAngleDegrees: number;
+  imagesPerCone: number;
+  minIntervalSeconds: number;
+  firstBuildReadyCones: number;
+  rebuildNewReadyCones: number;
+  bracketStopsEv: number;
+}
+
+export interface FrameLayout {
+  input: string[];
+  output: string[];
+}
+
+export interface ProbeInfo {
+  probe: number;
+  cell: [number, number];
+  centre: [number, number, number];
+  readyCones: number;
+  keptImages: number;
+  conesWithImages: number;
+  seenSolidAngleFraction: number;
+  built: boolean;
+  needsBuild: boolean;
+  buildCount: number;
+  readyByCone: number[];
+}
+
+export interface PlannedImage {
+  cone: number;
+  imageId: number;
+  timestampSeconds: number;
+  position: [number, number, number];
+  /** x, y, z, w */
+  orientation: [number, number, number, number];
+  /** fx, fy, cx, cy, width, height */
+  intrinsics: [number, number, number, number, number, number];
+  exposureSeconds: number;
+  exposureSource: number;
+}
+
+export interface ProbeDistance {
+  probe: number;
+  horizontalDistance: number;
+}
+
+export interface CaptureSchedulerHandle {
+  inputView(): Float64Array;
+  outputView(): Float64Array;
+  /** Reads the input view, writes the output view, returns the status code. */
+  onFrame(): number;
+  probeCount(): number;
+  probeInfo(probe: number): ProbeInfo | null;
+  pendingBuilds(): number[];
+  buildPlan(probe: number): PlannedImage[];
+  markBuilt(probe: number): boolean;
+  nearestProbes(x: number, z: number, k: number): ProbeDistance[];
+  serialize(): Uint8Array;
+  /** Empty string on success, else why the bytes were rejected (state unchanged). */
+  deserialize(bytes: Uint8Array): string;
+  delete(): void;
+}
+
+export interface LumicapCoreModule {
+  defaultSchedulerConfig(): SchedulerConfig;
+  validateSchedulerConfig(config: SchedulerConfig): string;
+  frameLayout(): FrameLayout;
+  frameStatusText(status: number): string;
+  /** 54 x 3 numbers: unit directions of the direction cones. */
+  coneDirections(): number[];
+  coneCoveringRadiusDegrees(): number;
+  CaptureScheduler: new (config: SchedulerConfig) => CaptureSchedulerHandle;
+}
