@@ -5,11 +5,12 @@
 //   2. OpenCV 4.6.0 for wasm    (from Debian's source package, cached outside the repo)
 //   3. npm ci                   (from the committed lockfile)
 //   4. assets                   (panoramas, glTF models, trajectory; sha256-checked, cached)
+//   5. demo session             (synthetic, from a fetched panorama; cached)
 import fs from 'node:fs';
 import path from 'node:path';
 import { buildOpenCvWasm } from './lib/opencv-wasm.mjs';
-import { fetchAssets } from './lib/assets.mjs';
-import { StepError, fmtSeconds, readStamp, repoRoot, run, sha256File, step, writeStamp } from './lib/common.mjs';
+import { assetsDir, fetchAssets } from './lib/assets.mjs';
+import { StepError, fmtSeconds, readStamp, repoRoot, run, sha256File, sha256String, step, writeStamp } from './lib/common.mjs';
 
 export const DEBIAN_PACKAGES = [
   'emscripten', // C++ -> WebAssembly (3.1.6 in bookworm)
@@ -63,19 +64,33 @@ async function npmCi() {
   return 'installed from package-lock.json';
 }
 
-export async function setup() {
-  const t0 = Date.now();
-  await step('setup 1/4 Debian packages', installDebianPackages);
-  await step('setup 2/4 OpenCV for WebAssembly', buildOpenCvWasm);
-  await step('setup 3/4 npm ci', npmCi);
-  await step('setup 4/4 assets', fetchAssets);
-  writeStamp(path.join(repoRoot, 'build', '.setup-done'), new Date().toISOString());
-  console.log(`[lumicap] set-up complete in ${fmtSeconds(Date.now() - t0)}`);
+// The bundled demo session: a synthetic session made from a fetched panorama by the
+// CPU reference renderer. Remade when the generator or the source code it uses changes.
+async function makeDemoSession() {
+  const out = path.join(assetsDir, 'sessions', 'demo.zip');
+  const inputs = [path.join(repoRoot, 'tools', 'make-demo-session.ts'), ...listFiles(path.join(repoRoot, 'web', 'src', 'sources')), ...listFiles(path.join(repoRoot, 'web', 'src', 'common'))];
+  const key = sha256String(inputs.map((f) => `${path.relative(repoRoot, f)}:${sha256File(f)}`).join('\n'));
+  const stamp = `${out}.key`;
+  if (fs.existsSync(out) && readStamp(stamp) === key) return 'up to date';
+  const tsx = path.join(repoRoot, 'node_modules', '.bin', 'tsx');
+  const log = run(tsx, [path.join(repoRoot, 'tools', 'make-demo-session.ts'), path.join(assetsDir, 'hdri', 'st_fagans_interior_1k.hdr'), out], { cwd: repoRoot });
+  writeStamp(stamp, key);
+  return log.trim().split('\n').pop();
 }
 
-/** True when set-up has run in this checkout and its inputs have not changed since. */
-export function setupLooksDone() {
-  return fs.existsSync(path.join(repoRoot, 'build', '.setup-done')) && fs.existsSync(path.join(repoRoot, 'node_modules'));
+function listFiles(dir) {
+  return fs.readdirSync(dir, { withFileTypes: true }).flatMap((e) => (e.isDirectory() ? listFiles(path.join(dir, e.name)) : [path.join(dir, e.name)])).sort();
+}
+
+export async function setup() {
+  const t0 = Date.now();
+  await step('setup 1/5 Debian packages', installDebianPackages);
+  await step('setup 2/5 OpenCV for WebAssembly', buildOpenCvWasm);
+  await step('setup 3/5 npm ci', npmCi);
+  await step('setup 4/5 assets', fetchAssets);
+  await step('setup 5/5 demo session', makeDemoSession);
+  writeStamp(path.join(repoRoot, 'build', '.setup-done'), new Date().toISOString());
+  console.log(`[lumicap] set-up complete in ${fmtSeconds(Date.now() - t0)}`);
 }
 
 if (import.meta.url === `file://${process.argv[1]}`) {

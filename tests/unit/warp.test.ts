@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { SplitMix64 } from '../../web/src/core/selfCheck';
+import { SplitMix64 } from '../../web/src/common/rng';
 import { IDENTITY3, applyWarp, invert3, maxCornerDistance } from '../../web/src/core/warp';
 
 function multiply(a: readonly number[], b: readonly number[]): number[] {

@@ -1,11 +1,20 @@
-// App shell: WebGL2 canvas, the wasm core's build info and a core self-check.
-// Frame sources, capture and rendering plug in here as they land.
+// Entry point: builds the page's parts and opens the source the URL names (the
+// bundled demo session by default). Data flow lives in AppController.
 import buildSizes from '../generated/build-info.json';
+import { AppController, type AppView } from './appController';
 import { loadBrowserCore } from './core/browserCore';
 import type { LoadedCore } from './core/coreModule';
 import { runEccSelfCheck, type SelfCheckResult } from './core/selfCheck';
 import { type GpuCapabilities, probeGpu } from './gpu/capabilities';
+import { decodeWithBrowser } from './sources/browserImageCodec';
+import { recordSession } from './sources/recorder';
+import { ReplaySource } from './sources/replaySource';
+import { MemorySink } from './sources/sessionWriter';
+import { sourceFromUrl } from './sources/sourceFromUrl';
+import { SyntheticSource } from './sources/synthetic/syntheticSource';
 import { fillDefinitionList } from './ui/definitionList';
+import { showCapture, showFrame } from './ui/panels';
+import { bindPlayerControls } from './ui/playerControls';
 
 declare global {
   interface Window {
@@ -14,14 +23,15 @@ declare global {
       gpu: GpuCapabilities;
       selfCheck: SelfCheckResult;
       runSelfCheck: (size: number, seed: number) => SelfCheckResult;
+      app?: AppController;
     };
   }
 }
 
-function byId(id: string): HTMLElement {
+function byId<T extends HTMLElement = HTMLElement>(id: string): T {
   const el = document.getElementById(id);
   if (!el) throw new Error(`page is missing #${id}`);
-  return el;
+  return el as T;
 }
 
 function showError(text: string): void {
@@ -31,25 +41,20 @@ function showError(text: string): void {
   document.body.dataset.error = text;
 }
 
+function clearError(): void {
+  byId('message').hidden = true;
+  delete document.body.dataset.error;
+}
+
 const mb = (bytes: number) => `${(bytes / 1e6).toFixed(2)} MB`;
 
-async function main(): Promise<void> {
-  const canvas = byId('view') as HTMLCanvasElement;
-  const gl = canvas.getContext('webgl2', { antialias: false, premultipliedAlpha: false });
-  const gpu = probeGpu(gl);
+function showBuildInfo(core: LoadedCore, gpu: GpuCapabilities): SelfCheckResult {
   fillDefinitionList(byId('gpu-info'), [
     ['WebGL2', gpu.webgl2 ? 'yes' : 'no', gpu.webgl2 ? 'good' : 'bad'],
     ...Object.entries(gpu.extensions).map(([n, ok]): [string, string, 'good' | 'bad'] => [n, ok ? 'yes' : 'no', ok ? 'good' : 'bad']),
     ['renderer', gpu.renderer],
     ['max cube face', `${gpu.maxCubeMapSize} px`],
   ]);
-  if (gl) {
-    gl.clearColor(0.05, 0.06, 0.08, 1);
-    gl.clear(gl.COLOR_BUFFER_BIT);
-  }
-  if (gpu.missing.length > 0) showError(`This browser lacks ${gpu.missing.join(', ')}: HDR capture needs float render targets.`);
-
-  const core = await loadBrowserCore();
   const info = core.module.buildInfo();
   fillDefinitionList(byId('build-info'), [
     ['lumicap core', info.coreVersion],
@@ -59,14 +64,96 @@ async function main(): Promise<void> {
     ['wasm size', `${mb(core.wasmBytes)} raw, ${mb(buildSizes.wasm.gzip)} gzip`],
     ['loader size', `${mb(buildSizes.js.raw)} raw, ${mb(buildSizes.js.gzip)} gzip`],
   ]);
-
   const check = runEccSelfCheck(core.module);
   fillDefinitionList(byId('self-check'), [
     ['ECC homography', check.ok ? `corner error ${check.cornerErrorPx.toFixed(4)} px` : `failed: ${check.error}`, check.ok && check.cornerErrorPx < 0.05 ? 'good' : 'bad'],
     ['correlation', check.correlation.toFixed(6)],
     ['time', `${check.milliseconds.toFixed(1)} ms (128x128)`],
   ]);
+  return check;
+}
+
+async function main(): Promise<void> {
+  const canvas = byId<HTMLCanvasElement>('view');
+  const gl = canvas.getContext('webgl2', { antialias: false, premultipliedAlpha: false, preserveDrawingBuffer: true });
+  const gpu = probeGpu(gl);
+  const core = await loadBrowserCore();
+  const check = showBuildInfo(core, gpu);
   window.lumicap = { core, gpu, selfCheck: check, runSelfCheck: (size, seed) => runEccSelfCheck(core.module, size, seed) };
+  if (!gl || gpu.missing.length > 0) {
+    showError(`This browser lacks ${gpu.missing.join(', ')}: lumicap needs WebGL2 with float render targets.`);
+    document.body.dataset.ready = 'true';
+    return;
+  }
+
+  const play = byId<HTMLButtonElement>('play');
+  const seek = byId<HTMLInputElement>('seek');
+  const save = byId<HTMLButtonElement>('save-session');
+  const view: AppView = {
+    frame(frame, count) {
+      showFrame(byId('frame-info'), frame, count);
+      seek.value = String(frame.index);
+    },
+    capture(scheduler, decision) {
+      showCapture(byId('capture-info'), decision, decision.probe >= 0 ? scheduler.probeInfo(decision.probe) : null, scheduler.probeCount());
+    },
+    source(source, player) {
+      byId('source-label').textContent = `${source.label}: ${source.frameCount} frames`;
+      seek.max = String(Math.max(source.frameCount - 1, 0));
+      byId<HTMLInputElement>('loop').checked = player.loop;
+      save.hidden = !(source instanceof SyntheticSource);
+      delete document.body.dataset.playback;
+    },
+    playing(isPlaying, ended) {
+      play.textContent = isPlaying ? 'Pause' : 'Play';
+      if (ended) document.body.dataset.playback = 'ended';
+    },
+    error: showError,
+  };
+  const app = new AppController(gl, core.module, view);
+  window.lumicap.app = app;
+
+  const openFile = async (file: File) => {
+    clearError();
+    try {
+      app.open(await ReplaySource.fromFile(file, decodeWithBrowser));
+    } catch (e) {
+      showError((e as Error).message);
+    }
+  };
+  bindPlayerControls(
+    { play, seek, speed: byId<HTMLSelectElement>('speed'), loop: byId<HTMLInputElement>('loop'), file: byId<HTMLInputElement>('session-file'), dropHint: byId('drop-hint') },
+    () => app.currentPlayer,
+    (f) => void openFile(f),
+  );
+  save.addEventListener('click', async () => {
+    const source = app.currentPlayer?.source;
+    if (!source) return;
+    save.disabled = true;
+    try {
+      const sink = new MemorySink();
+      await recordSession(source, sink, (done, total) => (save.textContent = `Saving ${done}/${total}…`));
+      const url = URL.createObjectURL(new Blob([sink.bytes() as BlobPart], { type: 'application/zip' }));
+      const a = document.createElement('a');
+      a.href = url;
+      a.download = 'lumicap-session.zip';
+      a.click();
+      setTimeout(() => URL.revokeObjectURL(url), 60000);
+    } catch (e) {
+      showError(`saving the session failed: ${(e as Error).message}`);
+    } finally {
+      save.disabled = false;
+      save.textContent = 'Save as session';
+    }
+  });
+
+  const params = new URLSearchParams(location.search);
+  const speedParam = params.get('speed');
+  try {
+    app.open(await sourceFromUrl(location.search, gl), { autoplay: params.get('autoplay') !== '0', speed: speedParam === 'max' ? 'max' : Number(speedParam ?? 1) || 1 });
+  } catch (e) {
+    showError((e as Error).message);
+  }
   document.body.dataset.ready = 'true';
 }
 

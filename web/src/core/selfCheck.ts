@@ -7,27 +7,10 @@
 // warped image alike, so no interpolation error enters the reference: what is left
 // is the aligner's own error. (tests/native/test_pattern.h builds the same kind of
 // pair in C++ for the native test.)
+import { SplitMix64 } from '../common/rng';
 import type { LumicapCoreModule } from './lumicap_core';
 import { MotionModel } from './motionModel';
 import { IDENTITY3, type Mat3, applyWarp, invert3, maxCornerDistance } from './warp';
-
-/** SplitMix64 on BigInt: portable, seedable, identical everywhere. */
-export class SplitMix64 {
-  private state: bigint;
-  constructor(seed: number) {
-    this.state = BigInt(seed) & 0xffffffffffffffffn;
-  }
-  next(): bigint {
-    this.state = (this.state + 0x9e3779b97f4a7c15n) & 0xffffffffffffffffn;
-    let z = this.state;
-    z = ((z ^ (z >> 30n)) * 0xbf58476d1ce4e5b9n) & 0xffffffffffffffffn;
-    z = ((z ^ (z >> 27n)) * 0x94d049bb133111ebn) & 0xffffffffffffffffn;
-    return z ^ (z >> 31n);
-  }
-  uniform(lo = 0, hi = 1): number {
-    return lo + (hi - lo) * (Number(this.next() >> 11n) / 9007199254740992);
-  }
-}
 
 interface Wave {
   kx: number;

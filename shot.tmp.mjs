@@ -1,0 +1,11 @@
+import { chromium } from '@playwright/test';
+const b = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--use-angle=swiftshader','--enable-unsafe-swiftshader','--no-sandbox','--disable-background-networking','--disable-component-update','--disable-sync','--no-first-run'] });
+const p = await b.newPage({ viewport: { width: 1150, height: 700 } });
+p.on('console', m => console.log('console:', m.text()));
+p.on('pageerror', e => console.log('pageerror:', e.message));
+await p.goto(process.argv[2]);
+await p.waitForFunction(() => document.body.dataset.ready === 'true');
+await p.waitForTimeout(Number(process.argv[4] || 3000));
+console.log(await p.evaluate(() => document.body.dataset.error || 'no error'), await p.locator('#frame-info').textContent());
+await p.screenshot({ path: process.argv[3] });
+await b.close();

@@ -1,0 +1,64 @@
+// A linked WebGL2 program whose uniform lookups fail loudly: an unknown or
+// misspelt uniform throws instead of silently doing nothing.
+import { expandIncludes } from './shaderSource';
+
+export class ShaderError extends Error {
+  override name = 'ShaderError';
+}
+
+function compile(gl: WebGL2RenderingContext, type: number, source: string, label: string): WebGLShader {
+  const shader = gl.createShader(type);
+  if (!shader) throw new ShaderError(`${label}: could not create a shader (context lost?)`);
+  gl.shaderSource(shader, source);
+  gl.compileShader(shader);
+  if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS) && !gl.isContextLost()) {
+    const log = gl.getShaderInfoLog(shader) ?? '';
+    gl.deleteShader(shader);
+    throw new ShaderError(`${label} failed to compile:\n${log}`);
+  }
+  return shader;
+}
+
+export class Program {
+  readonly handle: WebGLProgram;
+  private readonly locations = new Map<string, WebGLUniformLocation>();
+
+  constructor(
+    private readonly gl: WebGL2RenderingContext,
+    vertexSource: string,
+    fragmentSource: string,
+    readonly label: string,
+  ) {
+    const vs = compile(gl, gl.VERTEX_SHADER, expandIncludes(vertexSource), `${label}.vert`);
+    const fs = compile(gl, gl.FRAGMENT_SHADER, expandIncludes(fragmentSource), `${label}.frag`);
+    const program = gl.createProgram();
+    if (!program) throw new ShaderError(`${label}: could not create a program`);
+    gl.attachShader(program, vs);
+    gl.attachShader(program, fs);
+    gl.linkProgram(program);
+    gl.deleteShader(vs);
+    gl.deleteShader(fs);
+    if (!gl.getProgramParameter(program, gl.LINK_STATUS) && !gl.isContextLost()) {
+      throw new ShaderError(`${label} failed to link:\n${gl.getProgramInfoLog(program) ?? ''}`);
+    }
+    this.handle = program;
+  }
+
+  uniform(name: string): WebGLUniformLocation {
+    let loc = this.locations.get(name);
+    if (!loc) {
+      loc = this.gl.getUniformLocation(this.handle, name) ?? undefined;
+      if (!loc) throw new ShaderError(`${this.label} has no active uniform '${name}'`);
+      this.locations.set(name, loc);
+    }
+    return loc;
+  }
+
+  use(): void {
+    this.gl.useProgram(this.handle);
+  }
+
+  dispose(): void {
+    this.gl.deleteProgram(this.handle);
+  }
+}

@@ -1,0 +1,74 @@
+// The frame model shared by every source (live WebXR, replay, synthetic).
+// Conventions (WebXR local-floor): metres, right-handed, Y up; the camera looks down
+// its -Z, +Y up in the image; orientation quaternions are (x, y, z, w).
+
+export type Vec3 = [number, number, number];
+export type Quat = [number, number, number, number];
+
+export interface Pose {
+  /** worldFromCamera translation, metres. */
+  position: Vec3;
+  /** worldFromCamera rotation, unit quaternion (x, y, z, w). */
+  orientation: Quat;
+}
+
+/** Pinhole intrinsics in pixels of the delivered image (y down, origin at the top-left corner). */
+export interface Intrinsics {
+  fx: number;
+  fy: number;
+  cx: number;
+  cy: number;
+  width: number;
+  height: number;
+}
+
+export type ExposureSourceKind = 'metadata' | 'requested' | 'unknown';
+
+export interface Exposure {
+  /** Exposure time; 0 when unknown. */
+  seconds: number;
+  /** 0 when unknown. */
+  iso: number;
+  source: ExposureSourceKind;
+}
+
+/** The image of a frame: decoded pixels and/or a GPU texture, as the source has them. */
+export interface FrameImage {
+  width: number;
+  height: number;
+  /** Decoded image (replay, live copy). Owned by the frame: close() it when done. */
+  bitmap?: ImageBitmap;
+  /** RGBA8, row 0 at the top (synthetic CPU path, Node tests). */
+  pixels?: Uint8Array;
+  /** The encoded bytes as recorded (JPEG or PNG), when the source has them. */
+  encoded?: { bytes: Uint8Array; mimeType: 'image/jpeg' | 'image/png' };
+}
+
+export interface FrameGroundTruth {
+  worldFromCamera: Pose;
+  exposureSeconds: number;
+}
+
+export interface Frame {
+  index: number;
+  timestampSeconds: number;
+  /** The pose the tracker reported (with drift and noise in a synthetic session). */
+  worldFromCamera: Pose;
+  intrinsics: Intrinsics;
+  exposure: Exposure;
+  image: FrameImage;
+  /** Synthetic sessions only. */
+  groundTruth?: FrameGroundTruth;
+}
+
+export interface SourceCapabilities {
+  /** The source can take frames at a requested exposure (bracket). */
+  canSetExposure: boolean;
+  /** The camera's response curve is known (from the session or calibration). */
+  knowsResponse: boolean;
+}
+
+/** Releases what a frame holds (its decoded bitmap). */
+export function releaseFrame(frame: Frame): void {
+  frame.image.bitmap?.close();
+}

@@ -1,0 +1,15 @@
+// A source of frames with random access: replay and synthetic sessions implement it;
+// SessionPlayer adds the clock (play, pause, seek, loop, speed).
+import type { Frame, SourceCapabilities } from './frame';
+
+export interface FrameSource {
+  readonly kind: 'replay' | 'synthetic' | 'live';
+  /** A short description for the UI. */
+  readonly label: string;
+  readonly capabilities: SourceCapabilities;
+  readonly frameCount: number;
+  timestampOf(index: number): number;
+  /** The frame, decoded; the caller releases it (releaseFrame) when done. */
+  frame(index: number): Promise<Frame>;
+  dispose(): void;
+}

@@ -1,0 +1,52 @@
+// Replays a recorded session (desktop Chrome, no phone): frames come from the
+// session file, decoded one at a time.
+import type { Frame, SourceCapabilities } from './frame';
+import type { FrameSource } from './frameSource';
+import { SessionError } from './sessionErrors';
+import { type ImageDecoder, SessionReader } from './sessionReader';
+
+export class ReplaySource implements FrameSource {
+  readonly kind = 'replay';
+  readonly capabilities: SourceCapabilities;
+
+  constructor(
+    readonly reader: SessionReader,
+    private readonly decode: ImageDecoder,
+    readonly label: string,
+  ) {
+    const c = reader.manifest.device.capabilities;
+    // A replay cannot take new exposures, whatever the recording device could.
+    this.capabilities = { canSetExposure: false, knowsResponse: c.knowsResponse || reader.manifest.cameraResponse !== null };
+  }
+
+  static async fromUrl(url: string, decode: ImageDecoder): Promise<ReplaySource> {
+    let response: Response;
+    try {
+      response = await fetch(url);
+    } catch (e) {
+      throw new SessionError('fetch-failed', `could not fetch the session ${url}: ${(e as Error).message}`);
+    }
+    if (!response.ok) throw new SessionError('fetch-failed', `could not fetch the session ${url}: HTTP ${response.status}`);
+    const bytes = new Uint8Array(await response.arrayBuffer());
+    return new ReplaySource(SessionReader.fromBytes(bytes), decode, url.slice(url.lastIndexOf('/') + 1));
+  }
+
+  static async fromFile(file: Blob & { name?: string }, decode: ImageDecoder): Promise<ReplaySource> {
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    return new ReplaySource(SessionReader.fromBytes(bytes), decode, file.name ?? 'session.zip');
+  }
+
+  get frameCount(): number {
+    return this.reader.frameCount;
+  }
+
+  timestampOf(index: number): number {
+    return this.reader.manifest.frames[index]!.t;
+  }
+
+  frame(index: number): Promise<Frame> {
+    return this.reader.frame(index, this.decode);
+  }
+
+  dispose(): void {}
+}

@@ -1,0 +1,89 @@
+// Synthetic frames rendered on the GPU from a real HDR panorama with a simulated
+// phone camera, with ground truth: known poses, exposures and the panorama itself.
+import type { Frame } from '../frame';
+import type { FrameSource } from '../frameSource';
+import { decodeWithBrowser, encodeWithBrowser } from '../browserImageCodec';
+import { SyntheticCameraPass } from '../../gpu/passes/syntheticCamera';
+import { type Panorama, decodeHdr } from './panorama';
+import { type PlannedFrame, type SyntheticConfig, intrinsicsOf, planSession } from './plan';
+import { SYNTHETIC_CAPABILITIES, syntheticFrame } from './syntheticSession';
+import { type Trajectory, eurocTrajectory, parseEurocCsv, proceduralTrajectory } from './trajectory';
+
+export type TrajectoryKind = 'procedural' | 'euroc';
+
+async function fetchBytes(url: string, what: string): Promise<Uint8Array> {
+  let r: Response;
+  try {
+    r = await fetch(url);
+  } catch (e) {
+    throw new Error(`could not fetch ${what} ${url}: ${(e as Error).message}`);
+  }
+  if (!r.ok) throw new Error(`could not fetch ${what} ${url}: HTTP ${r.status} (run npm run setup to fetch the assets)`);
+  return new Uint8Array(await r.arrayBuffer());
+}
+
+export async function sha256Hex(bytes: Uint8Array): Promise<string> {
+  const digest = await crypto.subtle.digest('SHA-256', bytes as BufferSource);
+  return Array.from(new Uint8Array(digest), (b) => b.toString(16).padStart(2, '0')).join('');
+}
+
+export class SyntheticSource implements FrameSource {
+  readonly kind = 'synthetic';
+  readonly capabilities = SYNTHETIC_CAPABILITIES;
+  private readonly pass: SyntheticCameraPass;
+
+  private constructor(
+    gl: WebGL2RenderingContext,
+    readonly config: SyntheticConfig,
+    readonly panorama: Panorama,
+    readonly panoramaSha256: string,
+    readonly plan: PlannedFrame[],
+  ) {
+    this.pass = new SyntheticCameraPass(gl, panorama, config.width, config.height);
+  }
+
+  static async create(gl: WebGL2RenderingContext, config: SyntheticConfig, trajectory: TrajectoryKind, dataRoot = 'data'): Promise<SyntheticSource> {
+    const hdr = await fetchBytes(`${dataRoot}/hdri/${config.panoramaName}`, 'panorama');
+    const pano = decodeHdr(hdr);
+    let path: Trajectory;
+    if (trajectory === 'euroc') {
+      const csv = new TextDecoder().decode(await fetchBytes(`${dataRoot}/trajectories/V102_groundtruth.csv`, 'trajectory'));
+      path = eurocTrajectory(parseEurocCsv(csv), config.durationSeconds);
+    } else {
+      path = proceduralTrajectory(config.seed, config.durationSeconds);
+    }
+    return new SyntheticSource(gl, config, pano, await sha256Hex(hdr), planSession(config, path, pano));
+  }
+
+  get label(): string {
+    return `synthetic ${this.config.panoramaName} (seed ${this.config.seed}, ${this.config.exposure})`;
+  }
+  get frameCount(): number {
+    return this.plan.length;
+  }
+  timestampOf(index: number): number {
+    return this.plan[index]!.timestampSeconds;
+  }
+
+  /** The GPU-rendered RGBA8 pixels of frame i (before encoding), for tests and eval. */
+  renderPixels(index: number): Uint8Array {
+    const c = this.config;
+    return this.pass.render(this.plan[index]!, { intrinsics: intrinsicsOf(c), response: c.response, radianceScale: c.radianceScale, noise: c.noise, seed: c.seed }).slice();
+  }
+
+  async frame(index: number): Promise<Frame> {
+    const c = this.config;
+    const mime = c.encoding === 'png' ? 'image/png' : 'image/jpeg';
+    const frame = await syntheticFrame(c, this.plan[index]!, () => this.renderPixels(index), async (rgba, w, h) => ({ bytes: await encodeWithBrowser(rgba, w, h, mime, c.jpegQuality), mimeType: mime }));
+    if (mime === 'image/jpeg') {
+      // JPEG is part of the simulated camera: deliver what a decoder gets back, as a replay would.
+      const decoded = await decodeWithBrowser(frame.image.encoded!.bytes, mime);
+      frame.image = { ...decoded, encoded: frame.image.encoded! };
+    }
+    return frame;
+  }
+
+  dispose(): void {
+    this.pass.dispose();
+  }
+}

@@ -1,0 +1,35 @@
+// The frame and capture panels: what the current frame is and what the core made of it.
+import type { FrameDecision } from '../core/captureScheduler';
+import type { ProbeInfo } from '../core/lumicap_core';
+import type { Frame } from '../sources/frame';
+import { fillDefinitionList } from './definitionList';
+
+const fixed = (v: readonly number[], digits: number) => v.map((x) => x.toFixed(digits)).join(', ');
+
+export function showFrame(dl: HTMLElement, frame: Frame, count: number): void {
+  fillDefinitionList(dl, [
+    ['frame', `${frame.index + 1} / ${count}`],
+    ['time', `${frame.timestampSeconds.toFixed(2)} s`],
+    ['position', `${fixed(frame.worldFromCamera.position, 3)} m`],
+    ['orientation', fixed(frame.worldFromCamera.orientation, 4)],
+    ['exposure', frame.exposure.source === 'unknown' ? 'unknown' : `1/${(1 / frame.exposure.seconds).toFixed(0)} s (${frame.exposure.source})`],
+  ]);
+  // Exact values for automation: the same numbers as the session's manifest.
+  dl.dataset.index = String(frame.index);
+  dl.dataset.pose = JSON.stringify(frame.worldFromCamera);
+}
+
+export function showCapture(dl: HTMLElement, d: FrameDecision, probe: ProbeInfo | null, probeCount: number): void {
+  if (d.status !== 0) {
+    fillDefinitionList(dl, [['frame rejected', d.statusText, 'bad']]);
+    return;
+  }
+  fillDefinitionList(dl, [
+    ['probe', `${d.probe} of ${probeCount}${d.inRadius ? '' : ' (outside capture radius)'}`],
+    ['cone', d.cone >= 0 ? `${d.cone}${d.keep ? ' (kept)' : ''}` : 'none'],
+    ['ready cones', probe ? `${probe.readyCones} / 54` : '-'],
+    ['kept images', probe ? String(probe.keptImages) : '-'],
+    ['seen', probe ? `${(100 * probe.seenSolidAngleFraction).toFixed(1)}% of the sphere` : '-'],
+    ['builds', probe ? `${probe.buildCount}${probe.needsBuild ? ' (build due)' : ''}` : '-'],
+  ]);
+}
