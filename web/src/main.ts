@@ -113,16 +113,18 @@ async function main(): Promise<void> {
   const app = new AppController(gl, core.module, view);
   window.lumicap.app = app;
 
+  const speedSelect = byId<HTMLSelectElement>('speed');
+  const selectedSpeed = () => (speedSelect.value === 'max' ? 'max' : Number(speedSelect.value)) as 'max' | number;
   const openFile = async (file: File) => {
     clearError();
     try {
-      app.open(await ReplaySource.fromFile(file, decodeWithBrowser));
+      app.open(await ReplaySource.fromFile(file, decodeWithBrowser), { speed: selectedSpeed() });
     } catch (e) {
       showError((e as Error).message);
     }
   };
   bindPlayerControls(
-    { play, seek, speed: byId<HTMLSelectElement>('speed'), loop: byId<HTMLInputElement>('loop'), file: byId<HTMLInputElement>('session-file'), dropHint: byId('drop-hint') },
+    { play, seek, speed: speedSelect, loop: byId<HTMLInputElement>('loop'), file: byId<HTMLInputElement>('session-file'), dropHint: byId('drop-hint') },
     () => app.currentPlayer,
     (f) => void openFile(f),
   );
@@ -149,8 +151,9 @@ async function main(): Promise<void> {
 
   const params = new URLSearchParams(location.search);
   const speedParam = params.get('speed');
+  if (speedParam === 'max' || speedParam === '2') speedSelect.value = speedParam;
   try {
-    app.open(await sourceFromUrl(location.search, gl), { autoplay: params.get('autoplay') !== '0', speed: speedParam === 'max' ? 'max' : Number(speedParam ?? 1) || 1 });
+    app.open(await sourceFromUrl(location.search, gl), { autoplay: params.get('autoplay') !== '0', speed: selectedSpeed() });
   } catch (e) {
     showError((e as Error).message);
   }

@@ -13,8 +13,11 @@ export const MAX_FRAMES = 200_000;
 export const MAX_IMAGE_SIDE = 16384;
 
 const finite = z.number().refine(Number.isFinite, 'must be a finite number');
-const vec3 = z.tuple([finite, finite, finite]);
-const quat = z.tuple([z.number(), z.number(), z.number(), z.number()]);
+// Pose components accept any JSON number here (1e999 parses to Infinity) so that the
+// semantic check can say which frame's pose is bad and why, rather than a type error.
+const anyNumber = z.custom<number>((v) => typeof v === 'number', 'must be a number');
+const vec3 = z.tuple([anyNumber, anyNumber, anyNumber]);
+const quat = z.tuple([anyNumber, anyNumber, anyNumber, anyNumber]);
 
 export const intrinsicsSchema = z.object({
   fx: z.number(),
@@ -46,7 +49,7 @@ const imagePath = z.string().min(1).max(512);
 export const frameEntrySchema = z.object({
   t: z.number(),
   image: imagePath,
-  position: z.tuple([z.number(), z.number(), z.number()]),
+  position: vec3,
   orientation: quat,
   exposure: exposureSchema,
   intrinsics: intrinsicsSchema.optional(),
@@ -84,5 +87,11 @@ export type FrameEntry = z.infer<typeof frameEntrySchema>;
 export type CameraResponse = z.infer<typeof cameraResponseSchema>;
 
 export function sessionJsonSchema(): unknown {
-  return z.toJSONSchema(manifestSchema);
+  return z.toJSONSchema(manifestSchema, {
+    unrepresentable: 'any',
+    // Pose components are "any number" (see anyNumber): plain numbers in JSON Schema.
+    override: (ctx) => {
+      if ((ctx.zodSchema as { _zod: { def: { type: string } } })._zod.def.type === 'custom') ctx.jsonSchema.type = 'number';
+    },
+  });
 }

@@ -7,9 +7,9 @@ import { SyntheticCameraPass } from '../../gpu/passes/syntheticCamera';
 import { type Panorama, decodeHdr } from './panorama';
 import { type PlannedFrame, type SyntheticConfig, intrinsicsOf, planSession } from './plan';
 import { SYNTHETIC_CAPABILITIES, syntheticFrame } from './syntheticSession';
+import type { TrajectoryKind } from './configFromParams';
 import { type Trajectory, eurocTrajectory, parseEurocCsv, proceduralTrajectory } from './trajectory';
 
-export type TrajectoryKind = 'procedural' | 'euroc';
 
 async function fetchBytes(url: string, what: string): Promise<Uint8Array> {
   let r: Response;

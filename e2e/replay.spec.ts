@@ -1,0 +1,81 @@
+// Replay in headless Chromium: the bundled demo session by URL, file picker and drag-
+// and-drop, played to the end; the frame count and last pose shown match the
+// manifest. The malformed corpus shows each session's specific message and leaves
+// the app usable.
+import fs from 'node:fs';
+import path from 'node:path';
+import { type Page, expect, test } from '@playwright/test';
+import { SessionReader } from '../web/src/sources/sessionReader';
+
+const DEMO = 'data/sessions/demo.zip';
+const corpus = path.resolve(import.meta.dirname, '..', 'tests', 'fixtures', 'malformed');
+
+async function demoBytes(page: Page): Promise<Buffer> {
+  const r = await page.request.get(`/${DEMO}`);
+  expect(r.ok(), 'the demo session is served (npm run setup makes it)').toBe(true);
+  return r.body();
+}
+
+async function expectPlayedToTheEnd(page: Page, bytes: Buffer): Promise<void> {
+  const manifest = SessionReader.fromBytes(new Uint8Array(bytes)).manifest;
+  await page.waitForFunction(() => document.body.dataset.playback === 'ended', null, { timeout: 90000 });
+  const info = page.locator('#frame-info');
+  const n = manifest.frames.length;
+  await expect(info.locator('dd[data-key="frame"]')).toHaveText(`${n} / ${n}`);
+  expect(await info.getAttribute('data-index')).toBe(String(n - 1));
+  const last = manifest.frames[n - 1]!;
+  expect(JSON.parse((await info.getAttribute('data-pose'))!)).toEqual({ position: last.position, orientation: last.orientation });
+  await expect(page.locator('#source-label')).toContainText(`${n} frames`);
+  await expect(page.locator('#message')).toBeHidden();
+}
+
+test('the demo session loads by URL and plays to the end', async ({ page }) => {
+  await page.goto(`/?session=${DEMO}&speed=max`);
+  await expectPlayedToTheEnd(page, await demoBytes(page));
+});
+
+test('a session opened with the file picker plays to the end', async ({ page }) => {
+  await page.goto('/?speed=max&autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const bytes = await demoBytes(page);
+  await page.locator('#session-file').setInputFiles({ name: 'demo.zip', mimeType: 'application/zip', buffer: bytes });
+  await expectPlayedToTheEnd(page, bytes);
+});
+
+test('a session dropped on the page plays to the end', async ({ page }) => {
+  await page.goto('/?speed=max&autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const bytes = await demoBytes(page);
+  const transfer = await page.evaluateHandle(async (url) => {
+    const blob = await (await fetch(url)).blob();
+    const dt = new DataTransfer();
+    dt.items.add(new File([blob], 'demo.zip', { type: 'application/zip' }));
+    return dt;
+  }, `/${DEMO}`);
+  await page.dispatchEvent('#view', 'dragover', { dataTransfer: transfer });
+  await expect(page.locator('#drop-hint')).toBeVisible();
+  await page.dispatchEvent('#view', 'drop', { dataTransfer: transfer });
+  await expect(page.locator('#drop-hint')).toBeHidden();
+  await expectPlayedToTheEnd(page, bytes);
+});
+
+test('every malformed session shows its specific message and the app stays usable', async ({ page }) => {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto('/?speed=max&autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const expected = JSON.parse(fs.readFileSync(path.join(corpus, 'expected.json'), 'utf8')) as Array<{ file: string; message: string }>;
+  for (const c of expected) {
+    await page.locator('#session-file').setInputFiles(path.join(corpus, c.file));
+    await expect(page.locator('#message')).toHaveText(new RegExp(`^${c.message.replace(/[.*+?^${}()|[\]\\]/g, '\\$&')}`));
+  }
+  // A body-corrupt JPEG passes the checks up front and fails when its frame is decoded.
+  await page.locator('#session-file').setInputFiles(path.join(corpus, 'jpeg-body-corrupt.zip'));
+  await expect(page.locator('#message')).toHaveText(/^frame 1 image 'frames\/000001.jpg' could not be decoded/);
+  // Still usable: a good session plays.
+  await page.locator('#session-file').setInputFiles(path.join(corpus, 'valid.zip'));
+  await page.waitForFunction(() => document.body.dataset.playback === 'ended');
+  await expect(page.locator('#frame-info dd[data-key="frame"]')).toHaveText('3 / 3');
+  await expect(page.locator('#message')).toBeHidden();
+  expect(errors).toEqual([]);
+});

@@ -1,0 +1,81 @@
+// The synthetic source on the GPU (SwiftShader) against the CPU reference renderer of
+// the same panorama, poses and camera, and its determinism.
+import { createHash } from 'node:crypto';
+import { type Page, expect, test } from '@playwright/test';
+import { SessionReader } from '../web/src/sources/sessionReader';
+import { renderFrameCpu } from '../web/src/sources/synthetic/cpuRenderer';
+import { decodeHdr } from '../web/src/sources/synthetic/panorama';
+import { intrinsicsOf, planSession } from '../web/src/sources/synthetic/plan';
+import { proceduralTrajectory } from '../web/src/sources/synthetic/trajectory';
+import { syntheticConfigFromParams } from '../web/src/sources/synthetic/configFromParams';
+
+const QUERY = 'synthetic=lebombo_1k.hdr&seed=5&duration=1&width=160&height=120&encoding=png&autoplay=0&exposure=bracketed';
+
+async function gpuFrames(page: Page, indices: number[]): Promise<Uint8Array[]> {
+  const b64 = await page.evaluate((list) => {
+    const source = window.lumicap!.app!.currentPlayer!.source as unknown as { renderPixels(i: number): Uint8Array };
+    return list.map((i) => {
+      const px = source.renderPixels(i);
+      let s = '';
+      for (let k = 0; k < px.length; k += 0x8000) s += String.fromCharCode(...px.subarray(k, k + 0x8000));
+      return btoa(s);
+    });
+  }, indices);
+  return b64.map((s) => new Uint8Array(Buffer.from(s, 'base64')));
+}
+
+async function openSynthetic(page: Page, query: string): Promise<void> {
+  await page.goto(`/?${query}`);
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await expect(page.locator('#message')).toBeHidden();
+  await expect(page.locator('#source-label')).toContainText('synthetic lebombo_1k.hdr');
+}
+
+for (const noise of ['0', '1']) {
+  test(`GPU frames match the CPU reference renderer (noise ${noise === '1' ? 'on' : 'off'})`, async ({ page }) => {
+    const query = `${QUERY}&noise=${noise}`;
+    await openSynthetic(page, query);
+    const pano = decodeHdr(new Uint8Array(await (await page.request.get('/data/hdri/lebombo_1k.hdr')).body()));
+    const { config } = syntheticConfigFromParams(new URLSearchParams(query));
+    const plan = planSession(config, proceduralTrajectory(config.seed, config.durationSeconds), pano);
+    const indices = [0, 4, 8];
+    const gpu = await gpuFrames(page, indices);
+    indices.forEach((i, n) => {
+      const cpu = renderFrameCpu(pano, plan[i]!, { intrinsics: intrinsicsOf(config), response: config.response, radianceScale: config.radianceScale, noise: config.noise, seed: config.seed });
+      let sum = 0;
+      let count = 0;
+      for (let k = 0; k < cpu.length; k++) if (k % 4 !== 3) (sum += Math.abs(cpu[k]! - gpu[n]![k]!)), count++;
+      const mad = sum / count;
+      console.log(`frame ${i}: mean absolute difference GPU vs CPU = ${mad.toFixed(4)} / 255`);
+      // Acceptance bound 1/255: both sample the panorama bilinearly by hand and draw the
+      // same integer-hashed noise; what remains is float rounding (GPU float32 vs JS
+      // float64) flipping a few values across an 8-bit rounding boundary.
+      expect(mad).toBeLessThan(1);
+    });
+  });
+}
+
+test('the same seed gives byte-identical GPU frames, across page loads', async ({ page }) => {
+  const hash = (b: Uint8Array) => createHash('sha256').update(b).digest('hex');
+  await openSynthetic(page, `${QUERY}&noise=1`);
+  const first = (await gpuFrames(page, [2, 2])).map(hash);
+  expect(first[0]).toBe(first[1]);
+  await openSynthetic(page, `${QUERY}&noise=1`);
+  expect((await gpuFrames(page, [2])).map(hash)[0]).toBe(first[0]);
+  await openSynthetic(page, `${QUERY.replace('seed=5', 'seed=6')}&noise=1`);
+  expect((await gpuFrames(page, [2])).map(hash)[0]).not.toBe(first[0]);
+});
+
+test('a synthetic session saves as a valid session file with ground truth', async ({ page }) => {
+  await openSynthetic(page, `${QUERY}&noise=1`);
+  const download = page.waitForEvent('download');
+  await page.locator('#save-session').click();
+  const file = await (await download).path();
+  const { readFileSync } = await import('node:fs');
+  const reader = SessionReader.fromBytes(new Uint8Array(readFileSync(file)));
+  expect(reader.frameCount).toBe(10);
+  expect(reader.manifest.groundTruth?.panorama.name).toBe('lebombo_1k.hdr');
+  expect(reader.manifest.groundTruth?.poses).toHaveLength(10);
+  expect(reader.manifest.cameraResponse?.kind).toBe('table');
+  expect(reader.encodedImage(0).mimeType).toBe('image/png');
+});
