@@ -1,15 +1,17 @@
-// The app's data flow: source -> core decision -> (GPU capture, IBL: later issues) ->
-// rendering. Owns the WebGL2 context's passes, the core scheduler and the player.
-import { CoreScheduler, type SchedulerFrame } from './core/captureScheduler';
+// The app's data flow: source -> core decision -> GPU capture -> (IBL: a later issue) ->
+// rendering. Owns the canvas passes, the capture engine and the player.
+import type { FrameDecision } from './core/captureScheduler';
 import type { LumicapCoreModule } from './core/lumicap_core';
+import { CaptureEngine, type CaptureOptions } from './capture/captureEngine';
 import { CameraBackdropPass } from './render/cameraBackdrop';
+import { CubePreviewPass } from './render/cubePreview';
 import type { Frame } from './sources/frame';
 import type { FrameSource } from './sources/frameSource';
 import { type PlaybackSpeed, SessionPlayer } from './sources/sessionPlayer';
 
 export interface AppView {
   frame(frame: Frame, count: number): void;
-  capture(scheduler: CoreScheduler, decision: ReturnType<CoreScheduler['onFrame']>): void;
+  capture(engine: CaptureEngine, decision: FrameDecision): void;
   source(source: FrameSource, player: SessionPlayer): void;
   playing(isPlaying: boolean, ended: boolean): void;
   error(message: string): void;
@@ -17,32 +19,46 @@ export interface AppView {
 
 export class AppController {
   private readonly backdrop: CameraBackdropPass;
+  private readonly preview: CubePreviewPass;
   private player: SessionPlayer | null = null;
-  private scheduler: CoreScheduler | null = null;
-  private readonly schedulerFrame: SchedulerFrame = {
-    timestampSeconds: 0, imageId: 0, position: [0, 0, 0], orientation: [0, 0, 0, 1],
-    intrinsics: { fx: 1, fy: 1, cx: 0, cy: 0, width: 1, height: 1 }, exposure: { seconds: 0, iso: 0, source: 'unknown' }, canSetExposure: false,
-  };
+  private engine: CaptureEngine | null = null;
+  private previewExposure = new Map<number, number>();
   framesShown = 0;
+  showPreview = true;
 
   constructor(
     readonly gl: WebGL2RenderingContext,
     private readonly core: LumicapCoreModule,
     private readonly view: AppView,
+    public captureOptions: Partial<CaptureOptions> = {},
   ) {
     this.backdrop = new CameraBackdropPass(gl);
+    this.preview = new CubePreviewPass(gl);
   }
 
   get currentPlayer(): SessionPlayer | null {
     return this.player;
   }
+  get capture(): CaptureEngine | null {
+    return this.engine;
+  }
+
+  /** Restarts the current source from its first frame with the current capture options. */
+  reopen(speed: PlaybackSpeed): void {
+    const source = this.player?.source;
+    if (!source) return;
+    this.player!.pause();
+    this.player = null;
+    this.open(source, { speed });
+  }
 
   /** Switches to a new source; the previous one is stopped and released. */
   open(source: FrameSource, { autoplay = true, speed = 1 as PlaybackSpeed } = {}): void {
     this.player?.pause();
-    this.player?.source.dispose();
-    this.scheduler?.dispose();
-    this.scheduler = new CoreScheduler(this.core);
+    if (this.player && this.player.source !== source) this.player.source.dispose();
+    this.engine?.dispose();
+    this.engine = new CaptureEngine(this.gl, this.core, source.cameraResponse, this.captureOptions);
+    this.previewExposure.clear();
     this.framesShown = 0;
     const player = new SessionPlayer(source, {
       frame: (f) => this.onFrame(f, source),
@@ -64,19 +80,29 @@ export class AppController {
   }
 
   private onFrame(frame: Frame, source: FrameSource): void {
+    const engine = this.engine!;
+    const buildsBefore = engine.completedBuilds.length;
+    const decision = engine.onFrame(frame, source.capabilities);
+    if (engine.completedBuilds.length > buildsBefore) {
+      // Tone-map the debug view around the new map's ambient level (18% grey).
+      const a = engine.lastAmbient();
+      const lum = 0.2126 * a[0] + 0.7152 * a[1] + 0.0722 * a[2];
+      this.previewExposure.set(engine.completedBuilds[engine.completedBuilds.length - 1]!.probe, lum > 0 ? 0.18 / lum : 1);
+    }
     this.backdrop.upload(frame.image);
     this.backdrop.draw();
-    const s = this.schedulerFrame;
-    s.timestampSeconds = frame.timestampSeconds;
-    s.imageId = frame.index;
-    s.position = frame.worldFromCamera.position;
-    s.orientation = frame.worldFromCamera.orientation;
-    s.intrinsics = frame.intrinsics;
-    s.exposure = frame.exposure;
-    s.canSetExposure = source.capabilities.canSetExposure;
-    const decision = this.scheduler!.onFrame(s);
+    this.drawPreview(decision.probe);
     this.framesShown++;
     this.view.frame(frame, source.frameCount);
-    this.view.capture(this.scheduler!, decision);
+    this.view.capture(engine, decision);
+  }
+
+  /** The debug cross of the current probe's radiance map, bottom-right of the canvas. */
+  private drawPreview(probe: number): void {
+    const maps = probe >= 0 ? this.engine?.probeMaps(probe) : undefined;
+    if (!this.showPreview || !maps?.radiance) return;
+    const w = Math.round(this.gl.drawingBufferWidth * 0.4);
+    const h = Math.round((w * 3) / 4);
+    this.preview.draw(maps.radiance.texture, [this.gl.drawingBufferWidth - w, 0, w, h], this.previewExposure.get(probe) ?? 1);
   }
 }

@@ -15,6 +15,7 @@ import { SyntheticSource } from './sources/synthetic/syntheticSource';
 import { fillDefinitionList } from './ui/definitionList';
 import { showCapture, showFrame } from './ui/panels';
 import { bindPlayerControls } from './ui/playerControls';
+import * as lab from './lab';
 
 declare global {
   interface Window {
@@ -24,6 +25,7 @@ declare global {
       selfCheck: SelfCheckResult;
       runSelfCheck: (size: number, seed: number) => SelfCheckResult;
       app?: AppController;
+      lab?: typeof lab;
     };
   }
 }
@@ -94,8 +96,8 @@ async function main(): Promise<void> {
       showFrame(byId('frame-info'), frame, count);
       seek.value = String(frame.index);
     },
-    capture(scheduler, decision) {
-      showCapture(byId('capture-info'), decision, decision.probe >= 0 ? scheduler.probeInfo(decision.probe) : null, scheduler.probeCount());
+    capture(engine, decision) {
+      showCapture(byId('capture-info'), engine, decision);
     },
     source(source, player) {
       byId('source-label').textContent = `${source.label}: ${source.frameCount} frames`;
@@ -110,8 +112,20 @@ async function main(): Promise<void> {
     },
     error: showError,
   };
-  const app = new AppController(gl, core.module, view);
+  const params = new URLSearchParams(location.search);
+  const mode = params.get('capture') === 'sdr' ? 'sdr' : 'hdr';
+  const faceSize = Number(params.get('face') ?? 128);
+  const app = new AppController(gl, core.module, view, { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128 });
+  const modeSelect = byId<HTMLSelectElement>('capture-mode');
+  modeSelect.value = mode;
+  modeSelect.addEventListener('change', () => {
+    // Re-open the same session with the other method, from the start.
+    app.captureOptions = { ...app.captureOptions, mode: modeSelect.value === 'sdr' ? 'sdr' : 'hdr' };
+    const source = app.currentPlayer?.source;
+    if (source) app.reopen(selectedSpeed());
+  });
   window.lumicap.app = app;
+  window.lumicap.lab = lab;
 
   const speedSelect = byId<HTMLSelectElement>('speed');
   const selectedSpeed = () => (speedSelect.value === 'max' ? 'max' : Number(speedSelect.value)) as 'max' | number;
@@ -149,7 +163,6 @@ async function main(): Promise<void> {
     }
   });
 
-  const params = new URLSearchParams(location.search);
   const speedParam = params.get('speed');
   if (speedParam === 'max' || speedParam === '2') speedSelect.value = speedParam;
   try {

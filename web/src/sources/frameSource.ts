@@ -1,6 +1,7 @@
 // A source of frames with random access: replay and synthetic sessions implement it;
 // SessionPlayer adds the clock (play, pause, seek, loop, speed).
 import type { Frame, SourceCapabilities } from './frame';
+import type { CameraResponse } from './sessionSchema';
 
 export interface FrameSource {
   readonly kind: 'replay' | 'synthetic' | 'live';
@@ -8,6 +9,8 @@ export interface FrameSource {
   readonly label: string;
   readonly capabilities: SourceCapabilities;
   readonly frameCount: number;
+  /** The camera's inverse response if known (else capture assumes sRGB). */
+  readonly cameraResponse: CameraResponse | null;
   timestampOf(index: number): number;
   /** The frame, decoded; the caller releases it (releaseFrame) when done. */
   frame(index: number): Promise<Frame>;

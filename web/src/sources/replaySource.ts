@@ -40,6 +40,10 @@ export class ReplaySource implements FrameSource {
     return this.reader.frameCount;
   }
 
+  get cameraResponse() {
+    return this.reader.manifest.cameraResponse;
+  }
+
   timestampOf(index: number): number {
     return this.reader.manifest.frames[index]!.t;
   }

@@ -1,6 +1,6 @@
 // The frame and capture panels: what the current frame is and what the core made of it.
+import type { CaptureEngine } from '../capture/captureEngine';
 import type { FrameDecision } from '../core/captureScheduler';
-import type { ProbeInfo } from '../core/lumicap_core';
 import type { Frame } from '../sources/frame';
 import { fillDefinitionList } from './definitionList';
 
@@ -19,17 +19,23 @@ export function showFrame(dl: HTMLElement, frame: Frame, count: number): void {
   dl.dataset.pose = JSON.stringify(frame.worldFromCamera);
 }
 
-export function showCapture(dl: HTMLElement, d: FrameDecision, probe: ProbeInfo | null, probeCount: number): void {
+export function showCapture(dl: HTMLElement, engine: CaptureEngine, d: FrameDecision): void {
   if (d.status !== 0) {
     fillDefinitionList(dl, [['frame rejected', d.statusText, 'bad']]);
     return;
   }
+  const probeCount = engine.scheduler.probeCount();
+  const probe = d.probe >= 0 ? engine.scheduler.probeInfo(d.probe) : null;
+  const mem = engine.memoryBytes();
   fillDefinitionList(dl, [
+    ['mode', engine.options.mode === 'hdr' ? 'HDR (thesis 4.5)' : 'SDR baseline (thesis 4.4)'],
     ['probe', `${d.probe} of ${probeCount}${d.inRadius ? '' : ' (outside capture radius)'}`],
     ['cone', d.cone >= 0 ? `${d.cone}${d.keep ? ' (kept)' : ''}` : 'none'],
     ['ready cones', probe ? `${probe.readyCones} / 54` : '-'],
     ['kept images', probe ? String(probe.keptImages) : '-'],
     ['seen', probe ? `${(100 * probe.seenSolidAngleFraction).toFixed(1)}% of the sphere` : '-'],
     ['builds', probe ? `${probe.buildCount}${probe.needsBuild ? ' (build due)' : ''}` : '-'],
+    ['GPU memory', `${(mem.images / 1e6).toFixed(1)} MB images, ${(mem.maps / 1e6).toFixed(1)} MB maps`],
   ]);
+  dl.dataset.builds = String(engine.completedBuilds.length);
 }

@@ -3,7 +3,7 @@
 //   encoding poses=clean|realistic trajectory=procedural|euroc
 import { DEFAULT_SYNTHETIC, type ExposureMode, REALISTIC_POSES, type SyntheticConfig } from './plan';
 
-export type TrajectoryKind = 'procedural' | 'euroc';
+export type TrajectoryKind = 'procedural' | 'look-around' | 'euroc';
 
 function oneOf<T extends string>(value: string | null, allowed: readonly T[], fallback: T, name: string): T {
   if (value === null) return fallback;
@@ -35,6 +35,6 @@ export function syntheticConfigFromParams(p: URLSearchParams): { config: Synthet
     encoding: oneOf(p.get('encoding'), ['png', 'jpeg'] as const, DEFAULT_SYNTHETIC.encoding, 'encoding'),
     poseError: oneOf(p.get('poses'), ['clean', 'realistic'] as const, 'clean', 'poses') === 'realistic' ? REALISTIC_POSES : DEFAULT_SYNTHETIC.poseError,
   };
-  return { config, trajectory: oneOf<TrajectoryKind>(p.get('trajectory'), ['procedural', 'euroc'], 'procedural', 'trajectory') };
+  return { config, trajectory: oneOf<TrajectoryKind>(p.get('trajectory'), ['procedural', 'look-around', 'euroc'], 'procedural', 'trajectory') };
 }
 

@@ -4,6 +4,8 @@ import type { Frame } from '../frame';
 import type { FrameSource } from '../frameSource';
 import { decodeWithBrowser, encodeWithBrowser } from '../browserImageCodec';
 import { SyntheticCameraPass } from '../../gpu/passes/syntheticCamera';
+import type { CameraResponse } from '../sessionSchema';
+import { inverseResponseTable } from './cameraResponse';
 import { type Panorama, decodeHdr } from './panorama';
 import { type PlannedFrame, type SyntheticConfig, intrinsicsOf, planSession } from './plan';
 import { SYNTHETIC_CAPABILITIES, syntheticFrame } from './syntheticSession';
@@ -50,7 +52,7 @@ export class SyntheticSource implements FrameSource {
       const csv = new TextDecoder().decode(await fetchBytes(`${dataRoot}/trajectories/V102_groundtruth.csv`, 'trajectory'));
       path = eurocTrajectory(parseEurocCsv(csv), config.durationSeconds);
     } else {
-      path = proceduralTrajectory(config.seed, config.durationSeconds);
+      path = proceduralTrajectory(config.seed, config.durationSeconds, { walk: trajectory === 'procedural' });
     }
     return new SyntheticSource(gl, config, pano, await sha256Hex(hdr), planSession(config, path, pano));
   }
@@ -60,6 +62,10 @@ export class SyntheticSource implements FrameSource {
   }
   get frameCount(): number {
     return this.plan.length;
+  }
+  get cameraResponse(): CameraResponse {
+    const table = inverseResponseTable(this.config.response);
+    return { kind: 'table', inverse: { r: table, g: table, b: table } };
   }
   timestampOf(index: number): number {
     return this.plan[index]!.timestampSeconds;

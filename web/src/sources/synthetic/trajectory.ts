@@ -17,8 +17,9 @@ const EYE_HEIGHT = 1.5;
  * Yaw sweeps (a steady turn plus back-and-forth looks, up to ~90 deg/s), pitch up to
  * the ceiling and down to the floor (+-65 deg), a little roll, and a few steps of
  * 0.5-2 m at walking speed (0.8 m/s, eased) between pauses, inside a 4 m room.
+ * walk = false: the same looking around from one spot ('look-around').
  */
-export function proceduralTrajectory(seed: number, durationSeconds: number): Trajectory {
+export function proceduralTrajectory(seed: number, durationSeconds: number, { walk = true } = {}): Trajectory {
   const rng = new SplitMix64(seed);
   const turn = (rng.uniform() < 0.5 ? -1 : 1) * rng.uniform(0.25, 0.4); // rad/s: a full turn every 16-25 s
   const sweeps = [0, 1].map(() => ({ amp: rng.uniform(0.4, 0.9), w: rng.uniform(0.3, 0.9), ph: rng.uniform(0, 2 * Math.PI) }));
@@ -33,12 +34,12 @@ export function proceduralTrajectory(seed: number, durationSeconds: number): Tra
     const pause = rng.uniform(1, 4);
     segments.push({ t0: t, t1: t + pause, from: at, to: at });
     t += pause;
-    const length = rng.uniform(0.5, 2);
+    const length = walk ? rng.uniform(0.5, 2) : 0;
     const heading = rng.uniform(0, 2 * Math.PI);
     const to: Vec3 = [Math.max(-2, Math.min(2, at[0] + length * Math.sin(heading))), EYE_HEIGHT, Math.max(-2, Math.min(2, at[2] - length * Math.cos(heading)))];
-    const walk = Math.hypot(to[0] - at[0], to[2] - at[2]) / 0.8;
-    segments.push({ t0: t, t1: t + walk, from: at, to });
-    t += walk;
+    const walkSeconds = Math.max(Math.hypot(to[0] - at[0], to[2] - at[2]) / 0.8, 0.5);
+    segments.push({ t0: t, t1: t + walkSeconds, from: at, to });
+    t += walkSeconds;
     at = to;
   }
   return {

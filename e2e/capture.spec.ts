@@ -1,0 +1,250 @@
+// GPU capture (thesis 4.3-4.5) in headless Chromium: HDR accumulation against the
+// ground-truth cube of the same panorama, the SDR baseline, seams, the accumulation
+// maths on constant frames, GPU vs core coverage, and the debug view.
+import { expect, test } from '@playwright/test';
+import { compareCubes, coveredFraction } from '../web/src/eval/cubeMetrics';
+import { decodeFaces, playToEnd } from './helpers/cubeReadback';
+
+const FACE = 64;
+// A dawn sky with the sun low on the horizon (top 0.1% of texels ~45x the mean).
+const SCENE = `synthetic=kiara_1_dawn_1k.hdr&seed=3&duration=24&width=320&height=240&exposure=bracketed&encoding=png&poses=clean&speed=max&face=${FACE}&trajectory=look-around`;
+
+async function capturedAndTruth(page: import('@playwright/test').Page) {
+  return page.evaluate(async (face) => {
+    const l = window.lumicap!;
+    const lab = l.lab!;
+    const app = l.app!;
+    const engine = app.capture!;
+    const gl = app.gl;
+    engine.buildNow(0);
+    const maps = engine.probeMaps(0)!;
+    const source = app.currentPlayer!.source as unknown as { panorama: ConstructorParameters<typeof lab.EquirectToCubePass>[1]; config: { radianceScale: number } };
+    const truthCube = lab.createCubeTarget(gl, face, gl.RGBA32F, 'truth');
+    const pass = new lab.EquirectToCubePass(gl, source.panorama);
+    pass.run(truthCube, source.config.radianceScale);
+    const b64 = (f: Float32Array) => {
+      const u = new Uint8Array(f.buffer);
+      let s = '';
+      for (let k = 0; k < u.length; k += 0x8000) s += String.fromCharCode(...u.subarray(k, k + 0x8000));
+      return btoa(s);
+    };
+    const captured = [0, 1, 2, 3, 4, 5].map((f) => b64(lab.readFace(gl, maps.radiance!, f)));
+    const truth = [0, 1, 2, 3, 4, 5].map((f) => b64(lab.readFace(gl, truthCube, f)));
+    pass.dispose();
+    lab.disposeTarget(gl, truthCube);
+    const info = engine.scheduler.probeInfo(0)!;
+    return { captured, truth, coreSeen: info.seenSolidAngleFraction, readyCones: info.readyCones, builds: engine.completedBuilds.length };
+  }, FACE);
+}
+
+test('HDR capture matches the ground-truth cube; the SDR baseline clips the sun', async ({ page }) => {
+  test.setTimeout(600000);
+  await playToEnd(page, `${SCENE}&capture=hdr`);
+  const hdr = await capturedAndTruth(page);
+  const truth = decodeFaces(hdr.truth);
+  const q = compareCubes(decodeFaces(hdr.captured), truth, FACE);
+  console.log(`HDR: coverage ${q.coverage.toFixed(3)}, log RMSE ${q.logRmse.toFixed(4)} (scale ${q.scale.toExponential(3)}), peak ratio ${q.peakRatio.toFixed(3)} over ${q.peakTexels} texels; ready cones ${hdr.readyCones}, builds ${hdr.builds}`);
+  const anyData = compareCubes(decodeFaces(hdr.captured), truth, FACE, { minCoverage: 1e-9 });
+  console.log(`  counting every texel with any data (${anyData.coverage.toFixed(3)} of the sphere): log RMSE ${anyData.logRmse.toFixed(4)}`);
+  expect(q.coverage).toBeGreaterThan(0.3);
+  // Acceptance bounds: log RMSE <= 0.10 over covered texels after the scale fit, and
+  // the brightest 0.1% of the truth (the sun) recovered within a factor of 2.
+  expect(q.logRmse).toBeLessThanOrEqual(0.1);
+  expect(q.peakRatio).toBeGreaterThan(0.5);
+  expect(q.peakRatio).toBeLessThan(2);
+  // Coverage by the GPU (any data) against the core's 16x16-per-face estimate of the
+  // kept images' footprint: both approximate the same union of frusta, on grids of
+  // 64 and 16 texels per face; 0.03 of the sphere covers the coarse grid's border error.
+  const gpuSeen = coveredFraction(decodeFaces(hdr.captured), FACE);
+  console.log(`  seen: GPU ${gpuSeen.toFixed(4)}, core estimate ${hdr.coreSeen.toFixed(4)}`);
+  expect(Math.abs(gpuSeen - hdr.coreSeen)).toBeLessThan(0.03);
+
+  await playToEnd(page, `${SCENE}&capture=sdr`);
+  const sdr = await capturedAndTruth(page);
+  const s = compareCubes(decodeFaces(sdr.captured), decodeFaces(sdr.truth), FACE);
+  console.log(`SDR: coverage ${s.coverage.toFixed(3)}, log RMSE ${s.logRmse.toFixed(4)}, peak ratio ${s.peakRatio.toFixed(3)}`);
+  // The SDR map cannot exceed the clip level of the frame that wrote a texel (1/t of
+  // that frame, in radiance x radianceScale units): at the sun it stays far below the truth.
+  expect(s.peakRatio).toBeLessThan(0.5 * q.peakRatio);
+  expect(s.peakRatio).toBeLessThan(0.5);
+});
+
+test('accumulation maths: constant frames at known exposures give the exact radiance', async ({ page }) => {
+  await page.goto('/?autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const result = await page.evaluate(() => {
+    const l = window.lumicap!;
+    const lab = l.lab!;
+    const gl = l.app!.gl;
+    const code = [100, 150, 200];
+    const exposures = [1 / 100, 1 / 50, 1 / 25];
+    const run = (options: Record<string, unknown>) => {
+      const engine = new lab.CaptureEngine(gl, l.core.module, { kind: 'named', name: 'srgb' }, { faceSize: 32, scheduler: { minIntervalSeconds: 0 }, ...options });
+      const w = 64;
+      const h = 48;
+      const pixels = new Uint8Array(w * h * 4);
+      for (let i = 0; i < w * h; i++) pixels.set([code[0]!, code[1]!, code[2]!, 255], i * 4);
+      exposures.forEach((t, i) => {
+        const d = engine.onFrame(
+          { index: i, timestampSeconds: i * 0.1, worldFromCamera: { position: [0, 1.5, 0], orientation: [0, 0, 0, 1] }, intrinsics: { fx: 40, fy: 40, cx: 32, cy: 24, width: w, height: h }, exposure: { seconds: t, iso: 100, source: 'metadata' }, image: { width: w, height: h, pixels } },
+          { canSetExposure: false, knowsResponse: true },
+        );
+        if (!d.keep) throw new Error(`frame ${i} was not kept`);
+      });
+      engine.buildNow(0);
+      const faces = [0, 1, 2, 3, 4, 5].map((f) => Array.from(lab.readFace(gl, engine.probeMaps(0)!.radiance!, f)));
+      engine.dispose();
+      return faces;
+    };
+    return { ours: run({}), thesis: run({ falloffInWeights: false, perChannelWeights: false, distrustClipped: false, coverageGain: 1 }), inverse: code.map((c) => lab.inverseResponseTable('srgb')[c]!) };
+  });
+  // Exact values (constant y: every image has the same weight w_c at a texel):
+  //   per channel (ours):   L_c = x_c sum(t) / sum(t^2)
+  //   channel mean (thesis): L_c = x_c (w_c / mean w) sum(t) / sum(t^2)
+  const t = [1 / 100, 1 / 50, 1 / 25];
+  const ratio = t.reduce((a, b) => a + b, 0) / t.reduce((a, b) => a + b * b, 0);
+  const w = [100, 150, 200].map((c) => Math.exp((-4 * (c / 255 - 0.5) ** 2) / 0.25));
+  const meanW = (w[0]! + w[1]! + w[2]!) / 3;
+  for (const [name, faces, expected] of [
+    ['ours', result.ours, result.inverse.map((x) => x * ratio)],
+    ['thesis', result.thesis, result.inverse.map((x, c) => ((x * w[c]!) / meanW) * ratio)],
+  ] as const) {
+    let covered = 0;
+    for (const face of faces) {
+      for (let k = 0; k < face.length; k += 4) {
+        if (face[k + 3]! <= 0) continue;
+        covered++;
+        // Half-float output: relative precision 2^-11 (4.9e-4); 1e-3 allows the rounding of
+        // the float32 sums too. Texels blended with ambient hold the same value (the
+        // ambient is the mean of identical texels), so every covered texel must match.
+        for (let c = 0; c < 3; c++) expect(Math.abs(face[k + c]! / expected[c]! - 1), `${name} channel ${c}`).toBeLessThan(1e-3);
+      }
+    }
+    expect(covered, `${name}: texels covered`).toBeGreaterThan(200);
+  }
+});
+
+test('an image spanning a cube corner lands without seams across face borders', async ({ page }) => {
+  await page.goto('/?autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const faces64 = await page.evaluate(async () => {
+    const l = window.lumicap!;
+    const lab = l.lab!;
+    const gl = l.app!.gl;
+    const pano = lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/lebombo_1k.hdr')).arrayBuffer()));
+    const config = { ...lab.DEFAULT_SYNTHETIC, width: 320, height: 240, noise: true, response: 'lumicap-s-curve' as const };
+    const camera = new lab.SyntheticCameraPass(gl, pano, config.width, config.height);
+    // Looking at the (+X, +Y, -Z) corner: the image covers three faces and their shared corner.
+    const d = [1 / Math.sqrt(3), 1 / Math.sqrt(3), -1 / Math.sqrt(3)];
+    const axis = [d[1]!, -d[0]!, 0];
+    const s = Math.hypot(...axis);
+    const half = Math.acos(-d[2]!) / 2;
+    const q: [number, number, number, number] = [(axis[0]! / s) * Math.sin(half), (axis[1]! / s) * Math.sin(half), 0, Math.cos(half)];
+    const pose = { position: [0, 1.5, 0] as [number, number, number], orientation: q };
+    const planned = { index: 0, timestampSeconds: 0, truePose: pose, reportedPose: pose, exposureSeconds: 1 / 500, exposureSource: 'metadata' as const, iso: 100 };
+    const pixels = camera.render(planned, { intrinsics: lab.intrinsicsOf(config), response: config.response, radianceScale: 100, noise: true, seed: 1 }).slice();
+    const engine = new lab.CaptureEngine(gl, l.core.module, { kind: 'named', name: 'lumicap-s-curve' }, { faceSize: 64 });
+    engine.onFrame({ index: 0, timestampSeconds: 0, worldFromCamera: pose, intrinsics: lab.intrinsicsOf(config), exposure: { seconds: 1 / 500, iso: 100, source: 'metadata' }, image: { width: 320, height: 240, pixels } }, { canSetExposure: false, knowsResponse: true });
+    engine.buildNow(0);
+    const faces = [0, 1, 2, 3, 4, 5].map((f) => Array.from(lab.readFace(gl, engine.probeMaps(0)!.radiance!, f)));
+    engine.dispose();
+    camera.dispose();
+    return faces;
+  });
+  const { directionToTexel, cubeFaceDirection, normalize } = await import('../web/src/ibl/cubeMath');
+  const n = 64;
+  const lum = (f: number, i: number, j: number) => {
+    const k = (j * n + i) * 4;
+    const v = faces64[f]!;
+    return v[k + 3]! >= 0.99 ? Math.log(0.2126 * v[k]! + 0.7152 * v[k + 1]! + 0.0722 * v[k + 2]!) : Number.NaN;
+  };
+  // Pairs of neighbouring texels: across a face border (the texel just beyond the
+  // edge, found by direction) and inside faces (the next texel in the row).
+  const across: number[] = [];
+  const mirrored: number[] = []; // control: the wrong neighbour across the border
+  const inside: number[] = [];
+  for (let f = 0; f < 6; f++) {
+    for (let j = 0; j < n; j++) {
+      for (let i = 0; i < n; i++) {
+        const a = lum(f, i, j);
+        if (Number.isNaN(a)) continue;
+        if (i + 1 < n && !Number.isNaN(lum(f, i + 1, j))) inside.push(Math.abs(a - lum(f, i + 1, j)));
+        // Each border texel and its neighbour one texel beyond each edge it touches.
+        const sc = (2 * i + 1) / n - 1;
+        const tc = (2 * j + 1) / n - 1;
+        const outward: Array<[number, number]> = [];
+        if (i === 0) outward.push([-1 - 1 / n, tc]);
+        if (i === n - 1) outward.push([1 + 1 / n, tc]);
+        if (j === 0) outward.push([sc, -1 - 1 / n]);
+        if (j === n - 1) outward.push([sc, 1 + 1 / n]);
+        for (const [s, t] of outward) {
+          const beyond = directionToTexel(normalize(cubeFaceDirection(f, s, t)), n);
+          if (beyond.face === f) continue;
+          const b = lum(beyond.face, beyond.i, beyond.j);
+          if (!Number.isNaN(b)) across.push(Math.abs(a - b));
+          const m = lum(beyond.face, n - 1 - beyond.i, n - 1 - beyond.j);
+          if (!Number.isNaN(m)) mirrored.push(Math.abs(a - m));
+        }
+      }
+    }
+  }
+  const mean = (v: number[]) => v.reduce((x, y) => x + y, 0) / v.length;
+  console.log(`seams: ${across.length} pairs across borders, mean |d log L| ${mean(across).toFixed(4)}; ${inside.length} inside, ${mean(inside).toFixed(4)}`);
+  expect(across.length).toBeGreaterThan(60); // the image reaches three borders
+  // Across the border, neighbours are as alike as neighbours inside a face (noise and
+  // texture); a gap or a misplaced face would make them 10x larger. 1.5x is the bound.
+  expect(mean(across)).toBeLessThan(1.5 * mean(inside));
+  // The check can fail: pairing each border texel with a mirrored (wrong) neighbour
+  // gives differences far above the interior's.
+  if (mirrored.length > 0) expect(mean(mirrored)).toBeGreaterThan(2 * mean(inside));
+});
+
+test('the debug view shows the six faces of a probe in a cross', async ({ page }) => {
+  await page.goto('/?autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const cells = await page.evaluate(async () => {
+    const l = window.lumicap!;
+    const lab = l.lab!;
+    const app = l.app!;
+    app.showPreview = false; // this test draws its own view
+    const gl = app.gl;
+    const pano = lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/lebombo_1k.hdr')).arrayBuffer()));
+    const cube = lab.createCubeTarget(gl, 64, gl.RGBA16F, 'view test');
+    const pass = new lab.EquirectToCubePass(gl, pano);
+    pass.run(cube);
+    const preview = new lab.CubePreviewPass(gl);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.viewport(0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight);
+    gl.clearColor(0, 0, 0, 1);
+    gl.clear(gl.COLOR_BUFFER_BIT);
+    preview.draw(cube.texture, [0, 0, 640, 480], 0.25);
+    // Mean colour of each of the 12 cells of the 4 x 3 grid (rows from the top).
+    const px = new Uint8Array(640 * 480 * 4);
+    gl.readPixels(0, 0, 640, 480, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    const means: number[][] = [];
+    for (let row = 0; row < 3; row++) {
+      for (let col = 0; col < 4; col++) {
+        let sum = 0;
+        let n = 0;
+        for (let y = 480 - (row + 1) * 160 + 10; y < 480 - row * 160 - 10; y++) for (let x = col * 160 + 10; x < (col + 1) * 160 - 10; x++) (sum += px[(y * 640 + x) * 4]! + px[(y * 640 + x) * 4 + 1]! + px[(y * 640 + x) * 4 + 2]!), n++;
+        means.push([row, col, sum / n / 3]);
+      }
+    }
+    pass.dispose();
+    preview.dispose();
+    lab.disposeTarget(gl, cube);
+    return means;
+  });
+  // The cross: +Y above, -X +Z +X -Z across the middle, -Y below; the other six cells
+  // are the background (0.08, 0.08, 0.09: codes 20, 20, 23, mean 21).
+  const faceCells = new Set(['0,1', '1,0', '1,1', '1,2', '1,3', '2,1']);
+  for (const [row, col, mean] of cells) {
+    if (faceCells.has(`${row},${col}`)) expect(Math.abs(mean! - 21), `cell ${row},${col} shows a face`).toBeGreaterThan(5);
+    else expect(mean!).toBeCloseTo(21, 0);
+  }
+  // Screenshot against the committed reference. Tolerance: 1% of pixels may differ (by
+  // any amount) and colours by 0.1 (Playwright's YIQ threshold): SwiftShader is
+  // deterministic on one machine, but other Chromium builds round texture filtering
+  // slightly differently.
+  await expect(page.locator('#view')).toHaveScreenshot('cube-cross.png', { maxDiffPixelRatio: 0.01, threshold: 0.1 });
+});

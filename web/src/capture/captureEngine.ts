@@ -1,0 +1,260 @@
+// Per-frame capture (thesis 4.3-4.5): the core decides, this stores and projects.
+//   every frame -> core scheduler (probe, cone, keep?, replaced?, build due?)
+//   hdr: a kept frame is stored on the GPU (ImageStore); a due build accumulates the
+//        probe's kept images (Robertson weights, f^-1, exposure), then extracts
+//        radiance with ambient fill into the probe's RGBA16F cube map.
+//   sdr: (the thesis's baseline, 4.4) every frame inside a probe's capture radius is
+//        projected into its SDR target as it comes, first value wins; builds extract it.
+// Builds run a few images per frame (buildImagesPerFrame) so rendering never stalls.
+//
+// Memory per probe at face size 128: radiance cube RGBA16F 0.79 MB (+ its SDR target
+// 0.79 MB in sdr mode); up to 162 kept images of 320x240 RGBA8, 49.8 MB. Shared
+// scratch for the build in progress: RGBA32F accumulation 1.57 MB + RGBA32F falloff and
+// per-channel weights 1.57 MB. Over the budget, the least recently used probe loses its kept images first
+// (its built map stays); radiance maps go only when no images are left to drop.
+import { CoreScheduler, type FrameDecision, type SchedulerFrame } from '../core/captureScheduler';
+import type { LumicapCoreModule, SchedulerConfig } from '../core/lumicap_core';
+import { ExtractRadiancePass } from '../gpu/passes/extractRadiance';
+import { ProjectAccumulatePass } from '../gpu/passes/projectAccumulate';
+import { ProjectSdrPass } from '../gpu/passes/projectSdr';
+import { type LayeredTarget, createCubeTarget, createFaceArray, disposeTarget } from '../gpu/targets';
+import type { Frame, SourceCapabilities } from '../sources/frame';
+import type { CameraResponse } from '../sources/sessionSchema';
+import { ImageStore, type StoredImage } from './imageStore';
+import { createInverseResponseTexture } from './inverseResponseTexture';
+
+export type CaptureMode = 'hdr' | 'sdr';
+
+export interface CaptureOptions {
+  mode: CaptureMode;
+  faceSize: number;
+  imageMaxWidth: number;
+  memoryBudgetBytes: number;
+  /** Width of the linear border ramp of each image, as a fraction of its shorter side. */
+  falloffFraction: number;
+  /** Multiply Robertson weights by the border ramp (ours) or only use it for coverage (thesis listing 4.2). */
+  falloffInWeights: boolean;
+  /** Divide each channel by its own weight sum (Robertson; ours) or by the channel mean (thesis eq. 4.6). */
+  perChannelWeights: boolean;
+  /** Clipped (255) or black (0) values get almost no weight (ours) or the plain Robertson weight (thesis). */
+  distrustClipped: boolean;
+  /** Coverage (the blend towards ambient) = clamp(gain x summed falloff): 1 is the thesis, ours 4. */
+  coverageGain: number;
+  buildImagesPerFrame: number;
+  scheduler: Partial<SchedulerConfig>;
+}
+
+export const DEFAULT_CAPTURE: CaptureOptions = {
+  mode: 'hdr',
+  faceSize: 128,
+  imageMaxWidth: 320,
+  memoryBudgetBytes: 256 * 1024 * 1024,
+  falloffFraction: 0.1,
+  falloffInWeights: true,
+  perChannelWeights: true,
+  distrustClipped: true,
+  coverageGain: 4,
+  buildImagesPerFrame: 24,
+  scheduler: {},
+};
+
+/** The thesis's HDR method as written (4.5.2-4.5.3), selectable for comparison. */
+export const THESIS_HDR: Partial<CaptureOptions> = { falloffInWeights: false, perChannelWeights: false, distrustClipped: false, coverageGain: 1 };
+
+export interface ProbeMaps {
+  probe: number;
+  /** RGBA16F cube map: radiance (RGB), coverage (A). Null until the first build. */
+  radiance: LayeredTarget | null;
+  sdr: LayeredTarget | null;
+  builds: number;
+  lastUsed: number;
+  /** Ambient colour of the last build. */
+  ambient: [number, number, number] | null;
+}
+
+interface BuildJob {
+  probe: number;
+  images: StoredImage[];
+  next: number;
+}
+
+export class CaptureEngine {
+  readonly options: CaptureOptions;
+  readonly scheduler: CoreScheduler;
+  readonly images: ImageStore;
+  private readonly maps = new Map<number, ProbeMaps>();
+  private readonly accumulate: ProjectAccumulatePass;
+  private readonly sdrPass: ProjectSdrPass;
+  private readonly extract: ExtractRadiancePass;
+  private readonly inverseResponse: WebGLTexture;
+  private readonly schedulerFrame: SchedulerFrame = {
+    timestampSeconds: 0, imageId: 0, position: [0, 0, 0], orientation: [0, 0, 0, 1],
+    intrinsics: { fx: 1, fy: 1, cx: 0, cy: 0, width: 1, height: 1 }, exposure: { seconds: 0, iso: 0, source: 'unknown' }, canSetExposure: false,
+  };
+  private job: BuildJob | null = null;
+  private clock = 0;
+  /** Builds finished, in order, for the UI and tests. */
+  readonly completedBuilds: Array<{ probe: number; images: number; milliseconds: number }> = [];
+  private jobStarted = 0;
+
+  constructor(
+    private readonly gl: WebGL2RenderingContext,
+    core: LumicapCoreModule,
+    response: CameraResponse | null,
+    options: Partial<CaptureOptions> = {},
+  ) {
+    this.options = { ...DEFAULT_CAPTURE, ...options };
+    if (this.options.faceSize < 32 || this.options.faceSize > 512) throw new Error(`face size ${this.options.faceSize} is outside 32..512`);
+    this.scheduler = new CoreScheduler(core, this.options.scheduler);
+    this.images = new ImageStore(gl, this.options.imageMaxWidth);
+    const n = this.options.faceSize;
+    this.accumulate = new ProjectAccumulatePass(gl, createFaceArray(gl, n, gl.RGBA32F, 'accumulation'), createFaceArray(gl, n, gl.RGBA32F, 'falloff and weights'));
+    this.sdrPass = new ProjectSdrPass(gl);
+    this.extract = new ExtractRadiancePass(gl);
+    this.inverseResponse = createInverseResponseTexture(gl, response);
+  }
+
+  get buildInProgress(): number | null {
+    return this.job?.probe ?? null;
+  }
+
+  probeMaps(probe: number): ProbeMaps | undefined {
+    return this.maps.get(probe);
+  }
+
+  builtProbes(): ProbeMaps[] {
+    return [...this.maps.values()].filter((m) => m.radiance !== null);
+  }
+
+  private mapsOf(probe: number): ProbeMaps {
+    let m = this.maps.get(probe);
+    if (!m) {
+      m = { probe, radiance: null, sdr: null, builds: 0, lastUsed: this.clock, ambient: null };
+      this.maps.set(probe, m);
+    }
+    return m;
+  }
+
+  /** One frame through the core and the GPU capture; also advances a build in progress. */
+  onFrame(frame: Frame, capabilities: SourceCapabilities): FrameDecision {
+    this.clock++;
+    const s = this.schedulerFrame;
+    s.timestampSeconds = frame.timestampSeconds;
+    s.imageId = frame.index;
+    s.position = frame.worldFromCamera.position;
+    s.orientation = frame.worldFromCamera.orientation;
+    s.intrinsics = frame.intrinsics;
+    s.exposure = frame.exposure;
+    s.canSetExposure = capabilities.canSetExposure;
+    const d = this.scheduler.onFrame(s);
+    if (d.status !== 0) return d;
+    if (d.probe >= 0) this.mapsOf(d.probe).lastUsed = this.clock;
+    if (d.replacedImageId >= 0) this.images.release(d.replacedImageId);
+    if (this.options.mode === 'hdr') {
+      if (d.keep) this.images.store(frame, frame.index, d.probe, d.cone);
+    } else if (d.inRadius) {
+      const m = this.mapsOf(d.probe);
+      // New WebGL textures start zeroed: alpha 0 marks every texel as not yet written.
+      m.sdr ??= createFaceArray(this.gl, this.options.faceSize, this.gl.RGBA16F, `sdr ${d.probe}`);
+      const image = this.images.store(frame, -1, d.probe, -1);
+      this.sdrPass.project(m.sdr, image, this.inverseResponse);
+      this.images.release(-1);
+    }
+    this.enforceBudget();
+    this.advanceBuild();
+    return d;
+  }
+
+  /** Runs the next due build a few images at a time; returns true when one finished now. */
+  advanceBuild(imageBudget = this.options.buildImagesPerFrame): boolean {
+    if (!this.job) {
+      const next = this.scheduler.pendingBuilds()[0];
+      if (next === undefined) return false;
+      this.startBuild(next);
+    }
+    const job = this.job!;
+    if (this.options.mode === 'hdr') {
+      const falloffPixels = (img: StoredImage) => Math.max(1, this.options.falloffFraction * Math.min(img.intrinsics.width, img.intrinsics.height));
+      for (let n = 0; n < imageBudget && job.next < job.images.length; n++, job.next++) {
+        const img = job.images[job.next]!;
+        this.accumulate.accumulate(img, this.inverseResponse, { falloffPixels: falloffPixels(img), falloffInWeights: this.options.falloffInWeights, distrustClipped: this.options.distrustClipped });
+      }
+      if (job.next < job.images.length) return false;
+    }
+    this.finishBuild(job);
+    return true;
+  }
+
+  /** Builds a probe completely, now (tests, eval, the debug view). */
+  buildNow(probe: number): void {
+    if (this.job && this.job.probe !== probe) this.advanceBuild(Number.MAX_SAFE_INTEGER);
+    if (!this.job) this.startBuild(probe);
+    this.advanceBuild(Number.MAX_SAFE_INTEGER);
+  }
+
+  private startBuild(probe: number): void {
+    this.jobStarted = performance.now();
+    const images = this.scheduler
+      .buildPlan(probe)
+      .map((p) => this.images.get(p.imageId))
+      .filter((img): img is StoredImage => img !== undefined);
+    this.job = { probe, images, next: 0 };
+    if (this.options.mode === 'hdr') this.accumulate.clear();
+  }
+
+  private finishBuild(job: BuildJob): void {
+    const m = this.mapsOf(job.probe);
+    m.radiance ??= createCubeTarget(this.gl, this.options.faceSize, this.gl.RGBA16F, `radiance ${job.probe}`);
+    if (this.options.mode === 'hdr') this.extract.run('hdr', this.accumulate.accumulation, this.accumulate.falloff, m.radiance, { perChannel: this.options.perChannelWeights, coverageGain: this.options.coverageGain });
+    else if (m.sdr) this.extract.run('sdr', m.sdr, null, m.radiance, { coverageGain: this.options.coverageGain });
+    m.builds++;
+    this.scheduler.markBuilt(job.probe);
+    this.completedBuilds.push({ probe: job.probe, images: job.images.length, milliseconds: performance.now() - this.jobStarted });
+    this.job = null;
+  }
+
+  /** The ambient colour of the last build (reads back 6 texels). */
+  lastAmbient(): [number, number, number] {
+    return this.extract.readAmbient();
+  }
+
+  memoryBytes(): { images: number; maps: number } {
+    let maps = 0;
+    for (const m of this.maps.values()) maps += (m.radiance?.bytes ?? 0) + (m.sdr?.bytes ?? 0);
+    return { images: this.images.bytes, maps };
+  }
+
+  private enforceBudget(): void {
+    const budget = this.options.memoryBudgetBytes;
+    const total = () => this.images.bytes + this.memoryBytes().maps;
+    if (total() <= budget) return;
+    const byAge = [...this.maps.values()].sort((a, b) => a.lastUsed - b.lastUsed);
+    const current = byAge[byAge.length - 1]?.probe;
+    for (const m of byAge) {
+      if (total() <= budget) return;
+      if (m.probe === current || m.probe === this.job?.probe) continue;
+      this.images.releaseProbe(m.probe);
+    }
+    for (const m of byAge) {
+      if (total() <= budget) return;
+      if (m.probe === current || m.probe === this.job?.probe) continue;
+      if (m.sdr) disposeTarget(this.gl, m.sdr), (m.sdr = null);
+      if (m.radiance) disposeTarget(this.gl, m.radiance), (m.radiance = null);
+    }
+  }
+
+  dispose(): void {
+    this.scheduler.dispose();
+    this.images.dispose();
+    for (const m of this.maps.values()) {
+      if (m.radiance) disposeTarget(this.gl, m.radiance);
+      if (m.sdr) disposeTarget(this.gl, m.sdr);
+    }
+    disposeTarget(this.gl, this.accumulate.accumulation);
+    disposeTarget(this.gl, this.accumulate.falloff);
+    this.accumulate.dispose();
+    this.sdrPass.dispose();
+    this.extract.dispose();
+    this.gl.deleteTexture(this.inverseResponse);
+  }
+}

@@ -1,0 +1,133 @@
+// Kept camera images on the GPU, one RGBA8 texture each, downscaled (default to at
+// most 320 px wide: 640x480 -> 320x240, 300 KB) with their pose, intrinsics and
+// exposure. An image dropped by the core's slot policy releases its texture at once.
+import type { Frame, Intrinsics, Pose } from '../sources/frame';
+
+export interface StoredImage {
+  imageId: number;
+  probe: number;
+  cone: number;
+  texture: WebGLTexture;
+  worldFromCamera: Pose;
+  /** Of the stored (downscaled) image. */
+  intrinsics: Intrinsics;
+  /** 1 when the source does not know it (relative radiance only). */
+  exposureSeconds: number;
+  bytes: number;
+}
+
+export class ImageStore {
+  private readonly images = new Map<number, StoredImage>();
+  private staging: WebGLTexture | null = null;
+  private stagingSize = [0, 0];
+  private readonly readFramebuffer: WebGLFramebuffer;
+  private readonly drawFramebuffer: WebGLFramebuffer;
+  private totalBytes = 0;
+
+  constructor(
+    private readonly gl: WebGL2RenderingContext,
+    readonly maxWidth = 320,
+  ) {
+    this.readFramebuffer = gl.createFramebuffer()!;
+    this.drawFramebuffer = gl.createFramebuffer()!;
+  }
+
+  get bytes(): number {
+    return this.totalBytes;
+  }
+  get count(): number {
+    return this.images.size;
+  }
+  get(imageId: number): StoredImage | undefined {
+    return this.images.get(imageId);
+  }
+  probeBytes(probe: number): number {
+    let n = 0;
+    for (const img of this.images.values()) if (img.probe === probe) n += img.bytes;
+    return n;
+  }
+
+  /** Uploads the frame's image, downscales it on the GPU and keeps it under its image id. */
+  store(frame: Frame, imageId: number, probe: number, cone: number): StoredImage {
+    const gl = this.gl;
+    const { width, height } = frame.image;
+    const scale = Math.min(1, this.maxWidth / width);
+    const w = Math.max(1, Math.round(width * scale));
+    const h = Math.max(1, Math.round(height * scale));
+    if (!this.staging || this.stagingSize[0] !== width || this.stagingSize[1] !== height) {
+      if (this.staging) gl.deleteTexture(this.staging);
+      this.staging = gl.createTexture()!;
+      gl.bindTexture(gl.TEXTURE_2D, this.staging);
+      gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, width, height);
+      this.stagingSize = [width, height];
+    }
+    gl.bindTexture(gl.TEXTURE_2D, this.staging);
+    gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+    gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
+    gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
+    if (frame.image.bitmap) gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, gl.RGBA, gl.UNSIGNED_BYTE, frame.image.bitmap);
+    else if (frame.image.pixels) gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, frame.image.pixels);
+    else throw new Error(`frame ${frame.index} has no pixels to store`);
+    const texture = gl.createTexture()!;
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, w, h);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+    gl.bindTexture(gl.TEXTURE_2D, null);
+    // Downscale by a linear blit: for 2x this averages each 2x2 block.
+    const previousRead = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+    const previousDraw = gl.getParameter(gl.DRAW_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, this.readFramebuffer);
+    gl.framebufferTexture2D(gl.READ_FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, this.staging, 0);
+    gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, this.drawFramebuffer);
+    gl.framebufferTexture2D(gl.DRAW_FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0);
+    gl.blitFramebuffer(0, 0, width, height, 0, 0, w, h, gl.COLOR_BUFFER_BIT, scale === 1 ? gl.NEAREST : gl.LINEAR);
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previousRead);
+    gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, previousDraw);
+    const k = frame.intrinsics;
+    // Scaling pixel coordinates by s maps centre c to c s for pixel-corner coordinates.
+    const sx = w / width;
+    const sy = h / height;
+    const image: StoredImage = {
+      imageId,
+      probe,
+      cone,
+      texture,
+      worldFromCamera: { position: [...frame.worldFromCamera.position], orientation: [...frame.worldFromCamera.orientation] },
+      intrinsics: { fx: k.fx * sx, fy: k.fy * sy, cx: k.cx * sx, cy: k.cy * sy, width: w, height: h },
+      exposureSeconds: frame.exposure.source === 'unknown' || !(frame.exposure.seconds > 0) ? 1 : frame.exposure.seconds,
+      bytes: w * h * 4,
+    };
+    this.release(imageId);
+    this.images.set(imageId, image);
+    this.totalBytes += image.bytes;
+    return image;
+  }
+
+  release(imageId: number): void {
+    const img = this.images.get(imageId);
+    if (!img) return;
+    this.gl.deleteTexture(img.texture);
+    this.totalBytes -= img.bytes;
+    this.images.delete(imageId);
+  }
+
+  releaseProbe(probe: number): number {
+    let freed = 0;
+    for (const img of [...this.images.values()]) {
+      if (img.probe !== probe) continue;
+      freed += img.bytes;
+      this.release(img.imageId);
+    }
+    return freed;
+  }
+
+  dispose(): void {
+    for (const id of [...this.images.keys()]) this.release(id);
+    if (this.staging) this.gl.deleteTexture(this.staging);
+    this.gl.deleteFramebuffer(this.readFramebuffer);
+    this.gl.deleteFramebuffer(this.drawFramebuffer);
+  }
+}

@@ -1,0 +1,96 @@
+// Render targets: six-layer 2D-array textures (one layer per cube face, read with
+// texelFetch) and cube maps (sampled by direction), each with one framebuffer per face.
+export const CUBE_FACES = 6;
+
+export interface LayeredTarget {
+  texture: WebGLTexture;
+  framebuffers: WebGLFramebuffer[];
+  size: number;
+  internalFormat: number;
+  bytes: number;
+}
+
+function bytesPerTexel(gl: WebGL2RenderingContext, internalFormat: number): number {
+  switch (internalFormat) {
+    case gl.RGBA32F: return 16;
+    case gl.RGBA16F: return 8;
+    case gl.R32F: return 4;
+    case gl.RGBA8: return 4;
+    default: return 16;
+  }
+}
+
+function framebufferFor(gl: WebGL2RenderingContext, attach: () => void, label: string): WebGLFramebuffer {
+  const fb = gl.createFramebuffer();
+  if (!fb) throw new Error(`${label}: could not create a framebuffer (context lost?)`);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
+  attach();
+  const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  if (status !== gl.FRAMEBUFFER_COMPLETE && !gl.isContextLost()) throw new Error(`${label}: framebuffer incomplete (0x${status.toString(16)})`);
+  return fb;
+}
+
+export function createFaceArray(gl: WebGL2RenderingContext, size: number, internalFormat: number, label: string): LayeredTarget {
+  const texture = gl.createTexture()!;
+  gl.bindTexture(gl.TEXTURE_2D_ARRAY, texture);
+  gl.texStorage3D(gl.TEXTURE_2D_ARRAY, 1, internalFormat, size, size, CUBE_FACES);
+  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+  gl.bindTexture(gl.TEXTURE_2D_ARRAY, null);
+  const framebuffers = Array.from({ length: CUBE_FACES }, (_, face) =>
+    framebufferFor(gl, () => gl.framebufferTextureLayer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, texture, 0, face), `${label} face ${face}`),
+  );
+  return { texture, framebuffers, size, internalFormat, bytes: size * size * CUBE_FACES * bytesPerTexel(gl, internalFormat) };
+}
+
+/** A cube map with a full mip chain allocated (level 0 is rendered; the IBL pass fills the rest). */
+export function createCubeTarget(gl: WebGL2RenderingContext, size: number, internalFormat: number, label: string, levels = 1): LayeredTarget {
+  const texture = gl.createTexture()!;
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, texture);
+  gl.texStorage2D(gl.TEXTURE_CUBE_MAP, levels, internalFormat, size, size);
+  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, levels > 1 ? gl.LINEAR_MIPMAP_LINEAR : gl.LINEAR);
+  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+  const framebuffers = Array.from({ length: CUBE_FACES }, (_, face) =>
+    framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, texture, 0), `${label} face ${face}`),
+  );
+  let bytes = 0;
+  for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * CUBE_FACES * bytesPerTexel(gl, internalFormat);
+  return { texture, framebuffers, size, internalFormat, bytes };
+}
+
+export function disposeTarget(gl: WebGL2RenderingContext, t: LayeredTarget): void {
+  for (const fb of t.framebuffers) gl.deleteFramebuffer(fb);
+  gl.deleteTexture(t.texture);
+}
+
+/** Reads one face as float RGBA (row 0 = face row 0). For tests, eval and debug only: it stalls. */
+export function readFace(gl: WebGL2RenderingContext, t: LayeredTarget, face: number): Float32Array {
+  const out = new Float32Array(t.size * t.size * 4);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, t.framebuffers[face]!);
+  gl.readPixels(0, 0, t.size, t.size, gl.RGBA, gl.FLOAT, out);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  return out;
+}
+
+/** Saves and restores the GL state a pass changes (framebuffer, viewport, blending, program). */
+export function withPassState<T>(gl: WebGL2RenderingContext, run: () => T): T {
+  const framebuffer = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+  const viewport = gl.getParameter(gl.VIEWPORT) as Int32Array;
+  const blend = gl.isEnabled(gl.BLEND);
+  const program = gl.getParameter(gl.CURRENT_PROGRAM) as WebGLProgram | null;
+  try {
+    return run();
+  } finally {
+    gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+    gl.viewport(viewport[0]!, viewport[1]!, viewport[2]!, viewport[3]!);
+    if (blend) gl.enable(gl.BLEND);
+    else gl.disable(gl.BLEND);
+    gl.blendEquation(gl.FUNC_ADD);
+    gl.blendFunc(gl.ONE, gl.ZERO);
+    gl.useProgram(program);
+  }
+}
