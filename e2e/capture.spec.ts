@@ -33,7 +33,7 @@ async function capturedAndTruth(page: import('@playwright/test').Page) {
     pass.dispose();
     lab.disposeTarget(gl, truthCube);
     const info = engine.scheduler.probeInfo(0)!;
-    return { captured, truth, coreSeen: info.seenSolidAngleFraction, readyCones: info.readyCones, builds: engine.completedBuilds.length };
+    return { captured, truth, coreSeen: info.seenSolidAngleFraction, readyCones: info.readyCones, builds: engine.completedBuilds.length, buildCosts: engine.completedBuilds.map((b) => `${b.images} images ${b.milliseconds.toFixed(0)} ms`) };
   }, FACE);
 }
 
@@ -44,6 +44,7 @@ test('HDR capture matches the ground-truth cube; the SDR baseline clips the sun'
   const truth = decodeFaces(hdr.truth);
   const q = compareCubes(decodeFaces(hdr.captured), truth, FACE);
   console.log(`HDR: coverage ${q.coverage.toFixed(3)}, log RMSE ${q.logRmse.toFixed(4)} (scale ${q.scale.toExponential(3)}), peak ratio ${q.peakRatio.toFixed(3)} over ${q.peakTexels} texels; ready cones ${hdr.readyCones}, builds ${hdr.builds}`);
+  console.log(`  builds (CPU submit time from start to extraction, spread over frames): ${hdr.buildCosts.join('; ')}`);
   const anyData = compareCubes(decodeFaces(hdr.captured), truth, FACE, { minCoverage: 1e-9 });
   console.log(`  counting every texel with any data (${anyData.coverage.toFixed(3)} of the sphere): log RMSE ${anyData.logRmse.toFixed(4)}`);
   expect(q.coverage).toBeGreaterThan(0.3);
@@ -247,4 +248,46 @@ test('the debug view shows the six faces of a probe in a cross', async ({ page }
   // deterministic on one machine, but other Chromium builds round texture filtering
   // slightly differently.
   await expect(page.locator('#view')).toHaveScreenshot('cube-cross.png', { maxDiffPixelRatio: 0.01, threshold: 0.1 });
+});
+
+test('over the memory budget, the least recently used probe drops its images but keeps its map', async ({ page }) => {
+  await page.goto('/?autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const r = await page.evaluate(() => {
+    const l = window.lumicap!;
+    const lab = l.lab!;
+    const gl = l.app!.gl;
+    const w = 64;
+    const h = 48;
+    const imageBytes = w * h * 4;
+    const mapBytes = 32 * 32 * 6 * 8;
+    // Room for the maps of three probes and the images of two.
+    const engine = new lab.CaptureEngine(gl, l.core.module, null, { faceSize: 32, memoryBudgetBytes: 3 * mapBytes + 6 * imageBytes, scheduler: { minIntervalSeconds: 0 } });
+    const pixels = new Uint8Array(w * h * 4).fill(128);
+    let index = 0;
+    const visit = (x: number) => {
+      for (const t of [1 / 100, 1 / 50, 1 / 25]) {
+        engine.onFrame(
+          { index, timestampSeconds: index * 0.1, worldFromCamera: { position: [x, 1.5, 0], orientation: [0, 0, 0, 1] }, intrinsics: { fx: 40, fy: 40, cx: 32, cy: 24, width: w, height: h }, exposure: { seconds: t, iso: 100, source: 'metadata' }, image: { width: w, height: h, pixels } },
+          { canSetExposure: false, knowsResponse: false },
+        );
+        index++;
+      }
+    };
+    const snapshots = [];
+    for (const [probe, x] of [[0, 0], [1, 2], [2, 4]] as const) {
+      visit(x);
+      engine.buildNow(probe);
+      snapshots.push([0, 1, 2].map((p) => ({ images: engine.images.probeBytes(p), map: engine.probeMaps(p)?.radiance ? 1 : 0 })));
+    }
+    const total = engine.images.bytes + engine.memoryBytes().maps;
+    engine.dispose();
+    return { snapshots, total, budget: 3 * mapBytes + 6 * imageBytes, imageBytes };
+  });
+  const last = r.snapshots[2]!;
+  expect(last[0]).toEqual({ images: 0, map: 1 }); // least recently used: images dropped, map kept
+  expect(last[1]!.images).toBe(3 * r.imageBytes);
+  expect(last[2]!.images).toBe(3 * r.imageBytes);
+  expect(r.total).toBeLessThanOrEqual(r.budget);
+  expect(r.snapshots[1]![0]!.images).toBe(3 * r.imageBytes); // before the third probe, all fit
 });

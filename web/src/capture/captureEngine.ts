@@ -93,7 +93,8 @@ export class CaptureEngine {
   };
   private job: BuildJob | null = null;
   private clock = 0;
-  /** Builds finished, in order, for the UI and tests. */
+  /** Builds finished, in order, for the UI and tests. milliseconds: CPU time from the
+   * build's start to its extraction being submitted (GPU time is measured by the bench). */
   readonly completedBuilds: Array<{ probe: number; images: number; milliseconds: number }> = [];
   private jobStarted = 0;
 
@@ -211,6 +212,7 @@ export class CaptureEngine {
     this.scheduler.markBuilt(job.probe);
     this.completedBuilds.push({ probe: job.probe, images: job.images.length, milliseconds: performance.now() - this.jobStarted });
     this.job = null;
+    this.enforceBudget(); // a first build allocates the probe's map
   }
 
   /** The ambient colour of the last build (reads back 6 texels). */
