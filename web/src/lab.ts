@@ -3,9 +3,10 @@
 // on data they control (constant frames, ground-truth cubes). Not used by the app itself.
 export { CaptureEngine, DEFAULT_CAPTURE } from './capture/captureEngine';
 export { EquirectToCubePass } from './gpu/passes/equirectToCube';
-export { createCubeTarget, createFaceArray, disposeTarget, readFace } from './gpu/targets';
+export { createCubeTarget, createFaceArray, disposeTarget, readCubeLevel, readFace } from './gpu/targets';
 export { CubePreviewPass } from './render/cubePreview';
 export { decodeHdr } from './sources/synthetic/panorama';
 export { inverseResponseTable, responseEncode } from './sources/synthetic/cameraResponse';
 export { SyntheticCameraPass } from './gpu/passes/syntheticCamera';
 export { planSession, intrinsicsOf, DEFAULT_SYNTHETIC } from './sources/synthetic/plan';
+export { BrdfLutPass, GgxPrefilterPass, levelRoughness } from './gpu/passes/iblPasses';

@@ -94,3 +94,15 @@ export function withPassState<T>(gl: WebGL2RenderingContext, run: () => T): T {
     gl.useProgram(program);
   }
 }
+
+/** Reads mip `level` of one face of a cube texture as float RGBA. Tests and eval only. */
+export function readCubeLevel(gl: WebGL2RenderingContext, texture: WebGLTexture, face: number, level: number, size: number): Float32Array {
+  const fb = gl.createFramebuffer()!;
+  gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
+  gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, texture, level);
+  const out = new Float32Array(size * size * 4);
+  gl.readPixels(0, 0, size, size, gl.RGBA, gl.FLOAT, out);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  gl.deleteFramebuffer(fb);
+  return out;
+}

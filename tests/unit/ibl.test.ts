@@ -1,0 +1,88 @@
+// CPU IBL references: SH9 (furnace, against brute-force irradiance), the BRDF lookup
+// (against a dense integration), and the brute-force prefilter's limits.
+import { describe, expect, it } from 'vitest';
+import { brdfScaleBias } from '../../web/src/ibl/brdfLut';
+import { texelDirection } from '../../web/src/ibl/cubeMath';
+import { prefilterReference } from '../../web/src/ibl/prefilterReference';
+import { bruteForceIrradiance, projectSh9, sh9Irradiance } from '../../web/src/ibl/sh9';
+
+const constantCube = (v: number, n: number) => Array.from({ length: 6 }, () => new Float32Array(n * n * 4).fill(v));
+
+// A smooth, coloured environment: a sky gradient and a warm lobe.
+function smoothCube(n: number): Float32Array[] {
+  return Array.from({ length: 6 }, (_, f) => {
+    const face = new Float32Array(n * n * 4);
+    for (let j = 0; j < n; j++)
+      for (let i = 0; i < n; i++) {
+        const d = texelDirection(f, i, j, n);
+        const sun = Math.max(0, d[0] * 0.6 + d[1] * 0.7 + d[2] * 0.4) ** 4;
+        face.set([0.3 + 0.5 * d[1] + 2 * sun, 0.4 + 0.3 * d[1] + 1.5 * sun, 0.6 + 0.2 * d[1] + sun, 1], (j * n + i) * 4);
+      }
+    return face;
+  });
+}
+
+describe('SH9 irradiance', () => {
+  it('white furnace: a constant radiance L gives irradiance pi L (1e-4 relative)', () => {
+    const L = 2.5;
+    const c = projectSh9(constantCube(L, 16), 16);
+    for (const n of [[0, 1, 0], [1, 0, 0], [0.6, -0.8, 0], [0, 0, -1]]) {
+      const e = sh9Irradiance(c, n);
+      for (const v of e) expect(Math.abs(v / (Math.PI * L) - 1)).toBeLessThan(1e-4);
+    }
+    // The brute-force reference agrees with pi L too (its discretisation is the check).
+    const b = bruteForceIrradiance(constantCube(L, 32), 32, [0, 1, 0]);
+    expect(Math.abs(b[0] / (Math.PI * L) - 1)).toBeLessThan(2e-3);
+  });
+
+  it('matches brute-force hemisphere integration on a smooth environment', () => {
+    const n = 24;
+    const cube = smoothCube(n);
+    const c = projectSh9(cube, n);
+    let sq = 0;
+    let ref = 0;
+    for (let k = 0; k < 200; k++) {
+      const z = 1 - (2 * (k + 0.5)) / 200;
+      const r = Math.sqrt(1 - z * z);
+      const phi = k * 2.399963;
+      const nrm = [r * Math.cos(phi), z, r * Math.sin(phi)];
+      const e = sh9Irradiance(c, nrm);
+      const b = bruteForceIrradiance(cube, n, nrm);
+      for (let ch = 0; ch < 3; ch++) (sq += (e[ch]! - b[ch]!) ** 2), (ref += b[ch]! ** 2);
+    }
+    expect(Math.sqrt(sq / ref)).toBeLessThan(0.01);
+  });
+});
+
+describe('split-sum BRDF lookup', () => {
+  // Quasi-Monte Carlo error of 1024 points is largest at grazing NoV (we measured 8e-3
+  // at NoV 0.1); the GPU is checked against this reference with the same points.
+  it('1024 Hammersley samples agree with a 65536-sample integration within 1e-2', () => {
+    for (const [nov, r] of [[0.1, 0.2], [0.5, 0.5], [0.9, 0.8], [0.3, 1]] as const) {
+      const a = brdfScaleBias(nov, r, 1024);
+      const b = brdfScaleBias(nov, r, 65536);
+      expect(Math.abs(a[0] - b[0])).toBeLessThan(1e-2);
+      expect(Math.abs(a[1] - b[1])).toBeLessThan(1e-2);
+    }
+  });
+
+  it('a smooth surface seen head-on reflects F0: scale 1, bias 0; energy never exceeds 1', () => {
+    const [a, b] = brdfScaleBias(1, 0.02, 4096);
+    expect(a).toBeCloseTo(1, 2);
+    expect(b).toBeCloseTo(0, 2);
+    for (const nov of [0.05, 0.3, 0.7, 1]) for (const r of [0.1, 0.5, 1]) {
+      const [x, y] = brdfScaleBias(nov, r, 1024);
+      expect(x + y).toBeLessThanOrEqual(1.0001);
+    }
+  });
+});
+
+describe('brute-force prefilter', () => {
+  it('keeps a constant environment constant and the radiance itself at a tiny roughness', () => {
+    const flat = prefilterReference(constantCube(3, 8), 8, 4, 0.5);
+    for (const f of flat) for (let k = 0; k < f.length; k += 4) expect(f[k]).toBeCloseTo(3, 10);
+    const cube = smoothCube(8);
+    const sharp = prefilterReference(cube, 8, 8, 0.001);
+    for (let f = 0; f < 6; f++) for (let k = 0; k < 8 * 8 * 4; k += 4) expect(sharp[f]![k]!).toBeCloseTo(cube[f]![k]!, 4);
+  });
+});
