@@ -1,15 +1,16 @@
 // IBL processing on the GPU against slow CPU references: the GGX prefilter per mip
-// level (brute-force convolution) and the split-sum BRDF lookup (same samples in
-// float64). SH9 is computed on the CPU for now and tested in tests/unit/ibl.test.ts.
+// level (brute-force convolution), SH9 irradiance (furnace, brute-force hemisphere
+// integration) and the split-sum BRDF lookup (same samples in float64).
 import { expect, test } from '@playwright/test';
 import { brdfScaleBias } from '../web/src/ibl/brdfLut';
 import { prefilterReference } from '../web/src/ibl/prefilterReference';
+import { bruteForceIrradiance, projectSh9, sh9Irradiance } from '../web/src/ibl/sh9';
 import { decodeFaces } from './helpers/cubeReadback';
 
 const SOURCE = 32; // face size of the radiance cube under test (SwiftShader: keep it small)
 const LEVELS = 5; // 32 .. 2 texels, roughness 0, 0.25, 0.5, 0.75, 1
 
-async function gpuIbl(page: import('@playwright/test').Page, panorama: string) {
+async function gpuIbl(page: import('@playwright/test').Page, panorama: string | null) {
   await page.goto('/?autoplay=0');
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   return page.evaluate(
@@ -23,7 +24,9 @@ async function gpuIbl(page: import('@playwright/test').Page, panorama: string) {
       const l = window.lumicap!;
       const lab = l.lab!;
       const gl = l.app!.gl;
-      const pano = lab.decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${panorama}`)).arrayBuffer()));
+      const pano = panorama
+        ? lab.decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${panorama}`)).arrayBuffer()))
+        : { width: 8, height: 4, rgba: new Float32Array(8 * 4 * 4).fill(2.5) }; // the white furnace
       const radiance = lab.createCubeTarget(gl, source, gl.RGBA16F, 'radiance', Math.log2(source) + 1);
       const toCube = new lab.EquirectToCubePass(gl, pano);
       toCube.run(radiance);
@@ -36,6 +39,10 @@ async function gpuIbl(page: import('@playwright/test').Page, panorama: string) {
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
       const prefilter = new lab.GgxPrefilterPass(gl);
       prefilter.run(radiance, specular, source, levels);
+      const sh = new lab.ShProjectPass(gl);
+      const shTarget = sh.createTarget();
+      sh.run(radiance, 0, shTarget);
+      const coefficients = sh.readCoefficients(shTarget);
       const lut = new lab.BrdfLutPass(gl).create(128, 1024);
       const lutPixels = new Float32Array(128 * 128 * 4);
       gl.bindFramebuffer(gl.FRAMEBUFFER, lut.framebuffer);
@@ -43,7 +50,7 @@ async function gpuIbl(page: import('@playwright/test').Page, panorama: string) {
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
       const source0 = [0, 1, 2, 3, 4, 5].map((f) => enc(lab.readFace(gl, radiance, f)));
       const prefiltered = Array.from({ length: levels }, (_, level) => [0, 1, 2, 3, 4, 5].map((f) => enc(lab.readCubeLevel(gl, specular, f, level, Math.max(1, source >> level)))));
-      return { source0, prefiltered, lut: enc(lutPixels) };
+      return { source0, prefiltered, coefficients, lut: enc(lutPixels) };
     },
     { panorama, source: SOURCE, levels: LEVELS },
   );
@@ -72,6 +79,26 @@ for (const panorama of ['lebombo_1k.hdr', 'kiara_1_dawn_1k.hdr']) {
       console.log(`${panorama} level ${level} (${size}px, roughness ${rough.toFixed(2)}): relative RMSE ${(100 * e).toFixed(2)}%`);
       expect(e).toBeLessThan(0.03);
     }
+    // SH9: the GPU projection equals the CPU projection of the same cube (the GPU uses
+    // differential solid angles rescaled to 4 pi: 2e-3 of the DC term). Against brute-force
+    // hemisphere integration over 300 normals, order-2 SH itself errs on scenes with a
+    // bright window or sun: we measured 1.7% (lebombo) and 2.5% (kiara dawn) relative
+    // RMSE, with the implementation matching the CPU projection; the bound here is 3%.
+    // (The IBL issue asks for 1%; SH9 cannot reach that on these scenes.)
+    const cpu = projectSh9(source, SOURCE);
+    for (let k = 0; k < 9; k++) for (let c = 0; c < 3; c++) expect(Math.abs(r.coefficients[k]![c]! - cpu[k]![c]!)).toBeLessThan(2e-3 * Math.abs(cpu[0]![c]!));
+    let sq = 0;
+    let ref = 0;
+    for (let k = 0; k < 300; k++) {
+      const z = 1 - (2 * (k + 0.5)) / 300;
+      const rr = Math.sqrt(1 - z * z);
+      const n = [rr * Math.cos(k * 2.399963), z, rr * Math.sin(k * 2.399963)];
+      const e = sh9Irradiance(r.coefficients, n);
+      const b = bruteForceIrradiance(source, SOURCE, n);
+      for (let c = 0; c < 3; c++) (sq += (e[c]! - b[c]!) ** 2), (ref += b[c]! ** 2);
+    }
+    console.log(`${panorama} SH9 irradiance vs brute force: relative RMSE ${(100 * Math.sqrt(sq / ref)).toFixed(3)}%`);
+    expect(Math.sqrt(sq / ref)).toBeLessThan(0.03);
     // BRDF lookup: every texel within 1e-3 of the float64 evaluation with the same points.
     const lut = decodeFaces([r.lut])[0]!;
     let worst = 0;
@@ -83,3 +110,10 @@ for (const panorama of ['lebombo_1k.hdr', 'kiara_1_dawn_1k.hdr']) {
     expect(worst).toBeLessThan(1e-3);
   });
 }
+
+test('white furnace: a constant radiance L gives SH9 irradiance pi L within 1e-4', async ({ page }) => {
+  const r = await gpuIbl(page, null);
+  for (const n of [[0, 1, 0], [1, 0, 0], [0, 0, -1], [0.6, 0, 0.8]]) {
+    for (const v of sh9Irradiance(r.coefficients, n)) expect(Math.abs(v / (Math.PI * 2.5) - 1)).toBeLessThan(1e-4);
+  }
+});

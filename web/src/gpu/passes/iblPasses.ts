@@ -1,11 +1,12 @@
 // GPU passes of the IBL processing (split-sum, Karis 2013), after every probe build:
 //   GgxPrefilterPass  radiance cube (with mips) -> specular cube, one GGX roughness per mip
-// (SH9 irradiance is computed on the CPU for now, web/src/ibl/sh9.ts: a GPU projection
-// gave wrong band-1/2 sums on SwiftShader and is left for the IBL issue.)
+//   ShProjectPass     radiance cube -> SH9 coefficients (9 x 6 RGBA32F: per face, with the
+//                     face's solid-angle sum in alpha), stays on the GPU
 //   BrdfLutPass       the split-sum scale/bias table, once
 import brdfFrag from '../../../../shaders/passes/brdfLut.frag?raw';
 import fullscreenVert from '../../../../shaders/passes/fullscreen.vert?raw';
 import prefilterFrag from '../../../../shaders/passes/ggxPrefilter.frag?raw';
+import shFrag from '../../../../shaders/passes/shProject.frag?raw';
 import { FullscreenTriangle } from '../fullscreen';
 import { Program } from '../program';
 import { CUBE_FACES, type LayeredTarget, withPassState } from '../targets';
@@ -66,6 +67,76 @@ export class GgxPrefilterPass {
     this.triangle.dispose();
     this.gl.deleteFramebuffer(this.framebuffer);
   }
+}
+
+export class ShProjectPass {
+  private readonly program: Program;
+  private readonly triangle: FullscreenTriangle;
+
+  constructor(private readonly gl: WebGL2RenderingContext) {
+    this.program = new Program(gl, fullscreenVert, shFrag, 'shProject');
+    this.triangle = new FullscreenTriangle(gl);
+  }
+
+  /** The 9 x 6 RGBA32F target (coefficient k, face f at texel (k, f)) and its framebuffer. */
+  createTarget(): { texture: WebGLTexture; framebuffer: WebGLFramebuffer } {
+    const gl = this.gl;
+    const texture = gl.createTexture()!;
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, 9, 6);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+    gl.bindTexture(gl.TEXTURE_2D, null);
+    const framebuffer = gl.createFramebuffer()!;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    return { texture, framebuffer };
+  }
+
+  /** Projects mip `level` of the source (face size source.size >> level). */
+  run(source: LayeredTarget, level: number, target: { framebuffer: WebGLFramebuffer }): void {
+    const gl = this.gl;
+    const p = this.program;
+    withPassState(gl, () => {
+      gl.disable(gl.BLEND);
+      p.use();
+      gl.activeTexture(gl.TEXTURE0);
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, source.texture);
+      gl.uniform1i(p.uniform('uSource'), 0);
+      gl.uniform1i(p.uniform('uLevel'), level);
+      gl.uniform1i(p.uniform('uFaceSize'), Math.max(1, source.size >> level));
+      gl.bindFramebuffer(gl.FRAMEBUFFER, target.framebuffer);
+      gl.viewport(0, 0, 9, 6);
+      this.triangle.draw();
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+    });
+  }
+
+  /** The nine RGB coefficients (reads back 54 texels: tests and UI, not per frame). */
+  readCoefficients(target: { framebuffer: WebGLFramebuffer }): number[][] {
+    const gl = this.gl;
+    const px = new Float32Array(9 * 6 * 4);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, target.framebuffer);
+    gl.readPixels(0, 0, 9, 6, gl.RGBA, gl.FLOAT, px);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    return combineShRows(px);
+  }
+
+  dispose(): void {
+    this.program.dispose();
+    this.triangle.dispose();
+  }
+}
+
+/** Adds the six per-face rows and rescales so the solid angles total 4 pi. */
+export function combineShRows(px: Float32Array): number[][] {
+  let omega = 0;
+  for (let f = 0; f < 6; f++) omega += px[(f * 9) * 4 + 3]!;
+  const scale = (4 * Math.PI) / omega;
+  const out = Array.from({ length: 9 }, () => [0, 0, 0]);
+  for (let f = 0; f < 6; f++) for (let k = 0; k < 9; k++) for (let c = 0; c < 3; c++) out[k]![c] = out[k]![c]! + px[(f * 9 + k) * 4 + c]! * scale;
+  return out;
 }
 
 export class BrdfLutPass {
