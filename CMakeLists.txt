@@ -118,9 +118,17 @@ if(LUMICAP_BUILD_TESTS)
   file(GLOB LUMICAP_TEST_SOURCES CONFIGURE_DEPENDS tests/native/*.cpp)
   add_executable(lumicap_tests ${LUMICAP_TEST_SOURCES})
   target_link_libraries(lumicap_tests PRIVATE lumicap_core ${LUMICAP_GTEST_LIBS})
+  # The fetched assets (npm run setup): glTF sample models for the loader tests.
+  if(DEFINED ENV{LUMICAP_CACHE})
+    set(LUMICAP_ASSETS_DIR "$ENV{LUMICAP_CACHE}/assets")
+  else()
+    set(LUMICAP_ASSETS_DIR "$ENV{HOME}/.cache/lumicap/assets")
+  endif()
+  target_compile_definitions(lumicap_tests PRIVATE LUMICAP_ASSETS_DIR="${LUMICAP_ASSETS_DIR}")
   if(EMSCRIPTEN)
     set_target_properties(lumicap_tests PROPERTIES SUFFIX ".cjs")
-    target_link_options(lumicap_tests PRIVATE -sENVIRONMENT=node -sALLOW_MEMORY_GROWTH=1 -sEXIT_RUNTIME=1 -O2)
+    # NODERAWFS: the tests read the fetched sample models from the host's disk.
+    target_link_options(lumicap_tests PRIVATE -sENVIRONMENT=node -sALLOW_MEMORY_GROWTH=1 -sEXIT_RUNTIME=1 -sNODERAWFS=1 -O2)
   endif()
 
   if(EMSCRIPTEN)

@@ -1,0 +1,82 @@
+#pragma once
+// glTF 2.0 loading (tinygltf): .gltf with its external .bin and images, or .glb. The
+// result is flat, GPU-ready data: one draw item per mesh primitive instance with its
+// world transform (node hierarchy applied), float attributes, uint32 indices, metal-
+// rough materials, and the images' encoded bytes (the browser decodes them; nothing
+// is decoded here). Hostile input gives a specific error, never a crash.
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace lumicap {
+
+struct GltfTextureRef {
+  int image = -1;    // index into GltfScene::images, -1 for none
+  int texCoord = 0;  // TEXCOORD_n (only 0 is loaded)
+};
+
+enum class AlphaMode : int { Opaque = 0, Mask = 1, Blend = 2 };
+
+struct GltfMaterial {
+  std::string name;
+  std::array<float, 4> baseColorFactor{1, 1, 1, 1};
+  GltfTextureRef baseColorTexture;
+  float metallicFactor = 1;
+  float roughnessFactor = 1;
+  GltfTextureRef metallicRoughnessTexture;
+  GltfTextureRef normalTexture;
+  float normalScale = 1;
+  GltfTextureRef occlusionTexture;
+  float occlusionStrength = 1;
+  GltfTextureRef emissiveTexture;
+  std::array<float, 3> emissiveFactor{0, 0, 0};
+  AlphaMode alphaMode = AlphaMode::Opaque;
+  float alphaCutoff = 0.5f;
+  bool doubleSided = false;
+};
+
+struct GltfPrimitive {
+  std::vector<float> positions;  // xyz per vertex, model space
+  std::vector<float> normals;    // xyz
+  std::vector<float> tangents;   // xyzw (w: bitangent sign)
+  std::vector<float> texcoords;  // uv (TEXCOORD_0), zeros when absent
+  std::vector<std::uint32_t> indices;
+  int material = -1;                       // -1: the default material
+  std::array<float, 16> worldFromModel{};  // column-major
+  bool normalsDerived = false;
+  bool tangentsDerived = false;
+};
+
+struct GltfImage {
+  std::string name;
+  std::string mimeType;  // image/png or image/jpeg
+  std::vector<std::uint8_t> bytes;
+};
+
+struct GltfScene {
+  std::vector<GltfPrimitive> primitives;
+  std::vector<GltfMaterial> materials;
+  std::vector<GltfImage> images;
+  std::array<float, 3> boundsMin{0, 0, 0};  // world space, over all primitives
+  std::array<float, 3> boundsMax{0, 0, 0};
+  std::vector<std::string> warnings;
+  std::string error;  // empty on success
+  std::size_t vertexCount() const;
+  std::size_t indexCount() const;
+};
+
+// Files a .gltf refers to (buffers, images), by their URI as written in the JSON.
+using GltfExternalFiles = std::map<std::string, std::vector<std::uint8_t>>;
+
+struct GltfLimits {
+  std::size_t maxVertices = 20'000'000;
+  std::size_t maxIndices = 60'000'000;
+};
+
+// Loads a .glb (binary) or .gltf (JSON, with its external files).
+GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, const GltfExternalFiles& external = {},
+                   const GltfLimits& limits = {});
+
+}  // namespace lumicap

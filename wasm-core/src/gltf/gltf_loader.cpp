@@ -1,0 +1,342 @@
+// glTF 2.0 through tinygltf (well kept, header-only, what the project design names).
+// tinygltf parses and resolves buffers; images are not decoded (no stb_image): their
+// bytes pass through for the browser's decoder. We add the validation tinygltf leaves
+// to the caller: buffer-view and accessor bounds, index ranges, count limits.
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#define TINYGLTF_NO_FS
+#define TINYGLTF_NO_INCLUDE_STB_IMAGE
+#define TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE
+#include <fstream>  // tinygltf's writer uses it even with TINYGLTF_NO_FS
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat4x4.hpp>
+
+#include "lumicap/gltf_model.h"
+
+namespace lumicap {
+namespace {
+
+struct LoadError {
+  std::string message;
+};
+
+[[noreturn]] void fail(const std::string& message) { throw LoadError{message}; }
+
+// More elements than any accessor of a model we could draw: refused before allocating.
+constexpr std::size_t kMaxAccessorCount = 100'000'000;
+
+// ---- tinygltf callbacks: files from the caller's map, images kept encoded ----
+bool fileExists(const std::string& path, void* user) { return static_cast<const GltfExternalFiles*>(user)->count(path) > 0; }
+std::string expandPath(const std::string& path, void*) { return path; }
+bool readFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  const auto& files = *static_cast<const GltfExternalFiles*>(user);
+  const auto it = files.find(path);
+  if (it == files.end()) {
+    if (err) *err += "external file '" + path + "' was not provided";
+    return false;
+  }
+  out->assign(it->second.begin(), it->second.end());
+  return true;
+}
+bool writeFile(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+bool keepImageBytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size, void*) {
+  image->image.assign(bytes, bytes + size);  // encoded, for the browser
+  image->width = image->height = 0;
+  return true;
+}
+
+std::string sniffMime(const std::vector<std::uint8_t>& b, const std::string& declared) {
+  if (b.size() >= 8 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G') return "image/png";
+  if (b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "image/jpeg";
+  return declared;
+}
+
+// Reads accessor `index` as floats (components per element `want`), checking bounds.
+std::vector<float> readFloats(const tinygltf::Model& m, int index, int want, const char* what) {
+  if (index < 0 || index >= static_cast<int>(m.accessors.size())) fail(std::string(what) + " accessor " + std::to_string(index) + " does not exist");
+  const auto& a = m.accessors[static_cast<std::size_t>(index)];
+  const int comps = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+  if (comps != want) fail(std::string(what) + " accessor " + std::to_string(index) + " has " + std::to_string(comps) + " components, expected " + std::to_string(want));
+  const int compSize = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+  if (compSize <= 0) fail(std::string(what) + " accessor " + std::to_string(index) + " has an unknown component type");
+  // Hostile counts are refused before anything is allocated.
+  if (a.count > kMaxAccessorCount) fail(std::string(what) + " accessor " + std::to_string(index) + " declares an implausible count (" + std::to_string(a.count) + ")");
+  if (a.bufferView < 0) return std::vector<float>(a.count * static_cast<std::size_t>(want), 0.0f);  // zero-initialised
+  if (a.bufferView >= static_cast<int>(m.bufferViews.size())) fail(std::string(what) + " accessor " + std::to_string(index) + " refers to a missing buffer view");
+  const auto& view = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+  if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size())) fail(std::string(what) + " buffer view refers to a missing buffer");
+  const auto& buffer = m.buffers[static_cast<std::size_t>(view.buffer)];
+  if (view.byteOffset + view.byteLength > buffer.data.size()) fail(std::string(what) + " buffer view runs past the end of its buffer (" + std::to_string(view.byteOffset + view.byteLength) + " > " + std::to_string(buffer.data.size()) + " bytes)");
+  const std::size_t element = static_cast<std::size_t>(comps * compSize);
+  const std::size_t stride = view.byteStride ? view.byteStride : element;
+  if (a.count > 0 && a.byteOffset + (a.count - 1) * stride + element > view.byteLength) fail(std::string(what) + " accessor " + std::to_string(index) + " reads past the end of its buffer view");
+  std::vector<float> out(a.count * static_cast<std::size_t>(want), 0.0f);
+  const unsigned char* base = buffer.data.data() + view.byteOffset + a.byteOffset;
+  for (std::size_t i = 0; i < a.count; ++i) {
+    const unsigned char* e = base + i * stride;
+    for (int c = 0; c < want; ++c) {
+      const unsigned char* p = e + c * compSize;
+      float v = 0;
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = a.normalized ? *p / 255.0f : *p; break;
+        case TINYGLTF_COMPONENT_TYPE_BYTE: v = a.normalized ? std::max(*reinterpret_cast<const signed char*>(p) / 127.0f, -1.0f) : *reinterpret_cast<const signed char*>(p); break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t u; std::memcpy(&u, p, 2); v = a.normalized ? u / 65535.0f : u; break; }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t s; std::memcpy(&s, p, 2); v = a.normalized ? std::max(s / 32767.0f, -1.0f) : s; break; }
+        default: fail(std::string(what) + " accessor " + std::to_string(index) + " has a component type not allowed for attributes");
+      }
+      if (!std::isfinite(v)) fail(std::string(what) + " accessor " + std::to_string(index) + " holds a non-finite value");
+      out[i * static_cast<std::size_t>(want) + static_cast<std::size_t>(c)] = v;
+    }
+  }
+  return out;
+}
+
+std::vector<std::uint32_t> readIndices(const tinygltf::Model& m, int index, std::size_t vertexCount) {
+  if (index < 0 || index >= static_cast<int>(m.accessors.size())) fail("index accessor " + std::to_string(index) + " does not exist");
+  const auto& a = m.accessors[static_cast<std::size_t>(index)];
+  if (a.type != TINYGLTF_TYPE_SCALAR) fail("index accessor " + std::to_string(index) + " is not scalar");
+  if (a.count > kMaxAccessorCount) fail("index accessor " + std::to_string(index) + " declares an implausible count (" + std::to_string(a.count) + ")");
+  const int size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+  if (size == 0) fail("index accessor " + std::to_string(index) + " must be unsigned byte, short or int");
+  if (a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size())) fail("index accessor " + std::to_string(index) + " has no valid buffer view");
+  const auto& view = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+  if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size())) fail("index buffer view refers to a missing buffer");
+  const auto& buffer = m.buffers[static_cast<std::size_t>(view.buffer)];
+  if (view.byteOffset + view.byteLength > buffer.data.size()) fail("index buffer view runs past the end of its buffer");
+  const std::size_t stride = view.byteStride ? view.byteStride : static_cast<std::size_t>(size);
+  if (a.count > 0 && a.byteOffset + (a.count - 1) * stride + static_cast<std::size_t>(size) > view.byteLength) fail("index accessor " + std::to_string(index) + " reads past the end of its buffer view");
+  std::vector<std::uint32_t> out(a.count);
+  const unsigned char* base = buffer.data.data() + view.byteOffset + a.byteOffset;
+  for (std::size_t i = 0; i < a.count; ++i) {
+    const unsigned char* p = base + i * stride;
+    std::uint32_t v = 0;
+    if (size == 1) v = *p;
+    else if (size == 2) { std::uint16_t u; std::memcpy(&u, p, 2); v = u; }
+    else std::memcpy(&v, p, 4);
+    if (v >= vertexCount) fail("index " + std::to_string(v) + " at position " + std::to_string(i) + " is out of range for " + std::to_string(vertexCount) + " vertices");
+    out[i] = v;
+  }
+  return out;
+}
+
+void deriveNormals(GltfPrimitive& p) {
+  const std::size_t n = p.positions.size() / 3;
+  std::vector<glm::vec3> acc(n, glm::vec3(0));
+  for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+    const auto a = glm::make_vec3(&p.positions[3 * p.indices[t]]), b = glm::make_vec3(&p.positions[3 * p.indices[t + 1]]), c = glm::make_vec3(&p.positions[3 * p.indices[t + 2]]);
+    const glm::vec3 f = glm::cross(b - a, c - a);  // area-weighted
+    for (int k = 0; k < 3; ++k) acc[p.indices[t + static_cast<std::size_t>(k)]] += f;
+  }
+  p.normals.resize(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float len = glm::length(acc[i]);
+    const glm::vec3 v = len > 0 ? acc[i] / len : glm::vec3(0, 1, 0);
+    p.normals[3 * i] = v.x, p.normals[3 * i + 1] = v.y, p.normals[3 * i + 2] = v.z;
+  }
+  p.normalsDerived = true;
+}
+
+// Per-vertex tangents from UV derivatives, accumulated per triangle, then
+// Gram-Schmidt against the normal; w is the bitangent's handedness.
+void deriveTangents(GltfPrimitive& p) {
+  const std::size_t n = p.positions.size() / 3;
+  std::vector<glm::vec3> tan(n, glm::vec3(0)), bit(n, glm::vec3(0));
+  for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+    const std::uint32_t i0 = p.indices[t], i1 = p.indices[t + 1], i2 = p.indices[t + 2];
+    const glm::vec3 e1 = glm::make_vec3(&p.positions[3 * i1]) - glm::make_vec3(&p.positions[3 * i0]);
+    const glm::vec3 e2 = glm::make_vec3(&p.positions[3 * i2]) - glm::make_vec3(&p.positions[3 * i0]);
+    const glm::vec2 d1 = glm::make_vec2(&p.texcoords[2 * i1]) - glm::make_vec2(&p.texcoords[2 * i0]);
+    const glm::vec2 d2 = glm::make_vec2(&p.texcoords[2 * i2]) - glm::make_vec2(&p.texcoords[2 * i0]);
+    const float det = d1.x * d2.y - d2.x * d1.y;
+    if (std::abs(det) < 1e-20f) continue;
+    const glm::vec3 tt = (e1 * d2.y - e2 * d1.y) / det;
+    const glm::vec3 bb = (e2 * d1.x - e1 * d2.x) / det;
+    for (std::uint32_t i : {i0, i1, i2}) tan[i] += tt, bit[i] += bb;
+  }
+  p.tangents.resize(4 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::vec3 nn = glm::make_vec3(&p.normals[3 * i]);
+    glm::vec3 t = tan[i] - nn * glm::dot(nn, tan[i]);
+    if (glm::length(t) < 1e-12f) t = glm::cross(std::abs(nn.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0), nn);
+    t = glm::normalize(t);
+    const float w = glm::dot(glm::cross(nn, t), bit[i]) < 0.0f ? -1.0f : 1.0f;
+    p.tangents[4 * i] = t.x, p.tangents[4 * i + 1] = t.y, p.tangents[4 * i + 2] = t.z, p.tangents[4 * i + 3] = w;
+  }
+  p.tangentsDerived = true;
+}
+
+glm::mat4 localMatrix(const tinygltf::Node& node) {
+  if (node.matrix.size() == 16) {
+    glm::mat4 m;
+    for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = static_cast<float>(node.matrix[static_cast<std::size_t>(i)]);
+    return m;
+  }
+  glm::mat4 m(1.0f);
+  if (node.translation.size() == 3) m = glm::translate(m, glm::vec3(node.translation[0], node.translation[1], node.translation[2]));
+  if (node.rotation.size() == 4) m *= glm::mat4_cast(glm::quat(static_cast<float>(node.rotation[3]), static_cast<float>(node.rotation[0]), static_cast<float>(node.rotation[1]), static_cast<float>(node.rotation[2])));
+  if (node.scale.size() == 3) m = glm::scale(m, glm::vec3(node.scale[0], node.scale[1], node.scale[2]));
+  return m;
+}
+
+GltfTextureRef textureRef(const tinygltf::Model& m, int textureIndex, int texCoord) {
+  GltfTextureRef r;
+  if (textureIndex < 0) return r;
+  if (textureIndex >= static_cast<int>(m.textures.size())) fail("material refers to missing texture " + std::to_string(textureIndex));
+  const int source = m.textures[static_cast<std::size_t>(textureIndex)].source;
+  if (source < 0 || source >= static_cast<int>(m.images.size())) fail("texture " + std::to_string(textureIndex) + " refers to a missing image");
+  r.image = source;
+  r.texCoord = texCoord;
+  return r;
+}
+
+}  // namespace
+
+std::size_t GltfScene::vertexCount() const {
+  std::size_t n = 0;
+  for (const auto& p : primitives) n += p.positions.size() / 3;
+  return n;
+}
+std::size_t GltfScene::indexCount() const {
+  std::size_t n = 0;
+  for (const auto& p : primitives) n += p.indices.size();
+  return n;
+}
+
+GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, const GltfExternalFiles& external, const GltfLimits& limits) {
+  GltfScene scene;
+  try {
+    if (bytes == nullptr || size == 0) fail("the file is empty");
+    if (size > 0x7fffffffu) fail("the file is larger than 2 GB");
+    tinygltf::TinyGLTF loader;
+    tinygltf::FsCallbacks fs{&fileExists, &expandPath, &readFile, &writeFile, const_cast<GltfExternalFiles*>(&external)};
+    loader.SetFsCallbacks(fs);
+    loader.SetImageLoader(&keepImageBytes, nullptr);
+    tinygltf::Model m;
+    std::string err, warn;
+    const bool ok = binary ? loader.LoadBinaryFromMemory(&m, &err, &warn, bytes, static_cast<unsigned>(size), "")
+                           : loader.LoadASCIIFromString(&m, &err, &warn, reinterpret_cast<const char*>(bytes), static_cast<unsigned>(size), "");
+    if (!warn.empty()) scene.warnings.push_back(warn);
+    if (!ok) fail("not a valid glTF 2.0 " + std::string(binary ? "binary (.glb)" : "file (.gltf)") + ": " + (err.empty() ? "parse failed" : err));
+
+    for (const auto& img : m.images) {
+      GltfImage out;
+      out.name = img.name.empty() ? img.uri : img.name;
+      if (!img.image.empty()) {
+        out.bytes.assign(img.image.begin(), img.image.end());
+      } else if (!img.uri.empty()) {
+        const auto it = external.find(img.uri);
+        if (it == external.end()) fail("image '" + img.uri + "' was not provided");
+        out.bytes = it->second;
+      }
+      out.mimeType = sniffMime(out.bytes, img.mimeType);
+      if (out.mimeType != "image/png" && out.mimeType != "image/jpeg") fail("image '" + out.name + "' is neither PNG nor JPEG");
+      scene.images.push_back(std::move(out));
+    }
+    for (const auto& mat : m.materials) {
+      GltfMaterial g;
+      g.name = mat.name;
+      const auto& pbr = mat.pbrMetallicRoughness;
+      for (int i = 0; i < 4 && i < static_cast<int>(pbr.baseColorFactor.size()); ++i) g.baseColorFactor[static_cast<std::size_t>(i)] = static_cast<float>(pbr.baseColorFactor[static_cast<std::size_t>(i)]);
+      g.baseColorTexture = textureRef(m, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord);
+      g.metallicFactor = static_cast<float>(pbr.metallicFactor);
+      g.roughnessFactor = static_cast<float>(pbr.roughnessFactor);
+      g.metallicRoughnessTexture = textureRef(m, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord);
+      g.normalTexture = textureRef(m, mat.normalTexture.index, mat.normalTexture.texCoord);
+      g.normalScale = static_cast<float>(mat.normalTexture.scale);
+      g.occlusionTexture = textureRef(m, mat.occlusionTexture.index, mat.occlusionTexture.texCoord);
+      g.occlusionStrength = static_cast<float>(mat.occlusionTexture.strength);
+      g.emissiveTexture = textureRef(m, mat.emissiveTexture.index, mat.emissiveTexture.texCoord);
+      for (int i = 0; i < 3 && i < static_cast<int>(mat.emissiveFactor.size()); ++i) g.emissiveFactor[static_cast<std::size_t>(i)] = static_cast<float>(mat.emissiveFactor[static_cast<std::size_t>(i)]);
+      g.alphaMode = mat.alphaMode == "MASK" ? AlphaMode::Mask : mat.alphaMode == "BLEND" ? AlphaMode::Blend : AlphaMode::Opaque;
+      g.alphaCutoff = static_cast<float>(mat.alphaCutoff);
+      g.doubleSided = mat.doubleSided;
+      scene.materials.push_back(g);
+    }
+
+    std::size_t vertices = 0, indexTotal = 0;
+    glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    // Depth-first over the scene's nodes with a guard against cycles and depth.
+    std::vector<std::pair<int, glm::mat4>> stack;
+    const int sceneIndex = m.defaultScene >= 0 ? m.defaultScene : 0;
+    if (!m.scenes.empty()) {
+      if (sceneIndex >= static_cast<int>(m.scenes.size())) fail("default scene " + std::to_string(sceneIndex) + " does not exist");
+      for (int n : m.scenes[static_cast<std::size_t>(sceneIndex)].nodes) stack.emplace_back(n, glm::mat4(1.0f));
+    } else {
+      for (int n = 0; n < static_cast<int>(m.nodes.size()); ++n) stack.emplace_back(n, glm::mat4(1.0f));
+    }
+    std::size_t visits = 0;
+    while (!stack.empty()) {
+      auto [nodeIndex, parent] = stack.back();
+      stack.pop_back();
+      if (nodeIndex < 0 || nodeIndex >= static_cast<int>(m.nodes.size())) fail("node " + std::to_string(nodeIndex) + " does not exist");
+      if (++visits > 1'000'000) fail("the node hierarchy has a cycle or is implausibly large");
+      const auto& node = m.nodes[static_cast<std::size_t>(nodeIndex)];
+      const glm::mat4 world = parent * localMatrix(node);
+      for (int c : node.children) stack.emplace_back(c, world);
+      if (node.mesh < 0) continue;
+      if (node.mesh >= static_cast<int>(m.meshes.size())) fail("node " + std::to_string(nodeIndex) + " refers to missing mesh " + std::to_string(node.mesh));
+      for (const auto& prim : m.meshes[static_cast<std::size_t>(node.mesh)].primitives) {
+        if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
+          scene.warnings.push_back("skipped a primitive with mode " + std::to_string(prim.mode) + " (only triangles are drawn)");
+          continue;
+        }
+        const auto pos = prim.attributes.find("POSITION");
+        if (pos == prim.attributes.end()) fail("a primitive of mesh " + std::to_string(node.mesh) + " has no POSITION");
+        GltfPrimitive p;
+        p.positions = readFloats(m, pos->second, 3, "POSITION");
+        const std::size_t n = p.positions.size() / 3;
+        vertices += n;
+        if (vertices > limits.maxVertices) fail("the model has more than " + std::to_string(limits.maxVertices) + " vertices");
+        if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) p.normals = readFloats(m, it->second, 3, "NORMAL");
+        if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) p.texcoords = readFloats(m, it->second, 2, "TEXCOORD_0");
+        if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) p.tangents = readFloats(m, it->second, 4, "TANGENT");
+        for (const auto* attr : {&p.normals, &p.texcoords, &p.tangents}) {
+          const std::size_t per = attr == &p.texcoords ? 2 : attr == &p.tangents ? 4 : 3;
+          if (!attr->empty() && attr->size() != n * per) fail("an attribute's count differs from POSITION's " + std::to_string(n));
+        }
+        if (prim.indices >= 0) {
+          p.indices = readIndices(m, prim.indices, n);
+        } else {
+          p.indices.resize(n);
+          for (std::size_t i = 0; i < n; ++i) p.indices[i] = static_cast<std::uint32_t>(i);
+        }
+        if (p.indices.size() % 3 != 0) fail("a triangle primitive has " + std::to_string(p.indices.size()) + " indices, not a multiple of 3");
+        indexTotal += p.indices.size();
+        if (indexTotal > limits.maxIndices) fail("the model has more than " + std::to_string(limits.maxIndices) + " indices");
+        if (prim.material >= static_cast<int>(m.materials.size())) fail("a primitive refers to missing material " + std::to_string(prim.material));
+        p.material = prim.material;
+        if (p.texcoords.empty()) p.texcoords.assign(2 * n, 0.0f);
+        if (p.normals.empty()) deriveNormals(p);
+        if (p.tangents.empty()) deriveTangents(p);
+        std::memcpy(p.worldFromModel.data(), glm::value_ptr(world), sizeof(float) * 16);
+        for (std::size_t i = 0; i < n; ++i) {
+          const glm::vec3 w = glm::vec3(world * glm::vec4(glm::make_vec3(&p.positions[3 * i]), 1.0f));
+          lo = glm::min(lo, w);
+          hi = glm::max(hi, w);
+        }
+        scene.primitives.push_back(std::move(p));
+      }
+    }
+    if (scene.primitives.empty()) fail("the model has no triangle primitives to draw");
+    scene.boundsMin = {lo.x, lo.y, lo.z};
+    scene.boundsMax = {hi.x, hi.y, hi.z};
+  } catch (const LoadError& e) {
+    scene = GltfScene{};
+    scene.error = e.message;
+  } catch (const std::exception& e) {
+    scene = GltfScene{};
+    scene.error = std::string("glTF loading failed: ") + e.what();
+  }
+  return scene;
+}
+
+}  // namespace lumicap
