@@ -15,6 +15,7 @@
 #include "lumicap/alignment.h"
 #include "lumicap/build_info.h"
 #include "lumicap/capture_scheduler.h"
+#include "lumicap/gltf_model.h"
 
 using emscripten::val;
 
@@ -231,9 +232,85 @@ class SchedulerBinding {
   std::array<double, kOutputSize> mOut{};
 };
 
+// ---- glTF ----
+template <typename T>
+val typedCopy(const char* type, const std::vector<T>& v) {
+  // A copy: views into wasm memory would not outlive the call.
+  return val::global(type).new_(val(emscripten::typed_memory_view(v.size(), v.data())));
+}
+
+val textureRefJs(const lumicap::GltfTextureRef& t) {
+  val o = val::object();
+  o.set("image", t.image);
+  o.set("texCoord", t.texCoord);
+  return o;
+}
+
+val loadGltfJs(const val& mainBytes, bool binary, const val& names, const val& files) {
+  const auto bytes = emscripten::convertJSArrayToNumberVector<std::uint8_t>(mainBytes);
+  lumicap::GltfExternalFiles external;
+  const auto count = names["length"].as<unsigned>();
+  for (unsigned i = 0; i < count; ++i)
+    external[names[i].as<std::string>()] = emscripten::convertJSArrayToNumberVector<std::uint8_t>(files[i]);
+  const lumicap::GltfScene scene = lumicap::loadGltf(bytes.data(), bytes.size(), binary, external);
+  val out = val::object();
+  out.set("error", scene.error);
+  val warnings = val::array();
+  for (const auto& w : scene.warnings) warnings.call<void>("push", w);
+  out.set("warnings", warnings);
+  val prims = val::array();
+  for (const auto& p : scene.primitives) {
+    val o = val::object();
+    o.set("positions", typedCopy("Float32Array", p.positions));
+    o.set("normals", typedCopy("Float32Array", p.normals));
+    o.set("tangents", typedCopy("Float32Array", p.tangents));
+    o.set("texcoords", typedCopy("Float32Array", p.texcoords));
+    o.set("indices", typedCopy("Uint32Array", p.indices));
+    o.set("material", p.material);
+    o.set("worldFromModel", val::array(std::vector<float>(p.worldFromModel.begin(), p.worldFromModel.end())));
+    o.set("tangentsDerived", p.tangentsDerived);
+    prims.call<void>("push", o);
+  }
+  out.set("primitives", prims);
+  val mats = val::array();
+  for (const auto& m : scene.materials) {
+    val o = val::object();
+    o.set("name", m.name);
+    o.set("baseColorFactor", val::array(std::vector<float>(m.baseColorFactor.begin(), m.baseColorFactor.end())));
+    o.set("baseColorTexture", textureRefJs(m.baseColorTexture));
+    o.set("metallicFactor", m.metallicFactor);
+    o.set("roughnessFactor", m.roughnessFactor);
+    o.set("metallicRoughnessTexture", textureRefJs(m.metallicRoughnessTexture));
+    o.set("normalTexture", textureRefJs(m.normalTexture));
+    o.set("normalScale", m.normalScale);
+    o.set("occlusionTexture", textureRefJs(m.occlusionTexture));
+    o.set("occlusionStrength", m.occlusionStrength);
+    o.set("emissiveTexture", textureRefJs(m.emissiveTexture));
+    o.set("emissiveFactor", val::array(std::vector<float>(m.emissiveFactor.begin(), m.emissiveFactor.end())));
+    o.set("alphaMode", static_cast<int>(m.alphaMode));
+    o.set("alphaCutoff", m.alphaCutoff);
+    o.set("doubleSided", m.doubleSided);
+    mats.call<void>("push", o);
+  }
+  out.set("materials", mats);
+  val images = val::array();
+  for (const auto& img : scene.images) {
+    val o = val::object();
+    o.set("name", img.name);
+    o.set("mimeType", img.mimeType);
+    o.set("bytes", typedCopy("Uint8Array", img.bytes));
+    images.call<void>("push", o);
+  }
+  out.set("images", images);
+  out.set("boundsMin", val::array(std::vector<float>(scene.boundsMin.begin(), scene.boundsMin.end())));
+  out.set("boundsMax", val::array(std::vector<float>(scene.boundsMax.begin(), scene.boundsMax.end())));
+  return out;
+}
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(lumicap_core) {
+  emscripten::function("loadGltf", &loadGltfJs);
   emscripten::value_object<SchedulerConfig>("SchedulerConfig")
       .field("spacingMetres", &SchedulerConfig::spacingMetres)
       .field("captureRadiusMetres", &SchedulerConfig::captureRadiusMetres)

@@ -13,6 +13,7 @@ export const CORE_API_NAMES = [
   'coneDirections',
   'coneCoveringRadiusDegrees',
   'CaptureScheduler',
+  'loadGltf',
 ] as const;
 
 export interface LoadedCore {

@@ -122,3 +122,58 @@ export interface LumicapCoreModule {
   coneCoveringRadiusDegrees(): number;
   CaptureScheduler: new (config: SchedulerConfig) => CaptureSchedulerHandle;
 }
+
+// ---- glTF (wasm-core/include/lumicap/gltf_model.h) ----
+
+export interface GltfTextureRef {
+  /** Index into GltfSceneData.images, -1 for none. */
+  image: number;
+  texCoord: number;
+}
+
+export interface GltfMaterialData {
+  name: string;
+  baseColorFactor: [number, number, number, number];
+  baseColorTexture: GltfTextureRef;
+  metallicFactor: number;
+  roughnessFactor: number;
+  metallicRoughnessTexture: GltfTextureRef;
+  normalTexture: GltfTextureRef;
+  normalScale: number;
+  occlusionTexture: GltfTextureRef;
+  occlusionStrength: number;
+  emissiveTexture: GltfTextureRef;
+  emissiveFactor: [number, number, number];
+  /** 0 OPAQUE, 1 MASK, 2 BLEND */
+  alphaMode: 0 | 1 | 2;
+  alphaCutoff: number;
+  doubleSided: boolean;
+}
+
+export interface GltfPrimitiveData {
+  positions: Float32Array;
+  normals: Float32Array;
+  tangents: Float32Array;
+  texcoords: Float32Array;
+  indices: Uint32Array;
+  material: number;
+  /** Column-major 4x4. */
+  worldFromModel: number[];
+  tangentsDerived: boolean;
+}
+
+export interface GltfSceneData {
+  /** Empty on success. */
+  error: string;
+  warnings: string[];
+  primitives: GltfPrimitiveData[];
+  materials: GltfMaterialData[];
+  images: Array<{ name: string; mimeType: string; bytes: Uint8Array }>;
+  boundsMin: [number, number, number];
+  boundsMax: [number, number, number];
+}
+
+export interface LumicapCoreModule {
+  /** names[i] is the URI (as written in the .gltf) of files[i]. */
+  loadGltf(main: Uint8Array, binary: boolean, names: string[], files: Uint8Array[]): GltfSceneData;
+}
