@@ -93,9 +93,14 @@ test('accumulation maths: constant frames at known exposures give the exact radi
         if (!d.keep) throw new Error(`frame ${i} was not kept`);
       });
       engine.buildNow(0);
-      const faces = [0, 1, 2, 3, 4, 5].map((f) => Array.from(lab.readFace(gl, engine.probeMaps(0)!.radiance!, f)));
+      const maps = engine.probeMaps(0)!;
+      const faces = [0, 1, 2, 3, 4, 5].map((f) => Array.from(lab.readFace(gl, maps.radiance!, f)));
+      // IBL after the build: the map is uniform (covered texels and ambient alike), so its
+      // SH9 irradiance is pi L and every prefiltered level is L.
+      const sh9 = engine.ibl.readSh9(maps.lighting!);
+      const rough = Array.from(lab.readCubeLevel(gl, maps.lighting!.specular, 0, 3, 4));
       engine.dispose();
-      return faces;
+      return { faces, sh9, rough };
     };
     return { ours: run({}), thesis: run({ falloffInWeights: false, perChannelWeights: false, distrustClipped: false, coverageGain: 1 }), inverse: code.map((c) => lab.inverseResponseTable('srgb')[c]!) };
   });
@@ -107,8 +112,8 @@ test('accumulation maths: constant frames at known exposures give the exact radi
   const w = [100, 150, 200].map((c) => Math.exp((-4 * (c / 255 - 0.5) ** 2) / 0.25));
   const meanW = (w[0]! + w[1]! + w[2]!) / 3;
   for (const [name, faces, expected] of [
-    ['ours', result.ours, result.inverse.map((x) => x * ratio)],
-    ['thesis', result.thesis, result.inverse.map((x, c) => ((x * w[c]!) / meanW) * ratio)],
+    ['ours', result.ours.faces, result.inverse.map((x) => x * ratio)],
+    ['thesis', result.thesis.faces, result.inverse.map((x, c) => ((x * w[c]!) / meanW) * ratio)],
   ] as const) {
     let covered = 0;
     for (const face of faces) {
@@ -123,6 +128,12 @@ test('accumulation maths: constant frames at known exposures give the exact radi
     }
     expect(covered, `${name}: texels covered`).toBeGreaterThan(200);
   }
+  // The IBL processing that follows every build, on this uniform map (half-float input:
+  // 1e-3 relative).
+  const L = result.inverse.map((x) => x * ratio);
+  const { sh9Irradiance } = await import('../web/src/ibl/sh9');
+  for (const n of [[0, 1, 0], [1, 0, 0], [0, 0, -1]]) sh9Irradiance(result.ours.sh9, n).forEach((e, c) => expect(Math.abs(e / (Math.PI * L[c]!) - 1)).toBeLessThan(1e-3));
+  for (let k = 0; k < result.ours.rough.length; k += 4) for (let c = 0; c < 3; c++) expect(Math.abs(result.ours.rough[k + c]! / L[c]! - 1)).toBeLessThan(1e-3);
 });
 
 test('an image spanning a cube corner lands without seams across face borders', async ({ page }) => {
@@ -260,9 +271,8 @@ test('over the memory budget, the least recently used probe drops its images but
     const w = 64;
     const h = 48;
     const imageBytes = w * h * 4;
-    const mapBytes = 32 * 32 * 6 * 8;
-    // Room for the maps of three probes and the images of two.
-    const engine = new lab.CaptureEngine(gl, l.core.module, null, { faceSize: 32, memoryBudgetBytes: 3 * mapBytes + 6 * imageBytes, scheduler: { minIntervalSeconds: 0 } });
+    const engine = new lab.CaptureEngine(gl, l.core.module, null, { faceSize: 32, memoryBudgetBytes: Number.MAX_SAFE_INTEGER, scheduler: { minIntervalSeconds: 0 } });
+    let mapBytes = 0;
     const pixels = new Uint8Array(w * h * 4).fill(128);
     let index = 0;
     const visit = (x: number) => {
@@ -278,11 +288,17 @@ test('over the memory budget, the least recently used probe drops its images but
     for (const [probe, x] of [[0, 0], [1, 2], [2, 4]] as const) {
       visit(x);
       engine.buildNow(probe);
+      if (probe === 0) {
+        // One probe's maps (radiance with mips, specular cube, SH9): room for three, and the images of two.
+        mapBytes = engine.memoryBytes().maps;
+        engine.options.memoryBudgetBytes = 3 * mapBytes + 6 * imageBytes;
+      }
       snapshots.push([0, 1, 2].map((p) => ({ images: engine.images.probeBytes(p), map: engine.probeMaps(p)?.radiance ? 1 : 0 })));
     }
     const total = engine.images.bytes + engine.memoryBytes().maps;
+    const budget = engine.options.memoryBudgetBytes;
     engine.dispose();
-    return { snapshots, total, budget: 3 * mapBytes + 6 * imageBytes, imageBytes };
+    return { snapshots, total, budget, imageBytes };
   });
   const last = r.snapshots[2]!;
   expect(last[0]).toEqual({ images: 0, map: 1 }); // least recently used: images dropped, map kept

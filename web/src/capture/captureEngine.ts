@@ -7,8 +7,9 @@
 //        projected into its SDR target as it comes, first value wins; builds extract it.
 // Builds run a few images per frame (buildImagesPerFrame) so rendering never stalls.
 //
-// Memory per probe at face size 128: radiance cube RGBA16F 0.79 MB (+ its SDR target
-// 0.79 MB in sdr mode); up to 162 kept images of 320x240 RGBA8, 49.8 MB. Shared
+// Memory per probe at face size 128: radiance cube RGBA16F with mips 1.05 MB, its
+// prefiltered specular cube (6 levels) 1.05 MB and SH9 (+ its SDR target 0.79 MB in
+// sdr mode); up to 162 kept images of 320x240 RGBA8, 49.8 MB. Shared
 // scratch for the build in progress: RGBA32F accumulation 1.57 MB + RGBA32F falloff and
 // per-channel weights 1.57 MB. Over the budget, the least recently used probe loses its kept images first
 // (its built map stays); radiance maps go only when no images are left to drop.
@@ -20,6 +21,7 @@ import { ProjectSdrPass } from '../gpu/passes/projectSdr';
 import { type LayeredTarget, createCubeTarget, createFaceArray, disposeTarget } from '../gpu/targets';
 import type { Frame, SourceCapabilities } from '../sources/frame';
 import type { CameraResponse } from '../sources/sessionSchema';
+import { IblProcessor, type ProbeLighting } from '../ibl/iblProcessor';
 import { ImageStore, type StoredImage } from './imageStore';
 import { createInverseResponseTexture } from './inverseResponseTexture';
 
@@ -70,6 +72,8 @@ export interface ProbeMaps {
   lastUsed: number;
   /** Ambient colour of the last build. */
   ambient: [number, number, number] | null;
+  /** Split-sum lighting (specular cube, SH9) from the latest build. */
+  lighting: ProbeLighting | null;
 }
 
 interface BuildJob {
@@ -87,6 +91,7 @@ export class CaptureEngine {
   private readonly sdrPass: ProjectSdrPass;
   private readonly extract: ExtractRadiancePass;
   private readonly inverseResponse: WebGLTexture;
+  readonly ibl: IblProcessor;
   private readonly schedulerFrame: SchedulerFrame = {
     timestampSeconds: 0, imageId: 0, position: [0, 0, 0], orientation: [0, 0, 0, 1],
     intrinsics: { fx: 1, fy: 1, cx: 0, cy: 0, width: 1, height: 1 }, exposure: { seconds: 0, iso: 0, source: 'unknown' }, canSetExposure: false,
@@ -113,6 +118,7 @@ export class CaptureEngine {
     this.sdrPass = new ProjectSdrPass(gl);
     this.extract = new ExtractRadiancePass(gl);
     this.inverseResponse = createInverseResponseTexture(gl, response);
+    this.ibl = new IblProcessor(gl);
   }
 
   get buildInProgress(): number | null {
@@ -130,7 +136,7 @@ export class CaptureEngine {
   private mapsOf(probe: number): ProbeMaps {
     let m = this.maps.get(probe);
     if (!m) {
-      m = { probe, radiance: null, sdr: null, builds: 0, lastUsed: this.clock, ambient: null };
+      m = { probe, radiance: null, sdr: null, builds: 0, lastUsed: this.clock, ambient: null, lighting: null };
       this.maps.set(probe, m);
     }
     return m;
@@ -205,9 +211,11 @@ export class CaptureEngine {
 
   private finishBuild(job: BuildJob): void {
     const m = this.mapsOf(job.probe);
-    m.radiance ??= createCubeTarget(this.gl, this.options.faceSize, this.gl.RGBA16F, `radiance ${job.probe}`);
+    // Full mip chain: the GGX prefilter reads it (filtered importance sampling).
+    m.radiance ??= createCubeTarget(this.gl, this.options.faceSize, this.gl.RGBA16F, `radiance ${job.probe}`, Math.log2(this.options.faceSize) + 1);
     if (this.options.mode === 'hdr') this.extract.run('hdr', this.accumulate.accumulation, this.accumulate.falloff, m.radiance, { perChannel: this.options.perChannelWeights, coverageGain: this.options.coverageGain });
     else if (m.sdr) this.extract.run('sdr', m.sdr, null, m.radiance, { coverageGain: this.options.coverageGain });
+    m.lighting = this.ibl.process(m.radiance, m.lighting);
     m.builds++;
     this.scheduler.markBuilt(job.probe);
     this.completedBuilds.push({ probe: job.probe, images: job.images.length, milliseconds: performance.now() - this.jobStarted });
@@ -222,7 +230,7 @@ export class CaptureEngine {
 
   memoryBytes(): { images: number; maps: number } {
     let maps = 0;
-    for (const m of this.maps.values()) maps += (m.radiance?.bytes ?? 0) + (m.sdr?.bytes ?? 0);
+    for (const m of this.maps.values()) maps += (m.radiance?.bytes ?? 0) + (m.sdr?.bytes ?? 0) + (m.lighting?.bytes ?? 0);
     return { images: this.images.bytes, maps };
   }
 
@@ -242,6 +250,7 @@ export class CaptureEngine {
       if (m.probe === current || m.probe === this.job?.probe) continue;
       if (m.sdr) disposeTarget(this.gl, m.sdr), (m.sdr = null);
       if (m.radiance) disposeTarget(this.gl, m.radiance), (m.radiance = null);
+      if (m.lighting) this.ibl.release(m.lighting), (m.lighting = null);
     }
   }
 
@@ -251,7 +260,9 @@ export class CaptureEngine {
     for (const m of this.maps.values()) {
       if (m.radiance) disposeTarget(this.gl, m.radiance);
       if (m.sdr) disposeTarget(this.gl, m.sdr);
+      if (m.lighting) this.ibl.release(m.lighting);
     }
+    this.ibl.dispose();
     disposeTarget(this.gl, this.accumulate.accumulation);
     disposeTarget(this.gl, this.accumulate.falloff);
     this.accumulate.dispose();
