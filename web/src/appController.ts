@@ -3,8 +3,15 @@
 import type { FrameDecision } from './core/captureScheduler';
 import type { LumicapCoreModule } from './core/lumicap_core';
 import { CaptureEngine, type CaptureOptions } from './capture/captureEngine';
+import { createForwardResponseTexture } from './capture/inverseResponseTexture';
+import { quatRotate } from './common/quat';
+import { IblProcessor } from './ibl/iblProcessor';
 import { CameraBackdropPass } from './render/cameraBackdrop';
+import { cameraFromWorld, clipFromCamera, multiply, scaleTranslate } from './render/cameraMatrices';
 import { CubePreviewPass } from './render/cubePreview';
+import { loadGltfAsset } from './render/gltfAsset';
+import { ObjectRenderer } from './render/objectRenderer';
+import { SceneLighting } from './render/sceneLighting';
 import type { Frame } from './sources/frame';
 import type { FrameSource } from './sources/frameSource';
 import { type PlaybackSpeed, SessionPlayer } from './sources/sessionPlayer';
@@ -15,7 +22,11 @@ export interface AppView {
   source(source: FrameSource, player: SessionPlayer): void;
   playing(isPlaying: boolean, ended: boolean): void;
   error(message: string): void;
+  lighting?(description: string): void;
 }
+
+/** Height of the placed object, metres. */
+export const OBJECT_HEIGHT_METRES = 0.35;
 
 export class AppController {
   private readonly backdrop: CameraBackdropPass;
@@ -23,6 +34,13 @@ export class AppController {
   private player: SessionPlayer | null = null;
   private engine: CaptureEngine | null = null;
   private previewExposure = new Map<number, number>();
+  private readonly ibl: IblProcessor;
+  readonly sceneLighting: SceneLighting;
+  readonly objects: ObjectRenderer;
+  private forwardResponse: WebGLTexture | null = null;
+  /** Where the object stands (world, metres): set from the first frame unless given. */
+  anchor: [number, number, number] | null = null;
+  private anchorFromUrl = false;
   framesShown = 0;
   showPreview = true;
 
@@ -34,6 +52,19 @@ export class AppController {
   ) {
     this.backdrop = new CameraBackdropPass(gl);
     this.preview = new CubePreviewPass(gl);
+    this.ibl = new IblProcessor(gl);
+    this.sceneLighting = new SceneLighting(gl, this.ibl);
+    this.objects = new ObjectRenderer(gl);
+  }
+
+  /** Loads the glTF object to place (errors are the caller's to show). */
+  async loadModel(url: string): Promise<void> {
+    await this.objects.setModel(await loadGltfAsset(this.core, url));
+  }
+
+  setAnchor(anchor: [number, number, number]): void {
+    this.anchor = anchor;
+    this.anchorFromUrl = true;
   }
 
   get currentPlayer(): SessionPlayer | null {
@@ -58,6 +89,11 @@ export class AppController {
     if (this.player && this.player.source !== source) this.player.source.dispose();
     this.engine?.dispose();
     this.engine = new CaptureEngine(this.gl, this.core, source.cameraResponse, this.captureOptions);
+    if (this.forwardResponse) this.gl.deleteTexture(this.forwardResponse);
+    this.forwardResponse = createForwardResponseTexture(this.gl, source.cameraResponse);
+    this.sceneLighting.reset();
+    this.lastCapturedSeconds = -Infinity;
+    if (!this.anchorFromUrl) this.anchor = null;
     this.previewExposure.clear();
     this.framesShown = 0;
     const player = new SessionPlayer(source, {
@@ -79,9 +115,22 @@ export class AppController {
     }
   }
 
+  private lastCapturedSeconds = -Infinity;
+
   private onFrame(frame: Frame, source: FrameSource): void {
     const engine = this.engine!;
     const buildsBefore = engine.completedBuilds.length;
+    // After a seek back or a loop, frames already captured are shown but not fed to the
+    // core again (it requires time order); capture resumes past the latest one.
+    if (frame.timestampSeconds < this.lastCapturedSeconds) {
+      this.backdrop.upload(frame.image);
+      this.backdrop.draw();
+      this.drawObject(frame);
+      this.framesShown++;
+      this.view.frame(frame, source.frameCount);
+      return;
+    }
+    this.lastCapturedSeconds = frame.timestampSeconds;
     const decision = engine.onFrame(frame, source.capabilities);
     if (engine.completedBuilds.length > buildsBefore) {
       // Tone-map the debug view around the new map's ambient level (18% grey).
@@ -91,10 +140,46 @@ export class AppController {
     }
     this.backdrop.upload(frame.image);
     this.backdrop.draw();
+    this.drawObject(frame);
     this.drawPreview(decision.probe);
     this.framesShown++;
     this.view.frame(frame, source.frameCount);
     this.view.capture(engine, decision);
+  }
+
+  /** The glTF object at its anchor, lit by the probe(s) there, over the camera image. */
+  private drawObject(frame: Frame): void {
+    if (!this.objects.loaded || !this.forwardResponse) return;
+    // The default anchor: on the floor (local-floor y = 0), 1 m ahead of the first pose.
+    if (!this.anchor) {
+      const f = quatRotate(frame.worldFromCamera.orientation, [0, 0, -1]);
+      const len = Math.hypot(f[0], f[2]) || 1;
+      const p = frame.worldFromCamera.position;
+      this.anchor = [p[0] + f[0] / len, 0, p[2] + f[2] / len];
+    }
+    const lo = this.objects.boundsMin;
+    const hi = this.objects.boundsMax;
+    const s = OBJECT_HEIGHT_METRES / Math.max(hi[1]! - lo[1]!, 1e-6);
+    const a = this.anchor;
+    const worldFromObject = scaleTranslate(s, [a[0] - s * (lo[0]! + hi[0]!) / 2, a[1] - s * lo[1]!, a[2] - s * (lo[2]! + hi[2]!) / 2]);
+    const exposure = frame.exposure.source === 'unknown' || !(frame.exposure.seconds > 0) ? 1 : frame.exposure.seconds;
+    const choice = this.sceneLighting.choose(this.engine, a, exposure, performance.now() / 1000);
+    const gl = this.gl;
+    const [x, y, w, h] = this.backdrop.imageRect();
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.viewport(x, y, w, h);
+    this.objects.draw({
+      clipFromWorld: multiply(clipFromCamera(frame.intrinsics), cameraFromWorld(frame.worldFromCamera)),
+      cameraPosition: frame.worldFromCamera.position,
+      worldFromObject,
+      a: choice.a,
+      b: choice.b,
+      mixB: choice.mixB,
+      brdfLut: this.ibl.brdfLut,
+      forwardResponse: this.forwardResponse,
+      exposureSeconds: exposure,
+    });
+    this.view.lighting?.(choice.description);
   }
 
   /** The debug cross of the current probe's radiance map, bottom-right of the canvas. */

@@ -111,11 +111,31 @@ async function main(): Promise<void> {
       if (ended) document.body.dataset.playback = 'ended';
     },
     error: showError,
+    lighting(description) {
+      byId('lighting-info').textContent = description;
+    },
   };
   const params = new URLSearchParams(location.search);
   const mode = params.get('capture') === 'sdr' ? 'sdr' : 'hdr';
   const faceSize = Number(params.get('face') ?? 128);
   const app = new AppController(gl, core.module, view, { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128 });
+  const models: Record<string, string> = {
+    lantern: 'data/models/Lantern/glTF/Lantern.gltf',
+    waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',
+    duck: 'data/models/KhronosSampleModels/Duck/glTF_Binary/Duck.glb',
+  };
+  const modelName = params.get('model') ?? 'lantern';
+  if (modelName !== 'none') {
+    try {
+      await app.loadModel(models[modelName] ?? modelName);
+    } catch (e) {
+      showError(`the object could not be loaded: ${(e as Error).message}`);
+    }
+  }
+  const anchorParam = params.get('anchor')?.split(',').map(Number);
+  if (anchorParam?.length === 3 && anchorParam.every(Number.isFinite)) app.setAnchor(anchorParam as [number, number, number]);
+  const lightingSelect = byId<HTMLSelectElement>('lighting-mode');
+  lightingSelect.addEventListener('change', () => (app.sceneLighting.mode = lightingSelect.value === 'static' ? 'static' : 'captured'));
   const modeSelect = byId<HTMLSelectElement>('capture-mode');
   modeSelect.value = mode;
   modeSelect.addEventListener('change', () => {

@@ -38,20 +38,28 @@ export class CameraBackdropPass {
     this.imageHeight = image.height;
   }
 
+  /** Where the image lands on the canvas (letterboxed): x, y, width, height from the bottom-left. */
+  imageRect(): [number, number, number, number] {
+    const w = this.gl.drawingBufferWidth;
+    const h = this.gl.drawingBufferHeight;
+    const scale = this.imageWidth ? Math.min(w / this.imageWidth, h / this.imageHeight) : 1;
+    const iw = Math.round(this.imageWidth * scale);
+    const ih = Math.round(this.imageHeight * scale);
+    return [Math.round((w - iw) / 2), Math.round((h - ih) / 2), Math.max(iw, 1), Math.max(ih, 1)];
+  }
+
   draw(): void {
     const gl = this.gl;
     const w = gl.drawingBufferWidth;
     const h = gl.drawingBufferHeight;
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
     gl.viewport(0, 0, w, h);
-    const scale = this.imageWidth ? Math.min(w / this.imageWidth, h / this.imageHeight) : 1;
-    const iw = this.imageWidth * scale;
-    const ih = this.imageHeight * scale;
+    const [x0, y0, iw, ih] = this.imageRect();
     this.program.use();
     gl.activeTexture(gl.TEXTURE0);
     gl.bindTexture(gl.TEXTURE_2D, this.texture);
     gl.uniform1i(this.program.uniform('uImage'), 0);
-    gl.uniform4f(this.program.uniform('uViewportRect'), (w - iw) / 2, (h - ih) / 2, Math.max(iw, 1), Math.max(ih, 1));
+    gl.uniform4f(this.program.uniform('uViewportRect'), x0, y0, iw, ih);
     this.triangle.draw();
     gl.bindTexture(gl.TEXTURE_2D, null);
   }

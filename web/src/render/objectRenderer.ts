@@ -1,0 +1,211 @@
+// Draws a glTF object with split-sum PBR (shaders/passes/pbrObject.*) over the camera
+// image: meshes and textures uploaded once (images decoded by the browser), then per
+// frame one draw per primitive with the lighting sets chosen by the caller.
+import frag from '../../../shaders/passes/pbrObject.frag?raw';
+import vert from '../../../shaders/passes/pbrObject.vert?raw';
+import type { GltfMaterialData, GltfSceneData } from '../core/lumicap_core';
+import { Program } from '../gpu/program';
+import type { ProbeLighting } from '../ibl/iblProcessor';
+import { type Mat4, multiply, normalMatrix } from './cameraMatrices';
+
+interface GpuPrimitive {
+  vao: WebGLVertexArrayObject;
+  buffers: WebGLBuffer[];
+  count: number;
+  material: number;
+  worldFromModel: Float32Array;
+}
+
+export interface LightingInput {
+  lighting: ProbeLighting;
+  /** Multiplies this set's radiance (brings it to the capture's units). */
+  scale: number;
+}
+
+export interface DrawParams {
+  clipFromWorld: Mat4;
+  cameraPosition: readonly number[];
+  worldFromObject: Mat4;
+  a: LightingInput;
+  b: LightingInput;
+  mixB: number;
+  brdfLut: WebGLTexture;
+  forwardResponse: WebGLTexture;
+  exposureSeconds: number;
+}
+
+const DEFAULT_MATERIAL: GltfMaterialData = {
+  name: 'default', baseColorFactor: [1, 1, 1, 1], baseColorTexture: { image: -1, texCoord: 0 }, metallicFactor: 1, roughnessFactor: 1,
+  metallicRoughnessTexture: { image: -1, texCoord: 0 }, normalTexture: { image: -1, texCoord: 0 }, normalScale: 1,
+  occlusionTexture: { image: -1, texCoord: 0 }, occlusionStrength: 1, emissiveTexture: { image: -1, texCoord: 0 }, emissiveFactor: [0, 0, 0],
+  alphaMode: 0, alphaCutoff: 0.5, doubleSided: false,
+};
+
+export class ObjectRenderer {
+  private readonly program: Program;
+  private primitives: GpuPrimitive[] = [];
+  private materials: GltfMaterialData[] = [];
+  private textures = new Map<string, WebGLTexture>(); // `${image}:${srgb}`
+  private images: Array<ImageBitmap | null> = [];
+  private readonly white: WebGLTexture;
+  boundsMin: number[] = [0, 0, 0];
+  boundsMax: number[] = [0, 0, 0];
+
+  constructor(private readonly gl: WebGL2RenderingContext) {
+    this.program = new Program(gl, vert, frag, 'pbrObject');
+    this.white = gl.createTexture()!;
+    gl.bindTexture(gl.TEXTURE_2D, this.white);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, 1, 1, 0, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array([255, 255, 255, 255]));
+    gl.bindTexture(gl.TEXTURE_2D, null);
+  }
+
+  get loaded(): boolean {
+    return this.primitives.length > 0;
+  }
+
+  async setModel(scene: GltfSceneData): Promise<void> {
+    this.disposeModel();
+    const gl = this.gl;
+    this.images = await Promise.all(
+      scene.images.map(async (img) => {
+        try {
+          return await createImageBitmap(new Blob([img.bytes as BlobPart], { type: img.mimeType }), { colorSpaceConversion: 'none', premultiplyAlpha: 'none' });
+        } catch {
+          return null; // an undecodable texture falls back to white
+        }
+      }),
+    );
+    this.materials = scene.materials;
+    for (const p of scene.primitives) {
+      const vao = gl.createVertexArray()!;
+      gl.bindVertexArray(vao);
+      const buffers: WebGLBuffer[] = [];
+      const attribute = (location: number, data: Float32Array, size: number) => {
+        const b = gl.createBuffer()!;
+        gl.bindBuffer(gl.ARRAY_BUFFER, b);
+        gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW);
+        gl.enableVertexAttribArray(location);
+        gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
+        buffers.push(b);
+      };
+      attribute(0, p.positions, 3);
+      attribute(1, p.normals, 3);
+      attribute(2, p.tangents, 4);
+      attribute(3, p.texcoords, 2);
+      const ib = gl.createBuffer()!;
+      gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ib);
+      gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, p.indices, gl.STATIC_DRAW);
+      buffers.push(ib);
+      gl.bindVertexArray(null);
+      this.primitives.push({ vao, buffers, count: p.indices.length, material: p.material, worldFromModel: new Float32Array(p.worldFromModel) });
+    }
+    this.boundsMin = [...scene.boundsMin];
+    this.boundsMax = [...scene.boundsMax];
+  }
+
+  private texture(image: number, srgb: boolean): WebGLTexture {
+    const bitmap = image >= 0 ? this.images[image] : null;
+    if (!bitmap) return this.white;
+    const key = `${image}:${srgb}`;
+    let t = this.textures.get(key);
+    if (!t) {
+      const gl = this.gl;
+      t = gl.createTexture()!;
+      gl.bindTexture(gl.TEXTURE_2D, t);
+      gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+      gl.texImage2D(gl.TEXTURE_2D, 0, srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, bitmap);
+      gl.generateMipmap(gl.TEXTURE_2D);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.REPEAT);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.REPEAT);
+      this.textures.set(key, t);
+    }
+    return t;
+  }
+
+  /** Draws into the bound framebuffer's current viewport, with depth testing. */
+  draw(d: DrawParams): void {
+    const gl = this.gl;
+    const p = this.program;
+    p.use();
+    gl.enable(gl.DEPTH_TEST);
+    gl.depthFunc(gl.LEQUAL);
+    gl.clear(gl.DEPTH_BUFFER_BIT);
+    gl.uniformMatrix4fv(p.uniform('uClipFromWorld'), false, d.clipFromWorld);
+    gl.uniform3fv(p.uniform('uCameraPosition'), d.cameraPosition);
+    const bindTex = (unit: number, name: string, target: number, tex: WebGLTexture) => {
+      gl.activeTexture(gl.TEXTURE0 + unit);
+      gl.bindTexture(target, tex);
+      gl.uniform1i(p.uniform(name), unit);
+    };
+    bindTex(5, 'uSpecularA', gl.TEXTURE_CUBE_MAP, d.a.lighting.specular);
+    bindTex(6, 'uSpecularB', gl.TEXTURE_CUBE_MAP, d.b.lighting.specular);
+    bindTex(7, 'uSh9A', gl.TEXTURE_2D, d.a.lighting.sh9.texture);
+    bindTex(8, 'uSh9B', gl.TEXTURE_2D, d.b.lighting.sh9.texture);
+    bindTex(9, 'uBrdfLut', gl.TEXTURE_2D, d.brdfLut);
+    bindTex(10, 'uForwardResponse', gl.TEXTURE_2D, d.forwardResponse);
+    gl.uniform2f(p.uniform('uRadianceScale'), d.a.scale, d.b.scale);
+    gl.uniform1f(p.uniform('uSpecularLevels'), d.a.lighting.levels);
+    gl.uniform1f(p.uniform('uMixB'), d.mixB);
+    gl.uniform1f(p.uniform('uExposureSeconds'), d.exposureSeconds);
+    for (const prim of this.primitives) {
+      const m = this.materials[prim.material] ?? DEFAULT_MATERIAL;
+      const world = multiply(d.worldFromObject, prim.worldFromModel);
+      gl.uniformMatrix4fv(p.uniform('uWorldFromModel'), false, world);
+      gl.uniformMatrix3fv(p.uniform('uNormalFromModel'), false, normalMatrix(world));
+      gl.uniform4fv(p.uniform('uBaseColorFactor'), m.baseColorFactor);
+      gl.uniform1f(p.uniform('uMetallicFactor'), m.metallicFactor);
+      gl.uniform1f(p.uniform('uRoughnessFactor'), m.roughnessFactor);
+      gl.uniform3fv(p.uniform('uEmissiveFactor'), m.emissiveFactor);
+      gl.uniform1f(p.uniform('uNormalScale'), m.normalScale);
+      gl.uniform1f(p.uniform('uOcclusionStrength'), m.occlusionStrength);
+      gl.uniform1i(p.uniform('uAlphaMode'), m.alphaMode);
+      gl.uniform1f(p.uniform('uAlphaCutoff'), m.alphaCutoff);
+      const has = (t: { image: number }) => (t.image >= 0 && this.images[t.image] ? 1 : 0);
+      gl.uniform4i(p.uniform('uHasTexture'), has(m.baseColorTexture), has(m.metallicRoughnessTexture), has(m.normalTexture), has(m.occlusionTexture));
+      gl.uniform1i(p.uniform('uHasEmissiveTexture'), has(m.emissiveTexture));
+      bindTex(0, 'uBaseColorTexture', gl.TEXTURE_2D, this.texture(m.baseColorTexture.image, true));
+      bindTex(1, 'uMetallicRoughnessTexture', gl.TEXTURE_2D, this.texture(m.metallicRoughnessTexture.image, false));
+      bindTex(2, 'uNormalTexture', gl.TEXTURE_2D, this.texture(m.normalTexture.image, false));
+      bindTex(3, 'uOcclusionTexture', gl.TEXTURE_2D, this.texture(m.occlusionTexture.image, false));
+      bindTex(4, 'uEmissiveTexture', gl.TEXTURE_2D, this.texture(m.emissiveTexture.image, true));
+      if (m.doubleSided) gl.disable(gl.CULL_FACE);
+      else gl.enable(gl.CULL_FACE);
+      if (m.alphaMode === 2) {
+        gl.enable(gl.BLEND);
+        gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
+      } else gl.disable(gl.BLEND);
+      gl.bindVertexArray(prim.vao);
+      gl.drawElements(gl.TRIANGLES, prim.count, gl.UNSIGNED_INT, 0);
+    }
+    gl.bindVertexArray(null);
+    gl.disable(gl.DEPTH_TEST);
+    gl.disable(gl.CULL_FACE);
+    gl.disable(gl.BLEND);
+    for (let u = 0; u <= 10; u++) {
+      gl.activeTexture(gl.TEXTURE0 + u);
+      gl.bindTexture(gl.TEXTURE_2D, null);
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+    }
+    gl.activeTexture(gl.TEXTURE0);
+  }
+
+  private disposeModel(): void {
+    const gl = this.gl;
+    for (const p of this.primitives) {
+      gl.deleteVertexArray(p.vao);
+      for (const b of p.buffers) gl.deleteBuffer(b);
+    }
+    this.primitives = [];
+    for (const t of this.textures.values()) gl.deleteTexture(t);
+    this.textures.clear();
+    for (const b of this.images) b?.close();
+    this.images = [];
+  }
+
+  dispose(): void {
+    this.disposeModel();
+    this.program.dispose();
+    this.gl.deleteTexture(this.white);
+  }
+}
