@@ -43,6 +43,7 @@ uniform float uSpecularLevels;
 uniform float uMixB;
 uniform sampler2D uBrdfLut;
 
+uniform int uMultiScatter;          // 1: energy-compensated split-sum (Fdez-Aguera 2019); 0: Karis 2013
 uniform float uExposureSeconds;     // the current frame's: radiance -> sensor exposure
 uniform sampler2D uForwardResponse; // 1024 x 1: linear exposure [0,1] -> pixel value
 
@@ -97,8 +98,26 @@ void main() {
   vec3 specB = textureLod(uSpecularB, r, lod).rgb * uRadianceScale.y;
   vec3 irrA = irradiance(uSh9A, n) * uRadianceScale.x;
   vec3 irrB = irradiance(uSh9B, n) * uRadianceScale.y;
-  vec3 specular = mix(specA, specB, uMixB) * (f0 * ab.x + ab.y);
-  vec3 diffuse = diffuseColour * mix(irrA, irrB, uMixB) / PI;
+  vec3 prefiltered = mix(specA, specB, uMixB);
+  vec3 irr = mix(irrA, irrB, uMixB) / PI;
+  vec3 specular;
+  vec3 diffuse;
+  if (uMultiScatter != 0) {
+    // Fdez-Aguera 2019, "A Multiple-Scattering Microfacet Model for Real-Time Image-based
+    // Lighting": single scattering loses energy on rough surfaces (a white rough metal
+    // sphere in a uniform room darkens); add the lost part back with the average Fresnel.
+    vec3 fssEss = f0 * ab.x + ab.y;
+    float ess = ab.x + ab.y;
+    float ems = 1.0 - ess;
+    vec3 fAvg = f0 + (1.0 - f0) / 21.0;
+    vec3 fmsEms = ems * fssEss * fAvg / (1.0 - fAvg * ems);
+    vec3 kd = diffuseColour * (1.0 - fssEss - fmsEms);
+    specular = fssEss * prefiltered + fmsEms * irr;
+    diffuse = kd * irr;
+  } else {
+    specular = prefiltered * (f0 * ab.x + ab.y);
+    diffuse = diffuseColour * irr;
+  }
   vec3 emissive = uEmissiveFactor;
   if (uHasEmissiveTexture != 0) emissive *= texture(uEmissiveTexture, vTexcoord).rgb;
   // Emissive 1 shows as full scale whatever the exposure (a lamp reads as white).

@@ -12,3 +12,7 @@ export { planSession, intrinsicsOf, DEFAULT_SYNTHETIC } from './sources/syntheti
 export { BrdfLutPass, GgxPrefilterPass, ShProjectPass, levelRoughness } from './gpu/passes/iblPasses';
 export { Program } from './gpu/program';
 export { FullscreenTriangle } from './gpu/fullscreen';
+export { ObjectRenderer } from './render/objectRenderer';
+export { IblProcessor } from './ibl/iblProcessor';
+export { createForwardResponseTexture } from './capture/inverseResponseTexture';
+export { clipFromCamera, cameraFromWorld, multiply, scaleTranslate } from './render/cameraMatrices';

@@ -32,6 +32,8 @@ export interface DrawParams {
   brdfLut: WebGLTexture;
   forwardResponse: WebGLTexture;
   exposureSeconds: number;
+  /** Energy-compensated split-sum (default); false: Karis 2013 single scattering. */
+  multiScatter?: boolean;
 }
 
 const DEFAULT_MATERIAL: GltfMaterialData = {
@@ -148,6 +150,7 @@ export class ObjectRenderer {
     gl.uniform1f(p.uniform('uSpecularLevels'), d.a.lighting.levels);
     gl.uniform1f(p.uniform('uMixB'), d.mixB);
     gl.uniform1f(p.uniform('uExposureSeconds'), d.exposureSeconds);
+    gl.uniform1i(p.uniform('uMultiScatter'), d.multiScatter === false ? 0 : 1);
     for (const prim of this.primitives) {
       const m = this.materials[prim.material] ?? DEFAULT_MATERIAL;
       const world = multiply(d.worldFromObject, prim.worldFromModel);

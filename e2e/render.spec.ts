@@ -1,0 +1,104 @@
+// Rendering: the white furnace (a white rough metal sphere in a uniform environment
+// must render uniform), and the placed Lantern lit by the captured probe in the demo.
+import { expect, test } from '@playwright/test';
+import { srgbDecode } from '../web/src/sources/synthetic/cameraResponse';
+
+test('white furnace: a white metallic sphere in a uniform environment renders uniform', async ({ page }) => {
+  await page.goto('/?autoplay=0&model=none');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const result = await page.evaluate(async () => {
+    const l = window.lumicap!;
+    const lab = l.lab!;
+    const gl = l.app!.gl;
+    // A unit UV sphere as glTF-like data.
+    const rings = 48;
+    const segments = 96;
+    const pos: number[] = [];
+    const idx: number[] = [];
+    for (let r = 0; r <= rings; r++) {
+      const th = (r / rings) * Math.PI;
+      for (let s = 0; s <= segments; s++) {
+        const ph = (s / segments) * 2 * Math.PI;
+        pos.push(Math.sin(th) * Math.cos(ph), Math.cos(th), Math.sin(th) * Math.sin(ph));
+      }
+    }
+    for (let r = 0; r < rings; r++) for (let s = 0; s < segments; s++) {
+      const a = r * (segments + 1) + s;
+      const b = a + segments + 1;
+      idx.push(a, a + 1, b, b, a + 1, b + 1);
+    }
+    const n = pos.length / 3;
+    const tangents = new Float32Array(n * 4);
+    for (let i = 0; i < n; i++) tangents.set([1, 0, 0, 1], i * 4);
+    const out: Record<string, number[]> = {};
+    const pano = { width: 8, height: 4, rgba: new Float32Array(8 * 4 * 4).fill(1) };
+    const cube = lab.createCubeTarget(gl, 32, gl.RGBA16F, 'furnace', 6);
+    const toCube = new lab.EquirectToCubePass(gl, pano);
+    toCube.run(cube);
+    const ibl = new lab.IblProcessor(gl);
+    const lighting = ibl.process(cube, null);
+    const renderer = new lab.ObjectRenderer(gl);
+    const forward = lab.createForwardResponseTexture(gl, { kind: 'named', name: 'srgb' });
+    for (const [name, roughness, multi] of [['rough, energy-compensated', 1, true], ['medium, energy-compensated', 0.5, true], ['rough, single scattering', 1, false]] as const) {
+      await renderer.setModel({
+        error: '', warnings: [], images: [], boundsMin: [-1, -1, -1], boundsMax: [1, 1, 1],
+        primitives: [{ positions: new Float32Array(pos), normals: new Float32Array(pos), tangents, texcoords: new Float32Array(n * 2), indices: new Uint32Array(idx), material: 0, worldFromModel: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], tangentsDerived: true }],
+        materials: [{ name: 'white metal', baseColorFactor: [1, 1, 1, 1], baseColorTexture: { image: -1, texCoord: 0 }, metallicFactor: 1, roughnessFactor: roughness, metallicRoughnessTexture: { image: -1, texCoord: 0 }, normalTexture: { image: -1, texCoord: 0 }, normalScale: 1, occlusionTexture: { image: -1, texCoord: 0 }, occlusionStrength: 1, emissiveTexture: { image: -1, texCoord: 0 }, emissiveFactor: [0, 0, 0], alphaMode: 0, alphaCutoff: 0.5, doubleSided: false }],
+      });
+      const size = 128;
+      const k = { fx: 200, fy: 200, cx: 64, cy: 64, width: size, height: size };
+      const pose = { position: [0, 0, 3] as [number, number, number], orientation: [0, 0, 0, 1] as [number, number, number, number] };
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      gl.viewport(0, 0, size, size);
+      gl.clearColor(0, 0, 0, 1);
+      gl.clear(gl.COLOR_BUFFER_BIT);
+      renderer.draw({
+        clipFromWorld: lab.multiply(lab.clipFromCamera(k), lab.cameraFromWorld(pose)), cameraPosition: pose.position,
+        worldFromObject: lab.scaleTranslate(1, [0, 0, 0]), a: { lighting, scale: 1 }, b: { lighting, scale: 1 }, mixB: 0,
+        brdfLut: ibl.brdfLut, forwardResponse: forward, exposureSeconds: 0.5, multiScatter: multi,
+      });
+      const px = new Uint8Array(size * size * 4);
+      gl.readPixels(0, 0, size, size, gl.RGBA, gl.UNSIGNED_BYTE, px);
+      // Pixels well inside the sphere's silhouette (radius ~66 px at this distance).
+      const values: number[] = [];
+      for (let y = 0; y < size; y++) for (let x = 0; x < size; x++) if (Math.hypot(x + 0.5 - 64, y + 0.5 - 64) < 58) values.push(px[(y * size + x) * 4 + 1]!);
+      out[name] = values;
+    }
+    return out;
+  });
+  for (const [name, codes] of Object.entries(result)) {
+    const linear = codes.map((c) => srgbDecode(c / 255));
+    const mean = linear.reduce((a, b) => a + b, 0) / linear.length;
+    const spread = (Math.max(...linear) - Math.min(...linear)) / mean;
+    console.log(`furnace ${name}: mean ${(mean / 0.5).toFixed(4)} of the environment, spread ${(100 * spread).toFixed(2)}%`);
+    result[name] = [mean / 0.5, spread];
+  }
+  // Energy-compensated: the sphere is the environment's radiance everywhere. Tolerance
+  // 3%: a half-float environment, the 128^2 LUT's bilinear lookup, 8-bit output (0.4%
+  // steps at this level) and the SH9 term at grazing angles.
+  for (const name of ['rough, energy-compensated', 'medium, energy-compensated']) {
+    expect(Math.abs(result[name]![0]! - 1), name).toBeLessThan(0.03);
+    expect(result[name]![1]!, name).toBeLessThan(0.03);
+  }
+  // Single scattering (Karis 2013 as is) loses energy on a rough metal: the check can fail.
+  expect(result['rough, single scattering']![0]!).toBeLessThan(0.9);
+});
+
+test('the demo places the Lantern and lights it from the captured probe, or statically on request', async ({ page }) => {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto('/?speed=max');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await page.waitForFunction(() => document.body.dataset.playback === 'ended', null, { timeout: 120000 });
+  await expect(page.locator('#message')).toBeHidden();
+  // After the first build the object is lit by probe 0 (the cross-fade takes 1 s of wall time).
+  await page.waitForTimeout(1100);
+  await page.evaluate(() => window.lumicap!.app!.currentPlayer!.seek(110));
+  await expect(page.locator('#lighting-info')).toHaveText(/^probe 0/);
+  const anchor = await page.evaluate(() => window.lumicap!.app!.anchor);
+  expect(anchor![1]).toBe(0); // on the floor
+  await page.selectOption('#lighting-mode', 'static');
+  await page.evaluate(() => window.lumicap!.app!.currentPlayer!.seek(111));
+  await expect(page.locator('#lighting-info')).toHaveText('static (chosen)');
+  expect(errors).toEqual([]);
+});
