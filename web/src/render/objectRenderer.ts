@@ -103,8 +103,19 @@ export class ObjectRenderer {
     }
     this.boundsMin = [...scene.boundsMin];
     this.boundsMax = [...scene.boundsMax];
+    // Upload every texture now, on a scratch unit: creating one lazily inside draw()
+    // would rebind whatever unit happened to be active (we lost the response lookup so).
+    gl.activeTexture(gl.TEXTURE15);
+    for (const m of this.materials) {
+      this.texture(m.baseColorTexture.image, true);
+      this.texture(m.emissiveTexture.image, true);
+      for (const t of [m.metallicRoughnessTexture, m.normalTexture, m.occlusionTexture]) this.texture(t.image, false);
+    }
+    gl.bindTexture(gl.TEXTURE_2D, null);
+    gl.activeTexture(gl.TEXTURE0);
   }
 
+  /** The uploaded texture of an image (made by setModel; white when missing or undecodable). */
   private texture(image: number, srgb: boolean): WebGLTexture {
     const bitmap = image >= 0 ? this.images[image] : null;
     if (!bitmap) return this.white;

@@ -1,0 +1,92 @@
+// Golden images: Lantern and WaterBottle rendered under a fixed probe made from a
+// panorama (lebombo), from a fixed camera, against committed references
+// (e2e/golden/*.rgba.gz, raw RGBA). The metric ignores the background (model-viewer's
+// habit): RMS error over object pixels, in dB of full scale: 20 log10(rms / 255).
+// Regenerate the references: LUMICAP_UPDATE_GOLDEN=1 npx playwright test e2e/golden.spec.ts
+import fs from 'node:fs';
+import path from 'node:path';
+import { gunzipSync, gzipSync } from 'node:zlib';
+import { type Page, expect, test } from '@playwright/test';
+
+const SIZE = 256;
+const golden = path.resolve(import.meta.dirname, 'golden');
+
+async function render(page: Page, url: string, environment: 'lebombo' | 'warm'): Promise<Uint8Array> {
+  const b64 = await page.evaluate(
+    async ({ url, size, environment }) => {
+      const l = window.lumicap!;
+      const lab = l.lab!;
+      const app = l.app!;
+      const gl = app.gl;
+      const pano =
+        environment === 'lebombo'
+          ? lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/lebombo_1k.hdr')).arrayBuffer()))
+          : { width: 8, height: 4, rgba: new Float32Array(Array.from({ length: 32 }, () => [0.72, 0.36, 0.18, 1]).flat()) };
+      const cube = lab.createCubeTarget(gl, 64, gl.RGBA16F, 'golden probe', 7);
+      const toCube = new lab.EquirectToCubePass(gl, pano);
+      toCube.run(cube);
+      const ibl = new lab.IblProcessor(gl);
+      const lighting = ibl.process(cube, null);
+      await app.loadModel(url);
+      const r = app.objects;
+      const lo = r.boundsMin;
+      const hi = r.boundsMax;
+      const s = 0.35 / (hi[1]! - lo[1]!);
+      const worldFromObject = lab.scaleTranslate(s, [-s * (lo[0]! + hi[0]!) / 2, -s * lo[1]!, -s * (lo[2]! + hi[2]!) / 2]);
+      const pose = { position: [0, 0.175, 1] as [number, number, number], orientation: [0, 0, 0, 1] as [number, number, number, number] };
+      const k = { fx: 500, fy: 500, cx: size / 2, cy: size / 2, width: size, height: size };
+      const forward = lab.createForwardResponseTexture(gl, { kind: 'named', name: 'srgb' });
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      gl.viewport(0, 0, size, size);
+      gl.clearColor(0, 0, 0, 0);
+      gl.clear(gl.COLOR_BUFFER_BIT);
+      r.draw({
+        clipFromWorld: lab.multiply(lab.clipFromCamera(k), lab.cameraFromWorld(pose)), cameraPosition: pose.position, worldFromObject,
+        a: { lighting, scale: 1 }, b: { lighting, scale: 1 }, mixB: 0, brdfLut: ibl.brdfLut, forwardResponse: forward, exposureSeconds: 0.25,
+      });
+      const px = new Uint8Array(size * size * 4);
+      gl.readPixels(0, 0, size, size, gl.RGBA, gl.UNSIGNED_BYTE, px);
+      let str = '';
+      for (let i = 0; i < px.length; i += 0x8000) str += String.fromCharCode(...px.subarray(i, i + 0x8000));
+      return btoa(str);
+    },
+    { url, size: SIZE, environment },
+  );
+  return new Uint8Array(Buffer.from(b64, 'base64'));
+}
+
+/** RMS error over pixels where either image has the object (alpha > 0), dB of full scale. */
+function objectRmsDb(a: Uint8Array, b: Uint8Array): { db: number; pixels: number } {
+  let sq = 0;
+  let n = 0;
+  for (let i = 0; i < a.length; i += 4) {
+    if (a[i + 3] === 0 && b[i + 3] === 0) continue;
+    for (let c = 0; c < 3; c++) sq += (a[i + c]! - b[i + c]!) ** 2;
+    n += 3;
+  }
+  return { db: 20 * Math.log10(Math.max(Math.sqrt(sq / Math.max(n, 1)), 1e-3) / 255), pixels: n / 3 };
+}
+
+for (const scene of [
+  { name: 'lantern', url: 'data/models/Lantern/glTF/Lantern.gltf' },
+  { name: 'waterbottle', url: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf' },
+]) {
+  test(`golden image: ${scene.name} under a probe made from lebombo`, async ({ page }) => {
+    await page.goto('/?autoplay=0&model=none');
+    await page.waitForFunction(() => document.body.dataset.ready === 'true');
+    const got = await render(page, scene.url, 'lebombo');
+    const file = path.join(golden, `${scene.name}.rgba.gz`);
+    if (process.env['LUMICAP_UPDATE_GOLDEN'] === '1') fs.writeFileSync(file, gzipSync(got, { level: 9 }));
+    const reference = new Uint8Array(gunzipSync(fs.readFileSync(file)));
+    const same = objectRmsDb(got, reference);
+    console.log(`${scene.name}: ${same.pixels} object pixels, RMS ${same.db.toFixed(1)} dB against the reference`);
+    expect(same.pixels).toBeGreaterThan(3000);
+    // -30 dB (3% of full scale RMS): room for another GPU's filtering and rounding; a
+    // change of lighting or material moves object pixels far more (checked next).
+    expect(same.db).toBeLessThan(-30);
+    // The check can fail: the same object in a uniform warm room is far from the reference.
+    const warm = objectRmsDb(await render(page, scene.url, 'warm'), reference);
+    console.log(`${scene.name}: under a uniform warm room instead, ${warm.db.toFixed(1)} dB`);
+    expect(warm.db).toBeGreaterThan(-25);
+  });
+}
