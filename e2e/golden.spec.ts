@@ -84,9 +84,9 @@ for (const scene of [
     // -30 dB (3% of full scale RMS): room for another GPU's filtering and rounding; a
     // change of lighting or material moves object pixels far more (checked next).
     expect(same.db).toBeLessThan(-30);
-    // The check can fail: the same object in a uniform warm room is far from the reference.
+    // The check can fail: the same object in a uniform warm room fails the bound above.
     const warm = objectRmsDb(await render(page, scene.url, 'warm'), reference);
     console.log(`${scene.name}: under a uniform warm room instead, ${warm.db.toFixed(1)} dB`);
-    expect(warm.db).toBeGreaterThan(-25);
+    expect(warm.db).toBeGreaterThan(-30);
   });
 }
