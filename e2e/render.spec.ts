@@ -102,3 +102,51 @@ test('the demo places the Lantern and lights it from the captured probe, or stat
   await expect(page.locator('#lighting-info')).toHaveText('static (chosen)');
   expect(errors).toEqual([]);
 });
+
+test('split view: the object under captured light beside the same object under the ground truth', async ({ page }) => {
+  await page.goto('/?speed=max&split=1');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await page.waitForFunction(() => document.body.dataset.playback === 'ended', null, { timeout: 120000 });
+  await page.waitForTimeout(1100);
+  await page.evaluate(() => window.lumicap!.app!.currentPlayer!.seek(110));
+  await expect(page.locator('#lighting-info')).toHaveText(/^left: probe 0; right: ground truth \(st_fagans_interior_1k.hdr\)$/);
+});
+
+test('two probes in different light: the object between them blends them by inverse distance', async ({ page }) => {
+  await page.goto('/?autoplay=0&model=none');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const r = await page.evaluate(() => {
+    const l = window.lumicap!;
+    const lab = l.lab!;
+    const gl = l.app!.gl;
+    const engine = new lab.CaptureEngine(gl, l.core.module, null, { faceSize: 32, scheduler: { minIntervalSeconds: 0, firstBuildReadyCones: 1 } });
+    let index = 0;
+    const visit = (x: number, rgb: number[]) => {
+      const pixels = new Uint8Array(64 * 48 * 4);
+      for (let i = 0; i < 64 * 48; i++) pixels.set([rgb[0]!, rgb[1]!, rgb[2]!, 255], i * 4);
+      for (const t of [1 / 100, 1 / 50, 1 / 25]) {
+        engine.onFrame({ index, timestampSeconds: index * 0.1, worldFromCamera: { position: [x, 1.5, 0], orientation: [0, 0, 0, 1] }, intrinsics: { fx: 40, fy: 40, cx: 32, cy: 24, width: 64, height: 48 }, exposure: { seconds: t, iso: 100, source: 'metadata' }, image: { width: 64, height: 48, pixels } }, { canSetExposure: false, knowsResponse: false });
+        index++;
+      }
+    };
+    visit(0, [200, 60, 40]); // a warm room around probe 0
+    engine.buildNow(0);
+    visit(2, [40, 60, 200]); // a cold one around probe 1, 2 m away
+    engine.buildNow(1);
+    const lighting = new lab.SceneLighting(gl, engine.ibl);
+    const at = (x: number, t: number) => {
+      const c = lighting.choose(engine, [x, 0, 0], 0.01, t);
+      return { mixB: c.mixB, description: c.description, a: engine.builtProbes().find((m) => m.lighting === c.a.lighting)?.probe ?? -1 };
+    };
+    const out = { fading: at(0.5, 0), quarter: at(0.5, 2), middle: at(1, 3), near1: at(1.8, 4) };
+    lighting.dispose();
+    engine.dispose();
+    return out;
+  });
+  expect(r.fading.description).toBe('fading in probe 0'); // first light: static -> captured over 1 s
+  expect(r.quarter.description).toBe('probes 0 and 1 by inverse distance');
+  expect(r.quarter.mixB).toBeCloseTo(0.25, 6); // d = 0.5 and 1.5 m: weights 2 and 2/3
+  expect(r.middle.mixB).toBeCloseTo(0.5, 6);
+  expect(r.near1.a).toBe(1); // the nearer probe is set A
+  expect(r.near1.mixB).toBeCloseTo(1 / 1.8 / (1 / 0.2 + 1 / 1.8), 6); // d = 0.2 and 1.8 m: 0.1
+});

@@ -5,7 +5,10 @@ import type { LumicapCoreModule } from './core/lumicap_core';
 import { CaptureEngine, type CaptureOptions } from './capture/captureEngine';
 import { createForwardResponseTexture } from './capture/inverseResponseTexture';
 import { quatRotate } from './common/quat';
-import { IblProcessor } from './ibl/iblProcessor';
+import { EquirectToCubePass } from './gpu/passes/equirectToCube';
+import { createCubeTarget, disposeTarget } from './gpu/targets';
+import { IblProcessor, type ProbeLighting } from './ibl/iblProcessor';
+import { decodeHdr } from './sources/synthetic/panorama';
 import { CameraBackdropPass } from './render/cameraBackdrop';
 import { cameraFromWorld, clipFromCamera, multiply, scaleTranslate } from './render/cameraMatrices';
 import { CubePreviewPass } from './render/cubePreview';
@@ -43,6 +46,9 @@ export class AppController {
   private anchorFromUrl = false;
   framesShown = 0;
   showPreview = true;
+  /** Left half lit by the capture, right half by the ground-truth panorama (synthetic sessions). */
+  splitView = false;
+  private groundTruth: { lighting: ProbeLighting; scale: number; name: string } | null = null;
 
   constructor(
     readonly gl: WebGL2RenderingContext,
@@ -93,6 +99,7 @@ export class AppController {
     this.forwardResponse = createForwardResponseTexture(this.gl, source.cameraResponse);
     this.sceneLighting.reset();
     this.lastCapturedSeconds = -Infinity;
+    void this.loadGroundTruth(source);
     if (!this.anchorFromUrl) this.anchor = null;
     this.previewExposure.clear();
     this.framesShown = 0;
@@ -147,6 +154,31 @@ export class AppController {
     this.view.capture(engine, decision);
   }
 
+  /** Ground-truth lighting for the split view: the session's own panorama, prefiltered. */
+  private async loadGroundTruth(source: FrameSource): Promise<void> {
+    if (this.groundTruth) this.ibl.release(this.groundTruth.lighting), (this.groundTruth = null);
+    const gt = source.groundTruthPanorama;
+    if (!gt) return;
+    try {
+      const r = await fetch(`data/hdri/${gt.name}`);
+      if (!r.ok) return;
+      const pano = decodeHdr(new Uint8Array(await r.arrayBuffer()));
+      const cube = createCubeTarget(this.gl, 64, this.gl.RGBA16F, 'ground truth', 7);
+      const pass = new EquirectToCubePass(this.gl, pano);
+      pass.run(cube);
+      pass.dispose();
+      // Captured radiance is in units of radiance x radianceScale (x ISO/100, 1 here).
+      this.groundTruth = { lighting: this.ibl.process(cube, null), scale: gt.radianceScale, name: gt.name };
+      disposeTarget(this.gl, cube);
+    } catch {
+      this.groundTruth = null; // no split view for this session
+    }
+  }
+
+  get hasGroundTruth(): boolean {
+    return this.groundTruth !== null;
+  }
+
   /** The glTF object at its anchor, lit by the probe(s) there, over the camera image. */
   private drawObject(frame: Frame): void {
     if (!this.objects.loaded || !this.forwardResponse) return;
@@ -168,18 +200,27 @@ export class AppController {
     const [x, y, w, h] = this.backdrop.imageRect();
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
     gl.viewport(x, y, w, h);
-    this.objects.draw({
+    const common = {
       clipFromWorld: multiply(clipFromCamera(frame.intrinsics), cameraFromWorld(frame.worldFromCamera)),
       cameraPosition: frame.worldFromCamera.position,
       worldFromObject,
-      a: choice.a,
-      b: choice.b,
-      mixB: choice.mixB,
       brdfLut: this.ibl.brdfLut,
       forwardResponse: this.forwardResponse,
       exposureSeconds: exposure,
-    });
-    this.view.lighting?.(choice.description);
+    };
+    const split = this.splitView && this.groundTruth;
+    if (split) {
+      gl.enable(gl.SCISSOR_TEST);
+      gl.scissor(x, y, Math.floor(w / 2), h);
+    }
+    this.objects.draw({ ...common, a: choice.a, b: choice.b, mixB: choice.mixB });
+    if (split) {
+      const truth = { lighting: this.groundTruth!.lighting, scale: this.groundTruth!.scale };
+      gl.scissor(x + Math.floor(w / 2), y, w - Math.floor(w / 2), h);
+      this.objects.draw({ ...common, a: truth, b: truth, mixB: 0 });
+      gl.disable(gl.SCISSOR_TEST);
+    }
+    this.view.lighting?.(split ? `left: ${choice.description}; right: ground truth (${this.groundTruth!.name})` : choice.description);
   }
 
   /** The debug cross of the current probe's radiance map, bottom-right of the canvas. */

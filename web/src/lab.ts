@@ -16,3 +16,4 @@ export { ObjectRenderer } from './render/objectRenderer';
 export { IblProcessor } from './ibl/iblProcessor';
 export { createForwardResponseTexture } from './capture/inverseResponseTexture';
 export { clipFromCamera, cameraFromWorld, multiply, scaleTranslate } from './render/cameraMatrices';
+export { SceneLighting } from './render/sceneLighting';

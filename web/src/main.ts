@@ -134,6 +134,10 @@ async function main(): Promise<void> {
   }
   const anchorParam = params.get('anchor')?.split(',').map(Number);
   if (anchorParam?.length === 3 && anchorParam.every(Number.isFinite)) app.setAnchor(anchorParam as [number, number, number]);
+  const split = byId<HTMLInputElement>('split-view');
+  split.checked = params.get('split') === '1';
+  app.splitView = split.checked;
+  split.addEventListener('change', () => (app.splitView = split.checked));
   const lightingSelect = byId<HTMLSelectElement>('lighting-mode');
   lightingSelect.addEventListener('change', () => (app.sceneLighting.mode = lightingSelect.value === 'static' ? 'static' : 'captured'));
   const modeSelect = byId<HTMLSelectElement>('capture-mode');

@@ -143,7 +143,7 @@ export class ObjectRenderer {
     p.use();
     gl.enable(gl.DEPTH_TEST);
     gl.depthFunc(gl.LEQUAL);
-    gl.clear(gl.DEPTH_BUFFER_BIT);
+    gl.clear(gl.DEPTH_BUFFER_BIT); // honours the scissor: a split view clears each half
     gl.uniformMatrix4fv(p.uniform('uClipFromWorld'), false, d.clipFromWorld);
     gl.uniform3fv(p.uniform('uCameraPosition'), d.cameraPosition);
     const bindTex = (unit: number, name: string, target: number, tex: WebGLTexture) => {

@@ -11,6 +11,8 @@ export interface FrameSource {
   readonly frameCount: number;
   /** The camera's inverse response if known (else capture assumes sRGB). */
   readonly cameraResponse: CameraResponse | null;
+  /** Synthetic sessions: the panorama the frames were rendered from, and its radiance scale. */
+  readonly groundTruthPanorama: { name: string; radianceScale: number } | null;
   timestampOf(index: number): number;
   /** The frame, decoded; the caller releases it (releaseFrame) when done. */
   frame(index: number): Promise<Frame>;

@@ -44,6 +44,11 @@ export class ReplaySource implements FrameSource {
     return this.reader.manifest.cameraResponse;
   }
 
+  get groundTruthPanorama() {
+    const gt = this.reader.manifest.groundTruth;
+    return gt ? { name: gt.panorama.name, radianceScale: gt.radianceScale } : null;
+  }
+
   timestampOf(index: number): number {
     return this.reader.manifest.frames[index]!.t;
   }

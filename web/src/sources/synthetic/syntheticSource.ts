@@ -63,6 +63,9 @@ export class SyntheticSource implements FrameSource {
   get frameCount(): number {
     return this.plan.length;
   }
+  get groundTruthPanorama() {
+    return { name: this.config.panoramaName, radianceScale: this.config.radianceScale };
+  }
   get cameraResponse(): CameraResponse {
     const table = inverseResponseTable(this.config.response);
     return { kind: 'table', inverse: { r: table, g: table, b: table } };
