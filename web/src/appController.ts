@@ -46,8 +46,10 @@ export class AppController {
   private anchorFromUrl = false;
   framesShown = 0;
   showPreview = true;
-  /** Left half lit by the capture, right half by the ground-truth panorama (synthetic sessions). */
+  /** A second copy of the object, beside the first, lit by the ground-truth panorama (synthetic sessions). */
   splitView = false;
+  /** Horizontal unit vector to the right of the first view: where the ground-truth copy stands. */
+  private anchorRight: [number, number, number] = [1, 0, 0];
   private groundTruth: { lighting: ProbeLighting; scale: number; name: string } | null = null;
 
   constructor(
@@ -188,6 +190,7 @@ export class AppController {
       const len = Math.hypot(f[0], f[2]) || 1;
       const p = frame.worldFromCamera.position;
       this.anchor = [p[0] + f[0] / len, 0, p[2] + f[2] / len];
+      this.anchorRight = [-f[2] / len, 0, f[0] / len];
     }
     const lo = this.objects.boundsMin;
     const hi = this.objects.boundsMax;
@@ -209,16 +212,14 @@ export class AppController {
       exposureSeconds: exposure,
     };
     const split = this.splitView && this.groundTruth;
-    if (split) {
-      gl.enable(gl.SCISSOR_TEST);
-      gl.scissor(x, y, Math.floor(w / 2), h);
-    }
     this.objects.draw({ ...common, a: choice.a, b: choice.b, mixB: choice.mixB });
     if (split) {
+      // The same object 1.5 object-heights to the right, under the true light of the scene.
       const truth = { lighting: this.groundTruth!.lighting, scale: this.groundTruth!.scale };
-      gl.scissor(x + Math.floor(w / 2), y, w - Math.floor(w / 2), h);
-      this.objects.draw({ ...common, a: truth, b: truth, mixB: 0 });
-      gl.disable(gl.SCISSOR_TEST);
+      const o = 1.5 * OBJECT_HEIGHT_METRES;
+      const r = this.anchorRight;
+      const beside = scaleTranslate(s, [a[0] + o * r[0] - s * (lo[0]! + hi[0]!) / 2, a[1] - s * lo[1]!, a[2] + o * r[2] - s * (lo[2]! + hi[2]!) / 2]);
+      this.objects.draw({ ...common, worldFromObject: beside, a: truth, b: truth, mixB: 0, keepDepth: true });
     }
     this.view.lighting?.(split ? `left: ${choice.description}; right: ground truth (${this.groundTruth!.name})` : choice.description);
   }

@@ -34,6 +34,8 @@ export interface DrawParams {
   exposureSeconds: number;
   /** Energy-compensated split-sum (default); false: Karis 2013 single scattering. */
   multiScatter?: boolean;
+  /** Draw into the depth of a previous draw (a second object in the same frame). */
+  keepDepth?: boolean;
 }
 
 const DEFAULT_MATERIAL: GltfMaterialData = {
@@ -143,7 +145,7 @@ export class ObjectRenderer {
     p.use();
     gl.enable(gl.DEPTH_TEST);
     gl.depthFunc(gl.LEQUAL);
-    gl.clear(gl.DEPTH_BUFFER_BIT); // honours the scissor: a split view clears each half
+    if (!d.keepDepth) gl.clear(gl.DEPTH_BUFFER_BIT);
     gl.uniformMatrix4fv(p.uniform('uClipFromWorld'), false, d.clipFromWorld);
     gl.uniform3fv(p.uniform('uCameraPosition'), d.cameraPosition);
     const bindTex = (unit: number, name: string, target: number, tex: WebGLTexture) => {
