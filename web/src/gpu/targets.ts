@@ -106,3 +106,17 @@ export function readCubeLevel(gl: WebGL2RenderingContext, texture: WebGLTexture,
   gl.deleteFramebuffer(fb);
   return out;
 }
+
+/** A small RGBA32F 2D render target (coefficients, sums, lookup tables) and its framebuffer. */
+export function createFloatTarget2D(gl: WebGL2RenderingContext, width: number, height: number, filter: number = gl.NEAREST): { texture: WebGLTexture; framebuffer: WebGLFramebuffer } {
+  const texture = gl.createTexture()!;
+  gl.bindTexture(gl.TEXTURE_2D, texture);
+  gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, width, height);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+  gl.bindTexture(gl.TEXTURE_2D, null);
+  const framebuffer = framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0), `float target ${width}x${height}`);
+  return { texture, framebuffer };
+}

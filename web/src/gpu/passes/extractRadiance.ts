@@ -7,7 +7,7 @@ import extractFrag from '../../../../shaders/passes/extractRadiance.frag?raw';
 import fullscreenVert from '../../../../shaders/passes/fullscreen.vert?raw';
 import { FullscreenTriangle } from '../fullscreen';
 import { Program } from '../program';
-import { CUBE_FACES, type LayeredTarget, withPassState } from '../targets';
+import { CUBE_FACES, type LayeredTarget, createFloatTarget2D, withPassState } from '../targets';
 
 /** Accumulated weight (sum of w t^2) below which a texel counts as empty. */
 export const MIN_ACCUMULATED_WEIGHT = 1e-30;
@@ -23,16 +23,9 @@ export class ExtractRadiancePass {
     this.ambientProgram = new Program(gl, fullscreenVert, ambientFrag, 'ambientSums');
     this.extractProgram = new Program(gl, fullscreenVert, extractFrag, 'extractRadiance');
     this.triangle = new FullscreenTriangle(gl);
-    this.sums = gl.createTexture()!;
-    gl.bindTexture(gl.TEXTURE_2D, this.sums);
-    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, CUBE_FACES, 1);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
-    gl.bindTexture(gl.TEXTURE_2D, null);
-    this.sumsFramebuffer = gl.createFramebuffer()!;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, this.sumsFramebuffer);
-    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, this.sums, 0);
-    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    const target = createFloatTarget2D(gl, CUBE_FACES, 1);
+    this.sums = target.texture;
+    this.sumsFramebuffer = target.framebuffer;
   }
 
   /**

@@ -9,7 +9,7 @@ import prefilterFrag from '../../../../shaders/passes/ggxPrefilter.frag?raw';
 import shFrag from '../../../../shaders/passes/shProject.frag?raw';
 import { FullscreenTriangle } from '../fullscreen';
 import { Program } from '../program';
-import { CUBE_FACES, type LayeredTarget, withPassState } from '../targets';
+import { CUBE_FACES, type LayeredTarget, createFloatTarget2D, withPassState } from '../targets';
 
 /** Perceptual roughness of specular mip level l of `levels`: linear from 0 (mirror) to 1. */
 export function levelRoughness(level: number, levels: number): number {
@@ -80,18 +80,7 @@ export class ShProjectPass {
 
   /** The 9 x 6 RGBA32F target (coefficient k, face f at texel (k, f)) and its framebuffer. */
   createTarget(): { texture: WebGLTexture; framebuffer: WebGLFramebuffer } {
-    const gl = this.gl;
-    const texture = gl.createTexture()!;
-    gl.bindTexture(gl.TEXTURE_2D, texture);
-    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, 9, 6);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
-    gl.bindTexture(gl.TEXTURE_2D, null);
-    const framebuffer = gl.createFramebuffer()!;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
-    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0);
-    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-    return { texture, framebuffer };
+    return createFloatTarget2D(this.gl, 9, 6);
   }
 
   /** Projects mip `level` of the source (face size source.size >> level). */
@@ -151,19 +140,10 @@ export class BrdfLutPass {
   /** An RGBA32F size x size table: (scale, bias) at (NoV = x, roughness = y), texel centres. */
   create(size = 128, sampleCount = 1024): { texture: WebGLTexture; framebuffer: WebGLFramebuffer; size: number } {
     const gl = this.gl;
-    const texture = gl.createTexture()!;
-    gl.bindTexture(gl.TEXTURE_2D, texture);
-    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, size, size);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
-    gl.bindTexture(gl.TEXTURE_2D, null);
-    const framebuffer = gl.createFramebuffer()!;
+    const { texture, framebuffer } = createFloatTarget2D(gl, size, size, gl.LINEAR);
     const p = this.program;
     withPassState(gl, () => {
       gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
-      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0);
       gl.disable(gl.BLEND);
       p.use();
       gl.uniform2f(p.uniform('uSize'), size, size);

@@ -6,6 +6,7 @@ import fullscreenVert from '../../../../shaders/passes/fullscreen.vert?raw';
 import frag from '../../../../shaders/passes/projectAccumulate.frag?raw';
 import { FullscreenTriangle } from '../fullscreen';
 import { Program } from '../program';
+import { bindImageProjection, unbindImageProjection } from './imageProjection';
 import { CUBE_FACES, type LayeredTarget, withPassState } from '../targets';
 import type { StoredImage } from '../../capture/imageStore';
 
@@ -54,19 +55,7 @@ export class ProjectAccumulatePass {
       gl.blendEquation(gl.FUNC_ADD);
       gl.blendFunc(gl.ONE, gl.ONE);
       gl.viewport(0, 0, size, size);
-      gl.activeTexture(gl.TEXTURE0);
-      gl.bindTexture(gl.TEXTURE_2D, image.texture);
-      gl.uniform1i(p.uniform('uImage'), 0);
-      gl.activeTexture(gl.TEXTURE1);
-      gl.bindTexture(gl.TEXTURE_2D, inverseResponse);
-      gl.uniform1i(p.uniform('uInverseResponse'), 1);
-      gl.uniform1f(p.uniform('uFaceSize'), size);
-      const q = image.worldFromCamera.orientation;
-      gl.uniform4f(p.uniform('uCameraFromWorld'), -q[0], -q[1], -q[2], q[3]);
-      const k = image.intrinsics;
-      gl.uniform4f(p.uniform('uIntrinsics'), k.fx, k.fy, k.cx, k.cy);
-      gl.uniform2f(p.uniform('uImageSize'), k.width, k.height);
-      gl.uniform1f(p.uniform('uExposureSeconds'), image.exposureSeconds);
+      bindImageProjection(gl, p, image, inverseResponse, size);
       gl.uniform1f(p.uniform('uFalloffPixels'), options.falloffPixels);
       gl.uniform1i(p.uniform('uFalloffInWeights'), options.falloffInWeights ? 1 : 0);
       gl.uniform1i(p.uniform('uDistrustClipped'), options.distrustClipped ? 1 : 0);
@@ -75,10 +64,7 @@ export class ProjectAccumulatePass {
         gl.uniform1i(p.uniform('uFace'), face);
         this.triangle.draw();
       }
-      gl.activeTexture(gl.TEXTURE1);
-      gl.bindTexture(gl.TEXTURE_2D, null);
-      gl.activeTexture(gl.TEXTURE0);
-      gl.bindTexture(gl.TEXTURE_2D, null);
+      unbindImageProjection(gl);
     });
   }
 
