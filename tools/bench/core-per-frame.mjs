@@ -32,12 +32,12 @@ function runWasm(n) {
   let output = s.outputView();
   const fx = 320 / Math.tan((32 * Math.PI) / 180);
   let kept = 0;
-  let busy = 0;
+  // The whole loop is timed, trajectory maths included, as in the native half.
+  const t0 = performance.now();
   for (let i = 0; i < n; i++) {
     const t = i / 30;
     const q = mul(mul(axisAngle(0, 1, 0, 0.9 * t), axisAngle(1, 0, 0, 0.5 * Math.sin(0.37 * t))), axisAngle(0, 0, 1, 0.2 * Math.sin(0.9 * t)));
     const known = i % 2 === 0;
-    const t0 = performance.now();
     if (input.length === 0) input = s.inputView();
     input[at.timestampSeconds] = t;
     input[at.imageId] = i;
@@ -61,8 +61,8 @@ function runWasm(n) {
     s.onFrame();
     if (output.length === 0) output = s.outputView();
     kept += output[keepAt];
-    busy += performance.now() - t0;
   }
+  const busy = performance.now() - t0;
   const probes = s.probeCount();
   s.delete();
   return { frames: n, nsPerFrame: (busy * 1e6) / n, kept, probes };
