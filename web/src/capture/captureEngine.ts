@@ -21,7 +21,7 @@ import { ProjectSdrPass } from '../gpu/passes/projectSdr';
 import { type LayeredTarget, createCubeTarget, createFaceArray, disposeTarget } from '../gpu/targets';
 import type { Frame, SourceCapabilities } from '../sources/frame';
 import type { CameraResponse } from '../sources/sessionSchema';
-import { IblProcessor, type ProbeLighting } from '../ibl/iblProcessor';
+import { type IblJob, IblProcessor, type ProbeLighting } from '../ibl/iblProcessor';
 import { ImageStore, type StoredImage } from './imageStore';
 import { createInverseResponseTexture } from './inverseResponseTexture';
 
@@ -97,6 +97,8 @@ export class CaptureEngine {
     intrinsics: { fx: 1, fy: 1, cx: 0, cy: 0, width: 1, height: 1 }, exposure: { seconds: 0, iso: 0, source: 'unknown' }, canSetExposure: false,
   };
   private job: BuildJob | null = null;
+  /** IBL processing of the last build, run a face at a time over the next frames. */
+  private iblJob: { probe: number; job: IblJob } | null = null;
   private clock = 0;
   /** Builds finished, in order, for the UI and tests. milliseconds: CPU time from the
    * build's start to its extraction being submitted (GPU time is measured by the bench). */
@@ -174,6 +176,11 @@ export class CaptureEngine {
 
   /** Runs the next due build a few images at a time; returns true when one finished now. */
   advanceBuild(imageBudget = this.options.buildImagesPerFrame): boolean {
+    if (this.iblJob) {
+      // One prefilter face per frame until the last build's lighting is complete.
+      if (this.ibl.step(this.iblJob.job)) this.completeIbl();
+      return false;
+    }
     if (!this.job) {
       const next = this.scheduler.pendingBuilds()[0];
       if (next === undefined) return false;
@@ -192,11 +199,27 @@ export class CaptureEngine {
     return true;
   }
 
-  /** Builds a probe completely, now (tests, eval, the debug view). */
+  /** Builds a probe completely, now, IBL included (tests, eval, the debug view). */
   buildNow(probe: number): void {
+    this.finishIbl();
     if (this.job && this.job.probe !== probe) this.advanceBuild(Number.MAX_SAFE_INTEGER);
     if (!this.job) this.startBuild(probe);
     this.advanceBuild(Number.MAX_SAFE_INTEGER);
+    this.finishIbl();
+  }
+
+  private finishIbl(): void {
+    while (this.iblJob && !this.ibl.step(this.iblJob.job)) {
+      /* the rest now */
+    }
+    this.completeIbl();
+  }
+
+  private completeIbl(): void {
+    if (!this.iblJob) return;
+    this.mapsOf(this.iblJob.probe).lighting = this.iblJob.job.lighting;
+    this.iblJob = null;
+    this.enforceBudget(); // the new lighting counts now
   }
 
   private startBuild(probe: number): void {
@@ -215,7 +238,9 @@ export class CaptureEngine {
     m.radiance ??= createCubeTarget(this.gl, this.options.faceSize, this.gl.RGBA16F, `radiance ${job.probe}`, Math.log2(this.options.faceSize) + 1);
     if (this.options.mode === 'hdr') this.extract.run('hdr', this.accumulate.accumulation, this.accumulate.falloff, m.radiance, { perChannel: this.options.perChannelWeights, coverageGain: this.options.coverageGain });
     else if (m.sdr) this.extract.run('sdr', m.sdr, null, m.radiance, { coverageGain: this.options.coverageGain });
-    m.lighting = this.ibl.process(m.radiance, m.lighting);
+    // A rebuild refreshes the probe's lighting in place; a first build publishes it
+    // only when complete (completeIbl), so no one samples unfilled levels.
+    this.iblJob = { probe: m.probe, job: this.ibl.start(m.radiance, m.lighting) };
     m.builds++;
     this.scheduler.markBuilt(job.probe);
     this.completedBuilds.push({ probe: job.probe, images: job.images.length, milliseconds: performance.now() - this.jobStarted });
@@ -247,7 +272,7 @@ export class CaptureEngine {
     }
     for (const m of byAge) {
       if (total() <= budget) return;
-      if (m.probe === current || m.probe === this.job?.probe) continue;
+      if (m.probe === current || m.probe === this.job?.probe || m.probe === this.iblJob?.probe) continue;
       if (m.sdr) disposeTarget(this.gl, m.sdr), (m.sdr = null);
       if (m.radiance) disposeTarget(this.gl, m.radiance), (m.radiance = null);
       if (m.lighting) this.ibl.release(m.lighting), (m.lighting = null);

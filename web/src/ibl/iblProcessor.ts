@@ -17,6 +17,13 @@ export interface ProbeLighting {
 
 export const SPECULAR_LEVELS = 6;
 
+export interface IblJob {
+  radiance: LayeredTarget;
+  lighting: ProbeLighting;
+  /** Next unit: level * 6 + face. */
+  next: number;
+}
+
 export class IblProcessor {
   private readonly prefilter: GgxPrefilterPass;
   private readonly sh: ShProjectPass;
@@ -35,8 +42,22 @@ export class IblProcessor {
     return this.lutTexture.texture;
   }
 
-  /** (Re)computes a probe's lighting from its radiance cube (which needs a full mip chain). */
+  /** (Re)computes a probe's lighting from its radiance cube, all at once (tests, eval). */
   process(radiance: LayeredTarget, previous: ProbeLighting | null): ProbeLighting {
+    const job = this.start(radiance, previous);
+    while (!this.step(job)) {
+      /* all steps now */
+    }
+    return job.lighting;
+  }
+
+  /**
+   * Starts a (re)computation to run in steps (step() per frame), so a rebuild never
+   * stalls rendering: the mips and SH9 first, then one face of one prefilter level per
+   * step. The specular cube is updated in place, so for those few frames the object
+   * sees a mix of the old and new prefiltered levels; SH9 is new at once.
+   */
+  start(radiance: LayeredTarget, previous: ProbeLighting | null): IblJob {
     const gl = this.gl;
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, radiance.texture);
     gl.generateMipmap(gl.TEXTURE_CUBE_MAP);
@@ -56,11 +77,20 @@ export class IblProcessor {
       for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * 6 * 8;
       lighting = { specular, levels, size, sh9: this.sh.createTarget(), bytes };
     }
-    this.prefilter.run(radiance, lighting.specular, size, levels);
     // SH9 from the 16-texel (or smaller) mip: irradiance is low-frequency.
-    const shLevel = Math.max(0, Math.log2(size) - 4);
-    this.sh.run(radiance, shLevel, lighting.sh9);
-    return lighting;
+    this.sh.run(radiance, Math.max(0, Math.log2(size) - 4), lighting.sh9);
+    return { radiance, lighting, next: 0 };
+  }
+
+  /** Runs one unit of the job; true when the job is complete. */
+  step(job: IblJob): boolean {
+    const { levels, size } = job.lighting;
+    const total = levels * 6;
+    if (job.next >= total) return true;
+    const level = Math.floor(job.next / 6);
+    this.prefilter.runFace(job.radiance, job.lighting.specular, size, levels, level, job.next % 6);
+    job.next++;
+    return job.next >= total;
   }
 
   readSh9(lighting: ProbeLighting): number[][] {

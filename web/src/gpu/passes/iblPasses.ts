@@ -33,6 +33,11 @@ export class GgxPrefilterPass {
    */
   // Defaults as tested (e2e/ibl.spec.ts): 512 samples, LOD bias 0.5, 0.4-1.4% from brute force.
   run(source: LayeredTarget, output: WebGLTexture, outputSize: number, levels: number, sampleCount = 512, lodBias = 0.5): void {
+    for (let level = 0; level < levels; level++) for (let face = 0; face < CUBE_FACES; face++) this.runFace(source, output, outputSize, levels, level, face, sampleCount, lodBias);
+  }
+
+  /** One face of one level: the unit of work a rebuild spreads over frames. */
+  runFace(source: LayeredTarget, output: WebGLTexture, outputSize: number, levels: number, level: number, face: number, sampleCount = 512, lodBias = 0.5): void {
     const gl = this.gl;
     const p = this.program;
     withPassState(gl, () => {
@@ -44,20 +49,16 @@ export class GgxPrefilterPass {
       gl.uniform1f(p.uniform('uSourceSize'), source.size);
       gl.uniform1f(p.uniform('uLodBias'), lodBias);
       gl.bindFramebuffer(gl.FRAMEBUFFER, this.framebuffer);
-      for (let level = 0; level < levels; level++) {
-        const size = Math.max(1, outputSize >> level);
-        const r = levelRoughness(level, levels);
-        // Level 0 is the radiance itself: a near-zero lobe reads exactly the texel.
-        gl.uniform1f(p.uniform('uAlpha'), Math.max(r * r, 1e-4));
-        gl.uniform1i(p.uniform('uSampleCount'), level === 0 ? 1 : sampleCount);
-        gl.uniform1f(p.uniform('uFaceSize'), size);
-        gl.viewport(0, 0, size, size);
-        for (let face = 0; face < CUBE_FACES; face++) {
-          gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, output, level);
-          gl.uniform1i(p.uniform('uFace'), face);
-          this.triangle.draw();
-        }
-      }
+      const size = Math.max(1, outputSize >> level);
+      const r = levelRoughness(level, levels);
+      // Level 0 is the radiance itself: a near-zero lobe reads exactly the texel.
+      gl.uniform1f(p.uniform('uAlpha'), Math.max(r * r, 1e-4));
+      gl.uniform1i(p.uniform('uSampleCount'), level === 0 ? 1 : sampleCount);
+      gl.uniform1f(p.uniform('uFaceSize'), size);
+      gl.viewport(0, 0, size, size);
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, output, level);
+      gl.uniform1i(p.uniform('uFace'), face);
+      this.triangle.draw();
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
     });
   }
