@@ -34,7 +34,7 @@ test('embind ECC (OpenCV findTransformECC, homography) recovers a known sub-pixe
   for (const r of [result.startup, result.again]) {
     expect(r.ok, r.error).toBe(true);
     // 0.05 px is the acceptance bound; analytic images leave only the aligner's own
-    // error (about 0.006 px natively on the same kind of pair).
+    // error (0.017 px natively on the same pair).
     expect(r.cornerErrorPx).toBeLessThan(0.05);
     expect(r.correlation).toBeGreaterThan(0.999);
   }

@@ -26,6 +26,7 @@ TEST(EccAlignment, RecoversKnownSubPixelHomography) {
 
   const EccResult r = alignEcc({templ.data(), kSize, kSize}, {input.data(), kSize, kSize});
   ASSERT_TRUE(r.ok) << r.error;
+  std::printf("ECC homography: corner error %.4f px, correlation %.6f\n", maxCornerDistance(r.warp, truth, kSize, kSize), r.correlation);
   // 0.05 px at the corners is the acceptance bound; exact analytic images leave only
   // the aligner's own error (float32 warp, smoothing, border effects).
   EXPECT_LT(maxCornerDistance(r.warp, truth, kSize, kSize), 0.05);
