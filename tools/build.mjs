@@ -5,12 +5,15 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { gzipSync } from 'node:zlib';
-import { StepError, buildRoot, emEnv, repoRoot, run, step } from './lib/common.mjs';
+import { StepError, buildRoot, cacheRoot, emEnv, repoRoot, run, step } from './lib/common.mjs';
 import { opencvWasmDir } from './lib/opencv-wasm.mjs';
 
 export const generatedDir = path.join(repoRoot, 'web', 'generated');
 
-function cmakePreset(preset, env) {
+function cmakePreset(preset, baseEnv) {
+  // CMakeLists.txt finds the fetched test models through LUMICAP_CACHE: pass it
+  // explicitly, so an environment without HOME still configures the right path.
+  const env = { ...baseEnv, LUMICAP_CACHE: cacheRoot };
   const binaryDir = path.join(buildRoot, preset);
   if (!fs.existsSync(path.join(binaryDir, 'build.ninja'))) {
     run('cmake', ['--preset', preset], { cwd: repoRoot, env });
