@@ -9,7 +9,7 @@ export { decodeHdr } from './sources/synthetic/panorama';
 export { inverseResponseTable, responseEncode } from './sources/synthetic/cameraResponse';
 export { SyntheticCameraPass } from './gpu/passes/syntheticCamera';
 export { planSession, intrinsicsOf, DEFAULT_SYNTHETIC } from './sources/synthetic/plan';
-export { BrdfLutPass, GgxPrefilterPass, ShProjectPass, levelRoughness } from './gpu/passes/iblPasses';
+export { BrdfLutPass, GgxPrefilterPass, IrradianceCubePass, ShProjectPass, levelRoughness } from './gpu/passes/iblPasses';
 export { Program } from './gpu/program';
 export { FullscreenTriangle } from './gpu/fullscreen';
 export { ObjectRenderer } from './render/objectRenderer';

@@ -7,6 +7,7 @@ import brdfFrag from '../../../../shaders/passes/brdfLut.frag?raw';
 import fullscreenVert from '../../../../shaders/passes/fullscreen.vert?raw';
 import prefilterFrag from '../../../../shaders/passes/ggxPrefilter.frag?raw';
 import shFrag from '../../../../shaders/passes/shProject.frag?raw';
+import irradianceFrag from '../../../../shaders/passes/irradianceConvolve.frag?raw';
 import { FullscreenTriangle } from '../fullscreen';
 import { Program } from '../program';
 import { CUBE_FACES, type LayeredTarget, createFloatTarget2D, withPassState } from '../targets';
@@ -67,6 +68,45 @@ export class GgxPrefilterPass {
     this.program.dispose();
     this.triangle.dispose();
     this.gl.deleteFramebuffer(this.framebuffer);
+  }
+}
+
+/** Diffuse irradiance / pi as a small cube map (shaders/passes/irradianceConvolve.frag). */
+export class IrradianceCubePass {
+  private readonly program: Program;
+  private readonly triangle: FullscreenTriangle;
+
+  constructor(private readonly gl: WebGL2RenderingContext) {
+    this.program = new Program(gl, fullscreenVert, irradianceFrag, 'irradianceConvolve');
+    this.triangle = new FullscreenTriangle(gl);
+  }
+
+  /** source: radiance cube with its mip chain; output: a size x size cube target. */
+  run(source: LayeredTarget, output: LayeredTarget, sampleCount = 1024): void {
+    const gl = this.gl;
+    const p = this.program;
+    withPassState(gl, () => {
+      gl.disable(gl.BLEND);
+      p.use();
+      gl.activeTexture(gl.TEXTURE0);
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, source.texture);
+      gl.uniform1i(p.uniform('uSource'), 0);
+      gl.uniform1f(p.uniform('uSourceSize'), source.size);
+      gl.uniform1f(p.uniform('uFaceSize'), output.size);
+      gl.uniform1i(p.uniform('uSampleCount'), sampleCount);
+      gl.viewport(0, 0, output.size, output.size);
+      for (let face = 0; face < CUBE_FACES; face++) {
+        gl.bindFramebuffer(gl.FRAMEBUFFER, output.framebuffers[face]!);
+        gl.uniform1i(p.uniform('uFace'), face);
+        this.triangle.draw();
+      }
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+    });
+  }
+
+  dispose(): void {
+    this.program.dispose();
+    this.triangle.dispose();
   }
 }
 
