@@ -39,11 +39,17 @@ test('white furnace: a white metallic sphere in a uniform environment renders un
     const lighting = ibl.process(cube, null);
     const renderer = new lab.ObjectRenderer(gl);
     const forward = lab.createForwardResponseTexture(gl, { kind: 'named', name: 'srgb' });
-    for (const [name, roughness, multi] of [['rough, energy-compensated', 1, true], ['medium, energy-compensated', 0.5, true], ['rough, single scattering', 1, false]] as const) {
+    for (const [name, roughness, multi, metallic, cube] of [
+      ['rough, energy-compensated', 1, true, 1, false],
+      ['medium, energy-compensated', 0.5, true, 1, false],
+      ['rough, single scattering', 1, false, 1, false],
+      ['white dielectric, diffuse from SH9', 1, true, 0, false],
+      ['white dielectric, diffuse from the irradiance cube', 1, true, 0, true],
+    ] as const) {
       await renderer.setModel({
         error: '', warnings: [], images: [], boundsMin: [-1, -1, -1], boundsMax: [1, 1, 1],
         primitives: [{ positions: new Float32Array(pos), normals: new Float32Array(pos), tangents, texcoords: new Float32Array(n * 2), indices: new Uint32Array(idx), material: 0, worldFromModel: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], tangentsDerived: true }],
-        materials: [{ name: 'white metal', baseColorFactor: [1, 1, 1, 1], baseColorTexture: { image: -1, texCoord: 0 }, metallicFactor: 1, roughnessFactor: roughness, metallicRoughnessTexture: { image: -1, texCoord: 0 }, normalTexture: { image: -1, texCoord: 0 }, normalScale: 1, occlusionTexture: { image: -1, texCoord: 0 }, occlusionStrength: 1, emissiveTexture: { image: -1, texCoord: 0 }, emissiveFactor: [0, 0, 0], alphaMode: 0, alphaCutoff: 0.5, doubleSided: false }],
+        materials: [{ name: 'white metal', baseColorFactor: [1, 1, 1, 1], baseColorTexture: { image: -1, texCoord: 0 }, metallicFactor: metallic, roughnessFactor: roughness, metallicRoughnessTexture: { image: -1, texCoord: 0 }, normalTexture: { image: -1, texCoord: 0 }, normalScale: 1, occlusionTexture: { image: -1, texCoord: 0 }, occlusionStrength: 1, emissiveTexture: { image: -1, texCoord: 0 }, emissiveFactor: [0, 0, 0], alphaMode: 0, alphaCutoff: 0.5, doubleSided: false }],
       });
       const size = 128;
       const k = { fx: 200, fy: 200, cx: 64, cy: 64, width: size, height: size };
@@ -55,7 +61,7 @@ test('white furnace: a white metallic sphere in a uniform environment renders un
       renderer.draw({
         clipFromWorld: lab.multiply(lab.clipFromCamera(k), lab.cameraFromWorld(pose)), cameraPosition: pose.position,
         worldFromObject: lab.scaleTranslate(1, [0, 0, 0]), a: { lighting, scale: 1 }, b: { lighting, scale: 1 }, mixB: 0,
-        brdfLut: ibl.brdfLut, forwardResponse: forward, exposureSeconds: 0.5, multiScatter: multi,
+        brdfLut: ibl.brdfLut, forwardResponse: forward, exposureSeconds: 0.5, multiScatter: multi, diffuseFromCube: cube,
       });
       const px = new Uint8Array(size * size * 4);
       gl.readPixels(0, 0, size, size, gl.RGBA, gl.UNSIGNED_BYTE, px);
@@ -76,7 +82,7 @@ test('white furnace: a white metallic sphere in a uniform environment renders un
   // Energy-compensated: the sphere is the environment's radiance everywhere. Tolerance
   // 3%: a half-float environment, the 128^2 LUT's bilinear lookup, 8-bit output (0.4%
   // steps at this level) and the SH9 term at grazing angles.
-  for (const name of ['rough, energy-compensated', 'medium, energy-compensated']) {
+  for (const name of ['rough, energy-compensated', 'medium, energy-compensated', 'white dielectric, diffuse from SH9', 'white dielectric, diffuse from the irradiance cube']) {
     expect(Math.abs(result[name]![0]! - 1), name).toBeLessThan(0.03);
     expect(result[name]![1]!, name).toBeLessThan(0.03);
   }

@@ -38,6 +38,9 @@ uniform samplerCube uSpecularA;
 uniform samplerCube uSpecularB;
 uniform sampler2D uSh9A;  // 9 x 6 per-face rows, solid-angle sums in alpha
 uniform sampler2D uSh9B;
+uniform samplerCube uIrradianceA;  // irradiance / pi cubes (uDiffuseFromCube = 1)
+uniform samplerCube uIrradianceB;
+uniform int uDiffuseFromCube;      // 0: SH9 (the issue's choice), 1: the irradiance cube
 uniform vec2 uRadianceScale;  // multiplies lighting A and B (units of each set)
 uniform float uSpecularLevels;
 uniform float uMixB;
@@ -96,8 +99,8 @@ void main() {
   float lod = perceptualRoughness * (uSpecularLevels - 1.0);
   vec3 specA = textureLod(uSpecularA, r, lod).rgb * uRadianceScale.x;
   vec3 specB = textureLod(uSpecularB, r, lod).rgb * uRadianceScale.y;
-  vec3 irrA = irradiance(uSh9A, n) * uRadianceScale.x;
-  vec3 irrB = irradiance(uSh9B, n) * uRadianceScale.y;
+  vec3 irrA = (uDiffuseFromCube != 0 ? PI * texture(uIrradianceA, n).rgb : irradiance(uSh9A, n)) * uRadianceScale.x;
+  vec3 irrB = (uDiffuseFromCube != 0 ? PI * texture(uIrradianceB, n).rgb : irradiance(uSh9B, n)) * uRadianceScale.y;
   vec3 prefiltered = mix(specA, specB, uMixB);
   vec3 irr = mix(irrA, irrB, uMixB) / PI;
   vec3 specular;

@@ -48,6 +48,8 @@ export class AppController {
   showPreview = true;
   /** A second copy of the object, beside the first, lit by the ground-truth panorama (synthetic sessions). */
   splitView = false;
+  /** Diffuse from the irradiance cube instead of SH9 (?diffuse=cube). */
+  diffuseFromCube = false;
   /** Horizontal unit vector to the right of the first view: where the ground-truth copy stands. */
   private anchorRight: [number, number, number] = [1, 0, 0];
   private groundTruth: { lighting: ProbeLighting; scale: number; name: string } | null = null;
@@ -210,6 +212,7 @@ export class AppController {
       brdfLut: this.ibl.brdfLut,
       forwardResponse: this.forwardResponse,
       exposureSeconds: exposure,
+      diffuseFromCube: this.diffuseFromCube,
     };
     const split = this.splitView && this.groundTruth;
     this.objects.draw({ ...common, a: choice.a, b: choice.b, mixB: choice.mixB });

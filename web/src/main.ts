@@ -134,6 +134,7 @@ async function main(): Promise<void> {
   }
   const anchorParam = params.get('anchor')?.split(',').map(Number);
   if (anchorParam?.length === 3 && anchorParam.every(Number.isFinite)) app.setAnchor(anchorParam as [number, number, number]);
+  app.diffuseFromCube = params.get('diffuse') === 'cube';
   const split = byId<HTMLInputElement>('split-view');
   split.checked = params.get('split') === '1';
   app.splitView = split.checked;

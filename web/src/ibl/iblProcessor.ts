@@ -2,8 +2,8 @@
 // the radiance cube's mip chain, the GGX-prefiltered specular cube (one roughness per
 // mip) and the SH9 irradiance coefficients, all on the GPU (no readback, no stall);
 // the BRDF lookup once per context.
-import { BrdfLutPass, GgxPrefilterPass, ShProjectPass } from '../gpu/passes/iblPasses';
-import type { LayeredTarget } from '../gpu/targets';
+import { BrdfLutPass, GgxPrefilterPass, IrradianceCubePass, ShProjectPass } from '../gpu/passes/iblPasses';
+import { type LayeredTarget, createCubeTarget, disposeTarget } from '../gpu/targets';
 
 export interface ProbeLighting {
   /** Prefiltered specular cube: mip l at perceptual roughness l / (levels - 1). */
@@ -12,8 +12,12 @@ export interface ProbeLighting {
   size: number;
   /** SH9 radiance coefficients, 9 x 6 RGBA32F (per-face rows; see ShProjectPass). */
   sh9: { texture: WebGLTexture; framebuffer: WebGLFramebuffer };
+  /** Irradiance / pi as a 16-texel cube (not band-limited; the alternative diffuse source). */
+  irradiance: LayeredTarget;
   bytes: number;
 }
+
+export const IRRADIANCE_SIZE = 16;
 
 export const SPECULAR_LEVELS = 6;
 
@@ -28,12 +32,14 @@ export class IblProcessor {
   private readonly prefilter: GgxPrefilterPass;
   private readonly sh: ShProjectPass;
   private readonly lutPass: BrdfLutPass;
+  private readonly irradiancePass: IrradianceCubePass;
   private lutTexture: { texture: WebGLTexture; framebuffer: WebGLFramebuffer; size: number } | null = null;
 
   constructor(private readonly gl: WebGL2RenderingContext) {
     this.prefilter = new GgxPrefilterPass(gl);
     this.sh = new ShProjectPass(gl);
     this.lutPass = new BrdfLutPass(gl);
+    this.irradiancePass = new IrradianceCubePass(gl);
   }
 
   /** The split-sum BRDF lookup (128 x 128, 1024 samples), made on first use. */
@@ -73,12 +79,14 @@ export class IblProcessor {
       gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
       gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
-      let bytes = 9 * 6 * 16;
+      let bytes = 9 * 6 * 16 + IRRADIANCE_SIZE * IRRADIANCE_SIZE * 6 * 8;
       for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * 6 * 8;
-      lighting = { specular, levels, size, sh9: this.sh.createTarget(), bytes };
+      const irradiance = createCubeTarget(gl, IRRADIANCE_SIZE, gl.RGBA16F, 'irradiance');
+      lighting = { specular, levels, size, sh9: this.sh.createTarget(), irradiance, bytes };
     }
     // SH9 from the 16-texel (or smaller) mip: irradiance is low-frequency.
     this.sh.run(radiance, Math.max(0, Math.log2(size) - 4), lighting.sh9);
+    this.irradiancePass.run(radiance, lighting.irradiance);
     return { radiance, lighting, next: 0 };
   }
 
@@ -101,12 +109,14 @@ export class IblProcessor {
     this.gl.deleteTexture(lighting.specular);
     this.gl.deleteTexture(lighting.sh9.texture);
     this.gl.deleteFramebuffer(lighting.sh9.framebuffer);
+    disposeTarget(this.gl, lighting.irradiance);
   }
 
   dispose(): void {
     this.prefilter.dispose();
     this.sh.dispose();
     this.lutPass.dispose();
+    this.irradiancePass.dispose();
     if (this.lutTexture) {
       this.gl.deleteTexture(this.lutTexture.texture);
       this.gl.deleteFramebuffer(this.lutTexture.framebuffer);

@@ -36,6 +36,8 @@ export interface DrawParams {
   multiScatter?: boolean;
   /** Draw into the depth of a previous draw (a second object in the same frame). */
   keepDepth?: boolean;
+  /** Diffuse from the irradiance cube instead of SH9 (not band-limited; see iblProcessor). */
+  diffuseFromCube?: boolean;
 }
 
 const DEFAULT_MATERIAL: GltfMaterialData = {
@@ -159,6 +161,9 @@ export class ObjectRenderer {
     bindTex(8, 'uSh9B', gl.TEXTURE_2D, d.b.lighting.sh9.texture);
     bindTex(9, 'uBrdfLut', gl.TEXTURE_2D, d.brdfLut);
     bindTex(10, 'uForwardResponse', gl.TEXTURE_2D, d.forwardResponse);
+    bindTex(11, 'uIrradianceA', gl.TEXTURE_CUBE_MAP, d.a.lighting.irradiance.texture);
+    bindTex(12, 'uIrradianceB', gl.TEXTURE_CUBE_MAP, d.b.lighting.irradiance.texture);
+    gl.uniform1i(p.uniform('uDiffuseFromCube'), d.diffuseFromCube ? 1 : 0);
     gl.uniform2f(p.uniform('uRadianceScale'), d.a.scale, d.b.scale);
     gl.uniform1f(p.uniform('uSpecularLevels'), d.a.lighting.levels);
     gl.uniform1f(p.uniform('uMixB'), d.mixB);
@@ -198,7 +203,7 @@ export class ObjectRenderer {
     gl.disable(gl.DEPTH_TEST);
     gl.disable(gl.CULL_FACE);
     gl.disable(gl.BLEND);
-    for (let u = 0; u <= 10; u++) {
+    for (let u = 0; u <= 12; u++) {
       gl.activeTexture(gl.TEXTURE0 + u);
       gl.bindTexture(gl.TEXTURE_2D, null);
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
