@@ -12,6 +12,15 @@ export class FullscreenTriangle {
     this.gl.drawArrays(this.gl.TRIANGLES, 0, 3);
     this.gl.bindVertexArray(null);
   }
+  /** Draws once into each cube face's framebuffer, telling the shader which face (uFace). */
+  drawFaces(framebuffers: readonly WebGLFramebuffer[], faceUniform: WebGLUniformLocation): void {
+    framebuffers.forEach((fb, face) => {
+      this.gl.bindFramebuffer(this.gl.FRAMEBUFFER, fb);
+      this.gl.uniform1i(faceUniform, face);
+      this.draw();
+    });
+  }
+
   dispose(): void {
     this.gl.deleteVertexArray(this.vao);
   }

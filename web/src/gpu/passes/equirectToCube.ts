@@ -4,7 +4,7 @@ import fullscreenVert from '../../../../shaders/passes/fullscreen.vert?raw';
 import type { Panorama } from '../../sources/synthetic/panorama';
 import { FullscreenTriangle } from '../fullscreen';
 import { Program } from '../program';
-import { CUBE_FACES, type LayeredTarget, withPassState } from '../targets';
+import { type LayeredTarget, withPassState } from '../targets';
 
 export class EquirectToCubePass {
   private readonly program: Program;
@@ -39,11 +39,7 @@ export class EquirectToCubePass {
       gl.uniform1f(p.uniform('uFaceSize'), target.size);
       gl.uniform1f(p.uniform('uScale'), scale);
       gl.viewport(0, 0, target.size, target.size);
-      for (let face = 0; face < CUBE_FACES; face++) {
-        gl.bindFramebuffer(gl.FRAMEBUFFER, target.framebuffers[face]!);
-        gl.uniform1i(p.uniform('uFace'), face);
-        this.triangle.draw();
-      }
+      this.triangle.drawFaces(target.framebuffers, p.uniform('uFace'));
       gl.bindTexture(gl.TEXTURE_2D, null);
     });
   }

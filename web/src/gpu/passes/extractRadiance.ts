@@ -65,11 +65,7 @@ export class ExtractRadiancePass {
       gl.uniform3fv(e.uniform('uAmbientOverride'), ambient ?? [0, 0, 0]);
       gl.uniform1i(e.uniform('uUseAmbientOverride'), ambient ? 1 : 0);
       gl.viewport(0, 0, output.size, output.size);
-      for (let face = 0; face < CUBE_FACES; face++) {
-        gl.bindFramebuffer(gl.FRAMEBUFFER, output.framebuffers[face]!);
-        gl.uniform1i(e.uniform('uFace'), face);
-        this.triangle.draw();
-      }
+      this.triangle.drawFaces(output.framebuffers, e.uniform('uFace'));
       gl.bindTexture(gl.TEXTURE_2D, null);
       gl.activeTexture(gl.TEXTURE1);
       gl.bindTexture(gl.TEXTURE_2D_ARRAY, null);

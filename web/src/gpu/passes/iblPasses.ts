@@ -95,11 +95,7 @@ export class IrradianceCubePass {
       gl.uniform1f(p.uniform('uFaceSize'), output.size);
       gl.uniform1i(p.uniform('uSampleCount'), sampleCount);
       gl.viewport(0, 0, output.size, output.size);
-      for (let face = 0; face < CUBE_FACES; face++) {
-        gl.bindFramebuffer(gl.FRAMEBUFFER, output.framebuffers[face]!);
-        gl.uniform1i(p.uniform('uFace'), face);
-        this.triangle.draw();
-      }
+      this.triangle.drawFaces(output.framebuffers, p.uniform('uFace'));
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
     });
   }

@@ -59,11 +59,7 @@ export class ProjectAccumulatePass {
       gl.uniform1f(p.uniform('uFalloffPixels'), options.falloffPixels);
       gl.uniform1i(p.uniform('uFalloffInWeights'), options.falloffInWeights ? 1 : 0);
       gl.uniform1i(p.uniform('uDistrustClipped'), options.distrustClipped ? 1 : 0);
-      for (let face = 0; face < CUBE_FACES; face++) {
-        gl.bindFramebuffer(gl.FRAMEBUFFER, this.framebuffers[face]!);
-        gl.uniform1i(p.uniform('uFace'), face);
-        this.triangle.draw();
-      }
+      this.triangle.drawFaces(this.framebuffers, p.uniform('uFace'));
       unbindImageProjection(gl);
     });
   }

@@ -5,7 +5,7 @@ import frag from '../../../../shaders/passes/projectSdr.frag?raw';
 import { FullscreenTriangle } from '../fullscreen';
 import { Program } from '../program';
 import { bindImageProjection, unbindImageProjection } from './imageProjection';
-import { CUBE_FACES, type LayeredTarget, withPassState } from '../targets';
+import { type LayeredTarget, withPassState } from '../targets';
 import type { StoredImage } from '../../capture/imageStore';
 
 export class ProjectSdrPass {
@@ -28,11 +28,7 @@ export class ProjectSdrPass {
       gl.blendEquationSeparate(gl.FUNC_ADD, gl.MAX);
       gl.viewport(0, 0, target.size, target.size);
       bindImageProjection(gl, p, image, inverseResponse, target.size);
-      for (let face = 0; face < CUBE_FACES; face++) {
-        gl.bindFramebuffer(gl.FRAMEBUFFER, target.framebuffers[face]!);
-        gl.uniform1i(p.uniform('uFace'), face);
-        this.triangle.draw();
-      }
+      this.triangle.drawFaces(target.framebuffers, p.uniform('uFace'));
       unbindImageProjection(gl);
     });
   }
