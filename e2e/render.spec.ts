@@ -61,7 +61,7 @@ test('white furnace: a white metallic sphere in a uniform environment renders un
       renderer.draw({
         clipFromWorld: lab.multiply(lab.clipFromCamera(k), lab.cameraFromWorld(pose)), cameraPosition: pose.position,
         worldFromObject: lab.scaleTranslate(1, [0, 0, 0]), a: { lighting, scale: 1 }, b: { lighting, scale: 1 }, mixB: 0,
-        brdfLut: ibl.brdfLut, forwardResponse: forward, exposureSeconds: 0.5, multiScatter: multi, diffuseFromCube: cube,
+        brdfLut: ibl.brdfLut, forwardResponse: forward, exposureSeconds: 0.5, multiScatter: multi, diffuse: cube ? 'irradiance-cube' : 'sh9',
       });
       const px = new Uint8Array(size * size * 4);
       gl.readPixels(0, 0, size, size, gl.RGBA, gl.UNSIGNED_BYTE, px);

@@ -1,6 +1,6 @@
 #version 300 es
 // Cook-Torrance GGX with split-sum image-based lighting (Karis 2013), glTF metal-rough
-// materials: diffuse from SH9 irradiance, specular from the prefiltered cube at the
+// materials: diffuse from the irradiance cube (or SH9), specular from the prefiltered cube at the
 // material's roughness times (F0 A + B) from the BRDF lookup, occlusion applied.
 // Two lighting sets A and B are mixed linearly by uMixB (probe blending, or the static
 // fallback cross-fading to captured light). The result, radiance in the capture's

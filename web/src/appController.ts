@@ -13,7 +13,7 @@ import { CameraBackdropPass } from './render/cameraBackdrop';
 import { cameraFromWorld, clipFromCamera, multiply, scaleTranslate } from './render/cameraMatrices';
 import { CubePreviewPass } from './render/cubePreview';
 import { loadGltfAsset } from './render/gltfAsset';
-import { ObjectRenderer } from './render/objectRenderer';
+import { type DiffuseSource, ObjectRenderer } from './render/objectRenderer';
 import { SceneLighting } from './render/sceneLighting';
 import type { Frame } from './sources/frame';
 import type { FrameSource } from './sources/frameSource';
@@ -48,8 +48,8 @@ export class AppController {
   showPreview = true;
   /** A second copy of the object, beside the first, lit by the ground-truth panorama (synthetic sessions). */
   splitView = false;
-  /** Diffuse from the irradiance cube instead of SH9 (?diffuse=cube). */
-  diffuseFromCube = false;
+  /** Diffuse from the irradiance cube (default) or SH9 (?diffuse=sh9). */
+  diffuse: DiffuseSource = 'irradiance-cube';
   /** Horizontal unit vector to the right of the first view: where the ground-truth copy stands. */
   private anchorRight: [number, number, number] = [1, 0, 0];
   private groundTruth: { lighting: ProbeLighting; scale: number; name: string } | null = null;
@@ -212,7 +212,7 @@ export class AppController {
       brdfLut: this.ibl.brdfLut,
       forwardResponse: this.forwardResponse,
       exposureSeconds: exposure,
-      diffuseFromCube: this.diffuseFromCube,
+      diffuse: this.diffuse,
     };
     const split = this.splitView && this.groundTruth;
     this.objects.draw({ ...common, a: choice.a, b: choice.b, mixB: choice.mixB });

@@ -134,7 +134,9 @@ async function main(): Promise<void> {
   }
   const anchorParam = params.get('anchor')?.split(',').map(Number);
   if (anchorParam?.length === 3 && anchorParam.every(Number.isFinite)) app.setAnchor(anchorParam as [number, number, number]);
-  app.diffuseFromCube = params.get('diffuse') === 'cube';
+  const diffuse = params.get('diffuse');
+  if (diffuse === 'sh9' || diffuse === 'cube') app.diffuse = diffuse === 'sh9' ? 'sh9' : 'irradiance-cube';
+  else if (diffuse !== null) showError(`URL parameter diffuse=${diffuse} must be cube or sh9; using cube`);
   const split = byId<HTMLInputElement>('split-view');
   split.checked = params.get('split') === '1';
   app.splitView = split.checked;

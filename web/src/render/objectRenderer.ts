@@ -16,6 +16,8 @@ interface GpuPrimitive {
   worldFromModel: Float32Array;
 }
 
+export type DiffuseSource = 'irradiance-cube' | 'sh9';
+
 export interface LightingInput {
   lighting: ProbeLighting;
   /** Multiplies this set's radiance (brings it to the capture's units). */
@@ -36,8 +38,9 @@ export interface DrawParams {
   multiScatter?: boolean;
   /** Draw into the depth of a previous draw (a second object in the same frame). */
   keepDepth?: boolean;
-  /** Diffuse from the irradiance cube instead of SH9 (not band-limited; see iblProcessor). */
-  diffuseFromCube?: boolean;
+  /** Diffuse irradiance from the 16-texel irradiance cube (default: within 1% of brute
+   * force) or from SH9 (band-limited: 1-7.5% off on scenes with a sun or bright window). */
+  diffuse?: DiffuseSource;
 }
 
 const DEFAULT_MATERIAL: GltfMaterialData = {
@@ -163,7 +166,7 @@ export class ObjectRenderer {
     bindTex(10, 'uForwardResponse', gl.TEXTURE_2D, d.forwardResponse);
     bindTex(11, 'uIrradianceA', gl.TEXTURE_CUBE_MAP, d.a.lighting.irradiance.texture);
     bindTex(12, 'uIrradianceB', gl.TEXTURE_CUBE_MAP, d.b.lighting.irradiance.texture);
-    gl.uniform1i(p.uniform('uDiffuseFromCube'), d.diffuseFromCube ? 1 : 0);
+    gl.uniform1i(p.uniform('uDiffuseFromCube'), (d.diffuse ?? 'irradiance-cube') === 'irradiance-cube' ? 1 : 0);
     gl.uniform2f(p.uniform('uRadianceScale'), d.a.scale, d.b.scale);
     gl.uniform1f(p.uniform('uSpecularLevels'), d.a.lighting.levels);
     gl.uniform1f(p.uniform('uMixB'), d.mixB);
