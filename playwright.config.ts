@@ -1,15 +1,7 @@
 import { defineConfig } from '@playwright/test';
 
 // Headless Debian Chromium on SwiftShader (no GPU here): never a Playwright browser download.
-export const chromiumArgs = [
-  '--use-angle=swiftshader',
-  '--enable-unsafe-swiftshader',
-  '--no-sandbox',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--disable-sync',
-  '--no-first-run',
-];
+import { CHROMIUM_ARGS, CHROMIUM_EXECUTABLE } from './tools/lib/chromium.mjs';
 
 export default defineConfig({
   testDir: 'e2e',
@@ -22,7 +14,7 @@ export default defineConfig({
   use: {
     baseURL: 'http://127.0.0.1:4173',
     headless: true,
-    launchOptions: { executablePath: '/usr/bin/chromium', args: chromiumArgs },
+    launchOptions: { executablePath: CHROMIUM_EXECUTABLE, args: CHROMIUM_ARGS },
   },
   webServer: {
     // Serves the production build (npm test builds it first).

@@ -10,26 +10,6 @@ test('white furnace: a white metallic sphere in a uniform environment renders un
     const l = window.lumicap!;
     const lab = l.lab!;
     const gl = l.app!.gl;
-    // A unit UV sphere as glTF-like data.
-    const rings = 48;
-    const segments = 96;
-    const pos: number[] = [];
-    const idx: number[] = [];
-    for (let r = 0; r <= rings; r++) {
-      const th = (r / rings) * Math.PI;
-      for (let s = 0; s <= segments; s++) {
-        const ph = (s / segments) * 2 * Math.PI;
-        pos.push(Math.sin(th) * Math.cos(ph), Math.cos(th), Math.sin(th) * Math.sin(ph));
-      }
-    }
-    for (let r = 0; r < rings; r++) for (let s = 0; s < segments; s++) {
-      const a = r * (segments + 1) + s;
-      const b = a + segments + 1;
-      idx.push(a, a + 1, b, b, a + 1, b + 1);
-    }
-    const n = pos.length / 3;
-    const tangents = new Float32Array(n * 4);
-    for (let i = 0; i < n; i++) tangents.set([1, 0, 0, 1], i * 4);
     const out: Record<string, number[]> = {};
     const pano = { width: 8, height: 4, rgba: new Float32Array(8 * 4 * 4).fill(1) };
     const cube = lab.createCubeTarget(gl, 32, gl.RGBA16F, 'furnace', 6);
@@ -46,11 +26,7 @@ test('white furnace: a white metallic sphere in a uniform environment renders un
       ['white dielectric, diffuse from SH9', 1, true, 0, false],
       ['white dielectric, diffuse from the irradiance cube', 1, true, 0, true],
     ] as const) {
-      await renderer.setModel({
-        error: '', warnings: [], images: [], boundsMin: [-1, -1, -1], boundsMax: [1, 1, 1],
-        primitives: [{ positions: new Float32Array(pos), normals: new Float32Array(pos), tangents, texcoords: new Float32Array(n * 2), indices: new Uint32Array(idx), material: 0, worldFromModel: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], tangentsDerived: true }],
-        materials: [{ name: 'white metal', baseColorFactor: [1, 1, 1, 1], baseColorTexture: { image: -1, texCoord: 0 }, metallicFactor: metallic, roughnessFactor: roughness, metallicRoughnessTexture: { image: -1, texCoord: 0 }, normalTexture: { image: -1, texCoord: 0 }, normalScale: 1, occlusionTexture: { image: -1, texCoord: 0 }, occlusionStrength: 1, emissiveTexture: { image: -1, texCoord: 0 }, emissiveFactor: [0, 0, 0], alphaMode: 0, alphaCutoff: 0.5, doubleSided: false }],
-      });
+      await renderer.setModel(lab.sphereScene([{ center: [0, 0, 0], radius: 1, baseColor: [1, 1, 1], metallic, roughness }]));
       const size = 128;
       const k = { fx: 200, fy: 200, cx: 64, cy: 64, width: size, height: size };
       const pose = { position: [0, 0, 3] as [number, number, number], orientation: [0, 0, 0, 1] as [number, number, number, number] };

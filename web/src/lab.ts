@@ -17,3 +17,5 @@ export { IblProcessor } from './ibl/iblProcessor';
 export { createForwardResponseTexture } from './capture/inverseResponseTexture';
 export { clipFromCamera, cameraFromWorld, multiply, scaleTranslate } from './render/cameraMatrices';
 export { SceneLighting } from './render/sceneLighting';
+export { sphereScene } from './render/sphereScene';
+export { METHODS, objectRmsDb, runEvalScene } from './eval/evalScene';

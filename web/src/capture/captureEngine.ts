@@ -184,7 +184,7 @@ export class CaptureEngine {
     if (!this.job) {
       const next = this.scheduler.pendingBuilds()[0];
       if (next === undefined) return false;
-      this.startBuild(next);
+      if (!this.startBuild(next)) return false;
     }
     const job = this.job!;
     if (this.options.mode === 'hdr') {
@@ -203,8 +203,18 @@ export class CaptureEngine {
   buildNow(probe: number): void {
     this.finishIbl();
     if (this.job && this.job.probe !== probe) this.advanceBuild(Number.MAX_SAFE_INTEGER);
-    if (!this.job) this.startBuild(probe);
+    if (!this.job && !this.startBuild(probe)) return;
     this.advanceBuild(Number.MAX_SAFE_INTEGER);
+    this.finishIbl();
+  }
+
+  /** Runs every due build and its IBL to completion now (end of a session, eval). */
+  finishPendingWork(): void {
+    this.finishIbl();
+    for (let guard = 0; guard < 10000 && (this.job || this.scheduler.pendingBuilds().length > 0); guard++) {
+      this.advanceBuild(Number.MAX_SAFE_INTEGER); // a refused build leaves the pending list too
+      this.finishIbl();
+    }
     this.finishIbl();
   }
 
@@ -222,14 +232,19 @@ export class CaptureEngine {
     this.enforceBudget(); // the new lighting counts now
   }
 
-  private startBuild(probe: number): void {
+  /** Starts a build; false when it must not run (its images were dropped over budget). */
+  private startBuild(probe: number): boolean {
     this.jobStarted = performance.now();
-    const images = this.scheduler
-      .buildPlan(probe)
-      .map((p) => this.images.get(p.imageId))
-      .filter((img): img is StoredImage => img !== undefined);
+    const plan = this.scheduler.buildPlan(probe);
+    const images = plan.map((p) => this.images.get(p.imageId)).filter((img): img is StoredImage => img !== undefined);
+    if (this.options.mode === 'hdr' && images.length < plan.length && this.maps.get(probe)?.radiance) {
+      // Rebuilding from what is left would throw away data the built map holds: keep it.
+      this.scheduler.markBuilt(probe);
+      return false;
+    }
     this.job = { probe, images, next: 0 };
     if (this.options.mode === 'hdr') this.accumulate.clear();
+    return true;
   }
 
   private finishBuild(job: BuildJob): void {

@@ -22,7 +22,8 @@ export interface CubeQuality {
   peakTexels: number;
 }
 
-export function compareCubes(captured: CubeFaces, truth: CubeFaces, n: number, { peakFraction = 0.001, minCoverage = 0.5 } = {}): CubeQuality {
+/** scale: use this scale instead of fitting one (the same scale for another texel set). */
+export function compareCubes(captured: CubeFaces, truth: CubeFaces, n: number, { peakFraction = 0.001, minCoverage = 0.5, scale: givenScale = Number.NaN } = {}): CubeQuality {
   const omega = faceSolidAngles(n);
   let covered = 0;
   let total = 0;
@@ -45,7 +46,7 @@ export function compareCubes(captured: CubeFaces, truth: CubeFaces, n: number, {
       sumDiff += w * d;
     }
   }
-  const logScale = sumW > 0 ? sumDiff / sumW : 0;
+  const logScale = Number.isFinite(givenScale) ? Math.log(givenScale) : sumW > 0 ? sumDiff / sumW : 0;
   let sq = 0;
   for (const { w, d } of logs) sq += w * (d - logScale) ** 2;
   const scale = Math.exp(logScale);

@@ -16,7 +16,7 @@ const STATIC_MEAN = 0.6; // mean radiance of the neutral environment below
 const CROSSFADE_SECONDS = 1;
 
 /** A neutral grey room: brighter above (1.0) than below (0.3), smooth, no colour. */
-function neutralPanorama(): { width: number; height: number; rgba: Float32Array } {
+export function neutralPanorama(): { width: number; height: number; rgba: Float32Array } {
   const w = 64;
   const h = 32;
   const rgba = new Float32Array(w * h * 4);

@@ -1,0 +1,45 @@
+// Tiny runs of `npm run eval` and `npm run bench` (the same drivers the scripts use) so
+// they cannot rot. Correctness checks only: no timing is asserted.
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { expect, test } from '@playwright/test';
+import { reproducibleFigures, writeReport } from '../tools/eval/report';
+import { SMOKE_SCENES, SMOKE_SETTINGS, machineInfo, runEval } from '../tools/eval/runEval';
+
+test('eval smoke: every method and metric, the report, and the same figures on a second run', async ({ page }) => {
+  test.setTimeout(300000);
+  await page.goto('/?autoplay=0&model=none');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const first = await runEval(page, SMOKE_SCENES, SMOKE_SETTINGS, () => {});
+  const second = await runEval(page, SMOKE_SCENES, SMOKE_SETTINGS, () => {});
+  const r = first[0]!;
+  expect(r.frames).toBe(SMOKE_SETTINGS.durationSeconds * SMOKE_SETTINGS.fps);
+  expect(r.probesBuilt).toBeGreaterThan(0);
+  expect(r.methods.map((m) => m.method)).toEqual(['static', 'ambient', 'oracle-16-srgb8', 'sdr-thesis', 'hdr-thesis', 'hdr-lumicap']);
+  for (const m of r.methods) {
+    for (const v of [m.coverage, m.radianceLogRmseSphere, m.scale, m.irradianceRelRmse, m.specularRelRmse.r025, m.specularRelRmse.r050, m.renderDb.spheres, m.renderDb.lantern, m.peakRatio]) {
+      expect(Number.isFinite(v), `${m.method}: ${JSON.stringify(m)}`).toBe(true);
+    }
+    expect(m.radianceLogRmse === null).toBe(m.method === 'static' || m.method === 'ambient');
+  }
+  const by = Object.fromEntries(r.methods.map((m) => [m.method, m]));
+  // Properties the metrics must show if they measure what they say: the oracle (the
+  // truth itself, only blurred and clipped) beats the static room everywhere, and HDR
+  // capture beats the SDR baseline on covered texels (the capture test's finding).
+  expect(by['oracle-16-srgb8']!.radianceLogRmseSphere).toBeLessThan(by['static']!.radianceLogRmseSphere);
+  expect(by['oracle-16-srgb8']!.irradianceRelRmse).toBeLessThan(by['static']!.irradianceRelRmse);
+  expect(by['oracle-16-srgb8']!.renderDb.spheres).toBeLessThan(by['static']!.renderDb.spheres);
+  expect(by['hdr-lumicap']!.radianceLogRmse!).toBeLessThan(by['sdr-thesis']!.radianceLogRmse!);
+  // Reproducible: the same seed gives the same figures (wall time aside).
+  expect(JSON.stringify(reproducibleFigures(second))).toBe(JSON.stringify(reproducibleFigures(first)));
+  // The report: JSON, Markdown with every method, the plot and the images.
+  const out = fs.mkdtempSync(path.join(os.tmpdir(), 'lumicap-eval-'));
+  const { json, markdown } = writeReport(out, first, await machineInfo(page), 'npm run eval -- --smoke');
+  const md = fs.readFileSync(markdown, 'utf8');
+  for (const m of r.methods) expect(md).toContain(`| ${m.method} |`);
+  expect(JSON.parse(fs.readFileSync(json, 'utf8')).scenes).toHaveLength(1);
+  expect(fs.readFileSync(path.join(out, 'coverage.svg'), 'utf8')).toContain('<polyline');
+  expect(fs.readdirSync(path.join(out, 'images')).length).toBe(3 * (1 + r.methods.length));
+  fs.rmSync(out, { recursive: true });
+});

@@ -1,0 +1,155 @@
+// Writes `npm run eval`'s output folder: eval.json (every figure), eval.md (tables,
+// definitions, images), coverage.svg (coverage over time) and images/*.png.
+import fs from 'node:fs';
+import path from 'node:path';
+import type { MethodResult, SceneResult } from '../../web/src/eval/evalScene';
+import type { MachineInfo } from './runEval';
+
+export const METRIC_DEFINITIONS = `
+- **coverage**: solid-angle fraction of the map's texels whose value comes mostly from
+  captured images (coverage alpha >= 0.5) rather than from the ambient fill. Static and
+  ambient maps hold no data (0); the oracle is all data (1).
+- **radiance (covered)**: solid-angle-weighted RMSE of log radiance (natural log, mean
+  over R, G, B) over covered texels, after the single global scale that minimises it
+  (HDR from relative exposures is known up to scale). 0.1 is about 10% per texel.
+- **radiance (sphere)**: the same over the whole sphere at the same scale, ambient fill
+  included: comparable across all methods.
+- **scale**: that global scale (fitted over covered texels; over the whole sphere for the
+  static and ambient maps, which hold no data). All later metrics use the scaled map.
+- **irradiance**: relative RMSE (RGB, sqrt(sum of squared errors / sum of squared truth))
+  of SH9 irradiance over 1000 Fibonacci-sphere normals against the ground truth's SH9.
+- **specular r0.25 / r0.5**: relative RMSE (solid-angle weighted, RGB) of the GGX-
+  prefiltered map at roughness 0.25 / 0.5 against the prefiltered ground truth.
+- **spheres dB / lantern dB**: four spheres (smooth and rough metal, smooth and rough
+  white dielectric) and the Khronos Lantern rendered under the method's lighting vs the
+  ground truth's (same renderer, exposure putting the truth's mean at 18% grey, sRGB
+  output): RMS error over object pixels, 20 log10(rms / 255). Lower is better; -40 dB is
+  1% of full scale.
+- **peak**: recovered radiance of the brightest 0.1% (by solid angle) of ground-truth
+  texels, as a ratio to the truth (1 is exact; a clipped sun is far below 1).
+- **first build / 80%**: session seconds until the first probe build finished, and until
+  the core's coverage estimate of the probe nearest the object reached 80% (never: -).
+`;
+
+const f = (x: number | null | undefined, digits = 3) => (x === null || x === undefined || !Number.isFinite(x) ? '-' : x.toFixed(digits));
+
+function methodRow(m: MethodResult): string {
+  return `| ${m.method} | ${f(m.coverage, 3)} | ${f(m.radianceLogRmse)} | ${f(m.radianceLogRmseSphere)} | ${m.scale.toPrecision(3)} | ${f(m.irradianceRelRmse)} | ${f(m.specularRelRmse.r025)} | ${f(m.specularRelRmse.r050)} | ${f(m.renderDb.spheres, 1)} | ${f(m.renderDb.lantern, 1)} | ${f(m.peakRatio)} |`;
+}
+
+const HEADER = '| method | coverage | radiance (covered) | radiance (sphere) | scale | irradiance | specular r0.25 | specular r0.5 | spheres dB | lantern dB | peak |\n|---|---|---|---|---|---|---|---|---|---|---|';
+
+/** Mean of each metric per method over the scenes where the method produced a map. */
+export function summarise(results: SceneResult[]): MethodResult[] {
+  const byMethod = new Map<string, MethodResult[]>();
+  for (const r of results) for (const m of r.methods) byMethod.set(m.method, [...(byMethod.get(m.method) ?? []), m]);
+  const mean = (v: Array<number | null>) => {
+    const ok = v.filter((x): x is number => x !== null && Number.isFinite(x));
+    return ok.length ? ok.reduce((a, b) => a + b, 0) / ok.length : Number.NaN;
+  };
+  return [...byMethod.entries()].map(([method, ms]) => ({
+    method: method as MethodResult['method'],
+    coverage: mean(ms.map((m) => m.coverage)),
+    radianceLogRmse: mean(ms.map((m) => m.radianceLogRmse)),
+    radianceLogRmseSphere: mean(ms.map((m) => m.radianceLogRmseSphere)),
+    scale: Math.exp(mean(ms.map((m) => Math.log(m.scale)))),
+    irradianceRelRmse: mean(ms.map((m) => m.irradianceRelRmse)),
+    specularRelRmse: { r025: mean(ms.map((m) => m.specularRelRmse.r025)), r050: mean(ms.map((m) => m.specularRelRmse.r050)) },
+    renderDb: { spheres: mean(ms.map((m) => m.renderDb.spheres)), lantern: mean(ms.map((m) => m.renderDb.lantern)) },
+    peakRatio: mean(ms.map((m) => m.peakRatio)),
+  }));
+}
+
+/** The figures that must repeat exactly with the same seeds (everything but wall time and images). */
+export function reproducibleFigures(results: SceneResult[]): unknown {
+  return results.map(({ images: _images, wallSeconds: _wall, ...rest }) => rest);
+}
+
+function coverageSvg(results: SceneResult[]): string {
+  const w = 720;
+  const h = 360;
+  const left = 50;
+  const bottom = 40;
+  const tMax = Math.max(1, ...results.map((r) => r.settings.durationSeconds));
+  const colours = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];
+  const x = (t: number) => left + (t / tMax) * (w - left - 170);
+  const y = (c: number) => h - bottom - c * (h - bottom - 20);
+  const lines = results.map((r, i) => {
+    const pts = r.timeline.map(([t, c]) => `${x(t).toFixed(1)},${y(c).toFixed(1)}`).join(' ');
+    return `<polyline fill="none" stroke="${colours[i % colours.length]}" stroke-width="1.5" points="${pts}"/>` +
+      `<text x="${w - 160}" y="${30 + i * 16}" font-size="11" fill="${colours[i % colours.length]}">${r.spec.id}</text>`;
+  });
+  const ticks: string[] = [];
+  for (let c = 0; c <= 1.0001; c += 0.2) ticks.push(`<line x1="${left}" x2="${x(tMax)}" y1="${y(c)}" y2="${y(c)}" stroke="#ddd"/><text x="${left - 6}" y="${y(c) + 4}" font-size="11" text-anchor="end">${c.toFixed(1)}</text>`);
+  for (let t = 0; t <= tMax + 1e-9; t += tMax / 6) ticks.push(`<text x="${x(t)}" y="${h - bottom + 16}" font-size="11" text-anchor="middle">${t.toFixed(0)}</text>`);
+  return `<svg xmlns="http://www.w3.org/2000/svg" width="${w}" height="${h}" font-family="sans-serif">
+<rect width="100%" height="100%" fill="white"/>
+${ticks.join('\n')}
+<line x1="${left}" x2="${x(tMax)}" y1="${y(0.8)}" y2="${y(0.8)}" stroke="#999" stroke-dasharray="4 3"/>
+${lines.join('\n')}
+<text x="${(left + x(tMax)) / 2}" y="${h - 6}" font-size="12" text-anchor="middle">session seconds</text>
+<text x="14" y="${(h - bottom) / 2}" font-size="12" transform="rotate(-90 14 ${(h - bottom) / 2})" text-anchor="middle">coverage of the probe nearest the object (core estimate)</text>
+</svg>
+`;
+}
+
+export function writeReport(outDir: string, results: SceneResult[], machine: MachineInfo, command: string): { json: string; markdown: string } {
+  fs.mkdirSync(path.join(outDir, 'images'), { recursive: true });
+  for (const r of results) {
+    for (const [name, url] of Object.entries(r.images)) fs.writeFileSync(path.join(outDir, 'images', `${r.spec.id}-${name}.png`), Buffer.from(url.slice(url.indexOf(',') + 1), 'base64'));
+  }
+  const summary = summarise(results);
+  const json = path.join(outDir, 'eval.json');
+  fs.writeFileSync(json, `${JSON.stringify({ command, machine, summary, scenes: results.map(({ images, ...rest }) => ({ ...rest, images: Object.keys(images).map((n) => `images/${rest.spec.id}-${n}.png`) })) }, null, 1)}\n`);
+  fs.writeFileSync(path.join(outDir, 'coverage.svg'), coverageSvg(results));
+  const s = results[0]?.settings;
+  const md: string[] = [
+    '# lumicap capture quality against ground truth',
+    '',
+    `Command: \`${command}\`. Machine: ${machine.cpu} (${machine.cores} cores), ${machine.os}, ${machine.browser}, WebGL on ${machine.glRenderer}, Node ${machine.node}.`,
+    s ? `Sessions: synthetic, ${s.durationSeconds} s at ${s.fps} frames/s, ${s.width}x${s.height} JPEG, noise, 3 deg/min yaw drift with jitter and position noise, lumicap S-curve response; cube face ${s.faceSize}.` : '',
+    '',
+    'Methods: **static** (the app\'s neutral fallback room), **ambient** (one colour: the ground truth\'s solid-angle mean), **oracle-16-srgb8** (the truth at 16 texels per face, exposed like the camera, clipped to [0, 1], sRGB8: the best map in WebXR\'s default reflection format), **sdr-thesis** (thesis 4.4), **hdr-thesis** (thesis 4.5 as written), **hdr-lumicap** (the thesis\'s HDR method with our corrections: per-channel weights, clipped values distrusted, border falloff in the weights, coverage gain).',
+    '',
+    '## Mean over scenes',
+    '',
+    HEADER,
+    ...summary.map(methodRow),
+    '',
+    '## Metrics',
+    METRIC_DEFINITIONS,
+    '## Coverage over time',
+    '',
+    '![coverage over time](coverage.svg)',
+    '',
+  ];
+  for (const r of results) {
+    md.push(`## ${r.spec.id}`, '');
+    md.push(`${r.spec.panorama} (${r.spec.kind}), ${r.spec.trajectory} trajectory, ${r.spec.exposure} exposure, seed ${r.spec.seed}: ${r.frames} frames, ${r.keptImages} kept, ${r.probesCreated} probe(s) created, ${r.probesBuilt} built (${r.builds} builds); evaluated probe ${r.evaluatedProbe}. First build at ${f(r.firstBuildSeconds, 1)} s, 80% coverage at ${f(r.coverage80Seconds, 1)} s. Wall time ${r.wallSeconds.toFixed(0)} s.`, '');
+    md.push(HEADER, ...r.methods.map(methodRow), '');
+    const names = Object.keys(r.images);
+    if (names.length) {
+      md.push('| | map | spheres | lantern |', '|---|---|---|---|');
+      for (const m of ['truth', ...r.methods.map((x) => x.method)]) {
+        const img = (kind: string) => (names.includes(`${m}-${kind}`) ? `![${m} ${kind}](images/${r.spec.id}-${m}-${kind}.png)` : '');
+        md.push(`| ${m} | ${img('map')} | ${img('spheres')} | ${img('lantern')} |`);
+      }
+      md.push('');
+    }
+  }
+  const markdown = path.join(outDir, 'eval.md');
+  fs.writeFileSync(markdown, `${md.join('\n')}\n`);
+  return { json, markdown };
+}
+
+/** The console table: one line per scene and method. */
+export function printTable(results: SceneResult[], log: (s: string) => void = console.log): void {
+  const pad = (s: string, n: number) => s.padEnd(n);
+  log(`${pad('scene', 44)}${pad('method', 17)}${['cover', 'rad', 'radSph', 'irr', 'spec.25', 'spec.5', 'sphDb', 'lanDb', 'peak'].map((x) => x.padStart(8)).join('')}`);
+  const rows = (id: string, ms: MethodResult[]) => {
+    for (const m of ms) log(`${pad(id, 44)}${pad(m.method, 17)}${[f(m.coverage), f(m.radianceLogRmse), f(m.radianceLogRmseSphere), f(m.irradianceRelRmse), f(m.specularRelRmse.r025), f(m.specularRelRmse.r050), f(m.renderDb.spheres, 1), f(m.renderDb.lantern, 1), f(m.peakRatio)].map((x) => x.padStart(8)).join('')}`);
+  };
+  for (const r of results) rows(r.spec.id, r.methods);
+  rows('MEAN', summarise(results));
+  for (const r of results) log(`${pad(r.spec.id, 44)}first build ${f(r.firstBuildSeconds, 1)} s, 80% coverage ${f(r.coverage80Seconds, 1)} s, ${r.keptImages} kept, ${r.probesBuilt}/${r.probesCreated} probes built`);
+}

@@ -1,0 +1,27 @@
+// Headless Debian Chromium on SwiftShader, shared by the e2e tests (playwright.config.ts),
+// eval and bench: the system browser, never a Playwright browser download.
+export const CHROMIUM_EXECUTABLE = '/usr/bin/chromium';
+
+export const CHROMIUM_ARGS = [
+  '--use-angle=swiftshader',
+  '--enable-unsafe-swiftshader',
+  '--no-sandbox',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--no-first-run',
+];
+
+/** Launches the browser and opens the app at `url` (autoplay off, no object); returns { browser, page }. */
+export async function openApp(url, query = 'autoplay=0&model=none') {
+  const { chromium } = await import('@playwright/test');
+  const browser = await chromium.launch({ executablePath: CHROMIUM_EXECUTABLE, args: CHROMIUM_ARGS, headless: true });
+  const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(`${url}/?${query}`);
+  await page.waitForFunction(() => document.body.dataset.ready === 'true' || !!document.body.dataset.error, null, { timeout: 120000 });
+  const error = await page.evaluate(() => document.body.dataset.error ?? '');
+  if (error) throw new Error(`the app reported: ${error}`);
+  return { browser, page, errors };
+}

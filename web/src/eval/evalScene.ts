@@ -1,0 +1,454 @@
+// One scene of `npm run eval`, in the page: a synthetic session (known ground truth)
+// through the real capture pipeline, then every method's radiance map against the
+// truth. Three capture engines take the same frames (the session is planned up front,
+// so their core decisions are identical): lumicap's HDR, the thesis's HDR as written
+// (THESIS_HDR) and the thesis's SDR baseline. The metrics are defined in
+// tools/eval/report.mjs (the report states them next to the tables).
+import { CaptureEngine, THESIS_HDR } from '../capture/captureEngine';
+import { createForwardResponseTexture } from '../capture/inverseResponseTexture';
+import { quatRotate } from '../common/quat';
+import type { LumicapCoreModule } from '../core/lumicap_core';
+import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
+import { GgxPrefilterPass } from '../gpu/passes/iblPasses';
+import { type LayeredTarget, createCubeTarget, disposeTarget, readCubeLevel, readFace } from '../gpu/targets';
+import { directionToTexel, faceSolidAngles } from '../ibl/cubeMath';
+import { IblProcessor, type ProbeLighting } from '../ibl/iblProcessor';
+import { sh9Irradiance } from '../ibl/sh9';
+import { type Mat4, clipFromCamera, cameraFromWorld, multiply, scaleTranslate } from '../render/cameraMatrices';
+import { loadGltfAsset } from '../render/gltfAsset';
+import { ObjectRenderer } from '../render/objectRenderer';
+import { neutralPanorama } from '../render/sceneLighting';
+import { sphereScene } from '../render/sphereScene';
+import { releaseFrame } from '../sources/frame';
+import type { TrajectoryKind } from '../sources/synthetic/configFromParams';
+import { srgbEncode } from '../sources/synthetic/cameraResponse';
+import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig } from '../sources/synthetic/plan';
+import { SyntheticSource } from '../sources/synthetic/syntheticSource';
+import { type CubeFaces, compareCubes } from './cubeMetrics';
+
+export interface EvalSceneSpec {
+  id: string;
+  panorama: string;
+  kind: 'indoor' | 'outdoor';
+  trajectory: TrajectoryKind;
+  exposure: 'bracketed' | 'auto';
+  seed: number;
+}
+
+export interface EvalSettings {
+  durationSeconds: number;
+  fps: number;
+  width: number;
+  height: number;
+  faceSize: number;
+  /** Side of one rendered object image (the sphere row is 4 of them wide). */
+  renderSize: number;
+  thumbnails: boolean;
+}
+
+export const METHODS = ['static', 'ambient', 'oracle-16-srgb8', 'sdr-thesis', 'hdr-thesis', 'hdr-lumicap'] as const;
+export type MethodName = (typeof METHODS)[number];
+
+export interface MethodResult {
+  method: MethodName;
+  /** Solid-angle fraction of texels whose value comes mostly from data (alpha >= 0.5). */
+  coverage: number;
+  /** Log-radiance RMSE over covered texels (null: the method has none), after `scale`. */
+  radianceLogRmse: number | null;
+  /** The same over the whole sphere (ambient fill counted), same scale. */
+  radianceLogRmseSphere: number;
+  scale: number;
+  irradianceRelRmse: number;
+  specularRelRmse: { r025: number; r050: number };
+  renderDb: { spheres: number; lantern: number };
+  peakRatio: number;
+}
+
+export interface SceneResult {
+  spec: EvalSceneSpec;
+  settings: EvalSettings;
+  frames: number;
+  keptImages: number;
+  probesCreated: number;
+  probesBuilt: number;
+  evaluatedProbe: number;
+  builds: number;
+  firstBuildSeconds: number | null;
+  coverage80Seconds: number | null;
+  /** [session seconds, core coverage estimate of the probe nearest the object]. */
+  timeline: Array<[number, number]>;
+  methods: MethodResult[];
+  /** PNG data URLs: map thumbnails and renders, by name. */
+  images: Record<string, string>;
+  wallSeconds: number;
+}
+
+const SPHERES = [
+  { label: 'smooth metal', metallic: 1, roughness: 0.2, baseColor: [0.95, 0.93, 0.88] as const },
+  { label: 'rough metal', metallic: 1, roughness: 0.6, baseColor: [0.95, 0.93, 0.88] as const },
+  { label: 'smooth dielectric', metallic: 0, roughness: 0.2, baseColor: [0.8, 0.8, 0.8] as const },
+  { label: 'rough dielectric', metallic: 0, roughness: 0.6, baseColor: [0.8, 0.8, 0.8] as const },
+];
+
+const luminance = (r: number, g: number, b: number) => 0.2126 * r + 0.7152 * g + 0.0722 * b;
+
+function solidAngleMean(faces: CubeFaces, n: number): [number, number, number] {
+  const omega = faceSolidAngles(n);
+  const s = [0, 0, 0];
+  let w = 0;
+  for (const f of faces) for (let t = 0; t < n * n; t++) {
+    for (let c = 0; c < 3; c++) s[c] = s[c]! + f[t * 4 + c]! * omega[t]!;
+    w += omega[t]!;
+  }
+  return [s[0]! / w, s[1]! / w, s[2]! / w];
+}
+
+function constantFaces(n: number, v: readonly number[], alpha: number): CubeFaces {
+  return Array.from({ length: 6 }, () => {
+    const f = new Float32Array(n * n * 4);
+    for (let t = 0; t < n * n; t++) f.set([v[0]!, v[1]!, v[2]!, alpha], t * 4);
+    return f;
+  });
+}
+
+/**
+ * The best map in WebXR's default reflection format: the truth box-filtered (solid-angle
+ * weighted) to 16 texels per face, exposed like the camera (x the session's median
+ * metered exposure), clipped to [0, 1], quantised to sRGB8, back to radiance units, and
+ * nearest-upsampled to the evaluation's face size.
+ */
+function oracleFaces(truth: CubeFaces, n: number, exposureSeconds: number): CubeFaces {
+  const m = 16;
+  const k = n / m;
+  const omega = faceSolidAngles(n);
+  return truth.map((f) => {
+    const out = new Float32Array(n * n * 4);
+    for (let bj = 0; bj < m; bj++) for (let bi = 0; bi < m; bi++) {
+      const s = [0, 0, 0];
+      let w = 0;
+      for (let j = bj * k; j < (bj + 1) * k; j++) for (let i = bi * k; i < (bi + 1) * k; i++) {
+        const t = j * n + i;
+        for (let c = 0; c < 3; c++) s[c] = s[c]! + f[t * 4 + c]! * omega[t]!;
+        w += omega[t]!;
+      }
+      const v = s.map((x) => {
+        const code = Math.round(255 * srgbEncode(Math.min(1, Math.max(0, (x / w) * exposureSeconds))));
+        const y = code / 255;
+        return (y <= 0.04045 ? y / 12.92 : ((y + 0.055) / 1.055) ** 2.4) / exposureSeconds;
+      });
+      for (let j = bj * k; j < (bj + 1) * k; j++) for (let i = bi * k; i < (bi + 1) * k; i++) out.set([v[0]!, v[1]!, v[2]!, 1], (j * n + i) * 4);
+    }
+    return out;
+  });
+}
+
+function uploadCube(gl: WebGL2RenderingContext, faces: CubeFaces, n: number, scale: number): LayeredTarget {
+  const cube = createCubeTarget(gl, n, gl.RGBA32F, 'eval map', Math.log2(n) + 1);
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, cube.texture);
+  for (let f = 0; f < 6; f++) {
+    const data = new Float32Array(faces[f]!.length);
+    for (let t = 0; t < data.length; t += 4) {
+      for (let c = 0; c < 3; c++) data[t + c] = faces[f]![t + c]! * scale;
+      data[t + 3] = 1;
+    }
+    gl.texSubImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, 0, 0, n, n, gl.RGBA, gl.FLOAT, data);
+  }
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+  return cube;
+}
+
+/** Solid-angle-weighted relative RMSE of two cube levels (RGB). */
+function relativeRmse(a: CubeFaces, b: CubeFaces, n: number): number {
+  const omega = faceSolidAngles(n);
+  let sq = 0;
+  let ref = 0;
+  for (let f = 0; f < 6; f++) for (let t = 0; t < n * n; t++) for (let c = 0; c < 3; c++) {
+    sq += omega[t]! * (a[f]![t * 4 + c]! - b[f]![t * 4 + c]!) ** 2;
+    ref += omega[t]! * b[f]![t * 4 + c]! ** 2;
+  }
+  return Math.sqrt(sq / ref);
+}
+
+/** 1000 normals on a Fibonacci sphere. */
+const NORMALS = Array.from({ length: 1000 }, (_, k) => {
+  const z = 1 - (2 * (k + 0.5)) / 1000;
+  const r = Math.sqrt(1 - z * z);
+  return [r * Math.cos(k * 2.399963229728653), z, r * Math.sin(k * 2.399963229728653)];
+});
+
+interface Rendered {
+  spheres: Uint8Array;
+  lantern: Uint8Array;
+}
+
+/** RMS error over pixels where either image has the object (alpha > 0), dB of full scale. */
+export function objectRmsDb(a: Uint8Array, b: Uint8Array): number {
+  let sq = 0;
+  let n = 0;
+  for (let i = 0; i < a.length; i += 4) {
+    if (a[i + 3] === 0 && b[i + 3] === 0) continue;
+    for (let c = 0; c < 3; c++) sq += (a[i + c]! - b[i + c]!) ** 2;
+    n += 3;
+  }
+  return 20 * Math.log10(Math.max(Math.sqrt(sq / Math.max(n, 1)), 1e-3) / 255);
+}
+
+/** Renders the sphere row and the Lantern under one lighting into an offscreen RGBA8 target. */
+class ObjectBench {
+  private readonly spheres: ObjectRenderer;
+  private readonly lantern: ObjectRenderer;
+  private readonly forward: WebGLTexture;
+  private readonly fb: WebGLFramebuffer;
+  private readonly colour: WebGLRenderbuffer;
+  private readonly depth: WebGLRenderbuffer;
+
+  private constructor(private readonly gl: WebGL2RenderingContext, private readonly size: number, spheres: ObjectRenderer, lantern: ObjectRenderer) {
+    this.spheres = spheres;
+    this.lantern = lantern;
+    this.forward = createForwardResponseTexture(gl, { kind: 'named', name: 'srgb' });
+    this.fb = gl.createFramebuffer()!;
+    this.colour = gl.createRenderbuffer()!;
+    this.depth = gl.createRenderbuffer()!;
+    gl.bindRenderbuffer(gl.RENDERBUFFER, this.colour);
+    gl.renderbufferStorage(gl.RENDERBUFFER, gl.RGBA8, 4 * size, size);
+    gl.bindRenderbuffer(gl.RENDERBUFFER, this.depth);
+    gl.renderbufferStorage(gl.RENDERBUFFER, gl.DEPTH_COMPONENT24, 4 * size, size);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, this.fb);
+    gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, this.colour);
+    gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, this.depth);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  }
+
+  static async create(gl: WebGL2RenderingContext, core: LumicapCoreModule, size: number): Promise<ObjectBench> {
+    const spheres = new ObjectRenderer(gl);
+    // A row of four spheres 1.25 m apart, seen from 4 m: one `size` square each.
+    await spheres.setModel(sphereScene(SPHERES.map((s, i) => ({ center: [(i - 1.5) * 1.25, 0, 0], radius: 0.5, baseColor: s.baseColor, metallic: s.metallic, roughness: s.roughness }))));
+    const lantern = new ObjectRenderer(gl);
+    await lantern.setModel(await loadGltfAsset(core, 'data/models/Lantern/glTF/Lantern.gltf'));
+    return new ObjectBench(gl, size, spheres, lantern);
+  }
+
+  render(lighting: ProbeLighting, brdfLut: WebGLTexture, exposureSeconds: number): Rendered {
+    const gl = this.gl;
+    const n = this.size;
+    const draw = (renderer: ObjectRenderer, w: number, pose: { position: [number, number, number]; orientation: [number, number, number, number] }, fx: number, worldFromObject: Mat4) => {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, this.fb);
+      gl.viewport(0, 0, w, n);
+      gl.clearColor(0, 0, 0, 0);
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+      const k = { fx, fy: fx, cx: w / 2, cy: n / 2, width: w, height: n };
+      renderer.draw({
+        clipFromWorld: multiply(clipFromCamera(k), cameraFromWorld(pose)), cameraPosition: pose.position, worldFromObject,
+        a: { lighting, scale: 1 }, b: { lighting, scale: 1 }, mixB: 0, brdfLut, forwardResponse: this.forward, exposureSeconds, keepDepth: true,
+      });
+      const px = new Uint8Array(w * n * 4);
+      gl.readPixels(0, 0, w, n, gl.RGBA, gl.UNSIGNED_BYTE, px);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      return px;
+    };
+    const spheres = draw(this.spheres, 4 * n, { position: [0, 0, 4], orientation: [0, 0, 0, 1] }, 3.2 * n, scaleTranslate(1, [0, 0, 0]));
+    const lo = this.lantern.boundsMin;
+    const hi = this.lantern.boundsMax;
+    const s = 0.35 / (hi[1]! - lo[1]!);
+    const lantern = draw(this.lantern, n, { position: [0, 0.175, 1], orientation: [0, 0, 0, 1] }, 1.95 * n, scaleTranslate(s, [(-s * (lo[0]! + hi[0]!)) / 2, -s * lo[1]!, (-s * (lo[2]! + hi[2]!)) / 2]));
+    return { spheres, lantern };
+  }
+
+  dispose(): void {
+    this.spheres.dispose();
+    this.lantern.dispose();
+    this.gl.deleteTexture(this.forward);
+    this.gl.deleteFramebuffer(this.fb);
+    this.gl.deleteRenderbuffer(this.colour);
+    this.gl.deleteRenderbuffer(this.depth);
+  }
+}
+
+/** An RGBA8 image (rows bottom-up, as readPixels gives) as a PNG data URL. */
+function pngDataUrl(rgba: Uint8Array, w: number, h: number, flipY: boolean): string {
+  const canvas = document.createElement('canvas');
+  canvas.width = w;
+  canvas.height = h;
+  const ctx = canvas.getContext('2d')!;
+  const img = ctx.createImageData(w, h);
+  for (let y = 0; y < h; y++) img.data.set(rgba.subarray((flipY ? h - 1 - y : y) * w * 4, ((flipY ? h - 1 - y : y) + 1) * w * 4), y * w * 4);
+  ctx.putImageData(img, 0, 0);
+  return canvas.toDataURL('image/png');
+}
+
+/** A cube map as a 2:1 panorama in the ground truth's own layout, exposed and sRGB-encoded. */
+function panoramaThumbnail(faces: CubeFaces, n: number, exposureSeconds: number, scale: number, w = 256): string {
+  const h = w / 2;
+  const px = new Uint8Array(w * h * 4);
+  for (let y = 0; y < h; y++) {
+    const th = ((y + 0.5) / h) * Math.PI;
+    for (let x = 0; x < w; x++) {
+      const a = ((x + 0.5) / w - 0.5) * 2 * Math.PI;
+      const d = [Math.sin(a) * Math.sin(th), Math.cos(th), -Math.cos(a) * Math.sin(th)];
+      const { face, i, j } = directionToTexel(d, n);
+      const k = (j * n + i) * 4;
+      const f = faces[face]!;
+      // Texels mostly ambient fill (alpha < 0.5) are shown darker, so holes are visible.
+      const dim = f[k + 3]! >= 0.5 ? 1 : 0.45;
+      for (let c = 0; c < 3; c++) px[(y * w + x) * 4 + c] = Math.round(255 * srgbEncode(Math.min(1, f[k + c]! * scale * exposureSeconds * dim)));
+      px[(y * w + x) * 4 + 3] = 255;
+    }
+  }
+  return pngDataUrl(px, w, h, false);
+}
+
+export async function runEvalScene(gl: WebGL2RenderingContext, core: LumicapCoreModule, spec: EvalSceneSpec, settings: EvalSettings, log: (s: string) => void = () => {}): Promise<SceneResult> {
+  const started = performance.now();
+  const n = settings.faceSize;
+  const config: SyntheticConfig = {
+    ...DEFAULT_SYNTHETIC,
+    panoramaName: spec.panorama, seed: spec.seed, durationSeconds: settings.durationSeconds, fps: settings.fps,
+    width: settings.width, height: settings.height, exposure: spec.exposure, noise: true, encoding: 'jpeg', poseError: REALISTIC_POSES,
+  };
+  const source = await SyntheticSource.create(gl, config, spec.trajectory);
+  const engines = {
+    'hdr-lumicap': new CaptureEngine(gl, core, source.cameraResponse, { faceSize: n }),
+    'hdr-thesis': new CaptureEngine(gl, core, source.cameraResponse, { faceSize: n, ...THESIS_HDR }),
+    'sdr-thesis': new CaptureEngine(gl, core, source.cameraResponse, { faceSize: n, mode: 'sdr' }),
+  };
+  const ours = engines['hdr-lumicap'];
+  // The object's place, as the app chooses it: on the floor, 1 m ahead of the first pose.
+  const first = source.plan[0]!.reportedPose;
+  const ahead = quatRotate(first.orientation, [0, 0, -1]);
+  const len = Math.hypot(ahead[0], ahead[2]) || 1;
+  const anchor = [first.position[0] + ahead[0] / len, 0, first.position[2] + ahead[2] / len];
+  const timeline: Array<[number, number]> = [];
+  let firstBuildSeconds: number | null = null;
+  let coverage80Seconds: number | null = null;
+  let kept = 0;
+  for (let i = 0; i < source.frameCount; i++) {
+    const frame = await source.frame(i);
+    for (const engine of Object.values(engines)) {
+      const d = engine.onFrame(frame, source.capabilities);
+      if (engine === ours && d.keep) kept++;
+    }
+    releaseFrame(frame);
+    const t = frame.timestampSeconds;
+    const near = ours.scheduler.nearestProbes(anchor[0]!, anchor[2]!, 1)[0];
+    const seen = near ? ours.scheduler.probeInfo(near.probe)?.seenSolidAngleFraction ?? 0 : 0;
+    timeline.push([t, seen]);
+    if (firstBuildSeconds === null && ours.builtProbes().some((m) => m.lighting)) firstBuildSeconds = t;
+    if (coverage80Seconds === null && seen >= 0.8) coverage80Seconds = t;
+    if (i % 100 === 99) log(`  ${spec.id}: frame ${i + 1}/${source.frameCount}`);
+  }
+  for (const engine of Object.values(engines)) engine.finishPendingWork();
+  // The probe that lights the object at the end: the nearest built one.
+  const built = new Set(ours.builtProbes().map((m) => m.probe));
+  const evaluatedProbe = ours.scheduler.nearestProbes(anchor[0]!, anchor[2]!, 64).find((p) => built.has(p.probe))?.probe ?? -1;
+
+  // Ground truth at the same face size, float32 (a window or sun can exceed half float).
+  const truthCube = createCubeTarget(gl, n, gl.RGBA32F, 'truth', Math.log2(n) + 1);
+  const toCube = new EquirectToCubePass(gl, source.panorama);
+  toCube.run(truthCube, config.radianceScale);
+  const truth = [0, 1, 2, 3, 4, 5].map((f) => readFace(gl, truthCube, f));
+  disposeTarget(gl, truthCube);
+  const meteredSeconds = [...source.plan.map((p) => p.exposureSeconds)].sort((a, b) => a - b)[Math.floor(source.plan.length / 2)]!;
+  const renderExposure = 0.18 / luminance(...solidAngleMean(truth, n));
+
+  const maps: Record<MethodName, { faces: CubeFaces; dataCoverage: boolean } | null> = {
+    static: { faces: (() => {
+      const cube = createCubeTarget(gl, n, gl.RGBA32F, 'static');
+      const pass = new EquirectToCubePass(gl, neutralPanorama());
+      pass.run(cube);
+      pass.dispose();
+      const faces = [0, 1, 2, 3, 4, 5].map((f) => readFace(gl, cube, f));
+      disposeTarget(gl, cube);
+      return faces;
+    })(), dataCoverage: false },
+    ambient: { faces: constantFaces(n, solidAngleMean(truth, n), 1), dataCoverage: false },
+    'oracle-16-srgb8': { faces: oracleFaces(truth, n, meteredSeconds), dataCoverage: true },
+    'sdr-thesis': null,
+    'hdr-thesis': null,
+    'hdr-lumicap': null,
+  };
+  for (const name of ['sdr-thesis', 'hdr-thesis', 'hdr-lumicap'] as const) {
+    const m = engines[name].probeMaps(evaluatedProbe);
+    maps[name] = m?.radiance ? { faces: [0, 1, 2, 3, 4, 5].map((f) => readFace(gl, m.radiance!, f)), dataCoverage: true } : null;
+  }
+
+  const ibl = new IblProcessor(gl);
+  const prefilter = new GgxPrefilterPass(gl);
+  const bench = await ObjectBench.create(gl, core, settings.renderSize);
+  // Per map: SH9 over the dense normals, the prefiltered cube at roughness 0.25 and 0.5
+  // (5 levels: 0, 0.25, 0.5, 0.75, 1) and the renders.
+  const lightingOf = (faces: CubeFaces, scale: number) => {
+    const cube = uploadCube(gl, faces, n, scale);
+    const lighting = ibl.process(cube, null);
+    const sh = ibl.readSh9(lighting);
+    const irradiance = NORMALS.map((nn) => sh9Irradiance(sh, nn));
+    const spec = gl.createTexture()!;
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, spec);
+    gl.texStorage2D(gl.TEXTURE_CUBE_MAP, 5, gl.RGBA32F, n, n);
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+    prefilter.run(cube, spec, n, 5);
+    const levels = [1, 2].map((l) => [0, 1, 2, 3, 4, 5].map((f) => readCubeLevel(gl, spec, f, l, n >> l)));
+    gl.deleteTexture(spec);
+    const rendered = bench.render(lighting, ibl.brdfLut, renderExposure);
+    ibl.release(lighting);
+    disposeTarget(gl, cube);
+    return { irradiance, levels, rendered };
+  };
+  const reference = lightingOf(truth, 1);
+  const images: Record<string, string> = {};
+  if (settings.thumbnails) {
+    images['truth-map'] = panoramaThumbnail(truth, n, renderExposure, 1);
+    images['truth-spheres'] = pngDataUrl(reference.rendered.spheres, 4 * settings.renderSize, settings.renderSize, true);
+    images['truth-lantern'] = pngDataUrl(reference.rendered.lantern, settings.renderSize, settings.renderSize, true);
+  }
+  const methods: MethodResult[] = [];
+  for (const method of METHODS) {
+    const m = maps[method];
+    if (!m) {
+      log(`  ${spec.id}: ${method} built no map for probe ${evaluatedProbe}`);
+      continue;
+    }
+    const faces = m.faces;
+    const covered = compareCubes(faces, truth, n);
+    const sphereFaces = faces.map((f) => {
+      const g = f.slice();
+      for (let t = 3; t < g.length; t += 4) g[t] = 1;
+      return g;
+    });
+    // Scale: fitted over covered texels (the issue's definition); over the whole sphere
+    // for maps without data (static, ambient).
+    const scale = m.dataCoverage && covered.coverage > 0 ? covered.scale : compareCubes(sphereFaces, truth, n).scale;
+    const sphere = compareCubes(sphereFaces, truth, n, { scale });
+    const coveredAtScale = compareCubes(faces, truth, n, { scale });
+    const l = lightingOf(faces, scale);
+    let sq = 0;
+    let ref = 0;
+    l.irradiance.forEach((e, k) => e.forEach((v, c) => ((sq += (v - reference.irradiance[k]![c]!) ** 2), (ref += reference.irradiance[k]![c]! ** 2))));
+    methods.push({
+      method,
+      coverage: m.dataCoverage ? covered.coverage : 0,
+      radianceLogRmse: m.dataCoverage && covered.coverage > 0 ? coveredAtScale.logRmse : null,
+      radianceLogRmseSphere: sphere.logRmse,
+      scale,
+      irradianceRelRmse: Math.sqrt(sq / ref),
+      specularRelRmse: { r025: relativeRmse(l.levels[0]!, reference.levels[0]!, n >> 1), r050: relativeRmse(l.levels[1]!, reference.levels[1]!, n >> 2) },
+      renderDb: { spheres: objectRmsDb(l.rendered.spheres, reference.rendered.spheres), lantern: objectRmsDb(l.rendered.lantern, reference.rendered.lantern) },
+      peakRatio: sphere.peakRatio,
+    });
+    if (settings.thumbnails) {
+      images[`${method}-map`] = panoramaThumbnail(faces, n, renderExposure, scale);
+      images[`${method}-spheres`] = pngDataUrl(l.rendered.spheres, 4 * settings.renderSize, settings.renderSize, true);
+      images[`${method}-lantern`] = pngDataUrl(l.rendered.lantern, settings.renderSize, settings.renderSize, true);
+    }
+  }
+  const result: SceneResult = {
+    spec, settings, frames: source.frameCount, keptImages: kept, probesCreated: ours.scheduler.probeCount(), probesBuilt: built.size, evaluatedProbe,
+    builds: ours.completedBuilds.length, firstBuildSeconds, coverage80Seconds, timeline, methods, images, wallSeconds: (performance.now() - started) / 1000,
+  };
+  bench.dispose();
+  prefilter.dispose();
+  ibl.dispose();
+  toCube.dispose();
+  for (const engine of Object.values(engines)) engine.dispose();
+  source.dispose();
+  return result;
+}
