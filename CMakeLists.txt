@@ -65,6 +65,8 @@ if(NOT EMSCRIPTEN)
   target_link_libraries(lumicap_cone_coverage PRIVATE lumicap_core)
   add_executable(lumicap_bench_core tools/native/bench_core.cpp)
   target_link_libraries(lumicap_bench_core PRIVATE lumicap_core)
+  add_executable(lumicap_bench_ecc tools/native/bench_ecc.cpp)
+  target_link_libraries(lumicap_bench_ecc PRIVATE lumicap_core)
 endif()
 
 # ---- WebAssembly modules ----

@@ -4,6 +4,8 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { expect, test } from '@playwright/test';
+import { writeBenchReport } from '../tools/bench/report';
+import { SMOKE_BENCH, runBench } from '../tools/bench/runBench';
 import { reproducibleFigures, writeReport } from '../tools/eval/report';
 import { SMOKE_SCENES, SMOKE_SETTINGS, machineInfo, runEval } from '../tools/eval/runEval';
 
@@ -41,5 +43,33 @@ test('eval smoke: every method and metric, the report, and the same figures on a
   expect(JSON.parse(fs.readFileSync(json, 'utf8')).scenes).toHaveLength(1);
   expect(fs.readFileSync(path.join(out, 'coverage.svg'), 'utf8')).toContain('<polyline');
   expect(fs.readdirSync(path.join(out, 'images')).length).toBe(3 * (1 + r.methods.length));
+  fs.rmSync(out, { recursive: true });
+});
+
+test('bench smoke: every figure measured, both sides decide and align alike, the report written', async ({ page }) => {
+  test.setTimeout(300000);
+  const r = await runBench(page, SMOKE_BENCH, () => {});
+  const p = r.prefilter[0]!;
+  for (const v of [p.oursMs, p.pmremMs, p.oursIblMs, r.replay.on.meanFrameMs, r.replay.off.meanFrameMs, r.rebuild.medianMs, r.core.wasmNsPerFrame, r.core.nativeNsPerFrame, r.ecc.wasmMs, r.ecc.nativeMs]) {
+    expect(Number.isFinite(v) && v > 0).toBe(true);
+  }
+  // Our prefilter against the brute-force reference at the sampled directions, on the
+  // levels whose faces have at least 8 texels. 6%, not the IBL test's 3%: here the 4x4
+  // directions per face fall between the texel centres of a 64-pixel cube's levels, so
+  // bilinear reads add interpolation error next to the sun; a wrong face, orientation or
+  // level would be off by tens of percent.
+  p.oursError.slice(0, 3).forEach((e, k) => expect(e, `ours at roughness ${p.roughness[k]}`).toBeLessThan(0.06));
+  // three.js's result is sampled in its own convention (x mirrored for a CubeTexture): a
+  // wrong mirror or LOD mapping would show errors of tens of percent at the sharp levels.
+  p.pmremError.slice(0, 2).forEach((e, k) => expect(e, `PMREM at roughness ${p.roughness[k]}`).toBeLessThan(0.1));
+  expect(r.replay.on.frames).toBe(60);
+  expect(r.replay.off.frames).toBe(60);
+  expect(r.rebuild.images).toBeGreaterThan(0);
+  expect(r.core.keptWasm).toBe(r.core.keptNative); // the same C++ decides the same
+  expect(r.ecc.warpDifferencePx).toBeLessThan(0.01);
+  expect(r.download.coreWasm.raw).toBe(fs.statSync('web/generated/lumicap_core.wasm').size);
+  const out = fs.mkdtempSync(path.join(os.tmpdir(), 'lumicap-bench-'));
+  const { markdown } = writeBenchReport(out, r, SMOKE_BENCH, await machineInfo(page), 'npm run bench -- --smoke');
+  expect(fs.readFileSync(markdown, 'utf8')).toContain('three.js PMREM');
   fs.rmSync(out, { recursive: true });
 });

@@ -72,8 +72,8 @@ for (const panorama of ['lebombo_1k.hdr', 'kiara_1_dawn_1k.hdr']) {
     const r = await gpuIbl(page, panorama);
     const source = decodeFaces(r.source0);
     // Prefilter: every level within 3% relative RMSE of the brute-force GGX convolution
-    // of the same (half-float) cube (acceptance bound). 512 filtered-importance samples
-    // per texel; we measured 0.4-1.4% on these two scenes.
+    // of the same (half-float) cube (acceptance bound). 128-512 filtered-importance
+    // samples per texel by roughness (prefilterSampleCount); we measured 0.4-1.9% here.
     for (let level = 0; level < LEVELS; level++) {
       const size = SOURCE >> level;
       const rough = level / (LEVELS - 1);

@@ -4,46 +4,38 @@
 // weighted by n.l:
 //   P(n) = sum_k L(l_k) (n.l_k) / sum_k (n.l_k),   h_k ~ GGX(alpha), l_k = reflect(-n, h_k)
 // Filtered importance sampling (Krivanek and Colbert 2007): each sample reads the
-// source's mip chain at the level whose texel solid angle matches the sample's,
-//   lod = 1/2 log2(Omega_s / Omega_p) + uLodBias,  Omega_s = 1 / (N pdf),  pdf = D(h) / 4,
-// so a few hundred samples give a smooth result. Why this and not Manson and Sloan 2016:
-// it needs no precomputed filter tables and every level is exact in expectation; its
-// speed against three.js PMREM is for the bench to measure (not yet done).
+// source's mip chain at the level whose texel solid angle matches the sample's, so a
+// few hundred samples give a smooth result. The samples (l_k in the tangent frame of
+// n, and their source LOD) are the same for every texel of a level and come from a
+// table made once on the CPU (web/src/ibl/ggxSamples.ts); the shader rotates them.
+// Why this and not Manson and Sloan 2016: it needs no precomputed filter tables and
+// every level is exact in expectation; `npm run bench` measures it against three.js PMREM.
 precision highp float;
 precision highp int;
 
 #include "cubeFace.glsl"
-#include "ggx.glsl"
 
-uniform samplerCube uSource;   // radiance with a full mip chain
-uniform float uSourceSize;     // face size of the source's level 0
+uniform samplerCube uSource;      // radiance with a full mip chain
+uniform highp sampler2D uSamples; // RGBA32F, one texel per sample: (l.x, l.y, l.z = n.l, lod)
+uniform int uSampleCount;         // valid samples in uSamples (those with n.l > 0)
 uniform int uFace;
-uniform float uFaceSize;       // of this output level
-uniform float uAlpha;          // roughness^2 of this level
-uniform int uSampleCount;
-uniform float uLodBias;        // Krivanek and Colbert's +1; less keeps narrow lobes sharp
+uniform float uFaceSize;          // of this output level
 
 out vec4 outColor;
 
 void main() {
   vec3 N = faceTexelDirection(uFace, uFaceSize);
-  float omegaP = 4.0 * PI / (6.0 * uSourceSize * uSourceSize);
+  // The tangent frame of shaders/chunks/ggx.glsl's importanceSampleGgx.
+  vec3 up = abs(N.z) < 0.999 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0);
+  vec3 tx = normalize(cross(up, N));
+  vec3 ty = cross(N, tx);
   vec3 sum = vec3(0.0);
   float weight = 0.0;
-  uint count = uint(uSampleCount);
-  for (uint i = 0u; i < count; i++) {
-    vec3 H = importanceSampleGgx(hammersley(i, count), N, uAlpha);
-    vec3 L = 2.0 * dot(N, H) * H - N;
-    float NoL = dot(N, L);
-    if (NoL <= 0.0) continue;
-    float NoH = max(dot(N, H), 0.0);
-    float pdf = ggxD(NoH, uAlpha) / 4.0;  // n = v: pdf(l) = D(h) (n.h) / (4 v.h) = D / 4
-    float omegaS = 1.0 / (float(count) * pdf + 1e-6);
-    // Capped at the 16-texel level: generateMipmap's box-filtered 1-8 texel faces are
-    // too coarse (we measured 6% error at roughness 1 without the cap).
-    float lod = clamp(0.5 * log2(omegaS / omegaP) + uLodBias, 0.0, max(log2(uSourceSize) - 4.0, 0.0));
-    sum += textureLod(uSource, L, lod).rgb * NoL;
-    weight += NoL;
+  for (int i = 0; i < uSampleCount; i++) {
+    vec4 s = texelFetch(uSamples, ivec2(i, 0), 0);
+    vec3 L = tx * s.x + ty * s.y + N * s.z;
+    sum += textureLod(uSource, L, s.w).rgb * s.z;
+    weight += s.z;
   }
   outColor = vec4(sum / max(weight, 1e-6), 1.0);
 }

@@ -16,10 +16,11 @@ export const CHROMIUM_ARGS = [
 export async function openApp(url, query = 'autoplay=0&model=none') {
   const { chromium } = await import('@playwright/test');
   const browser = await chromium.launch({ executablePath: CHROMIUM_EXECUTABLE, args: CHROMIUM_ARGS, headless: true });
-  const page = await browser.newPage({ viewport: { width: 800, height: 600 } });
+  const context = await browser.newContext({ baseURL: url, viewport: { width: 800, height: 600 } });
+  const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(`${url}/?${query}`);
+  await page.goto(`/?${query}`);
   await page.waitForFunction(() => document.body.dataset.ready === 'true' || !!document.body.dataset.error, null, { timeout: 120000 });
   const error = await page.evaluate(() => document.body.dataset.error ?? '');
   if (error) throw new Error(`the app reported: ${error}`);

@@ -48,6 +48,10 @@ export class AppController {
   showPreview = true;
   /** A second copy of the object, beside the first, lit by the ground-truth panorama (synthetic sessions). */
   splitView = false;
+  /** false: frames are shown and the object lit, but nothing is captured (?capture=off). */
+  captureEnabled = true;
+  /** performance.now() of every frame shown since the source was opened (bench). */
+  readonly frameClock: number[] = [];
   /** Diffuse from the irradiance cube (default) or SH9 (?diffuse=sh9). */
   diffuse: DiffuseSource = 'irradiance-cube';
   /** Horizontal unit vector to the right of the first view: where the ground-truth copy stands. */
@@ -107,6 +111,7 @@ export class AppController {
     if (!this.anchorFromUrl) this.anchor = null;
     this.previewExposure.clear();
     this.framesShown = 0;
+    this.frameClock.length = 0;
     const player = new SessionPlayer(source, {
       frame: (f) => this.onFrame(f, source),
       ended: () => this.view.playing(false, true),
@@ -131,9 +136,10 @@ export class AppController {
   private onFrame(frame: Frame, source: FrameSource): void {
     const engine = this.engine!;
     const buildsBefore = engine.completedBuilds.length;
+    this.frameClock.push(performance.now());
     // After a seek back or a loop, frames already captured are shown but not fed to the
     // core again (it requires time order); capture resumes past the latest one.
-    if (frame.timestampSeconds < this.lastCapturedSeconds) {
+    if (!this.captureEnabled || frame.timestampSeconds < this.lastCapturedSeconds) {
       this.backdrop.upload(frame.image);
       this.backdrop.draw();
       this.drawObject(frame);

@@ -19,3 +19,6 @@ export { clipFromCamera, cameraFromWorld, multiply, scaleTranslate } from './ren
 export { SceneLighting } from './render/sceneLighting';
 export { sphereScene } from './render/sphereScene';
 export { METHODS, objectRmsDb, runEvalScene } from './eval/evalScene';
+/** The prefilter benchmark (three.js PMREM side by side), a separate chunk loaded on demand. */
+export const loadPrefilterBench = () => import('./eval/prefilterBench');
+export { floatsToBase64, timeRebuild } from './eval/benchPage';

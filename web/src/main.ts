@@ -116,9 +116,12 @@ async function main(): Promise<void> {
     },
   };
   const params = new URLSearchParams(location.search);
-  const mode = params.get('capture') === 'sdr' ? 'sdr' : 'hdr';
+  const captureParam = params.get('capture') ?? 'hdr';
+  if (!['hdr', 'sdr', 'off'].includes(captureParam)) showError(`URL parameter capture=${captureParam} must be hdr, sdr or off; using hdr`);
+  const mode = captureParam === 'sdr' ? 'sdr' : 'hdr';
   const faceSize = Number(params.get('face') ?? 128);
   const app = new AppController(gl, core.module, view, { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128 });
+  app.captureEnabled = captureParam !== 'off';
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',
@@ -144,12 +147,15 @@ async function main(): Promise<void> {
   const lightingSelect = byId<HTMLSelectElement>('lighting-mode');
   lightingSelect.addEventListener('change', () => (app.sceneLighting.mode = lightingSelect.value === 'static' ? 'static' : 'captured'));
   const modeSelect = byId<HTMLSelectElement>('capture-mode');
-  modeSelect.value = mode;
+  modeSelect.value = app.captureEnabled ? mode : 'off';
   modeSelect.addEventListener('change', () => {
-    // Re-open the same session with the other method, from the start.
-    app.captureOptions = { ...app.captureOptions, mode: modeSelect.value === 'sdr' ? 'sdr' : 'hdr' };
-    const source = app.currentPlayer?.source;
-    if (source) app.reopen(selectedSpeed());
+    // Off keeps what was captured; another method re-opens the session from the start.
+    app.captureEnabled = modeSelect.value !== 'off';
+    if (!app.captureEnabled) return;
+    const next = modeSelect.value === 'sdr' ? 'sdr' : 'hdr';
+    if ((app.captureOptions.mode ?? 'hdr') === next) return;
+    app.captureOptions = { ...app.captureOptions, mode: next };
+    if (app.currentPlayer?.source) app.reopen(selectedSpeed());
   });
   window.lumicap.app = app;
   window.lumicap.lab = lab;

@@ -1,13 +1,6 @@
 // CPU reference of the split-sum BRDF lookup (shaders/passes/brdfLut.frag), the same
 // Hammersley points and formulas, in float64.
-function hammersley(i: number, n: number): [number, number] {
-  let b = ((i << 16) | (i >>> 16)) >>> 0;
-  b = (((b & 0x55555555) << 1) | ((b & 0xaaaaaaaa) >>> 1)) >>> 0;
-  b = (((b & 0x33333333) << 2) | ((b & 0xcccccccc) >>> 2)) >>> 0;
-  b = (((b & 0x0f0f0f0f) << 4) | ((b & 0xf0f0f0f0) >>> 4)) >>> 0;
-  b = (((b & 0x00ff00ff) << 8) | ((b & 0xff00ff00) >>> 8)) >>> 0;
-  return [i / n, b * 2.3283064365386963e-10];
-}
+import { hammersley } from './ggxSamples';
 
 export function brdfScaleBias(noV: number, perceptualRoughness: number, samples: number): [number, number] {
   const nov = Math.max(noV, 1e-4);

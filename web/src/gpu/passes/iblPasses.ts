@@ -8,6 +8,7 @@ import fullscreenVert from '../../../../shaders/passes/fullscreen.vert?raw';
 import prefilterFrag from '../../../../shaders/passes/ggxPrefilter.frag?raw';
 import shFrag from '../../../../shaders/passes/shProject.frag?raw';
 import irradianceFrag from '../../../../shaders/passes/irradianceConvolve.frag?raw';
+import { ggxSampleTable } from '../../ibl/ggxSamples';
 import { FullscreenTriangle } from '../fullscreen';
 import { Program } from '../program';
 import { CUBE_FACES, type LayeredTarget, createFloatTarget2D, withPassState } from '../targets';
@@ -17,10 +18,24 @@ export function levelRoughness(level: number, levels: number): number {
   return levels > 1 ? level / (levels - 1) : 0;
 }
 
+/**
+ * GGX samples per texel for a level of perceptual roughness r. The cost of a level is
+ * its texels times its samples, and the sharp levels are the big ones; with filtered
+ * importance sampling a narrow lobe reads a sharp, low-variance mip and needs few samples,
+ * while the wide lobes hit the LOD cap (16-texel level) and need more. Measured against
+ * brute force (npm run bench, kiara, 128 px cube, SwiftShader): 512 everywhere gave
+ * 0.8-2.2% per roughness in 519 ms; this schedule 1.0-2.2% in 181 ms.
+ */
+export function prefilterSampleCount(r: number): number {
+  return r < 0.3 ? 128 : r < 0.5 ? 256 : 512;
+}
+
 export class GgxPrefilterPass {
   private readonly program: Program;
   private readonly triangle: FullscreenTriangle;
   private readonly framebuffer: WebGLFramebuffer;
+  /** Sample tables by (alpha, count, source size, LOD bias): made once, reused by every build. */
+  private readonly sampleTables = new Map<string, { texture: WebGLTexture; count: number }>();
 
   constructor(private readonly gl: WebGL2RenderingContext) {
     this.program = new Program(gl, fullscreenVert, prefilterFrag, 'ggxPrefilter');
@@ -31,14 +46,14 @@ export class GgxPrefilterPass {
   /**
    * source: radiance cube whose mip chain is complete (generateMipmap'd); output: cube
    * with `levels` mips, level l prefiltered at roughness levelRoughness(l, levels).
+   * sampleCount: per level by default (prefilterSampleCount); a number forces one count.
    */
-  // Defaults as tested (e2e/ibl.spec.ts): 512 samples, LOD bias 0.5, 0.4-1.4% from brute force.
-  run(source: LayeredTarget, output: WebGLTexture, outputSize: number, levels: number, sampleCount = 512, lodBias = 0.5): void {
+  run(source: LayeredTarget, output: WebGLTexture, outputSize: number, levels: number, sampleCount?: number, lodBias = 0.5): void {
     for (let level = 0; level < levels; level++) for (let face = 0; face < CUBE_FACES; face++) this.runFace(source, output, outputSize, levels, level, face, sampleCount, lodBias);
   }
 
   /** One face of one level: the unit of work a rebuild spreads over frames. */
-  runFace(source: LayeredTarget, output: WebGLTexture, outputSize: number, levels: number, level: number, face: number, sampleCount = 512, lodBias = 0.5): void {
+  runFace(source: LayeredTarget, output: WebGLTexture, outputSize: number, levels: number, level: number, face: number, sampleCount?: number, lodBias = 0.5): void {
     const gl = this.gl;
     const p = this.program;
     withPassState(gl, () => {
@@ -47,27 +62,50 @@ export class GgxPrefilterPass {
       gl.activeTexture(gl.TEXTURE0);
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, source.texture);
       gl.uniform1i(p.uniform('uSource'), 0);
-      gl.uniform1f(p.uniform('uSourceSize'), source.size);
-      gl.uniform1f(p.uniform('uLodBias'), lodBias);
       gl.bindFramebuffer(gl.FRAMEBUFFER, this.framebuffer);
       const size = Math.max(1, outputSize >> level);
       const r = levelRoughness(level, levels);
       // Level 0 is the radiance itself: a near-zero lobe reads exactly the texel.
-      gl.uniform1f(p.uniform('uAlpha'), Math.max(r * r, 1e-4));
-      gl.uniform1i(p.uniform('uSampleCount'), level === 0 ? 1 : sampleCount);
+      const table = this.sampleTable(Math.max(r * r, 1e-4), level === 0 ? 1 : sampleCount ?? prefilterSampleCount(r), source.size, lodBias);
+      gl.activeTexture(gl.TEXTURE1);
+      gl.bindTexture(gl.TEXTURE_2D, table.texture);
+      gl.uniform1i(p.uniform('uSamples'), 1);
+      gl.uniform1i(p.uniform('uSampleCount'), table.count);
       gl.uniform1f(p.uniform('uFaceSize'), size);
       gl.viewport(0, 0, size, size);
       gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, output, level);
       gl.uniform1i(p.uniform('uFace'), face);
       this.triangle.draw();
+      gl.bindTexture(gl.TEXTURE_2D, null);
+      gl.activeTexture(gl.TEXTURE0);
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
     });
+  }
+
+  private sampleTable(alpha: number, count: number, sourceSize: number, lodBias: number): { texture: WebGLTexture; count: number } {
+    const key = `${alpha}:${count}:${sourceSize}:${lodBias}`;
+    let t = this.sampleTables.get(key);
+    if (!t) {
+      const gl = this.gl;
+      const data = ggxSampleTable(alpha, count, sourceSize, lodBias);
+      const texture = gl.createTexture()!;
+      gl.bindTexture(gl.TEXTURE_2D, texture);
+      gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, data.length / 4, 1);
+      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, data.length / 4, 1, gl.RGBA, gl.FLOAT, data);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+      t = { texture, count: data.length / 4 };
+      this.sampleTables.set(key, t);
+    }
+    return t;
   }
 
   dispose(): void {
     this.program.dispose();
     this.triangle.dispose();
     this.gl.deleteFramebuffer(this.framebuffer);
+    for (const t of this.sampleTables.values()) this.gl.deleteTexture(t.texture);
+    this.sampleTables.clear();
   }
 }
 

@@ -1,0 +1,62 @@
+// `npm run bench`'s table (console) and report (bench.json, bench.md).
+import fs from 'node:fs';
+import path from 'node:path';
+import type { MachineInfo } from '../eval/runEval';
+import type { BenchOptions, BenchResult } from './runBench';
+
+const mb = (bytes: number) => `${(bytes / 1e6).toFixed(2)} MB`;
+const pct = (x: number) => `${(100 * x).toFixed(2)}%`;
+
+export function benchLines(r: BenchResult): string[] {
+  const lines: string[] = [];
+  lines.push('| measurement | lumicap | baseline | ratio (headline) |', '|---|---|---|---|');
+  for (const p of r.prefilter) {
+    const worst = (v: number[]) => Math.max(...v);
+    lines.push(`| prefilter ${p.size}px cube (median) | ${p.oursMs.toFixed(1)} ms (output ${p.oursOutputSize}px, max error ${pct(worst(p.oursError))}) | three.js PMREM ${p.pmremMs.toFixed(1)} ms (output ${p.pmremOutputSize}px, max error ${pct(worst(p.pmremError))}) | ours ${p.speedup.toFixed(2)}x faster |`);
+    lines.push(`| all IBL after a build, ${p.size}px (mips, SH9, irradiance cube, prefilter) | ${p.oursIblMs.toFixed(1)} ms | PMREM ${p.pmremMs.toFixed(1)} ms | ${(p.pmremMs / p.oursIblMs).toFixed(2)}x |`);
+  }
+  const { on, off } = r.replay;
+  lines.push(`| replay frame time, capture on vs off (mean) | ${on.meanFrameMs.toFixed(2)} ms | ${off.meanFrameMs.toFixed(2)} ms | ${r.replay.meanRatio.toFixed(2)}x |`);
+  lines.push(`| replay frame time, capture on vs off (median) | ${on.medianFrameMs.toFixed(2)} ms | ${off.medianFrameMs.toFixed(2)} ms | ${r.replay.medianRatio.toFixed(2)}x |`);
+  lines.push(`| replay throughput, unthrottled (session s per wall s) | ${on.throughput.toFixed(2)} (capture on) | ${off.throughput.toFixed(2)} (capture off) | ${(on.throughput / off.throughput).toFixed(2)}x |`);
+  lines.push(`| full probe rebuild (${r.rebuild.images} images, face ${r.rebuild.faceSize}: accumulate, extract, mips, SH9, irradiance, prefilter) | ${r.rebuild.medianMs.toFixed(0)} ms | PMREM ${r.prefilter.find((p) => p.size === r.rebuild.faceSize)?.pmremMs.toFixed(0) ?? '-'} ms | ${r.rebuild.ratioToPmrem === null ? '-' : `${r.rebuild.ratioToPmrem.toFixed(2)}x PMREM's time`} |`);
+  lines.push(`| core per-frame decision (${r.core.frames} frames) | wasm ${r.core.wasmNsPerFrame.toFixed(0)} ns | native ${r.core.nativeNsPerFrame.toFixed(0)} ns | wasm ${r.core.ratio.toFixed(2)}x native |`);
+  lines.push(`| ECC alignment ${r.ecc.size}x${r.ecc.size}, homography (median of ${r.ecc.repetitions}) | wasm ${r.ecc.wasmMs.toFixed(2)} ms | native OpenCV ${r.ecc.nativeMs.toFixed(2)} ms | wasm ${r.ecc.ratio.toFixed(2)}x native (warps agree to ${r.ecc.warpDifferencePx.toExponential(1)} px) |`);
+  const d = r.download;
+  lines.push(`| download: core wasm + JS, raw | ${mb(d.coreTotal.raw)} (${mb(d.coreWasm.raw)} + ${mb(d.coreJs.raw)}) | ${d.opencvJs ? `opencv.js ${mb(d.opencvJs.raw)}` : d.opencvNote} | ${d.ratioRaw === null ? '-' : `${d.ratioRaw.toFixed(2)}x smaller`} |`);
+  lines.push(`| download: core wasm + JS, gzip -9 | ${mb(d.coreTotal.gzip)} | ${d.opencvJs ? `opencv.js ${mb(d.opencvJs.gzip)}` : '-'} | ${d.ratioGzip === null ? '-' : `${d.ratioGzip.toFixed(2)}x smaller`} |`);
+  return lines;
+}
+
+export function writeBenchReport(outDir: string, r: BenchResult, options: BenchOptions, machine: MachineInfo, command: string): { json: string; markdown: string } {
+  fs.mkdirSync(outDir, { recursive: true });
+  const json = path.join(outDir, 'bench.json');
+  fs.writeFileSync(json, `${JSON.stringify({ command, machine, options, result: r }, null, 1)}\n`);
+  const md = [
+    '# lumicap benchmarks',
+    '',
+    `Command: \`${command}\`. Machine: ${machine.cpu} (${machine.cores} cores), ${machine.os}, ${machine.browser}, WebGL on ${machine.glRenderer}, Node ${machine.node}.`,
+    '',
+    ...benchLines(r),
+    '',
+    '## Prefilter quality at known speed',
+    '',
+    `Relative RMSE (RGB) against a brute-force GGX convolution of the same half-float cube (every source texel weighted by the lobe, n = v = r), at ${6 * options.grid * options.grid} directions (${options.grid}x${options.grid} per face). Ours: the level at that roughness; PMREM: sampled at three.js's roughnessToMip LOD, as its materials do. Panorama ${options.panorama}.`,
+    '',
+    '| size | roughness | ours | three.js PMREM |',
+    '|---|---|---|---|',
+    ...r.prefilter.flatMap((p) => p.roughness.map((rough, k) => `| ${p.size} | ${rough.toFixed(1)} | ${pct(p.oursError[k]!)} | ${pct(p.pmremError[k]!)} |`)),
+    '',
+    '## How each figure is taken',
+    '',
+    '- Prefilter: the same page, each method in its own WebGL2 context; median of the runs after one warm-up; every run ends with gl.finish() and a one-texel readback of the last level. Ours = generateMipmap + 6 levels x 6 faces of filtered importance sampling (512 samples). PMREM = `PMREMGenerator.fromCubemap` of a float CubeTexture holding the same values (its output is at least 256 px: three\'s minimum).',
+    '- Replay: the app playing the session at `speed=max` with the Lantern drawn, `capture=off` vs `capture=hdr`; frame times from the app\'s per-frame clock (includes decoding, drawing and, with capture on, core decisions, image storage and builds spread over frames). The player yields with setTimeout(0) between frames in both runs.',
+    '- Rebuild: after the capture-on replay, `buildNow` of the probe with the most kept images (everything a rebuild does, in one go), gl.finish() and a readback; median.',
+    '- Core and ECC: Node (wasm through the real bindings) and the same C++ built natively (CMake Release), same inputs.',
+    '- Download: the browser build of the core (web/generated/lumicap_core.wasm + .mjs), gzip level 9, against opencv.js of @techstark/opencv-js@4.5.2.',
+    '',
+  ];
+  const markdown = path.join(outDir, 'bench.md');
+  fs.writeFileSync(markdown, `${md.join('\n')}\n`);
+  return { json, markdown };
+}

@@ -1,0 +1,242 @@
+// `npm run bench`'s driver, shared with its smoke test (e2e/eval-bench-smoke.spec.ts).
+// Page parts (headless Chromium, the built app): prefilter vs three.js PMREM, replay with
+// capture on and off, a full probe rebuild. Node parts: the core's per-frame call and ECC
+// alignment, wasm vs native; download size against @techstark/opencv-js@4.5.2.
+import { execFileSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
+import fs from 'node:fs';
+import { createRequire } from 'node:module';
+import os from 'node:os';
+import path from 'node:path';
+import { gzipSync } from 'node:zlib';
+import type { Page } from '@playwright/test';
+import { knownHomography, makeTexture, renderWarped } from '../../web/src/core/selfCheck';
+import { maxCornerDistance } from '../../web/src/core/warp';
+import { prefilterReference } from '../../web/src/ibl/prefilterReference';
+
+const root = path.resolve(import.meta.dirname, '..', '..');
+const cacheRoot = process.env['LUMICAP_CACHE'] || path.join(os.homedir(), '.cache', 'lumicap');
+
+export interface BenchOptions {
+  panorama: string;
+  prefilterSizes: number[];
+  repetitions: number;
+  /** Directions per face side at which prefilter quality is measured. */
+  grid: number;
+  /** App query of the session replayed with capture on and off. */
+  replayQuery: string;
+  coreFrames: number;
+  eccRepetitions: number;
+  /** Fetch @techstark/opencv-js@4.5.2 for the size comparison (network on first use). */
+  download: boolean;
+}
+
+export const FULL_BENCH: BenchOptions = {
+  panorama: 'kiara_1_dawn_1k.hdr', prefilterSizes: [128, 256], repetitions: 5, grid: 8,
+  replayQuery: 'session=data/sessions/demo.zip', coreFrames: 200000, eccRepetitions: 20, download: true,
+};
+
+export const SMOKE_BENCH: BenchOptions = {
+  panorama: 'kiara_1_dawn_1k.hdr', prefilterSizes: [64], repetitions: 1, grid: 4,
+  replayQuery: 'synthetic=kiara_1_dawn_1k.hdr&seed=3&duration=6&width=160&height=120&exposure=bracketed&encoding=png&trajectory=look-around&face=32',
+  coreFrames: 2000, eccRepetitions: 2, download: false,
+};
+
+export interface PrefilterRow {
+  size: number;
+  oursMs: number;
+  oursIblMs: number;
+  pmremMs: number;
+  /** pmrem / ours: how many times faster ours is. */
+  speedup: number;
+  oursOutputSize: number;
+  pmremOutputSize: number;
+  /** Relative RMSE against the brute-force GGX convolution, per roughness. */
+  oursError: number[];
+  pmremError: number[];
+  roughness: number[];
+}
+
+export interface ReplayRow {
+  capture: 'off' | 'hdr';
+  frames: number;
+  sessionSeconds: number;
+  wallSeconds: number;
+  meanFrameMs: number;
+  medianFrameMs: number;
+  /** Session seconds processed per wall-clock second. */
+  throughput: number;
+}
+
+export interface BenchResult {
+  prefilter: PrefilterRow[];
+  replay: { off: ReplayRow; on: ReplayRow; meanRatio: number; medianRatio: number };
+  rebuild: { faceSize: number; images: number; medianMs: number; samplesMs: number[]; ratioToPmrem: number | null };
+  core: { frames: number; wasmNsPerFrame: number; nativeNsPerFrame: number; ratio: number; keptWasm: number; keptNative: number };
+  ecc: { size: number; repetitions: number; wasmMs: number; nativeMs: number; ratio: number; warpDifferencePx: number; correlation: number };
+  download: { coreWasm: SizePair; coreJs: SizePair; coreTotal: SizePair; opencvJs: (SizePair & { sha256: string }) | null; opencvNote: string; ratioRaw: number | null; ratioGzip: number | null };
+}
+
+interface SizePair {
+  raw: number;
+  gzip: number;
+}
+
+const decode = (b64: string) => {
+  const b = Buffer.from(b64, 'base64');
+  return new Float32Array(b.buffer, b.byteOffset, b.byteLength / 4);
+};
+
+/** Relative RMSE of samples laid out (6 grid) x grid against reference faces (grid x grid each). */
+function gridError(samples: Float32Array, reference: Float32Array[], grid: number): number {
+  let sq = 0;
+  let ref = 0;
+  for (let f = 0; f < 6; f++) for (let j = 0; j < grid; j++) for (let i = 0; i < grid; i++) for (let c = 0; c < 3; c++) {
+    const got = samples[(j * 6 * grid + f * grid + i) * 4 + c]!;
+    const want = reference[f]![(j * grid + i) * 4 + c]!;
+    sq += (got - want) ** 2;
+    ref += want ** 2;
+  }
+  return Math.sqrt(sq / ref);
+}
+
+export async function measurePrefilter(page: Page, o: BenchOptions, size: number, log: (s: string) => void): Promise<PrefilterRow> {
+  const r = await page.evaluate(
+    async ({ panorama, size, repetitions, grid }) => {
+      const lab = window.lumicap!.lab!;
+      const gl = window.lumicap!.app!.gl;
+      const m = await lab.loadPrefilterBench();
+      const pano = lab.decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${panorama}`)).arrayBuffer()));
+      const b = m.benchPrefilter(gl, pano, size, repetitions, grid);
+      const enc = lab.floatsToBase64;
+      return {
+        roughness: m.BENCH_ROUGHNESS, source: b.sourceFaces.map(enc),
+        ours: { ms: b.ours.medianMs, samples: b.ours.samples.map(enc), outputSize: b.ours.outputSize }, oursIblMs: b.oursIbl.medianMs,
+        pmrem: { ms: b.pmrem.medianMs, samples: b.pmrem.samples.map(enc), outputSize: b.pmrem.outputSize },
+      };
+    },
+    { panorama: o.panorama, size, repetitions: o.repetitions, grid: o.grid },
+  );
+  const source = r.source.map(decode);
+  const oursError: number[] = [];
+  const pmremError: number[] = [];
+  r.roughness.forEach((rough, k) => {
+    // The slow, obviously-correct reference: every source texel weighted by the GGX lobe.
+    const reference = prefilterReference(source, size, o.grid, rough * rough);
+    oursError.push(gridError(decode(r.ours.samples[k]!), reference, o.grid));
+    pmremError.push(gridError(decode(r.pmrem.samples[k]!), reference, o.grid));
+  });
+  log(`prefilter ${size}: ours ${r.ours.ms.toFixed(1)} ms, PMREM ${r.pmrem.ms.toFixed(1)} ms`);
+  return { size, oursMs: r.ours.ms, oursIblMs: r.oursIblMs, pmremMs: r.pmrem.ms, speedup: r.pmrem.ms / r.ours.ms, oursOutputSize: r.ours.outputSize, pmremOutputSize: r.pmrem.outputSize, oursError, pmremError, roughness: r.roughness };
+}
+
+async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr'): Promise<ReplayRow> {
+  await page.goto(`/?${o.replayQuery}&speed=max&model=lantern&capture=${capture}`);
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await page.waitForFunction(() => document.body.dataset.playback === 'ended' || !!document.body.dataset.error, null, { timeout: 600000 });
+  const r = await page.evaluate(() => {
+    const app = window.lumicap!.app!;
+    const src = app.currentPlayer!.source;
+    return { error: document.body.dataset.error ?? '', clock: app.frameClock, first: src.timestampOf(0), last: src.timestampOf(src.frameCount - 1) };
+  });
+  if (r.error) throw new Error(`replay failed: ${r.error}`);
+  const intervals = r.clock.slice(1).map((t, i) => t - r.clock[i]!).sort((a, b) => a - b);
+  const wall = (r.clock[r.clock.length - 1]! - r.clock[0]!) / 1000;
+  const session = r.last - r.first;
+  return { capture, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
+}
+
+/** After a replay with capture on: rebuild the probe with the most kept images, timed. */
+async function rebuild(page: Page, repetitions: number) {
+  return page.evaluate((repetitions) => window.lumicap!.lab!.timeRebuild(window.lumicap!.app!.gl, window.lumicap!.app!.capture!, repetitions), repetitions);
+}
+
+export function coreBench(frames: number) {
+  const out = execFileSync(process.execPath, [path.join(root, 'tools', 'bench', 'core-per-frame.mjs'), String(frames)], { encoding: 'utf8' });
+  return JSON.parse(out.trim().split('\n').pop()!) as BenchResult['core'];
+}
+
+export async function eccBench(repetitions: number): Promise<BenchResult['ecc']> {
+  const size = 128;
+  const waves = makeTexture(7);
+  const templ = renderWarped(waves, [1, 0, 0, 0, 1, 0, 0, 0, 1], size, size);
+  const input = renderWarped(waves, knownHomography(), size, size);
+  const pairFile = path.join(os.tmpdir(), `lumicap-ecc-pair-${process.pid}.f32`);
+  const pair = new Float32Array(2 * size * size);
+  pair.set(templ, 0);
+  pair.set(input, size * size);
+  fs.writeFileSync(pairFile, new Uint8Array(pair.buffer));
+  const native = JSON.parse(execFileSync(path.join(root, 'build', 'native', 'lumicap_bench_ecc'), [pairFile, String(size), String(size), String(repetitions)], { encoding: 'utf8' }).trim());
+  fs.rmSync(pairFile);
+  const generated = path.join(root, 'web', 'generated');
+  const factory = createRequire(import.meta.url)(path.join(generated, 'lumicap_core_node.cjs'));
+  const core = await factory({ wasmBinary: fs.readFileSync(path.join(generated, 'lumicap_core_node.wasm')) });
+  const align = () => core.alignEcc(templ, input, size, size, 3, 200, 1e-7); // homography, as the native half
+  let r = align(); // warm-up
+  const ms: number[] = [];
+  for (let k = 0; k < repetitions; k++) {
+    const t0 = performance.now();
+    r = align();
+    ms.push(performance.now() - t0);
+  }
+  ms.sort((a, b) => a - b);
+  const wasmMs = ms[Math.floor(ms.length / 2)]!;
+  if (!r.ok || !native.ok) throw new Error(`ECC failed: wasm ${r.error}, native ok=${native.ok}`);
+  return { size, repetitions, wasmMs, nativeMs: native.msPerAlign, ratio: wasmMs / native.msPerAlign, warpDifferencePx: maxCornerDistance(r.warp, native.warp, size, size), correlation: r.correlation };
+}
+
+const sizes = (bytes: Buffer): SizePair => ({ raw: bytes.length, gzip: gzipSync(bytes, { level: 9 }).length });
+
+export function downloadSizes(fetchOpenCv: boolean): BenchResult['download'] {
+  const generated = path.join(root, 'web', 'generated');
+  const wasm = fs.readFileSync(path.join(generated, 'lumicap_core.wasm'));
+  const js = fs.readFileSync(path.join(generated, 'lumicap_core.mjs'));
+  const coreWasm = sizes(wasm);
+  const coreJs = sizes(js);
+  const coreTotal = { raw: coreWasm.raw + coreJs.raw, gzip: coreWasm.gzip + coreJs.gzip };
+  let opencvJs: (SizePair & { sha256: string }) | null = null;
+  let opencvNote = 'not fetched (smoke run)';
+  if (fetchOpenCv) {
+    // The npm registry's tarball, cached; the size is of package/dist/opencv.js.
+    const dir = path.join(cacheRoot, 'downloads', 'techstark-opencv-js-4.5.2');
+    const file = path.join(dir, 'package', 'dist', 'opencv.js');
+    try {
+      if (!fs.existsSync(file)) {
+        fs.mkdirSync(dir, { recursive: true });
+        const tgz = execFileSync('npm', ['pack', '@techstark/opencv-js@4.5.2', '--pack-destination', dir, '--silent'], { encoding: 'utf8' }).trim().split('\n').pop()!;
+        execFileSync('tar', ['-xzf', path.join(dir, tgz), '-C', dir, 'package/dist/opencv.js']);
+      }
+      const bytes = fs.readFileSync(file);
+      opencvJs = { ...sizes(bytes), sha256: createHash('sha256').update(bytes).digest('hex') };
+      opencvNote = '@techstark/opencv-js@4.5.2 package/dist/opencv.js (wasm embedded as base64)';
+    } catch (e) {
+      opencvNote = `could not fetch @techstark/opencv-js@4.5.2: ${(e as Error).message.split('\n')[0]}`;
+    }
+  }
+  return { coreWasm, coreJs, coreTotal, opencvJs, opencvNote, ratioRaw: opencvJs ? opencvJs.raw / coreTotal.raw : null, ratioGzip: opencvJs ? opencvJs.gzip / coreTotal.gzip : null };
+}
+
+export async function runBench(page: Page, o: BenchOptions, log: (s: string) => void = console.log): Promise<BenchResult> {
+  await page.goto('/?autoplay=0&model=none');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const prefilter: PrefilterRow[] = [];
+  for (const size of o.prefilterSizes) prefilter.push(await measurePrefilter(page, o, size, log));
+  const off = await replay(page, o, 'off');
+  log(`replay, capture off: ${off.meanFrameMs.toFixed(1)} ms/frame`);
+  const on = await replay(page, o, 'hdr');
+  log(`replay, capture on: ${on.meanFrameMs.toFixed(1)} ms/frame`);
+  const rb = await rebuild(page, o.repetitions);
+  log(`rebuild: ${rb.medianMs.toFixed(0)} ms (${rb.images} images, face ${rb.faceSize})`);
+  const pmremAtSize = prefilter.find((p) => p.size === rb.faceSize);
+  const core = coreBench(o.coreFrames);
+  log(`core per-frame: wasm ${core.wasmNsPerFrame.toFixed(0)} ns, native ${core.nativeNsPerFrame.toFixed(0)} ns`);
+  const ecc = await eccBench(o.eccRepetitions);
+  log(`ECC 128x128: wasm ${ecc.wasmMs.toFixed(2)} ms, native ${ecc.nativeMs.toFixed(2)} ms`);
+  const download = downloadSizes(o.download);
+  return {
+    prefilter,
+    replay: { off, on, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
+    rebuild: { ...rb, ratioToPmrem: pmremAtSize ? rb.medianMs / pmremAtSize.pmremMs : null },
+    core, ecc, download,
+  };
+}

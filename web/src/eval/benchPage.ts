@@ -1,0 +1,40 @@
+// Page-side pieces of `npm run bench` that the Node driver calls through the lab (the
+// driver's own functions cannot run in the page: its compiler wraps them in helpers).
+import type { CaptureEngine } from '../capture/captureEngine';
+
+/** Float32 data as base64, to carry it out of page.evaluate compactly. */
+export function floatsToBase64(f: Float32Array): string {
+  const u = new Uint8Array(f.buffer, f.byteOffset, f.byteLength);
+  let s = '';
+  for (let k = 0; k < u.length; k += 0x8000) s += String.fromCharCode(...u.subarray(k, k + 0x8000));
+  return btoa(s);
+}
+
+/**
+ * A full rebuild of the probe with the most kept images (accumulate, extract, mips, SH9,
+ * irradiance cube, prefilter), run at once with buildNow; each run ends with gl.finish()
+ * and a one-texel readback of the last prefilter level. Median of `repetitions` after a warm-up.
+ */
+export function timeRebuild(gl: WebGL2RenderingContext, engine: CaptureEngine, repetitions: number) {
+  const built = engine.builtProbes();
+  if (built.length === 0) throw new Error('the replay built no probe');
+  const best = built.map((m) => ({ probe: m.probe, images: engine.scheduler.buildPlan(m.probe).length })).sort((a, b) => b.images - a.images)[0]!;
+  const texel = new Float32Array(4);
+  const once = () => {
+    const t0 = performance.now();
+    engine.buildNow(best.probe);
+    gl.finish();
+    const fb = gl.createFramebuffer()!;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
+    const l = engine.probeMaps(best.probe)!.lighting!;
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_NEGATIVE_Z, l.specular, l.levels - 1);
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.FLOAT, texel);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.deleteFramebuffer(fb);
+    return performance.now() - t0;
+  };
+  once();
+  const samplesMs = Array.from({ length: repetitions }, once);
+  const sorted = [...samplesMs].sort((a, b) => a - b);
+  return { faceSize: engine.options.faceSize, images: best.images, medianMs: sorted[Math.floor(sorted.length / 2)]!, samplesMs };
+}

@@ -1,0 +1,224 @@
+// `npm run bench`'s prefilter comparison, in the page: our GGX prefilter (filtered
+// importance sampling, iblPasses.ts) against three.js PMREMGenerator.fromCubemap on the
+// same HDR cube map, each in its own WebGL2 context of the same page. Loaded on demand
+// (a separate chunk) so three's renderer never weighs on the app.
+//
+// Timing: median of `repetitions` runs after one warm-up; each run ends with gl.finish()
+// and a one-texel readback of the result, so the GPU work is complete when the clock stops.
+// Quality: both results sampled at the same directions (a stratified `grid` x `grid` per
+// face) at roughness 0.2 .. 1.0, for the caller to compare with the brute-force reference.
+import {
+  CubeTexture, DataTexture, FloatType, LinearFilter, LinearSRGBColorSpace, Mesh, NoToneMapping, OrthographicCamera, PMREMGenerator,
+  PlaneGeometry, RGBAFormat, Scene, ShaderMaterial, WebGLRenderTarget, WebGLRenderer, type WebGLCubeRenderTarget,
+} from 'three';
+import fullscreenVert from '../../../shaders/passes/fullscreen.vert?raw';
+import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
+import { GgxPrefilterPass } from '../gpu/passes/iblPasses';
+import { Program } from '../gpu/program';
+import { FullscreenTriangle } from '../gpu/fullscreen';
+import { createCubeTarget, createFloatTarget2D, disposeTarget, readFace } from '../gpu/targets';
+import { IblProcessor, SPECULAR_LEVELS } from '../ibl/iblProcessor';
+import type { Panorama } from '../sources/synthetic/panorama';
+
+export const BENCH_ROUGHNESS = [0.2, 0.4, 0.6, 0.8, 1.0];
+
+// The direction of pixel (x, y) of a (6 grid) x grid target: face x / grid, texel
+// (x mod grid, y), OpenGL face convention (cubeMath.ts cubeFaceDirection).
+const GRID_DIRECTION = `
+vec3 gridDirection(vec2 fragCoord, float grid) {
+  int face = int(floor(fragCoord.x / grid));
+  float s = 2.0 * mod(fragCoord.x, grid) / grid - 1.0;
+  float t = 2.0 * fragCoord.y / grid - 1.0;
+  vec3 d;
+  if (face == 0) d = vec3(1.0, -t, -s);
+  else if (face == 1) d = vec3(-1.0, -t, s);
+  else if (face == 2) d = vec3(s, 1.0, t);
+  else if (face == 3) d = vec3(s, -1.0, -t);
+  else if (face == 4) d = vec3(s, -t, 1.0);
+  else d = vec3(-s, -t, -1.0);
+  return normalize(d);
+}`;
+
+const OURS_SAMPLE_FRAG = `#version 300 es
+precision highp float;
+uniform highp samplerCube uSpecular;
+uniform float uGrid;
+uniform float uLevel;
+out vec4 outColour;
+${GRID_DIRECTION}
+void main() { outColour = vec4(textureLod(uSpecular, gridDirection(gl_FragCoord.xy, uGrid), uLevel).rgb, 1.0); }`;
+
+// three compiles ShaderMaterial as GLSL ES 3.00 with gl_FragColor mapped to its output.
+const PMREM_SAMPLE_FRAG = `
+precision highp float;
+uniform samplerCube envMap;
+uniform float grid;
+uniform float lod;
+${GRID_DIRECTION}
+void main() {
+  vec3 d = gridDirection(gl_FragCoord.xy, grid);
+  // PMREM of a CubeTexture holds the input mirrored in x (three's cube-texture convention).
+  gl_FragColor = vec4(textureLod(envMap, vec3(-d.x, d.y, d.z), lod).rgb, 1.0);
+}`;
+
+export interface PrefilterTiming {
+  medianMs: number;
+  samplesMs: number[];
+}
+
+export interface PrefilterBenchResult {
+  size: number;
+  /** The source cube map's faces (float RGBA; the half-float values both methods get). */
+  sourceFaces: Float32Array[];
+  grid: number;
+  ours: PrefilterTiming & { samples: Float32Array[]; outputSize: number };
+  oursIbl: PrefilterTiming;
+  pmrem: PrefilterTiming & { samples: Float32Array[]; outputSize: number };
+}
+
+function median(v: number[]): number {
+  const s = [...v].sort((a, b) => a - b);
+  return s[Math.floor(s.length / 2)]!;
+}
+
+function timeRuns(repetitions: number, run: () => void): PrefilterTiming {
+  run(); // warm-up: shader compilation, allocation
+  const samplesMs: number[] = [];
+  for (let k = 0; k < repetitions; k++) {
+    const t0 = performance.now();
+    run();
+    samplesMs.push(performance.now() - t0);
+  }
+  return { medianMs: median(samplesMs), samplesMs };
+}
+
+export function benchPrefilter(gl: WebGL2RenderingContext, panorama: Panorama, size: number, repetitions: number, grid: number): PrefilterBenchResult {
+  // The source: a half-float cube from the panorama, as a probe's radiance map is.
+  const radiance = createCubeTarget(gl, size, gl.RGBA16F, 'bench radiance', Math.log2(size) + 1);
+  const toCube = new EquirectToCubePass(gl, panorama);
+  toCube.run(radiance);
+  toCube.dispose();
+  const sourceFaces = [0, 1, 2, 3, 4, 5].map((f) => readFace(gl, radiance, f));
+
+  // Ours: the mip chain plus every prefilter level, as after a build.
+  const levels = Math.min(SPECULAR_LEVELS, Math.log2(size) + 1);
+  const specular = gl.createTexture()!;
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, specular);
+  gl.texStorage2D(gl.TEXTURE_CUBE_MAP, levels, gl.RGBA16F, size, size);
+  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+  const prefilter = new GgxPrefilterPass(gl);
+  const texel = new Float32Array(4);
+  const finishOurs = (texture: WebGLTexture) => {
+    gl.finish();
+    const fb = gl.createFramebuffer()!;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_NEGATIVE_Z, texture, levels - 1);
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.FLOAT, texel);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.deleteFramebuffer(fb);
+  };
+  const ours = timeRuns(repetitions, () => {
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, radiance.texture);
+    gl.generateMipmap(gl.TEXTURE_CUBE_MAP);
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+    prefilter.run(radiance, specular, size, levels);
+    finishOurs(specular);
+  });
+  // All of our IBL after a build (mips, SH9, irradiance cube, prefilter), for reference.
+  const ibl = new IblProcessor(gl);
+  let lighting = ibl.process(radiance, null);
+  const oursIbl = timeRuns(repetitions, () => {
+    lighting = ibl.process(radiance, lighting);
+    finishOurs(lighting.specular);
+  });
+  ibl.release(lighting);
+  ibl.dispose();
+  // Sample ours at the grid directions, at each level (level l = roughness l / (levels - 1)).
+  const sampler = new Program(gl, fullscreenVert, OURS_SAMPLE_FRAG, 'prefilterBenchSample');
+  const triangle = new FullscreenTriangle(gl);
+  const target = createFloatTarget2D(gl, 6 * grid, grid);
+  const oursSamples = BENCH_ROUGHNESS.map((r) => {
+    sampler.use();
+    gl.activeTexture(gl.TEXTURE0);
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, specular);
+    gl.uniform1i(sampler.uniform('uSpecular'), 0);
+    gl.uniform1f(sampler.uniform('uGrid'), grid);
+    gl.uniform1f(sampler.uniform('uLevel'), r * (levels - 1));
+    gl.bindFramebuffer(gl.FRAMEBUFFER, target.framebuffer);
+    gl.viewport(0, 0, 6 * grid, grid);
+    gl.disable(gl.BLEND);
+    triangle.draw();
+    const out = new Float32Array(6 * grid * grid * 4);
+    gl.readPixels(0, 0, 6 * grid, grid, gl.RGBA, gl.FLOAT, out);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    return out;
+  });
+  sampler.dispose();
+  triangle.dispose();
+  gl.deleteTexture(target.texture);
+  gl.deleteFramebuffer(target.framebuffer);
+  prefilter.dispose();
+  gl.deleteTexture(specular);
+  disposeTarget(gl, radiance);
+
+  // three.js: the same values as a float CubeTexture, in its own renderer and context.
+  const canvas = document.createElement('canvas');
+  canvas.width = 6 * grid;
+  canvas.height = grid;
+  const renderer = new WebGLRenderer({ canvas, antialias: false, alpha: false });
+  renderer.toneMapping = NoToneMapping;
+  const images = sourceFaces.map((f) => new DataTexture(f, size, size, RGBAFormat, FloatType));
+  const cube = new CubeTexture(images as never);
+  cube.format = RGBAFormat;
+  cube.type = FloatType;
+  cube.minFilter = LinearFilter;
+  cube.magFilter = LinearFilter;
+  cube.generateMipmaps = false;
+  cube.colorSpace = LinearSRGBColorSpace;
+  cube.needsUpdate = true;
+  renderer.initTexture(cube); // upload outside the clock, as ours is already on the GPU
+  const pmremGenerator = new PMREMGenerator(renderer);
+  pmremGenerator.compileCubemapShader();
+  const three = renderer.getContext() as WebGL2RenderingContext;
+  const half = new Uint16Array(4);
+  let result: WebGLCubeRenderTarget | null = null;
+  const pmrem = timeRuns(repetitions, () => {
+    result?.dispose();
+    result = pmremGenerator.fromCubemap(cube);
+    three.finish();
+    renderer.readRenderTargetPixels(result as never, 0, 0, 1, 1, half, 0); // face 0 of the cube target
+  });
+  const pmremTarget = result as unknown as WebGLCubeRenderTarget;
+  const maxLod = pmremTarget.texture.mipmaps.length - 1;
+  const material = new ShaderMaterial({ uniforms: { envMap: { value: pmremTarget.texture }, grid: { value: grid }, lod: { value: 0 } }, vertexShader: 'void main() { gl_Position = vec4(position.xy, 0.0, 1.0); }', fragmentShader: PMREM_SAMPLE_FRAG });
+  const scene = new Scene();
+  scene.add(new Mesh(new PlaneGeometry(2, 2), material));
+  const camera = new OrthographicCamera();
+  const sampleTarget = new WebGLRenderTarget(6 * grid, grid, { type: FloatType, depthBuffer: false });
+  const pmremSamples = BENCH_ROUGHNESS.map((r) => {
+    // three's materials read roughness r at LOD maxLod r (2 - r) (roughnessToMip).
+    material.uniforms['lod']!.value = maxLod * r * (2 - r);
+    renderer.setRenderTarget(sampleTarget);
+    renderer.render(scene, camera);
+    const out = new Float32Array(6 * grid * grid * 4);
+    renderer.readRenderTargetPixels(sampleTarget, 0, 0, 6 * grid, grid, out);
+    renderer.setRenderTarget(null);
+    return out;
+  });
+  const pmremSize = pmremTarget.width;
+  sampleTarget.dispose();
+  material.dispose();
+  pmremTarget.dispose();
+  pmremGenerator.dispose();
+  cube.dispose();
+  renderer.dispose();
+  renderer.forceContextLoss();
+  return {
+    size, sourceFaces, grid,
+    ours: { ...ours, samples: oursSamples, outputSize: size },
+    oursIbl,
+    pmrem: { ...pmrem, samples: pmremSamples, outputSize: pmremSize },
+  };
+}
