@@ -10,7 +10,7 @@ import { createCubeTarget, disposeTarget } from './gpu/targets';
 import { IblProcessor, type ProbeLighting } from './ibl/iblProcessor';
 import { decodeHdr } from './sources/synthetic/panorama';
 import { CameraBackdropPass } from './render/cameraBackdrop';
-import { cameraFromWorld, clipFromCamera, multiply, scaleTranslate } from './render/cameraMatrices';
+import { type Mat4, cameraFromWorld, clipFromCamera, multiply, scaleTranslate } from './render/cameraMatrices';
 import { CubePreviewPass } from './render/cubePreview';
 import { loadGltfAsset } from './render/gltfAsset';
 import { type DiffuseSource, ObjectRenderer } from './render/objectRenderer';
@@ -189,6 +189,47 @@ export class AppController {
     return this.groundTruth !== null;
   }
 
+  /**
+   * Live AR: a fresh capture engine for a camera whose response and exposure WebXR does
+   * not give (sRGB assumed, relative radiance), replacing any replay.
+   */
+  beginLive(): CaptureEngine {
+    this.player?.pause();
+    this.player?.source.dispose();
+    this.player = null;
+    this.engine?.dispose();
+    this.engine = new CaptureEngine(this.gl, this.core, null, this.captureOptions);
+    if (this.forwardResponse) this.gl.deleteTexture(this.forwardResponse);
+    this.forwardResponse = createForwardResponseTexture(this.gl, null);
+    this.sceneLighting.reset();
+    if (!this.anchorFromUrl) this.anchor = null;
+    this.framesShown = 0;
+    this.frameClock.length = 0;
+    return this.engine;
+  }
+
+  /**
+   * Live AR: the object at its anchor with one XR view's matrices, into the framebuffer
+   * and viewport the caller bound (the XR layer's); returns which light it got.
+   */
+  drawObjectForView(clipFromWorld: Mat4, cameraPosition: readonly number[], exposureSeconds: number): string {
+    if (!this.objects.loaded || !this.forwardResponse || !this.anchor) return 'no object placed';
+    const choice = this.sceneLighting.choose(this.engine, this.anchor, exposureSeconds, performance.now() / 1000);
+    this.objects.draw({
+      clipFromWorld, cameraPosition, worldFromObject: this.objectTransform(this.anchor), a: choice.a, b: choice.b, mixB: choice.mixB,
+      brdfLut: this.ibl.brdfLut, forwardResponse: this.forwardResponse, exposureSeconds, diffuse: this.diffuse,
+    });
+    return choice.description;
+  }
+
+  /** Scales the object to OBJECT_HEIGHT_METRES and stands it on the anchor. */
+  private objectTransform(a: readonly number[]): Mat4 {
+    const lo = this.objects.boundsMin;
+    const hi = this.objects.boundsMax;
+    const s = OBJECT_HEIGHT_METRES / Math.max(hi[1]! - lo[1]!, 1e-6);
+    return scaleTranslate(s, [a[0]! - s * (lo[0]! + hi[0]!) / 2, a[1]! - s * lo[1]!, a[2]! - s * (lo[2]! + hi[2]!) / 2]);
+  }
+
   /** The glTF object at its anchor, lit by the probe(s) there, over the camera image. */
   private drawObject(frame: Frame): void {
     if (!this.objects.loaded || !this.forwardResponse) return;
@@ -204,7 +245,7 @@ export class AppController {
     const hi = this.objects.boundsMax;
     const s = OBJECT_HEIGHT_METRES / Math.max(hi[1]! - lo[1]!, 1e-6);
     const a = this.anchor;
-    const worldFromObject = scaleTranslate(s, [a[0] - s * (lo[0]! + hi[0]!) / 2, a[1] - s * lo[1]!, a[2] - s * (lo[2]! + hi[2]!) / 2]);
+    const worldFromObject = this.objectTransform(a);
     const exposure = frame.exposure.source === 'unknown' || !(frame.exposure.seconds > 0) ? 1 : frame.exposure.seconds;
     const choice = this.sceneLighting.choose(this.engine, a, exposure, performance.now() / 1000);
     const gl = this.gl;

@@ -22,3 +22,11 @@ export { METHODS, objectRmsDb, runEvalScene } from './eval/evalScene';
 /** The prefilter benchmark (three.js PMREM side by side), a separate chunk loaded on demand. */
 export const loadPrefilterBench = () => import('./eval/prefilterBench');
 export { floatsToBase64, timeRebuild } from './eval/benchPage';
+export { CameraReadback, LiveRecorder } from './live/liveRecorder';
+export { intrinsicsFromProjection } from './live/cameraIntrinsics';
+/** A recorded session held in memory as a replay source (tests). */
+export async function replaySourceFromBytes(bytes: Uint8Array) {
+  const { ReplaySource } = await import('./sources/replaySource');
+  const { decodeWithBrowser } = await import('./sources/browserImageCodec');
+  return ReplaySource.fromFile(new Blob([bytes as BlobPart], { type: 'application/zip' }), decodeWithBrowser);
+}

@@ -16,6 +16,8 @@ import { fillDefinitionList } from './ui/definitionList';
 import { showCapture, showFrame } from './ui/panels';
 import { bindPlayerControls } from './ui/playerControls';
 import * as lab from './lab';
+import type { LiveArSession } from './live/liveArSession';
+import { setUpLiveAr } from './ui/liveArUi';
 
 declare global {
   interface Window {
@@ -26,6 +28,8 @@ declare global {
       runSelfCheck: (size: number, seed: number) => SelfCheckResult;
       app?: AppController;
       lab?: typeof lab;
+      /** The running live AR session, if any (tests). */
+      live?: () => LiveArSession | null;
     };
   }
 }
@@ -159,6 +163,8 @@ async function main(): Promise<void> {
   });
   window.lumicap.app = app;
   window.lumicap.lab = lab;
+  // After live AR, the page returns to the demo (or the session in the URL).
+  setUpLiveAr(app, () => void sourceFromUrl(location.search, gl).then((s) => app.open(s, { speed: selectedSpeed() })).catch((e: Error) => showError(e.message)));
 
   const speedSelect = byId<HTMLSelectElement>('speed');
   const selectedSpeed = () => (speedSelect.value === 'max' ? 'max' : Number(speedSelect.value)) as 'max' | number;

@@ -54,20 +54,10 @@ export class ImageStore {
     const scale = Math.min(1, this.maxWidth / width);
     const w = Math.max(1, Math.round(width * scale));
     const h = Math.max(1, Math.round(height * scale));
-    if (!this.staging || this.stagingSize[0] !== width || this.stagingSize[1] !== height) {
-      if (this.staging) gl.deleteTexture(this.staging);
-      this.staging = gl.createTexture()!;
-      gl.bindTexture(gl.TEXTURE_2D, this.staging);
-      gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, width, height);
-      this.stagingSize = [width, height];
-    }
-    gl.bindTexture(gl.TEXTURE_2D, this.staging);
-    gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
-    gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
-    gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
-    if (frame.image.bitmap) gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, gl.RGBA, gl.UNSIGNED_BYTE, frame.image.bitmap);
-    else if (frame.image.pixels) gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, frame.image.pixels);
-    else throw new Error(`frame ${frame.index} has no pixels to store`);
+    // A GPU camera image is read directly (and flipped: its rows are bottom-up, stored
+    // images top-down); CPU images go through the staging texture first.
+    const fromTexture = frame.image.texture;
+    if (!fromTexture) this.upload(frame);
     const texture = gl.createTexture()!;
     gl.bindTexture(gl.TEXTURE_2D, texture);
     gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, w, h);
@@ -80,10 +70,11 @@ export class ImageStore {
     const previousRead = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     const previousDraw = gl.getParameter(gl.DRAW_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, this.readFramebuffer);
-    gl.framebufferTexture2D(gl.READ_FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, this.staging, 0);
+    gl.framebufferTexture2D(gl.READ_FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, fromTexture ?? this.staging, 0);
     gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, this.drawFramebuffer);
     gl.framebufferTexture2D(gl.DRAW_FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0);
-    gl.blitFramebuffer(0, 0, width, height, 0, 0, w, h, gl.COLOR_BUFFER_BIT, scale === 1 ? gl.NEAREST : gl.LINEAR);
+    if (fromTexture) gl.blitFramebuffer(0, 0, width, height, 0, h, w, 0, gl.COLOR_BUFFER_BIT, scale === 1 ? gl.NEAREST : gl.LINEAR);
+    else gl.blitFramebuffer(0, 0, width, height, 0, 0, w, h, gl.COLOR_BUFFER_BIT, scale === 1 ? gl.NEAREST : gl.LINEAR);
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previousRead);
     gl.bindFramebuffer(gl.DRAW_FRAMEBUFFER, previousDraw);
     const k = frame.intrinsics;
@@ -104,6 +95,26 @@ export class ImageStore {
     this.images.set(imageId, image);
     this.totalBytes += image.bytes;
     return image;
+  }
+
+  /** CPU pixels or a bitmap into the staging texture (full size). */
+  private upload(frame: Frame): void {
+    const gl = this.gl;
+    const { width, height } = frame.image;
+    if (!this.staging || this.stagingSize[0] !== width || this.stagingSize[1] !== height) {
+      if (this.staging) gl.deleteTexture(this.staging);
+      this.staging = gl.createTexture()!;
+      gl.bindTexture(gl.TEXTURE_2D, this.staging);
+      gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, width, height);
+      this.stagingSize = [width, height];
+    }
+    gl.bindTexture(gl.TEXTURE_2D, this.staging);
+    gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+    gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
+    gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
+    if (frame.image.bitmap) gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, gl.RGBA, gl.UNSIGNED_BYTE, frame.image.bitmap);
+    else if (frame.image.pixels) gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, frame.image.pixels);
+    else throw new Error(`frame ${frame.index} has no pixels to store`);
   }
 
   release(imageId: number): void {

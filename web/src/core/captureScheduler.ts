@@ -64,8 +64,12 @@ export class CoreScheduler {
     replacedImageId: -1, coneBecameReady: false, buildNeeded: false, requestBracket: false, bracketSeconds: [0, 0, 0],
   };
 
+  /** The configuration in force (defaults filled in). */
+  readonly config: SchedulerConfig;
+
   constructor(private readonly core: LumicapCoreModule, config: Partial<SchedulerConfig> = {}) {
     const full = { ...core.defaultSchedulerConfig(), ...config };
+    this.config = full;
     const problem = core.validateSchedulerConfig(full);
     if (problem) throw new Error(`invalid scheduler configuration: ${problem}`);
     const layout = core.frameLayout();

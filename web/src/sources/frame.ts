@@ -42,6 +42,11 @@ export interface FrameImage {
   pixels?: Uint8Array;
   /** The encoded bytes as recorded (JPEG or PNG), when the source has them. */
   encoded?: { bytes: Uint8Array; mimeType: 'image/jpeg' | 'image/png' };
+  /**
+   * A GPU texture in the capture's WebGL context (live AR: XRWebGLBinding.getCameraImage),
+   * valid only while the frame is being handled; rows bottom-up (GL's convention).
+   */
+  texture?: WebGLTexture;
 }
 
 export interface FrameGroundTruth {

@@ -72,6 +72,14 @@ export const manifestSchema = z.object({
   device: z.object({
     description: z.string(),
     capabilities: z.object({ canSetExposure: z.boolean(), knowsResponse: z.boolean() }),
+    /** Live sessions: whether a getUserMedia camera track offered manual exposure (not used yet). */
+    exposureControl: z
+      .object({
+        status: z.enum(['manual-available', 'no-manual-mode', 'no-camera-api', 'denied', 'error']),
+        exposureTime: z.object({ min: finite, max: finite, step: finite }).optional(),
+        detail: z.string().optional(),
+      })
+      .optional(),
   }),
   intrinsics: intrinsicsSchema,
   cameraResponse: cameraResponseSchema.nullable(),

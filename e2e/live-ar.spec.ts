@@ -1,0 +1,94 @@
+// Live AR without a phone: IWER emulates a phone's immersive-ar session (one view, hit
+// test, anchors) in headless Chromium, and a test-only camera shim provides raw camera
+// access (synthetic frames of a fetched panorama at the emulated pose). The app's live
+// code path runs as on a phone: session start, pose per frame, camera copy, core
+// decisions, capture, probe build, hit-test placement, rendering and recording.
+import { type Page, expect, test } from '@playwright/test';
+import { compareCubes } from '../web/src/eval/cubeMetrics';
+import { xrTestRuntimeScript } from './helpers/bundleXrRuntime';
+import { decodeFaces } from './helpers/cubeReadback';
+
+const FACE = 32;
+
+async function openWithXr(page: Page, query: string): Promise<void> {
+  await page.addInitScript({ content: xrTestRuntimeScript() });
+  await page.goto(`/?autoplay=0&${query}`);
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+}
+
+async function enterAr(page: Page): Promise<void> {
+  await page.click('#enter-ar');
+  await page.waitForFunction(() => document.body.dataset.ar === 'running' || document.body.dataset.ar === 'failed', null, { timeout: 60000 });
+  expect(await page.evaluate(() => document.body.dataset.ar), await page.locator('#ar-message').textContent() ?? '').toBe('running');
+}
+
+test('live AR under IWER: camera frames are captured, a probe is built, the placed object is lit by it, and the recording replays to the same map', async ({ page }) => {
+  test.setTimeout(480000);
+  await openWithXr(page, `face=${FACE}`);
+  await page.waitForFunction(() => (window as unknown as { __xrTest: { ready: boolean } }).__xrTest.ready);
+  await enterAr(page);
+  await page.evaluate(() => (window as unknown as { __xrTest: { startLookAround(): void } }).__xrTest.startLookAround());
+  await page.click('#ar-record');
+  await expect(page.locator('#ar-record')).toHaveText('Stop recording');
+  // The first build: at least 4 ready cones of 3 images each, 0.5 s apart (exposure unknown).
+  await page.waitForFunction(() => (window.lumicap!.live?.()?.captureEngine.builtProbes().filter((m) => m.lighting).length ?? 0) > 0, null, { timeout: 300000, polling: 500 });
+  await page.waitForFunction(() => window.lumicap!.live?.() && document.getElementById('ar-progress')!.textContent!.includes('tap or Place'), null, { timeout: 60000 });
+  await page.click('#ar-place');
+  await page.waitForFunction(() => document.getElementById('ar-lighting')!.textContent!.includes('probe'), null, { timeout: 60000 });
+  const live = await page.evaluate(() => {
+    const l = window.lumicap!;
+    const session = l.live!()!;
+    const engine = session.captureEngine;
+    const maps = engine.builtProbes().filter((m) => m.lighting);
+    const probe = maps[0]!.probe;
+    const gl = l.app!.gl;
+    // Object pixels in the XR layer (drawn over a transparent clear): the object is there.
+    const px = new Uint8Array(gl.drawingBufferWidth * gl.drawingBufferHeight * 4);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.readPixels(0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    let objectPixels = 0;
+    for (let i = 3; i < px.length; i += 4) if (px[i]! > 0) objectPixels++;
+    const faces = [0, 1, 2, 3, 4, 5].map((f) => l.lab!.floatsToBase64(l.lab!.readFace(gl, engine.probeMaps(probe)!.radiance!, f)));
+    return { probe, faces, objectPixels, anchor: l.app!.anchor, lighting: document.getElementById('ar-lighting')!.textContent, info: engine.scheduler.probeInfo(probe) };
+  });
+  console.log(`live: probe ${live.probe} built from ${live.info?.keptImages} images (${live.info?.readyCones} ready cones); object at ${live.anchor?.map((v) => v.toFixed(2))}, ${live.objectPixels} object pixels; ${live.lighting}`);
+  expect(live.objectPixels).toBeGreaterThan(50);
+  expect(live.anchor![1]).toBeCloseTo(0, 3); // on the floor the hit test found
+  // Stop the recording: the download appears; the file is a valid session.
+  await page.click('#ar-record');
+  await expect(page.locator('#ar-download')).toBeVisible({ timeout: 60000 });
+  const replay = await page.evaluate(async ({ face, probe }) => {
+    const l = window.lumicap!;
+    const lab = l.lab!;
+    const gl = l.app!.gl;
+    const bytes = new Uint8Array(await (await fetch((document.getElementById('ar-download') as HTMLAnchorElement).href)).arrayBuffer());
+    const source = await lab.replaySourceFromBytes(bytes);
+    const m = source.reader.manifest;
+    // The recorded frames through a fresh engine, as a replay of the file would.
+    const engine = new lab.CaptureEngine(gl, l.core.module, source.cameraResponse, { faceSize: face });
+    for (let i = 0; i < source.frameCount; i++) {
+      const f = await source.frame(i);
+      engine.onFrame(f, source.capabilities);
+      f.image.bitmap?.close();
+    }
+    engine.finishPendingWork();
+    const built = engine.builtProbes().map((b) => b.probe);
+    const target = built.includes(probe) ? probe : built[0]!;
+    const faces = [0, 1, 2, 3, 4, 5].map((f) => lab.floatsToBase64(lab.readFace(gl, engine.probeMaps(target)!.radiance!, f)));
+    engine.dispose();
+    return { frames: m.frames.length, device: m.device, intrinsics: m.intrinsics, faces, built, bytes: bytes.length };
+  }, { face: FACE, probe: live.probe });
+  console.log(`recording: ${replay.frames} frames, ${(replay.bytes / 1e6).toFixed(2)} MB; replay built probes ${replay.built.join(', ')}`);
+  expect(replay.frames).toBeGreaterThan(10);
+  expect(replay.device.capabilities).toEqual({ canSetExposure: false, knowsResponse: false });
+  expect(replay.device.exposureControl?.status).toBeDefined();
+  expect(replay.intrinsics.width).toBe(320);
+  // The replayed map against the live one, over texels both cover, after the scale fit.
+  const q = compareCubes(decodeFaces(replay.faces), decodeFaces(live.faces), FACE);
+  console.log(`replay vs live map: coverage ${q.coverage.toFixed(3)}, log RMSE ${q.logRmse.toFixed(4)}, scale ${q.scale.toFixed(3)}`);
+  expect(q.coverage).toBeGreaterThan(0.05);
+  // 0.15: the recording holds the kept frames as JPEG (q 0.9) plus context frames, so
+  // the replay's core may keep a few different frames of the same cones; a wrong pose,
+  // orientation or flip in recording would put different scenery in each texel (> 0.5).
+  expect(q.logRmse).toBeLessThan(0.15);
+});

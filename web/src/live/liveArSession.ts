@@ -1,0 +1,326 @@
+// Live AR (WebXR immersive-ar): per XR frame, the viewer pose and, for each view with a
+// camera (raw camera access), the camera image as an opaque texture valid only inside
+// the frame callback. The frame goes through the same path as replay: core decision ->
+// GPU capture (the image store copies the texture when the core keeps it) -> IBL ->
+// the object, drawn into the XR layer over the passthrough camera image.
+//   hit test: a reticle where the viewer's ray meets a surface; select (a tap) or the
+//             overlay's Place button puts the object there (an anchor when available);
+//   exposure: WebXR gives none, so frames carry exposure 'unknown' (relative radiance);
+//   recording: optional, streamed to OPFS (LiveRecorder).
+import type { AppController } from '../appController';
+import type { CaptureEngine } from '../capture/captureEngine';
+import type { FrameDecision } from '../core/captureScheduler';
+import { multiply } from '../render/cameraMatrices';
+import { ReticleRenderer } from '../render/reticle';
+import type { Frame } from '../sources/frame';
+import { intrinsicsFromProjection } from './cameraIntrinsics';
+import type { ExposureControl } from './exposureCapability';
+import { CameraReadback, LiveRecorder, type RecorderStats, type RecordingFile } from './liveRecorder';
+import { LIVE_OPTIONAL_FEATURES, explainSessionError } from './xrSupport';
+
+// Raw camera access (not in @types/webxr yet).
+interface XRCamera {
+  readonly width: number;
+  readonly height: number;
+}
+type XRViewWithCamera = XRView & { camera?: XRCamera | null };
+interface CameraBinding {
+  getCameraImage(camera: XRCamera): WebGLTexture;
+}
+
+export interface LiveStatus {
+  frames: number;
+  cameraFrames: number;
+  kept: number;
+  rejected: number;
+  lastDecision: FrameDecision | null;
+  probe: number;
+  readyCones: number;
+  builtProbes: number;
+  placed: boolean;
+  hit: boolean;
+  lighting: string;
+  recording: RecorderStats | null;
+  user: [number, number];
+  object: [number, number] | null;
+  probes: Array<{ probe: number; x: number; z: number; built: boolean }>;
+  referenceSpace: string;
+}
+
+export interface LiveView {
+  status(s: LiveStatus): void;
+  message(text: string): void;
+  ended(reason: string): void;
+}
+
+/** Frames without any view camera before we conclude camera access is not there. */
+const CAMERA_GRACE_FRAMES = 30;
+
+export class LiveArSession {
+  private engine: CaptureEngine;
+  private readonly reticle: ReticleRenderer;
+  private readonly readback: CameraReadback;
+  private binding: CameraBinding | null = null;
+  private hitSource: XRHitTestSource | null = null;
+  private lastHit: XRHitTestResult | null = null;
+  private lastHitMatrix: Float32Array | null = null;
+  private anchor: XRAnchor | null = null;
+  private placeRequested = false;
+  private recorder: LiveRecorder | null = null;
+  private status: LiveStatus;
+  private lastStatusAt = 0;
+  private ended = false;
+  private frameIndex = 0;
+
+  private constructor(
+    private readonly app: AppController,
+    private readonly session: XRSession,
+    private readonly space: XRReferenceSpace,
+    spaceType: string,
+    private readonly view: LiveView,
+    readonly exposureControl: ExposureControl | null,
+  ) {
+    this.engine = app.beginLive();
+    this.reticle = new ReticleRenderer(app.gl);
+    this.readback = new CameraReadback(app.gl);
+    this.status = {
+      frames: 0, cameraFrames: 0, kept: 0, rejected: 0, lastDecision: null, probe: -1, readyCones: 0, builtProbes: 0, placed: false, hit: false,
+      lighting: 'static neutral environment', recording: null, user: [0, 0], object: null, probes: [], referenceSpace: spaceType,
+    };
+  }
+
+  /** Requests the session and starts it; throws with a user-facing message on failure. */
+  static async start(app: AppController, overlay: HTMLElement, view: LiveView, exposureControl: ExposureControl | null): Promise<LiveArSession> {
+    const xr = navigator.xr;
+    if (!xr) throw new Error('This browser has no WebXR (navigator.xr is missing).');
+    let session: XRSession;
+    try {
+      session = await xr.requestSession('immersive-ar', { optionalFeatures: [...LIVE_OPTIONAL_FEATURES], domOverlay: { root: overlay } });
+    } catch (e) {
+      throw new Error(explainSessionError(e));
+    }
+    try {
+      const gl = app.gl;
+      await (gl as WebGL2RenderingContext & { makeXRCompatible(): Promise<void> }).makeXRCompatible();
+      session.updateRenderState({ baseLayer: new XRWebGLLayer(session, gl, { alpha: true, depth: true, antialias: false }) });
+      let space: XRReferenceSpace;
+      let spaceType = 'local-floor';
+      try {
+        space = await session.requestReferenceSpace('local-floor');
+      } catch {
+        space = await session.requestReferenceSpace('local');
+        spaceType = 'local';
+      }
+      const live = new LiveArSession(app, session, space, spaceType, view, exposureControl);
+      await live.setUp();
+      return live;
+    } catch (e) {
+      await session.end().catch(() => {});
+      throw new Error(`AR started but could not be set up: ${(e as Error).message}`);
+    }
+  }
+
+  private async setUp(): Promise<void> {
+    const session = this.session;
+    const Binding = (globalThis as unknown as { XRWebGLBinding?: new (s: XRSession, gl: WebGL2RenderingContext) => Partial<CameraBinding> }).XRWebGLBinding;
+    if (Binding) {
+      const b = new Binding(session, this.app.gl);
+      if (typeof b.getCameraImage === 'function') this.binding = b as CameraBinding;
+    }
+    if (session.requestHitTestSource) {
+      try {
+        const viewer = await session.requestReferenceSpace('viewer');
+        this.hitSource = (await session.requestHitTestSource({ space: viewer })) ?? null;
+      } catch {
+        this.hitSource = null;
+      }
+    }
+    if (!this.hitSource) this.view.message('No hit test here: the object is placed 1 m ahead on the floor instead of on a tapped surface.');
+    session.addEventListener('select', () => this.requestPlace());
+    session.addEventListener('end', () => this.onEnd('the AR session ended'));
+    session.requestAnimationFrame(this.onXrFrame);
+  }
+
+  /** Places the object at the reticle on the next frame (select event or the overlay's button). */
+  requestPlace(): void {
+    this.placeRequested = true;
+  }
+
+  async startRecording(file: RecordingFile, description: string): Promise<void> {
+    if (this.recorder) return;
+    this.recorder = new LiveRecorder(
+      file,
+      (intrinsics) => ({
+        createdBy: 'lumicap live AR recorder 0.1',
+        createdAt: new Date().toISOString(),
+        device: {
+          description,
+          capabilities: { canSetExposure: false, knowsResponse: false },
+          ...(this.exposureControl ? { exposureControl: this.exposureControl } : {}),
+        },
+        intrinsics,
+        cameraResponse: null,
+      }),
+      this.readback,
+    );
+  }
+
+  async stopRecording(): Promise<Blob | null> {
+    const r = this.recorder;
+    this.recorder = null;
+    if (!r) return null;
+    return (await r.stop()).blob;
+  }
+
+  get recording(): boolean {
+    return this.recorder !== null;
+  }
+
+  async end(): Promise<void> {
+    if (!this.ended) await this.session.end().catch(() => {});
+  }
+
+  private onEnd(reason: string): void {
+    if (this.ended) return;
+    this.ended = true;
+    this.hitSource?.cancel();
+    this.reticle.dispose();
+    this.readback.dispose();
+    this.view.ended(reason);
+  }
+
+  private readonly onXrFrame = (time: number, frame: XRFrame): void => {
+    if (this.ended) return;
+    this.session.requestAnimationFrame(this.onXrFrame);
+    const gl = this.app.gl;
+    const layer = this.session.renderState.baseLayer;
+    const pose = frame.getViewerPose(this.space);
+    if (!layer) return;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, layer.framebuffer);
+    gl.clearColor(0, 0, 0, 0);
+    gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+    if (!pose) {
+      this.publish(time, 'tracking lost: move the phone slowly');
+      return;
+    }
+    this.status.frames++;
+    this.updateHit(frame);
+    this.updateAnchor(frame);
+    let lighting = this.status.lighting;
+    let captured = false;
+    for (const view of pose.views as readonly XRViewWithCamera[]) {
+      // One camera image per frame: a phone has one view; a headset's second camera
+      // would only repeat the same moment from 6 cm away.
+      if (!captured && view.camera && this.binding) {
+        this.captureView(time, view, view.camera);
+        captured = true;
+      }
+      const vp = layer.getViewport(view);
+      if (!vp || vp.width === 0 || vp.height === 0) continue;
+      gl.bindFramebuffer(gl.FRAMEBUFFER, layer.framebuffer);
+      gl.viewport(vp.x, vp.y, vp.width, vp.height);
+      const clipFromWorld = multiply(new Float32Array(view.projectionMatrix), new Float32Array(view.transform.inverse.matrix));
+      const p = view.transform.position;
+      if (this.app.anchor && this.status.placed) {
+        gl.enable(gl.DEPTH_TEST);
+        lighting = this.app.drawObjectForView(clipFromWorld, [p.x, p.y, p.z], 1);
+      } else if (this.lastHitMatrix) {
+        this.reticle.draw(clipFromWorld, this.lastHitMatrix);
+      }
+    }
+    const p = pose.transform.position;
+    this.status.user = [p.x, p.z];
+    if (this.status.frames === CAMERA_GRACE_FRAMES && this.status.cameraFrames === 0) {
+      this.view.message('Camera access is not available (WebXR raw camera access): lumicap cannot capture the room\'s light. Enable it in chrome://flags ("WebXR Incubations") or use the replay/synthetic demo.');
+    }
+    this.publish(time, lighting);
+  };
+
+  private captureView(time: number, view: XRView, camera: XRCamera): void {
+    const texture = this.binding!.getCameraImage(camera);
+    if (!texture) return;
+    const t = view.transform;
+    const f: Frame = {
+      index: this.frameIndex++,
+      timestampSeconds: time / 1000,
+      worldFromCamera: { position: [t.position.x, t.position.y, t.position.z], orientation: [t.orientation.x, t.orientation.y, t.orientation.z, t.orientation.w] },
+      intrinsics: intrinsicsFromProjection(view.projectionMatrix, camera.width, camera.height),
+      exposure: { seconds: 0, iso: 0, source: 'unknown' },
+      image: { width: camera.width, height: camera.height, texture },
+    };
+    const d = this.engine.onFrame(f, { canSetExposure: false, knowsResponse: false });
+    this.status.cameraFrames++;
+    this.status.lastDecision = d;
+    if (d.status !== 0) {
+      this.status.rejected++; // a bad pose (NaN, non-unit) or time going back: the core said why
+      return;
+    }
+    if (d.keep) this.status.kept++;
+    this.status.probe = d.probe;
+    this.recorder?.offer(f, d.keep);
+  }
+
+  private updateHit(frame: XRFrame): void {
+    if (!this.hitSource) return;
+    const results = frame.getHitTestResults(this.hitSource);
+    const hit = results[0] ?? null;
+    this.lastHit = hit;
+    const p = hit?.getPose(this.space);
+    this.lastHitMatrix = p ? new Float32Array(p.transform.matrix) : null;
+    this.status.hit = this.lastHitMatrix !== null;
+    if (this.placeRequested && this.lastHitMatrix) {
+      this.placeRequested = false;
+      const m = this.lastHitMatrix;
+      this.place([m[12]!, m[13]!, m[14]!]);
+      // An anchor keeps the object where it was put as tracking refines the map.
+      hit?.createAnchor?.().then((a) => (this.anchor = a)).catch(() => {});
+    }
+  }
+
+  private updateAnchor(frame: XRFrame): void {
+    if (this.placeRequested && !this.hitSource) {
+      // No hit test: 1 m ahead of the viewer, on the floor.
+      this.placeRequested = false;
+      const pose = frame.getViewerPose(this.space);
+      if (pose) {
+        const m = pose.transform.matrix;
+        const fx = -m[8]!;
+        const fz = -m[10]!;
+        const len = Math.hypot(fx, fz) || 1;
+        this.place([m[12]! + fx / len, 0, m[14]! + fz / len]);
+      }
+    }
+    if (!this.anchor) return;
+    const p = frame.getPose(this.anchor.anchorSpace, this.space);
+    if (p) this.app.anchor = [p.transform.position.x, p.transform.position.y, p.transform.position.z];
+  }
+
+  private place(at: [number, number, number]): void {
+    this.app.setAnchor(at);
+    this.status.placed = true;
+    this.status.object = [at[0], at[2]];
+  }
+
+  private publish(time: number, lighting: string): void {
+    this.status.lighting = lighting;
+    if (time - this.lastStatusAt < 200) return;
+    this.lastStatusAt = time;
+    const s = this.engine.scheduler;
+    const info = this.status.probe >= 0 ? s.probeInfo(this.status.probe) : null;
+    this.status.readyCones = info?.readyCones ?? 0;
+    const built = new Set(this.engine.builtProbes().filter((m) => m.lighting).map((m) => m.probe));
+    this.status.builtProbes = built.size;
+    const [ux, uz] = this.status.user;
+    this.status.probes = s.nearestProbes(ux, uz, 16).map((p) => {
+      const c = s.probeInfo(p.probe);
+      return { probe: p.probe, x: c?.centre[0] ?? ux, z: c?.centre[2] ?? uz, built: built.has(p.probe) };
+    });
+    this.status.recording = this.recorder?.stats ?? null;
+    this.view.status({ ...this.status });
+  }
+
+  /** For tests and the overlay: the capture engine of this session. */
+  get captureEngine(): CaptureEngine {
+    return this.engine;
+  }
+}
