@@ -92,3 +92,44 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
   // orientation or flip in recording would put different scenery in each texel (> 0.5).
   expect(q.logRmse).toBeLessThan(0.15);
 });
+
+test('without WebXR, or where the browser cannot do immersive AR, Enter AR explains why and the demo keeps working', async ({ page }) => {
+  // No WebXR at all.
+  await page.addInitScript(() => Object.defineProperty(Navigator.prototype, 'xr', { get: () => undefined, configurable: true }));
+  await page.goto('/?autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await page.click('#enter-ar');
+  await expect(page.locator('#ar-message')).toContainText('no WebXR');
+  await expect(page.locator('#ar-message')).toContainText('demo');
+  expect(await page.evaluate(() => document.body.dataset.ar)).toBe('unavailable');
+  await page.click('#play');
+  await page.waitForFunction(() => (window.lumicap!.app!.framesShown ?? 0) > 3);
+});
+
+test("Debian Chromium's own WebXR (no AR device) gives a clear message too", async ({ page }) => {
+  await page.goto('/?autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await page.click('#enter-ar');
+  await expect(page.locator('#ar-message')).toContainText(/immersive AR|WebXR/);
+  await expect(page.locator('#ar-message')).toContainText('demo');
+});
+
+test('permission denied: a clear message, nothing broken', async ({ page }) => {
+  await openWithXr(page, 'xrtest=deny');
+  await page.click('#enter-ar');
+  await page.waitForFunction(() => document.body.dataset.ar === 'failed');
+  await expect(page.locator('#ar-message')).toContainText('not allowed');
+  await expect(page.locator('#ar-message')).toContainText('denied');
+  await page.click('#play');
+  await page.waitForFunction(() => (window.lumicap!.app!.framesShown ?? 0) > 3);
+});
+
+test('no camera access: AR runs, and the overlay says capture needs camera access', async ({ page }) => {
+  await openWithXr(page, 'xrtest=no-camera');
+  await enterAr(page);
+  await expect(page.locator('#ar-overlay-message')).toContainText('Camera access is not available', { timeout: 60000 });
+  await page.click('#ar-exit');
+  await page.waitForFunction(() => document.body.dataset.ar === 'ended');
+  // Back to the demo.
+  await page.waitForFunction(() => (window.lumicap!.app!.framesShown ?? 0) > 3, null, { timeout: 60000 });
+});
