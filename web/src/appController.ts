@@ -1,10 +1,11 @@
 // The app's data flow: source -> core decision -> GPU capture -> (IBL: a later issue) ->
 // rendering. Owns the canvas passes, the capture engine and the player.
 import type { FrameDecision } from './core/captureScheduler';
-import type { LumicapCoreModule } from './core/lumicap_core';
+import type { GltfSceneData, LumicapCoreModule } from './core/lumicap_core';
 import { CaptureEngine, type CaptureOptions } from './capture/captureEngine';
 import { createForwardResponseTexture } from './capture/inverseResponseTexture';
 import { quatRotate } from './common/quat';
+import { probeGpu } from './gpu/capabilities';
 import { EquirectToCubePass } from './gpu/passes/equirectToCube';
 import { createCubeTarget, disposeTarget } from './gpu/targets';
 import { IblProcessor, type ProbeLighting } from './ibl/iblProcessor';
@@ -32,14 +33,23 @@ export interface AppView {
 export const OBJECT_HEIGHT_METRES = 0.35;
 
 export class AppController {
-  private readonly backdrop: CameraBackdropPass;
-  private readonly preview: CubePreviewPass;
+  // GPU resources: made again by restoreGpu() after a lost WebGL context.
+  private backdrop!: CameraBackdropPass;
+  private preview!: CubePreviewPass;
   private player: SessionPlayer | null = null;
   private engine: CaptureEngine | null = null;
   private previewExposure = new Map<number, number>();
-  private readonly ibl: IblProcessor;
-  readonly sceneLighting: SceneLighting;
-  readonly objects: ObjectRenderer;
+  private ibl!: IblProcessor;
+  sceneLighting!: SceneLighting;
+  objects!: ObjectRenderer;
+  /** The loaded object's data, kept to upload it again after a lost context. */
+  private model: GltfSceneData | null = null;
+  /** True between a lost WebGL context and its restoration. */
+  gpuLost = false;
+  /** Run after a lost context is restored and the app's GPU state is back (live AR's layer). */
+  readonly onGpuRestored: Array<() => void> = [];
+  /** Lost-and-restored contexts so far (tests, the UI). */
+  gpuRestores = 0;
   private forwardResponse: WebGLTexture | null = null;
   /** Where the object stands (world, metres): set from the first frame unless given. */
   anchor: [number, number, number] | null = null;
@@ -64,16 +74,61 @@ export class AppController {
     private readonly view: AppView,
     public captureOptions: Partial<CaptureOptions> = {},
   ) {
+    this.createGpu();
+    // A lost context (GPU reset, too many contexts, WEBGL_lose_context) is restored: the
+    // page keeps running, playback pauses, and restoreGpu() rebuilds everything.
+    const canvas = gl.canvas as HTMLCanvasElement;
+    canvas.addEventListener?.('webglcontextlost', (e) => {
+      e.preventDefault(); // asks the browser to restore the context
+      this.gpuLost = true;
+      this.resumeAfterRestore = this.player?.isPlaying ?? false;
+      this.player?.pause();
+      this.view.error('The GPU context was lost; restoring it (captured probes are kept)…');
+    });
+    canvas.addEventListener?.('webglcontextrestored', () => {
+      this.restoreGpu().catch((err: Error) => this.view.error(`could not restore the GPU state: ${err.message}`));
+    });
+  }
+
+  private resumeAfterRestore = false;
+
+  private createGpu(): void {
+    const gl = this.gl;
+    const mode = this.sceneLighting?.mode ?? 'captured';
     this.backdrop = new CameraBackdropPass(gl);
     this.preview = new CubePreviewPass(gl);
     this.ibl = new IblProcessor(gl);
     this.sceneLighting = new SceneLighting(gl, this.ibl);
+    this.sceneLighting.mode = mode;
     this.objects = new ObjectRenderer(gl);
+  }
+
+  /** Everything on the GPU made again; built probe maps come back from their CPU copies. */
+  private async restoreGpu(): Promise<void> {
+    const gl = this.gl;
+    // Extensions belong to the context: the float render targets need them enabled again.
+    const gpu = probeGpu(gl);
+    if (gpu.missing.length > 0) throw new Error(`the restored context lacks ${gpu.missing.join(', ')}`);
+    this.createGpu();
+    if (this.model) await this.objects.setModel(this.model);
+    const source = this.player?.source ?? null;
+    this.forwardResponse = createForwardResponseTexture(gl, source?.cameraResponse ?? null);
+    this.engine?.restoreGpu(gl);
+    source?.restoreGpu?.(gl);
+    this.groundTruth = null;
+    if (source) void this.loadGroundTruth(source);
+    this.gpuLost = false;
+    this.gpuRestores++;
+    this.view.error('');
+    for (const f of this.onGpuRestored) f();
+    if (this.resumeAfterRestore) this.player?.play();
   }
 
   /** Loads the glTF object to place (errors are the caller's to show). */
   async loadModel(url: string): Promise<void> {
-    await this.objects.setModel(await loadGltfAsset(this.core, url));
+    const model = await loadGltfAsset(this.core, url);
+    await this.objects.setModel(model);
+    this.model = model;
   }
 
   setAnchor(anchor: [number, number, number]): void {
@@ -134,6 +189,7 @@ export class AppController {
   private lastCapturedSeconds = -Infinity;
 
   private onFrame(frame: Frame, source: FrameSource): void {
+    if (this.gpuLost) return; // playback is paused; a frame decoded just before the loss is dropped
     const engine = this.engine!;
     const buildsBefore = engine.completedBuilds.length;
     this.frameClock.push(performance.now());

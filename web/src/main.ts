@@ -41,6 +41,7 @@ function byId<T extends HTMLElement = HTMLElement>(id: string): T {
 }
 
 function showError(text: string): void {
+  if (text === '') return clearError(); // the problem is over (a restored GPU context)
   const p = byId('message');
   p.textContent = text;
   p.hidden = false;

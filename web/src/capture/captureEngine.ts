@@ -18,7 +18,7 @@ import type { LumicapCoreModule, SchedulerConfig } from '../core/lumicap_core';
 import { ExtractRadiancePass } from '../gpu/passes/extractRadiance';
 import { ProjectAccumulatePass } from '../gpu/passes/projectAccumulate';
 import { ProjectSdrPass } from '../gpu/passes/projectSdr';
-import { type LayeredTarget, createCubeTarget, createFaceArray, disposeTarget } from '../gpu/targets';
+import { type LayeredTarget, createCubeTarget, createFaceArray, disposeTarget, readFace } from '../gpu/targets';
 import type { Frame, SourceCapabilities } from '../sources/frame';
 import type { CameraResponse } from '../sources/sessionSchema';
 import { type IblJob, IblProcessor, type ProbeLighting } from '../ibl/iblProcessor';
@@ -85,13 +85,18 @@ interface BuildJob {
 export class CaptureEngine {
   readonly options: CaptureOptions;
   readonly scheduler: CoreScheduler;
-  readonly images: ImageStore;
+  // GPU resources: made again by restoreGpu() after a lost WebGL context.
+  images: ImageStore;
   private readonly maps = new Map<number, ProbeMaps>();
-  private readonly accumulate: ProjectAccumulatePass;
-  private readonly sdrPass: ProjectSdrPass;
-  private readonly extract: ExtractRadiancePass;
-  private readonly inverseResponse: WebGLTexture;
-  readonly ibl: IblProcessor;
+  private accumulate!: ProjectAccumulatePass;
+  private sdrPass!: ProjectSdrPass;
+  private extract!: ExtractRadiancePass;
+  private inverseResponse!: WebGLTexture;
+  ibl!: IblProcessor;
+  /** CPU copies of the built radiance maps (read back after each build), for restoreGpu(). */
+  private readonly savedMaps = new Map<number, { faces: Float32Array[]; ambient: [number, number, number] | null }>();
+  /** Keep CPU copies of built maps so a lost WebGL context loses no probe (1.5 MB per probe at face 128). */
+  keepCpuCopies = true;
   private readonly schedulerFrame: SchedulerFrame = {
     timestampSeconds: 0, imageId: 0, position: [0, 0, 0], orientation: [0, 0, 0, 1],
     intrinsics: { fx: 1, fy: 1, cx: 0, cy: 0, width: 1, height: 1 }, exposure: { seconds: 0, iso: 0, source: 'unknown' }, canSetExposure: false,
@@ -106,21 +111,60 @@ export class CaptureEngine {
   private jobStarted = 0;
 
   constructor(
-    private readonly gl: WebGL2RenderingContext,
+    private gl: WebGL2RenderingContext,
     core: LumicapCoreModule,
-    response: CameraResponse | null,
+    private readonly response: CameraResponse | null,
     options: Partial<CaptureOptions> = {},
   ) {
     this.options = { ...DEFAULT_CAPTURE, ...options };
     if (this.options.faceSize < 32 || this.options.faceSize > 512) throw new Error(`face size ${this.options.faceSize} is outside 32..512`);
     this.scheduler = new CoreScheduler(core, this.options.scheduler);
     this.images = new ImageStore(gl, this.options.imageMaxWidth);
+    this.createPasses();
+  }
+
+  private createPasses(): void {
+    const gl = this.gl;
     const n = this.options.faceSize;
     this.accumulate = new ProjectAccumulatePass(gl, createFaceArray(gl, n, gl.RGBA32F, 'accumulation'), createFaceArray(gl, n, gl.RGBA32F, 'falloff and weights'));
     this.sdrPass = new ProjectSdrPass(gl);
     this.extract = new ExtractRadiancePass(gl);
-    this.inverseResponse = createInverseResponseTexture(gl, response);
+    this.inverseResponse = createInverseResponseTexture(gl, this.response);
     this.ibl = new IblProcessor(gl);
+  }
+
+  /**
+   * After a lost WebGL context is restored: every GPU resource is made again, and each
+   * built probe's map comes back from its CPU copy (IBL recomputed). The core's state is
+   * in wasm memory and survives; the kept images were GPU textures and are gone, so a
+   * probe rebuilds only from images kept from now on (startBuild refuses to replace a
+   * map with one from fewer images). A build or IBL job in flight starts over.
+   */
+  restoreGpu(gl: WebGL2RenderingContext = this.gl): void {
+    this.gl = gl;
+    this.job = null;
+    this.iblJob = null;
+    this.images = new ImageStore(gl, this.options.imageMaxWidth);
+    this.createPasses();
+    for (const m of this.maps.values()) {
+      m.radiance = null;
+      m.sdr = null;
+      m.lighting = null;
+      const saved = this.savedMaps.get(m.probe);
+      if (!saved) continue;
+      const n = this.options.faceSize;
+      m.radiance = createCubeTarget(gl, n, gl.RGBA16F, `radiance ${m.probe}`, Math.log2(n) + 1);
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, m.radiance.texture);
+      for (let f = 0; f < 6; f++) gl.texSubImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, 0, 0, n, n, gl.RGBA, gl.FLOAT, saved.faces[f]!);
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+      m.ambient = saved.ambient;
+      m.lighting = this.ibl.process(m.radiance, null);
+    }
+  }
+
+  /** Probes whose map can come back after a lost context. */
+  get savedProbeCount(): number {
+    return this.savedMaps.size;
   }
 
   get buildInProgress(): number | null {
@@ -227,7 +271,11 @@ export class CaptureEngine {
 
   private completeIbl(): void {
     if (!this.iblJob) return;
-    this.mapsOf(this.iblJob.probe).lighting = this.iblJob.job.lighting;
+    const m = this.mapsOf(this.iblJob.probe);
+    m.lighting = this.iblJob.job.lighting;
+    if (this.keepCpuCopies && m.radiance && !this.gl.isContextLost()) {
+      this.savedMaps.set(m.probe, { faces: [0, 1, 2, 3, 4, 5].map((f) => readFace(this.gl, m.radiance!, f)), ambient: m.ambient });
+    }
     this.iblJob = null;
     this.enforceBudget(); // the new lighting counts now
   }
@@ -289,7 +337,7 @@ export class CaptureEngine {
       if (total() <= budget) return;
       if (m.probe === current || m.probe === this.job?.probe || m.probe === this.iblJob?.probe) continue;
       if (m.sdr) disposeTarget(this.gl, m.sdr), (m.sdr = null);
-      if (m.radiance) disposeTarget(this.gl, m.radiance), (m.radiance = null);
+      if (m.radiance) disposeTarget(this.gl, m.radiance), (m.radiance = null), this.savedMaps.delete(m.probe);
       if (m.lighting) this.ibl.release(m.lighting), (m.lighting = null);
     }
   }

@@ -58,8 +58,8 @@ const CAMERA_GRACE_FRAMES = 30;
 
 export class LiveArSession {
   private engine: CaptureEngine;
-  private readonly reticle: ReticleRenderer;
-  private readonly readback: CameraReadback;
+  private reticle: ReticleRenderer;
+  private readback: CameraReadback;
   private binding: CameraBinding | null = null;
   private hitSource: XRHitTestSource | null = null;
   private lastHit: XRHitTestResult | null = null;
@@ -137,6 +137,7 @@ export class LiveArSession {
     }
     if (!this.hitSource) this.view.message('No hit test here: the object is placed 1 m ahead on the floor instead of on a tapped surface.');
     session.addEventListener('select', () => this.requestPlace());
+    this.app.onGpuRestored.push(this.onGpuRestored);
     session.addEventListener('end', () => this.onEnd('the AR session ended'));
     session.requestAnimationFrame(this.onXrFrame);
   }
@@ -180,9 +181,25 @@ export class LiveArSession {
     if (!this.ended) await this.session.end().catch(() => {});
   }
 
+  /** After a lost context: a new XR layer and binding on the restored context; the app restored the rest. */
+  private readonly onGpuRestored = (): void => {
+    if (this.ended) return;
+    const gl = this.app.gl;
+    this.session.updateRenderState({ baseLayer: new XRWebGLLayer(this.session, gl, { alpha: true, depth: true, antialias: false }) });
+    const Binding = (globalThis as unknown as { XRWebGLBinding?: new (s: XRSession, gl: WebGL2RenderingContext) => Partial<CameraBinding> }).XRWebGLBinding;
+    const b = Binding ? new Binding(this.session, gl) : null;
+    this.binding = b && typeof b.getCameraImage === 'function' ? (b as CameraBinding) : null;
+    this.reticle = new ReticleRenderer(gl);
+    this.readback = new CameraReadback(gl);
+    if (this.recorder) this.recorder.readback = this.readback;
+    this.engine = this.app.capture ?? this.engine;
+  };
+
   private onEnd(reason: string): void {
     if (this.ended) return;
     this.ended = true;
+    const i = this.app.onGpuRestored.indexOf(this.onGpuRestored);
+    if (i >= 0) this.app.onGpuRestored.splice(i, 1);
     this.hitSource?.cancel();
     this.reticle.dispose();
     this.readback.dispose();
@@ -192,6 +209,7 @@ export class LiveArSession {
   private readonly onXrFrame = (time: number, frame: XRFrame): void => {
     if (this.ended) return;
     this.session.requestAnimationFrame(this.onXrFrame);
+    if (this.app.gpuLost) return; // until the context is restored
     const gl = this.app.gl;
     const layer = this.session.renderState.baseLayer;
     const pose = frame.getViewerPose(this.space);

@@ -137,7 +137,8 @@ export class LiveRecorder {
   constructor(
     private readonly file: RecordingFile,
     private readonly header: (intrinsics: Intrinsics) => SessionHeader,
-    private readonly readback: CameraReadback,
+    /** Replaced after a lost WebGL context (LiveArSession). */
+    public readback: CameraReadback,
   ) {
     this.sink = new QueuedSink(file);
   }

@@ -16,5 +16,7 @@ export interface FrameSource {
   timestampOf(index: number): number;
   /** The frame, decoded; the caller releases it (releaseFrame) when done. */
   frame(index: number): Promise<Frame>;
+  /** Sources with GPU resources make them again after a lost WebGL context. */
+  restoreGpu?(gl: WebGL2RenderingContext): void;
   dispose(): void;
 }

@@ -32,7 +32,7 @@ export async function sha256Hex(bytes: Uint8Array): Promise<string> {
 export class SyntheticSource implements FrameSource {
   readonly kind = 'synthetic';
   readonly capabilities = SYNTHETIC_CAPABILITIES;
-  private readonly pass: SyntheticCameraPass;
+  private pass: SyntheticCameraPass;
 
   private constructor(
     gl: WebGL2RenderingContext,
@@ -90,6 +90,10 @@ export class SyntheticSource implements FrameSource {
       frame.image = { ...decoded, encoded: frame.image.encoded! };
     }
     return frame;
+  }
+
+  restoreGpu(gl: WebGL2RenderingContext): void {
+    this.pass = new SyntheticCameraPass(gl, this.panorama, this.config.width, this.config.height);
   }
 
   dispose(): void {

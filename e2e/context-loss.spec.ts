@@ -1,0 +1,63 @@
+// A lost WebGL context (WEBGL_lose_context) during capture: the page keeps running,
+// the context is restored, rendering resumes and the probe built before the loss is
+// still there, the same map, lighting the object.
+import { expect, test } from '@playwright/test';
+import { decodeFaces } from './helpers/cubeReadback';
+
+test('context loss during capture: rendering resumes and the built probe is still used', async ({ page }) => {
+  test.setTimeout(300000);
+  await page.goto('/?session=data/sessions/demo.zip&speed=max&face=64');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await page.evaluate(() => (window.lumicap!.app!.currentPlayer!.loop = true));
+  await page.waitForFunction(() => (window.lumicap!.app!.capture?.builtProbes().filter((m) => m.lighting).length ?? 0) > 0, null, { timeout: 240000, polling: 200 });
+  const before = await page.evaluate(() => {
+    const l = window.lumicap!;
+    const engine = l.app!.capture!;
+    const probe = engine.builtProbes().filter((m) => m.lighting)[0]!.probe;
+    return { probe, faces: [0, 1, 2, 3, 4, 5].map((f) => l.lab!.floatsToBase64(l.lab!.readFace(l.app!.gl, engine.probeMaps(probe)!.radiance!, f))), frames: l.app!.framesShown };
+  });
+  // Lose the context while playing (capture running), then let the browser restore it.
+  await page.evaluate(() => {
+    const gl = window.lumicap!.app!.gl;
+    (window as unknown as { loseExt: WEBGL_lose_context }).loseExt = gl.getExtension('WEBGL_lose_context')!;
+    (window as unknown as { loseExt: WEBGL_lose_context }).loseExt.loseContext();
+  });
+  await page.waitForFunction(() => window.lumicap!.app!.gpuLost);
+  await expect(page.locator('#message')).toContainText('GPU context was lost');
+  await page.evaluate(() => (window as unknown as { loseExt: WEBGL_lose_context }).loseExt.restoreContext());
+  await page.waitForFunction(() => window.lumicap!.app!.gpuRestores === 1, null, { timeout: 60000 });
+  const framesAtRestore = await page.evaluate(() => window.lumicap!.app!.framesShown);
+  // Rendering resumes: more frames shown, the object lit by the same probe.
+  await page.waitForFunction((n) => window.lumicap!.app!.framesShown > n + 5, framesAtRestore, { timeout: 60000 });
+  await page.waitForFunction(() => /probe/.test(document.getElementById('lighting-info')!.textContent ?? ''), null, { timeout: 30000 });
+  const after = await page.evaluate((probe) => {
+    const l = window.lumicap!;
+    const engine = l.app!.capture!;
+    const m = engine.probeMaps(probe)!;
+    const gl = l.app!.gl;
+    const px = new Uint8Array(4 * 64 * 64);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.readPixels(gl.drawingBufferWidth / 2 - 32, gl.drawingBufferHeight / 2 - 32, 64, 64, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    let lit = 0;
+    for (let i = 0; i < px.length; i += 4) if (px[i]! + px[i + 1]! + px[i + 2]! > 30) lit++;
+    return {
+      hasLighting: m.lighting !== null,
+      faces: [0, 1, 2, 3, 4, 5].map((f) => l.lab!.floatsToBase64(l.lab!.readFace(gl, m.radiance!, f))),
+      lighting: document.getElementById('lighting-info')!.textContent,
+      lit,
+      message: document.getElementById('message')!.hidden,
+    };
+  }, before.probe);
+  console.log(`after restore: ${after.lighting}; ${after.lit} of 4096 centre pixels lit`);
+  expect(after.hasLighting).toBe(true);
+  expect(after.message).toBe(true); // the loss message is gone
+  expect(after.lit).toBeGreaterThan(1000); // the camera image and object are drawn again
+  // The restored map is the map built before the loss, texel for texel (its CPU copy holds
+  // the half-float values exactly).
+  const a = decodeFaces(before.faces);
+  const b = decodeFaces(after.faces);
+  let worst = 0;
+  for (let f = 0; f < 6; f++) for (let k = 0; k < a[f]!.length; k++) worst = Math.max(worst, Math.abs(a[f]![k]! - b[f]![k]!));
+  expect(worst).toBe(0);
+  expect(after.lighting).toContain(`probe ${before.probe}`);
+});
