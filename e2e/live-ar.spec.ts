@@ -133,3 +133,64 @@ test('no camera access: AR runs, and the overlay says capture needs camera acces
   // Back to the demo.
   await page.waitForFunction(() => (window.lumicap!.app!.framesShown ?? 0) > 3, null, { timeout: 60000 });
 });
+
+test('recording streams to OPFS: a 5-minute session (synthetic stand-in) keeps memory bounded and gives a valid session', async ({ page }) => {
+  test.setTimeout(300000);
+  await page.goto('/?autoplay=0&model=none');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const r = await page.evaluate(async () => {
+    const l = window.lumicap!;
+    const lab = l.lab!;
+    const gl = l.app!.gl;
+    const pano = lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/lebombo_1k.hdr')).arrayBuffer()));
+    const w = 640;
+    const h = 480;
+    const camera = new lab.SyntheticCameraPass(gl, pano, w, h);
+    const k = { fx: 512, fy: 512, cx: 320, cy: 240, width: w, height: h };
+    const texture = gl.createTexture()!;
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, w, h);
+    const root = await navigator.storage.getDirectory();
+    const name = 'lumicap-test-recording.zip';
+    await root.removeEntry(name).catch(() => {});
+    const { opfsRecordingFile } = await lab.loadLiveRecording();
+    const recorder = new lab.LiveRecorder(await opfsRecordingFile(name), (intrinsics) => ({ createdBy: 'test', device: { description: 'synthetic stand-in', capabilities: { canSetExposure: false, knowsResponse: false } }, intrinsics, cameraResponse: null }), new lab.CameraReadback(gl));
+    // 5 minutes at 10 frames/s, looking around; every 8th frame "kept" (the core's rate in
+    // the eval sessions), the recorder adds a context frame each second.
+    let maxPending = 0;
+    let lastContext = -Infinity;
+    for (let i = 0; i < 3000; i++) {
+      const t = i / 10;
+      const kept = i % 8 === 0;
+      const yaw = 0.3 * t;
+      const pitch = 0.4 * Math.sin(0.2 * t);
+      const q = [Math.cos(yaw / 2) * Math.sin(pitch / 2), Math.sin(yaw / 2) * Math.cos(pitch / 2), -Math.sin(yaw / 2) * Math.sin(pitch / 2), Math.cos(yaw / 2) * Math.cos(pitch / 2)] as [number, number, number, number];
+      const pose = { position: [0, 1.5, 0] as [number, number, number], orientation: q };
+      // The camera image is made only when the recorder will read it (the rest cost nothing there).
+      if (kept || t - lastContext >= 1) {
+        if (!kept) lastContext = t;
+        const top = camera.render({ index: i, timestampSeconds: t, truePose: pose, reportedPose: pose, exposureSeconds: 0.25, exposureSource: 'unknown', iso: 100 }, { intrinsics: k, response: 'srgb', radianceScale: 1, noise: true, seed: i });
+        const rows = new Uint8Array(top.length);
+        for (let y = 0; y < h; y++) rows.set(top.subarray((h - 1 - y) * w * 4, (h - y) * w * 4), y * w * 4);
+        gl.bindTexture(gl.TEXTURE_2D, texture);
+        gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, rows);
+      }
+      recorder.offer({ index: i, timestampSeconds: t, worldFromCamera: pose, intrinsics: k, exposure: { seconds: 0, iso: 0, source: 'unknown' }, image: { width: w, height: h, texture } }, kept);
+      maxPending = Math.max(maxPending, recorder.stats.pendingBytes + recorder.stats.encoding * w * h * 4);
+      await new Promise((res) => setTimeout(res, 0)); // the frame loop yields, as rAF would
+    }
+    const { manifest, blob } = await recorder.stop();
+    const stats = recorder.stats;
+    const source = await lab.replaySourceFromBytes(new Uint8Array(await blob.arrayBuffer()));
+    return { frames: manifest.frames.length, replayFrames: source.frameCount, fileBytes: blob.size, written: stats.writtenBytes, maxPendingBytes: stats.maxPendingBytes, maxInMemory: maxPending, duration: manifest.frames[manifest.frames.length - 1]!.t };
+  });
+  console.log(`recording: ${r.frames} frames over ${r.duration.toFixed(0)} s, ${(r.fileBytes / 1e6).toFixed(1)} MB on OPFS; at most ${(r.maxPendingBytes / 1e6).toFixed(2)} MB waiting to be written, ${(r.maxInMemory / 1e6).toFixed(2)} MB with frames being encoded`);
+  expect(r.replayFrames).toBe(r.frames); // the file reads back as a valid session
+  expect(r.frames).toBeGreaterThanOrEqual(375 + 200); // 375 kept, and context frames about once a second between them
+  expect(r.duration).toBeGreaterThan(299);
+  expect(r.fileBytes).toBe(r.written);
+  // Bounded: what waits in memory (chunks not yet on disk plus frames being encoded) stays
+  // a few frames' worth, far below the file (an in-memory recording would hold all of it).
+  expect(r.maxInMemory).toBeLessThan(16e6);
+  expect(r.maxInMemory).toBeLessThan(r.fileBytes / 4);
+});

@@ -30,3 +30,4 @@ export async function replaySourceFromBytes(bytes: Uint8Array) {
   const { decodeWithBrowser } = await import('./sources/browserImageCodec');
   return ReplaySource.fromFile(new Blob([bytes as BlobPart], { type: 'application/zip' }), decodeWithBrowser);
 }
+export const loadLiveRecording = () => import('./live/liveRecorder');
