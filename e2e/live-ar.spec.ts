@@ -194,3 +194,43 @@ test('recording streams to OPFS: a 5-minute session (synthetic stand-in) keeps m
   expect(r.maxInMemory).toBeLessThan(16e6);
   expect(r.maxInMemory).toBeLessThan(r.fileBytes / 4);
 });
+
+test("the platform's light estimate (SH9 radiance) becomes a probe that stands in for the static room", async ({ page }) => {
+  await page.goto('/?autoplay=0&model=none');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  // L(d) = a + b d.y per channel: coefficients c0 = a / Y00, c1 (the y term) = b / Y1.
+  const a = [1.0, 0.8, 0.6];
+  const b = [0.5, 0.3, 0.1];
+  const r = await page.evaluate(({ a, b }) => {
+    const l = window.lumicap!;
+    const lab = l.lab!;
+    const gl = l.app!.gl;
+    const c = new Float32Array(27);
+    for (let ch = 0; ch < 3; ch++) {
+      c[ch] = a[ch]! / 0.282094791773878;
+      c[3 + ch] = b[ch]! / 0.48860251190292;
+    }
+    const cube = lab.createCubeTarget(gl, 16, gl.RGBA32F, 'sh test');
+    new lab.ShToCubePass(gl).run(c, cube);
+    const faces = [0, 1, 2, 3, 4, 5].map((f) => Array.from(lab.readFace(gl, cube, f)));
+    const lighting = l.app!.sceneLighting;
+    lighting.setPlatformSh(c);
+    const choice = lighting.choose(null, [0, 0, 0], 1, 0);
+    const sh = l.app!.capture!.ibl.readSh9(choice.a.lighting);
+    lighting.reset();
+    return { faces, description: choice.description, sh, after: lighting.choose(null, [0, 0, 0], 1, 0).description };
+  }, { a, b });
+  const { texelDirection } = await import('../web/src/ibl/cubeMath');
+  const { sh9Irradiance } = await import('../web/src/ibl/sh9');
+  // Every texel is the SH function at its direction (float32 target: 1e-5).
+  for (let f = 0; f < 6; f++) for (let j = 0; j < 16; j++) for (let i = 0; i < 16; i++) {
+    const d = texelDirection(f, i, j, 16);
+    for (let ch = 0; ch < 3; ch++) expect(Math.abs(r.faces[f]![(j * 16 + i) * 4 + ch]! - (a[ch]! + b[ch]! * d[1]!))).toBeLessThan(1e-5);
+  }
+  expect(r.description).toBe('platform light estimate');
+  expect(r.after).toBe('static neutral environment'); // gone once the session resets
+  // Its irradiance after the IBL processing: E(up) = pi a + 2 pi / 3 b (half-float cube, 32
+  // texels: 1%).
+  const e = sh9Irradiance(r.sh, [0, 1, 0]);
+  for (let ch = 0; ch < 3; ch++) expect(Math.abs(e[ch]! / (Math.PI * a[ch]! + ((2 * Math.PI) / 3) * b[ch]!) - 1)).toBeLessThan(0.01);
+});

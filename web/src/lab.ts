@@ -31,3 +31,4 @@ export async function replaySourceFromBytes(bytes: Uint8Array) {
   return ReplaySource.fromFile(new Blob([bytes as BlobPart], { type: 'application/zip' }), decodeWithBrowser);
 }
 export const loadLiveRecording = () => import('./live/liveRecorder');
+export { ShToCubePass } from './gpu/passes/shToCube';

@@ -150,7 +150,7 @@ async function main(): Promise<void> {
   app.splitView = split.checked;
   split.addEventListener('change', () => (app.splitView = split.checked));
   const lightingSelect = byId<HTMLSelectElement>('lighting-mode');
-  lightingSelect.addEventListener('change', () => (app.sceneLighting.mode = lightingSelect.value === 'static' ? 'static' : 'captured'));
+  lightingSelect.addEventListener('change', () => (app.sceneLighting.mode = lightingSelect.value === 'static' || lightingSelect.value === 'platform' ? lightingSelect.value : 'captured'));
   const modeSelect = byId<HTMLSelectElement>('capture-mode');
   modeSelect.value = app.captureEnabled ? mode : 'off';
   modeSelect.addEventListener('change', () => {

@@ -27,6 +27,16 @@ type XRViewWithCamera = XRView & { camera?: XRCamera | null };
 interface CameraBinding {
   getCameraImage(camera: XRCamera): WebGLTexture;
 }
+// Light estimation (not in @types/webxr yet).
+type XRLightProbeHandle = EventTarget;
+interface XRLightEstimateData {
+  readonly sphericalHarmonicsCoefficients: Float32Array;
+}
+type SessionWithLight = XRSession & { requestLightProbe?: (o?: object) => Promise<XRLightProbeHandle> };
+type FrameWithLight = XRFrame & { getLightEstimate?: (p: XRLightProbeHandle) => XRLightEstimateData | null };
+
+/** The platform estimate changes slowly; re-prefiltering it once a second is plenty. */
+const PLATFORM_LIGHT_INTERVAL_MS = 1000;
 
 export interface LiveStatus {
   frames: number;
@@ -71,6 +81,8 @@ export class LiveArSession {
   private lastStatusAt = 0;
   private ended = false;
   private frameIndex = 0;
+  private lightProbe: XRLightProbeHandle | null = null;
+  private lastPlatformLightAt = -Infinity;
 
   private constructor(
     private readonly app: AppController,
@@ -133,6 +145,14 @@ export class LiveArSession {
         this.hitSource = (await session.requestHitTestSource({ space: viewer })) ?? null;
       } catch {
         this.hitSource = null;
+      }
+    }
+    const withLight = session as SessionWithLight;
+    if (withLight.requestLightProbe) {
+      try {
+        this.lightProbe = await withLight.requestLightProbe();
+      } catch {
+        this.lightProbe = null; // light-estimation not granted: the static room until a probe is built
       }
     }
     if (!this.hitSource) this.view.message('No hit test here: the object is placed 1 m ahead on the floor instead of on a tapped surface.');
@@ -222,6 +242,7 @@ export class LiveArSession {
       return;
     }
     this.status.frames++;
+    this.updatePlatformLight(time, frame);
     this.updateHit(frame);
     this.updateAnchor(frame);
     let lighting = this.status.lighting;
@@ -276,6 +297,15 @@ export class LiveArSession {
     if (d.keep) this.status.kept++;
     this.status.probe = d.probe;
     this.recorder?.offer(f, d.keep);
+  }
+
+  private updatePlatformLight(time: number, frame: XRFrame): void {
+    const getEstimate = (frame as FrameWithLight).getLightEstimate;
+    if (!this.lightProbe || !getEstimate || time - this.lastPlatformLightAt < PLATFORM_LIGHT_INTERVAL_MS) return;
+    const estimate = getEstimate.call(frame, this.lightProbe);
+    if (!estimate) return;
+    this.lastPlatformLightAt = time;
+    this.app.sceneLighting.setPlatformSh(estimate.sphericalHarmonicsCoefficients);
   }
 
   private updateHit(frame: XRFrame): void {

@@ -1,16 +1,18 @@
 // Which light the object gets (thesis 3.3.5 and the issue's spatial variation):
-//   no built probe          a neutral static environment (the thesis's suggestion),
-//                           kept at mid-grey for the current exposure;
-//   a probe becomes ready   cross-fade from static to captured over one second;
+//   no built probe          the platform's light estimate in live AR when it gives one
+//                           (WebXR light estimation), else a neutral static environment
+//                           (the thesis's suggestion) kept at mid-grey for the exposure;
+//   a probe becomes ready   cross-fade from that to captured over one second;
 //   two or more built       the two nearest by horizontal distance, blended by inverse
 //                           distance (Mantiuk-style grid, Meyer-style interpolation).
 import type { CaptureEngine } from '../capture/captureEngine';
 import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
+import { ShToCubePass } from '../gpu/passes/shToCube';
 import { createCubeTarget, disposeTarget, type LayeredTarget } from '../gpu/targets';
 import { IblProcessor, type ProbeLighting } from '../ibl/iblProcessor';
 import type { LightingInput } from './objectRenderer';
 
-export type LightingMode = 'captured' | 'static';
+export type LightingMode = 'captured' | 'static' | 'platform';
 
 const STATIC_MEAN = 0.6; // mean radiance of the neutral environment below
 const CROSSFADE_SECONDS = 1;
@@ -40,6 +42,8 @@ export class SceneLighting {
   readonly staticLighting: ProbeLighting;
   private firstCapturedAt: number | null = null;
   mode: LightingMode = 'captured';
+  /** The platform's own light estimate (live AR: WebXR light estimation's SH), as a probe. */
+  private platform: { cube: LayeredTarget; lighting: ProbeLighting; pass: ShToCubePass } | null = null;
 
   constructor(
     private readonly gl: WebGL2RenderingContext,
@@ -54,20 +58,57 @@ export class SceneLighting {
 
   reset(): void {
     this.firstCapturedAt = null;
+    this.clearPlatform();
+  }
+
+  /**
+   * The platform's light estimate as 9 SH radiance coefficients (27 floats): a 32-texel
+   * radiance cube from them, prefiltered like a captured probe. Until a probe is built it
+   * replaces the static room; `mode = 'platform'` keeps it for comparison.
+   */
+  setPlatformSh(coefficients: ArrayLike<number>): void {
+    const gl = this.gl;
+    if (!this.platform) {
+      const cube = createCubeTarget(gl, 32, gl.RGBA16F, 'platform light estimate', 6);
+      const pass = new ShToCubePass(gl);
+      pass.run(coefficients, cube);
+      this.platform = { cube, pass, lighting: this.ibl.process(cube, null) };
+    } else {
+      this.platform.pass.run(coefficients, this.platform.cube);
+      this.platform.lighting = this.ibl.process(this.platform.cube, this.platform.lighting);
+    }
+  }
+
+  get hasPlatformLight(): boolean {
+    return this.platform !== null;
+  }
+
+  private clearPlatform(): void {
+    if (!this.platform) return;
+    this.ibl.release(this.platform.lighting);
+    disposeTarget(this.gl, this.platform.cube);
+    this.platform.pass.dispose();
+    this.platform = null;
   }
 
   choose(engine: CaptureEngine | null, objectPosition: readonly number[], exposureSeconds: number, nowSeconds: number): LightingChoice {
     const staticInput: LightingInput = { lighting: this.staticLighting, scale: 0.18 / (Math.max(exposureSeconds, 1e-9) * STATIC_MEAN) };
-    const fallback = { a: staticInput, b: staticInput, mixB: 0, description: 'static neutral environment' };
-    if (this.mode === 'static' || !engine) return { ...fallback, description: this.mode === 'static' ? 'static (chosen)' : fallback.description };
+    const staticChoice = { a: staticInput, b: staticInput, mixB: 0, description: 'static neutral environment' };
+    if (this.mode === 'static') return { ...staticChoice, description: 'static (chosen)' };
+    // The platform's estimate, when there is one, stands in for the static room.
+    const platformInput: LightingInput | null = this.platform ? { lighting: this.platform.lighting, scale: 1 } : null;
+    if (this.mode === 'platform') return platformInput ? { a: platformInput, b: platformInput, mixB: 0, description: 'platform light estimate (chosen)' } : { ...staticChoice, description: 'static: the platform gives no light estimate' };
+    const fallback = platformInput ? { a: platformInput, b: platformInput, mixB: 0, description: 'platform light estimate' } : staticChoice;
+    const staticInputOrPlatform = fallback.a;
+    if (!engine) return fallback;
     const built = new Map(engine.builtProbes().filter((m) => m.lighting).map((m) => [m.probe, m]));
-    if (built.size === 0) return { ...fallback, description: 'static: no probe built yet' };
+    if (built.size === 0) return { ...fallback, description: `${platformInput ? 'platform light estimate' : 'static'}: no probe built yet` };
     const near = engine.scheduler.nearestProbes(objectPosition[0]!, objectPosition[2]!, 8).filter((p) => built.has(p.probe));
     if (near.length === 0) return fallback;
     this.firstCapturedAt ??= nowSeconds;
     const first = { lighting: built.get(near[0]!.probe)!.lighting!, scale: 1 };
     const fade = Math.min(1, (nowSeconds - this.firstCapturedAt) / CROSSFADE_SECONDS);
-    if (fade < 1) return { a: staticInput, b: first, mixB: fade, description: `fading in probe ${near[0]!.probe}` };
+    if (fade < 1) return { a: staticInputOrPlatform, b: first, mixB: fade, description: `fading in probe ${near[0]!.probe}` };
     if (near.length === 1) return { a: first, b: first, mixB: 0, description: `probe ${near[0]!.probe}` };
     const d0 = Math.max(near[0]!.horizontalDistance, 1e-3);
     const d1 = Math.max(near[1]!.horizontalDistance, 1e-3);
@@ -77,6 +118,7 @@ export class SceneLighting {
   }
 
   dispose(): void {
+    this.clearPlatform();
     this.ibl.release(this.staticLighting);
     disposeTarget(this.gl, this.staticCube);
   }
