@@ -7,6 +7,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { gunzipSync, gzipSync } from 'node:zlib';
 import { type Page, expect, test } from '@playwright/test';
+import { objectRmsDb } from '../web/src/eval/imageMetrics';
 
 const SIZE = 256;
 const golden = path.resolve(import.meta.dirname, 'golden');
@@ -53,18 +54,6 @@ async function render(page: Page, url: string, environment: 'lebombo' | 'warm'):
     { url, size: SIZE, environment },
   );
   return new Uint8Array(Buffer.from(b64, 'base64'));
-}
-
-/** RMS error over pixels where either image has the object (alpha > 0), dB of full scale. */
-function objectRmsDb(a: Uint8Array, b: Uint8Array): { db: number; pixels: number } {
-  let sq = 0;
-  let n = 0;
-  for (let i = 0; i < a.length; i += 4) {
-    if (a[i + 3] === 0 && b[i + 3] === 0) continue;
-    for (let c = 0; c < 3; c++) sq += (a[i + c]! - b[i + c]!) ** 2;
-    n += 3;
-  }
-  return { db: 20 * Math.log10(Math.max(Math.sqrt(sq / Math.max(n, 1)), 1e-3) / 255), pixels: n / 3 };
 }
 
 for (const scene of [

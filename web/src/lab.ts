@@ -18,7 +18,8 @@ export { createForwardResponseTexture } from './capture/inverseResponseTexture';
 export { clipFromCamera, cameraFromWorld, multiply, scaleTranslate } from './render/cameraMatrices';
 export { SceneLighting } from './render/sceneLighting';
 export { sphereScene } from './render/sphereScene';
-export { METHODS, objectRmsDb, runEvalScene } from './eval/evalScene';
+export { METHODS, runEvalScene } from './eval/evalScene';
+export { objectRmsDb } from './eval/imageMetrics';
 /** The prefilter benchmark (three.js PMREM side by side), a separate chunk loaded on demand. */
 export const loadPrefilterBench = () => import('./eval/prefilterBench');
 export { floatsToBase64, timeRebuild } from './eval/benchPage';

@@ -25,6 +25,7 @@ import { srgbEncode } from '../sources/synthetic/cameraResponse';
 import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig } from '../sources/synthetic/plan';
 import { SyntheticSource } from '../sources/synthetic/syntheticSource';
 import { type CubeFaces, compareCubes } from './cubeMetrics';
+import { objectRmsDb } from './imageMetrics';
 
 export interface EvalSceneSpec {
   id: string;
@@ -179,18 +180,6 @@ const NORMALS = Array.from({ length: 1000 }, (_, k) => {
 interface Rendered {
   spheres: Uint8Array;
   lantern: Uint8Array;
-}
-
-/** RMS error over pixels where either image has the object (alpha > 0), dB of full scale. */
-export function objectRmsDb(a: Uint8Array, b: Uint8Array): number {
-  let sq = 0;
-  let n = 0;
-  for (let i = 0; i < a.length; i += 4) {
-    if (a[i + 3] === 0 && b[i + 3] === 0) continue;
-    for (let c = 0; c < 3; c++) sq += (a[i + c]! - b[i + c]!) ** 2;
-    n += 3;
-  }
-  return 20 * Math.log10(Math.max(Math.sqrt(sq / Math.max(n, 1)), 1e-3) / 255);
 }
 
 /** Renders the sphere row and the Lantern under one lighting into an offscreen RGBA8 target. */
@@ -431,7 +420,7 @@ export async function runEvalScene(gl: WebGL2RenderingContext, core: LumicapCore
       scale,
       irradianceRelRmse: Math.sqrt(sq / ref),
       specularRelRmse: { r025: relativeRmse(l.levels[0]!, reference.levels[0]!, n >> 1), r050: relativeRmse(l.levels[1]!, reference.levels[1]!, n >> 2) },
-      renderDb: { spheres: objectRmsDb(l.rendered.spheres, reference.rendered.spheres), lantern: objectRmsDb(l.rendered.lantern, reference.rendered.lantern) },
+      renderDb: { spheres: objectRmsDb(l.rendered.spheres, reference.rendered.spheres).db, lantern: objectRmsDb(l.rendered.lantern, reference.rendered.lantern).db },
       peakRatio: sphere.peakRatio,
     });
     if (settings.thumbnails) {

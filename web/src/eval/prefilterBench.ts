@@ -17,7 +17,7 @@ import { GgxPrefilterPass } from '../gpu/passes/iblPasses';
 import { Program } from '../gpu/program';
 import { FullscreenTriangle } from '../gpu/fullscreen';
 import { createCubeTarget, createFloatTarget2D, disposeTarget, readFace } from '../gpu/targets';
-import { IblProcessor, SPECULAR_LEVELS } from '../ibl/iblProcessor';
+import { IblProcessor, SPECULAR_LEVELS, createSpecularCube } from '../ibl/iblProcessor';
 import type { Panorama } from '../sources/synthetic/panorama';
 
 export const BENCH_ROUGHNESS = [0.2, 0.4, 0.6, 0.8, 1.0];
@@ -102,12 +102,7 @@ export function benchPrefilter(gl: WebGL2RenderingContext, panorama: Panorama, s
 
   // Ours: the mip chain plus every prefilter level, as after a build.
   const levels = Math.min(SPECULAR_LEVELS, Math.log2(size) + 1);
-  const specular = gl.createTexture()!;
-  gl.bindTexture(gl.TEXTURE_CUBE_MAP, specular);
-  gl.texStorage2D(gl.TEXTURE_CUBE_MAP, levels, gl.RGBA16F, size, size);
-  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
-  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
-  gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+  const specular = createSpecularCube(gl, size, levels);
   const prefilter = new GgxPrefilterPass(gl);
   const texel = new Float32Array(4);
   const finishOurs = (texture: WebGLTexture) => {

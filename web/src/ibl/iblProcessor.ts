@@ -21,6 +21,17 @@ export const IRRADIANCE_SIZE = 16;
 
 export const SPECULAR_LEVELS = 6;
 
+/** The prefiltered specular cube: RGBA16F, `levels` mips, trilinear (shading reads between levels). */
+export function createSpecularCube(gl: WebGL2RenderingContext, size: number, levels: number): WebGLTexture {
+  const specular = gl.createTexture()!;
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, specular);
+  gl.texStorage2D(gl.TEXTURE_CUBE_MAP, levels, gl.RGBA16F, size, size);
+  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+  return specular;
+}
+
 export interface IblJob {
   radiance: LayeredTarget;
   lighting: ProbeLighting;
@@ -73,12 +84,7 @@ export class IblProcessor {
     let lighting = previous;
     if (!lighting || lighting.size !== size) {
       if (lighting) this.release(lighting);
-      const specular = gl.createTexture()!;
-      gl.bindTexture(gl.TEXTURE_CUBE_MAP, specular);
-      gl.texStorage2D(gl.TEXTURE_CUBE_MAP, levels, gl.RGBA16F, size, size);
-      gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
-      gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
-      gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+      const specular = createSpecularCube(gl, size, levels);
       let bytes = 9 * 6 * 16 + IRRADIANCE_SIZE * IRRADIANCE_SIZE * 6 * 8;
       for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * 6 * 8;
       const irradiance = createCubeTarget(gl, IRRADIANCE_SIZE, gl.RGBA16F, 'irradiance');
