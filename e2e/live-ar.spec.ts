@@ -33,6 +33,7 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
   // The first build: at least 4 ready cones of 3 images each, 0.5 s apart (exposure unknown).
   await page.waitForFunction(() => (window.lumicap!.live?.()?.captureEngine.builtProbes().filter((m) => m.lighting).length ?? 0) > 0, null, { timeout: 300000, polling: 500 });
   await page.waitForFunction(() => window.lumicap!.live?.() && document.getElementById('ar-progress')!.textContent!.includes('tap or Place'), null, { timeout: 60000 });
+  await expect(page.locator('#ar-progress')).toContainText('HDR capture'); // the mode chosen before entering AR
   await page.click('#ar-place');
   await page.waitForFunction(() => document.getElementById('ar-lighting')!.textContent!.includes('probe'), null, { timeout: 60000 });
   const live = await page.evaluate(() => {

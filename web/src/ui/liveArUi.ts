@@ -67,7 +67,7 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): void 
         overlay,
         {
           status(s) {
-            say(byId('ar-progress'), `probe ${s.probe < 0 ? '-' : s.probe}: ${s.readyCones}/54 cones ready · ${s.builtProbes} built · ${s.kept} kept of ${s.cameraFrames} camera frames${s.placed ? '' : s.hit ? ' · tap or Place to put the object' : ' · looking for a surface…'}`);
+            say(byId('ar-progress'), `${(app.captureOptions.mode ?? 'hdr').toUpperCase()} capture · probe ${s.probe < 0 ? '-' : s.probe}: ${s.readyCones}/54 cones ready · ${s.builtProbes} built · ${s.kept} kept of ${s.cameraFrames} camera frames${s.placed ? '' : s.hit ? ' · tap or Place to put the object' : ' · looking for a surface…'}`);
             say(byId('ar-lighting'), `lighting: ${s.lighting}${s.recording ? ` · recording ${s.recording.frames} frames, ${(s.recording.writtenBytes / 1e6).toFixed(1)} MB` : ''}`);
             drawMap(byId<HTMLCanvasElement>('ar-map'), s, app.capture?.scheduler.config.spacingMetres ?? 1);
             document.body.dataset.arFrames = String(s.frames);
