@@ -66,18 +66,18 @@ export function reproducibleFigures(results: SceneResult[]): unknown {
 }
 
 function coverageSvg(results: SceneResult[]): string {
-  const w = 720;
+  const w = 900;
   const h = 360;
   const left = 50;
   const bottom = 40;
   const tMax = Math.max(1, ...results.map((r) => r.settings.durationSeconds));
   const colours = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f', '#bcbd22', '#17becf'];
-  const x = (t: number) => left + (t / tMax) * (w - left - 170);
+  const x = (t: number) => left + (t / tMax) * (w - left - 310); // the legend takes the right 300 px
   const y = (c: number) => h - bottom - c * (h - bottom - 20);
   const lines = results.map((r, i) => {
     const pts = r.timeline.map(([t, c]) => `${x(t).toFixed(1)},${y(c).toFixed(1)}`).join(' ');
     return `<polyline fill="none" stroke="${colours[i % colours.length]}" stroke-width="1.5" points="${pts}"/>` +
-      `<text x="${w - 160}" y="${30 + i * 16}" font-size="11" fill="${colours[i % colours.length]}">${r.spec.id}</text>`;
+      `<text x="${w - 295}" y="${30 + i * 16}" font-size="11" fill="${colours[i % colours.length]}">${r.spec.id}</text>`;
   });
   const ticks: string[] = [];
   for (let c = 0; c <= 1.0001; c += 0.2) ticks.push(`<line x1="${left}" x2="${x(tMax)}" y1="${y(c)}" y2="${y(c)}" stroke="#ddd"/><text x="${left - 6}" y="${y(c) + 4}" font-size="11" text-anchor="end">${c.toFixed(1)}</text>`);
