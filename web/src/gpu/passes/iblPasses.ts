@@ -30,6 +30,19 @@ export function prefilterSampleCount(r: number): number {
   return r < 0.3 ? 128 : r < 0.5 ? 256 : 512;
 }
 
+/**
+ * Rough levels integrate over a small source mip instead of sampling (0: sample). With
+ * wide lobes a few hundred samples miss or hit a tiny bright source at random: on
+ * studio_small_03 (softboxes) and rooitou_park (sun), 128 px cubes, sampling erred by
+ * 5-41% at roughness 0.6-1 against the brute-force convolution (the bench's comparison).
+ * Integrating over the 16-texel mip (1536 texels) gives 0.6-6.8% there (0.1-1.7% on
+ * lebombo) for 20% more time; the 8-texel mip was too coarse for a sun (15-19%), and
+ * integrating r = 0.4 too helped the softboxes but not the sun, at twice the cost.
+ */
+export function prefilterIntegrationSize(r: number, sourceSize: number): number {
+  return r >= 0.5 && sourceSize >= 16 ? 16 : 0;
+}
+
 export class GgxPrefilterPass {
   private readonly program: Program;
   private readonly triangle: FullscreenTriangle;
@@ -66,11 +79,16 @@ export class GgxPrefilterPass {
       const size = Math.max(1, outputSize >> level);
       const r = levelRoughness(level, levels);
       // Level 0 is the radiance itself: a near-zero lobe reads exactly the texel.
-      const table = this.sampleTable(Math.max(r * r, 1e-4), level === 0 ? 1 : sampleCount ?? prefilterSampleCount(r), source.size, lodBias);
+      const alpha = Math.max(r * r, 1e-4);
+      const integrate = level === 0 || sampleCount !== undefined ? 0 : prefilterIntegrationSize(r, source.size);
+      const table = this.sampleTable(alpha, level === 0 || integrate > 0 ? 1 : sampleCount ?? prefilterSampleCount(r), source.size, lodBias);
       gl.activeTexture(gl.TEXTURE1);
       gl.bindTexture(gl.TEXTURE_2D, table.texture);
       gl.uniform1i(p.uniform('uSamples'), 1);
       gl.uniform1i(p.uniform('uSampleCount'), table.count);
+      gl.uniform1i(p.uniform('uIntegrateSize'), integrate);
+      gl.uniform1f(p.uniform('uIntegrateLod'), integrate > 0 ? Math.log2(source.size / integrate) : 0);
+      gl.uniform1f(p.uniform('uAlpha'), alpha);
       gl.uniform1f(p.uniform('uFaceSize'), size);
       gl.viewport(0, 0, size, size);
       gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, output, level);
