@@ -58,10 +58,11 @@ test('bench smoke: every figure measured, both sides decide and align alike, the
   // directions per face fall between the texel centres of a 64-pixel cube's levels, so
   // bilinear reads add interpolation error next to the sun; a wrong face, orientation or
   // level would be off by tens of percent.
-  p.oursError.slice(0, 3).forEach((e, k) => expect(e, `ours at roughness ${p.roughness[k]}`).toBeLessThan(0.06));
+  const at = (r: number) => p.roughness.findIndex((x) => Math.abs(x - r) < 1e-9);
+  for (const r of [0.2, 0.4, 0.6]) expect(p.oursError[at(r)]!, `ours at roughness ${r}`).toBeLessThan(0.06);
   // three.js's result is sampled in its own convention (x mirrored for a CubeTexture): a
   // wrong mirror or LOD mapping would show errors of tens of percent at the sharp levels.
-  p.pmremError.slice(0, 2).forEach((e, k) => expect(e, `PMREM at roughness ${p.roughness[k]}`).toBeLessThan(0.1));
+  for (const r of [0.2, 0.4]) expect(p.pmremError[at(r)]!, `PMREM at roughness ${r}`).toBeLessThan(0.1);
   expect(r.replay.on.frames).toBe(60);
   expect(r.replay.off.frames).toBe(60);
   expect(r.rebuild.images).toBeGreaterThan(0);

@@ -12,7 +12,8 @@ export function benchLines(r: BenchResult): string[] {
   lines.push('| measurement | lumicap | baseline | ratio (headline) |', '|---|---|---|---|');
   for (const p of r.prefilter) {
     const worst = (v: number[]) => Math.max(...v);
-    lines.push(`| prefilter ${p.size}px cube (median) | ${p.oursMs.toFixed(1)} ms (output ${p.oursOutputSize}px, max error ${pct(worst(p.oursError))}) | three.js PMREM ${p.pmremMs.toFixed(1)} ms (output ${p.pmremOutputSize}px, max error ${pct(worst(p.pmremError))}) | ours ${p.speedup.toFixed(2)}x faster |`);
+    const mean = (v: number[]) => v.reduce((x, y) => x + y, 0) / v.length;
+    lines.push(`| prefilter ${p.size}px cube (median) | ${p.oursMs.toFixed(1)} ms (output ${p.oursOutputSize}px; error mean ${pct(mean(p.oursError))}, max ${pct(worst(p.oursError))}) | three.js PMREM ${p.pmremMs.toFixed(1)} ms (output ${p.pmremOutputSize}px; error mean ${pct(mean(p.pmremError))}, max ${pct(worst(p.pmremError))}) | ours ${p.speedup.toFixed(2)}x faster |`);
     lines.push(`| all IBL after a build, ${p.size}px (mips, SH9, irradiance cube, prefilter) | ${p.oursIblMs.toFixed(1)} ms | PMREM ${p.pmremMs.toFixed(1)} ms | ${(p.pmremMs / p.oursIblMs).toFixed(2)}x |`);
   }
   const { on, off } = r.replay;
@@ -41,7 +42,7 @@ export function writeBenchReport(outDir: string, r: BenchResult, options: BenchO
     '',
     '## Prefilter quality at known speed',
     '',
-    `Relative RMSE (RGB) against a brute-force GGX convolution of the same half-float cube (every source texel weighted by the lobe, n = v = r), at ${6 * options.grid * options.grid} directions (${options.grid}x${options.grid} per face). Ours: the level at that roughness; PMREM: sampled at three.js's roughnessToMip LOD, as its materials do. Panorama ${options.panorama}.`,
+    `Relative RMSE (RGB) against a brute-force GGX convolution of the same half-float cube (every source texel weighted by the lobe, n = v = r), at ${6 * options.grid * options.grid} directions (${options.grid}x${options.grid} per face). Both read as shading reads them: ours at LOD r (levels - 1), which is one of its levels at 0.2, 0.4, .. and between two levels at the odd tenths; PMREM at three.js's roughnessToMip LOD, as its materials do. Panorama ${options.panorama}.`,
     '',
     '| size | roughness | ours | three.js PMREM |',
     '|---|---|---|---|',

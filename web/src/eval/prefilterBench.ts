@@ -20,7 +20,9 @@ import { createCubeTarget, createFloatTarget2D, disposeTarget, readFace } from '
 import { IblProcessor, SPECULAR_LEVELS, createSpecularCube } from '../ibl/iblProcessor';
 import type { Panorama } from '../sources/synthetic/panorama';
 
-export const BENCH_ROUGHNESS = [0.2, 0.4, 0.6, 0.8, 1.0];
+// Our levels sit at 0, 0.2, .., 1 (face >= 32); the odd tenths read between two levels, as
+// shading at those roughnesses does (PMREM is read between its levels at most of them too).
+export const BENCH_ROUGHNESS = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0];
 
 // The direction of pixel (x, y) of a (6 grid) x grid target: face x / grid, texel
 // (x mod grid, y), OpenGL face convention (cubeMath.ts cubeFaceDirection).
