@@ -26,10 +26,11 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
   test.setTimeout(480000);
   await openWithXr(page, `face=${FACE}`);
   await page.waitForFunction(() => (window as unknown as { __xrTest: { ready: boolean } }).__xrTest.ready);
+  // Recording from the first frame: every frame the core keeps is in the file.
+  await page.check('#ar-record-start');
   await enterAr(page);
-  await page.evaluate(() => (window as unknown as { __xrTest: { startLookAround(): void } }).__xrTest.startLookAround());
-  await page.click('#ar-record');
   await expect(page.locator('#ar-record')).toHaveText('Stop recording');
+  await page.evaluate(() => (window as unknown as { __xrTest: { startLookAround(): void } }).__xrTest.startLookAround());
   // The first build: at least 4 ready cones of 3 images each, 0.5 s apart (exposure unknown).
   await page.waitForFunction(() => (window.lumicap!.live?.()?.captureEngine.builtProbes().filter((m) => m.lighting).length ?? 0) > 0, null, { timeout: 300000, polling: 500 });
   await page.waitForFunction(() => window.lumicap!.live?.() && document.getElementById('ar-progress')!.textContent!.includes('tap or Place'), null, { timeout: 60000 });
@@ -49,14 +50,18 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
     gl.readPixels(0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight, gl.RGBA, gl.UNSIGNED_BYTE, px);
     let objectPixels = 0;
     for (let i = 3; i < px.length; i += 4) if (px[i]! > 0) objectPixels++;
+    const lightingText = document.getElementById('ar-lighting')!.textContent;
+    // In one turn, with no XR frame in between: the probe built from every image kept so
+    // far, and Stop recording (the file then holds exactly those kept frames, and context).
+    engine.buildNow(probe);
     const faces = [0, 1, 2, 3, 4, 5].map((f) => l.lab!.floatsToBase64(l.lab!.readFace(gl, engine.probeMaps(probe)!.radiance!, f)));
-    return { probe, faces, objectPixels, anchor: l.app!.anchor, lighting: document.getElementById('ar-lighting')!.textContent, info: engine.scheduler.probeInfo(probe) };
+    document.getElementById('ar-record')!.click();
+    return { probe, faces, objectPixels, anchor: l.app!.anchor, lighting: lightingText, info: engine.scheduler.probeInfo(probe) };
   });
   console.log(`live: probe ${live.probe} built from ${live.info?.keptImages} images (${live.info?.readyCones} ready cones); object at ${live.anchor?.map((v) => v.toFixed(2))}, ${live.objectPixels} object pixels; ${live.lighting}`);
   expect(live.objectPixels).toBeGreaterThan(50);
   expect(live.anchor![1]).toBeCloseTo(0, 3); // on the floor the hit test found
-  // Stop the recording: the download appears; the file is a valid session.
-  await page.click('#ar-record');
+  // The recording stopped: the download appears; the file is a valid session.
   await expect(page.locator('#ar-download')).toBeVisible({ timeout: 60000 });
   const replay = await page.evaluate(async ({ face, probe }) => {
     const l = window.lumicap!;

@@ -102,7 +102,8 @@ export class LiveArSession {
   }
 
   /** Requests the session and starts it; throws with a user-facing message on failure. */
-  static async start(app: AppController, overlay: HTMLElement, view: LiveView, exposureControl: ExposureControl | null): Promise<LiveArSession> {
+  /** recordTo: a file to record into from the very first frame (else Record starts it later). */
+  static async start(app: AppController, overlay: HTMLElement, view: LiveView, exposureControl: ExposureControl | null, recordTo: RecordingFile | null = null): Promise<LiveArSession> {
     const xr = navigator.xr;
     if (!xr) throw new Error('This browser has no WebXR (navigator.xr is missing).');
     let session: XRSession;
@@ -124,6 +125,7 @@ export class LiveArSession {
         spaceType = 'local';
       }
       const live = new LiveArSession(app, session, space, spaceType, view, exposureControl);
+      if (recordTo) live.startRecording(recordTo, `live AR: ${navigator.userAgent}`);
       await live.setUp();
       return live;
     } catch (e) {
@@ -167,7 +169,7 @@ export class LiveArSession {
     this.placeRequested = true;
   }
 
-  async startRecording(file: RecordingFile, description: string): Promise<void> {
+  startRecording(file: RecordingFile, description: string): void {
     if (this.recorder) return;
     this.recorder = new LiveRecorder(
       file,

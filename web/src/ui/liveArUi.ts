@@ -35,6 +35,8 @@ function drawMap(canvas: HTMLCanvasElement, s: LiveStatus, spacing: number): voi
   ctx.fill();
 }
 
+const recordingName = () => `lumicap-live-${new Date().toISOString().replace(/[:.]/g, '-')}.zip`;
+
 export function setUpLiveAr(app: AppController, afterSession: () => void): void {
   const button = byId<HTMLButtonElement>('enter-ar');
   const message = byId('ar-message');
@@ -62,6 +64,9 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): void 
     say(message, 'starting AR…');
     try {
       const exposure = await probeExposureControl();
+      // Recording from the start keeps every frame the core keeps (a replay then rebuilds the same maps).
+      const recordTo = byId<HTMLInputElement>('ar-record-start').checked ? await opfsRecordingFile(recordingName()) : null;
+      if (recordTo) record.textContent = 'Stop recording';
       live = await LiveArSession.start(
         app,
         overlay,
@@ -75,6 +80,7 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): void 
           message: (text) => say(overlayMessage, text),
           ended(reason) {
             overlay.hidden = true;
+            record.textContent = 'Record';
             live = null;
             button.disabled = false;
             document.body.dataset.ar = 'ended';
@@ -83,6 +89,7 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): void 
           },
         },
         exposure,
+        recordTo,
       );
       overlay.hidden = false;
       say(message, '');
@@ -99,8 +106,7 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): void 
     if (!live) return;
     try {
       if (!live.recording) {
-        const name = `lumicap-live-${new Date().toISOString().replace(/[:.]/g, '-')}.zip`;
-        await live.startRecording(await opfsRecordingFile(name), `live AR: ${navigator.userAgent}`);
+        live.startRecording(await opfsRecordingFile(recordingName()), `live AR: ${navigator.userAgent}`);
         record.textContent = 'Stop recording';
         download.hidden = true;
       } else {
