@@ -22,12 +22,7 @@ async function capturedAndTruth(page: import('@playwright/test').Page) {
     const truthCube = lab.createCubeTarget(gl, face, gl.RGBA32F, 'truth');
     const pass = new lab.EquirectToCubePass(gl, source.panorama);
     pass.run(truthCube, source.config.radianceScale);
-    const b64 = (f: Float32Array) => {
-      const u = new Uint8Array(f.buffer);
-      let s = '';
-      for (let k = 0; k < u.length; k += 0x8000) s += String.fromCharCode(...u.subarray(k, k + 0x8000));
-      return btoa(s);
-    };
+    const b64 = lab.floatsToBase64;
     const captured = [0, 1, 2, 3, 4, 5].map((f) => b64(lab.readFace(gl, maps.radiance!, f)));
     const truth = [0, 1, 2, 3, 4, 5].map((f) => b64(lab.readFace(gl, truthCube, f)));
     pass.dispose();

@@ -15,14 +15,9 @@ async function gpuIbl(page: import('@playwright/test').Page, panorama: string | 
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   return page.evaluate(
     async ({ panorama, source, levels }) => {
-      const enc = (f: Float32Array) => {
-        const u = new Uint8Array(f.buffer, f.byteOffset, f.byteLength);
-        let s = '';
-        for (let k = 0; k < u.length; k += 0x8000) s += String.fromCharCode(...u.subarray(k, k + 0x8000));
-        return btoa(s);
-      };
       const l = window.lumicap!;
       const lab = l.lab!;
+      const enc = lab.floatsToBase64;
       const gl = l.app!.gl;
       const pano = panorama
         ? lab.decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${panorama}`)).arrayBuffer()))

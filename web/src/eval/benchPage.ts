@@ -11,6 +11,20 @@ export function floatsToBase64(f: Float32Array): string {
 }
 
 /**
+ * Waits for the GPU: gl.finish() and a one-texel readback of `level` of a cube texture
+ * (what a timed run must end with, so its work is done when the clock stops).
+ */
+export function finishWithReadback(gl: WebGL2RenderingContext, cube: WebGLTexture, level: number): void {
+  gl.finish();
+  const fb = gl.createFramebuffer()!;
+  gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
+  gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_NEGATIVE_Z, cube, level);
+  gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.FLOAT, new Float32Array(4));
+  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  gl.deleteFramebuffer(fb);
+}
+
+/**
  * A full rebuild of the probe with the most kept images (accumulate, extract, mips, SH9,
  * irradiance cube, prefilter), run at once with buildNow; each run ends with gl.finish()
  * and a one-texel readback of the last prefilter level. Median of `repetitions` after a warm-up.
@@ -19,18 +33,11 @@ export function timeRebuild(gl: WebGL2RenderingContext, engine: CaptureEngine, r
   const built = engine.builtProbes();
   if (built.length === 0) throw new Error('the replay built no probe');
   const best = built.map((m) => ({ probe: m.probe, images: engine.scheduler.buildPlan(m.probe).length })).sort((a, b) => b.images - a.images)[0]!;
-  const texel = new Float32Array(4);
   const once = () => {
     const t0 = performance.now();
     engine.buildNow(best.probe);
-    gl.finish();
-    const fb = gl.createFramebuffer()!;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
     const l = engine.probeMaps(best.probe)!.lighting!;
-    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_NEGATIVE_Z, l.specular, l.levels - 1);
-    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.FLOAT, texel);
-    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-    gl.deleteFramebuffer(fb);
+    finishWithReadback(gl, l.specular, l.levels - 1);
     return performance.now() - t0;
   };
   once();

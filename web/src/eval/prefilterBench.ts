@@ -19,6 +19,7 @@ import { FullscreenTriangle } from '../gpu/fullscreen';
 import { createCubeTarget, createFloatTarget2D, disposeTarget, readFace } from '../gpu/targets';
 import { IblProcessor, SPECULAR_LEVELS, createSpecularCube } from '../ibl/iblProcessor';
 import type { Panorama } from '../sources/synthetic/panorama';
+import { finishWithReadback } from './benchPage';
 
 // Our levels sit at 0, 0.2, .., 1 (face >= 32); the odd tenths read between two levels, as
 // shading at those roughnesses does (PMREM is read between its levels at most of them too).
@@ -106,16 +107,7 @@ export function benchPrefilter(gl: WebGL2RenderingContext, panorama: Panorama, s
   const levels = Math.min(SPECULAR_LEVELS, Math.log2(size) + 1);
   const specular = createSpecularCube(gl, size, levels);
   const prefilter = new GgxPrefilterPass(gl);
-  const texel = new Float32Array(4);
-  const finishOurs = (texture: WebGLTexture) => {
-    gl.finish();
-    const fb = gl.createFramebuffer()!;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
-    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_NEGATIVE_Z, texture, levels - 1);
-    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.FLOAT, texel);
-    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-    gl.deleteFramebuffer(fb);
-  };
+  const finishOurs = (texture: WebGLTexture) => finishWithReadback(gl, texture, levels - 1);
   const ours = timeRuns(repetitions, () => {
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, radiance.texture);
     gl.generateMipmap(gl.TEXTURE_CUBE_MAP);

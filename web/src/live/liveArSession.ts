@@ -35,6 +35,13 @@ interface XRLightEstimateData {
 type SessionWithLight = XRSession & { requestLightProbe?: (o?: object) => Promise<XRLightProbeHandle> };
 type FrameWithLight = XRFrame & { getLightEstimate?: (p: XRLightProbeHandle) => XRLightEstimateData | null };
 
+/** The session's WebGL binding if it offers raw camera access (getCameraImage), else null. */
+function cameraBinding(session: XRSession, gl: WebGL2RenderingContext): CameraBinding | null {
+  const Binding = (globalThis as unknown as { XRWebGLBinding?: new (s: XRSession, gl: WebGL2RenderingContext) => Partial<CameraBinding> }).XRWebGLBinding;
+  const b = Binding ? new Binding(session, gl) : null;
+  return b && typeof b.getCameraImage === 'function' ? (b as CameraBinding) : null;
+}
+
 /** The platform estimate changes slowly; re-prefiltering it once a second is plenty. */
 const PLATFORM_LIGHT_INTERVAL_MS = 1000;
 
@@ -136,11 +143,7 @@ export class LiveArSession {
 
   private async setUp(): Promise<void> {
     const session = this.session;
-    const Binding = (globalThis as unknown as { XRWebGLBinding?: new (s: XRSession, gl: WebGL2RenderingContext) => Partial<CameraBinding> }).XRWebGLBinding;
-    if (Binding) {
-      const b = new Binding(session, this.app.gl);
-      if (typeof b.getCameraImage === 'function') this.binding = b as CameraBinding;
-    }
+    this.binding = cameraBinding(session, this.app.gl);
     if (session.requestHitTestSource) {
       try {
         const viewer = await session.requestReferenceSpace('viewer');
@@ -208,9 +211,7 @@ export class LiveArSession {
     if (this.ended) return;
     const gl = this.app.gl;
     this.session.updateRenderState({ baseLayer: new XRWebGLLayer(this.session, gl, { alpha: true, depth: true, antialias: false }) });
-    const Binding = (globalThis as unknown as { XRWebGLBinding?: new (s: XRSession, gl: WebGL2RenderingContext) => Partial<CameraBinding> }).XRWebGLBinding;
-    const b = Binding ? new Binding(this.session, gl) : null;
-    this.binding = b && typeof b.getCameraImage === 'function' ? (b as CameraBinding) : null;
+    this.binding = cameraBinding(this.session, gl);
     this.reticle = new ReticleRenderer(gl);
     this.readback = new CameraReadback(gl);
     if (this.recorder) this.recorder.readback = this.readback;

@@ -99,7 +99,6 @@ export class SceneLighting {
     const platformInput: LightingInput | null = this.platform ? { lighting: this.platform.lighting, scale: 1 } : null;
     if (this.mode === 'platform') return platformInput ? { a: platformInput, b: platformInput, mixB: 0, description: 'platform light estimate (chosen)' } : { ...staticChoice, description: 'static: the platform gives no light estimate' };
     const fallback = platformInput ? { a: platformInput, b: platformInput, mixB: 0, description: 'platform light estimate' } : staticChoice;
-    const staticInputOrPlatform = fallback.a;
     if (!engine) return fallback;
     const built = new Map(engine.builtProbes().filter((m) => m.lighting).map((m) => [m.probe, m]));
     if (built.size === 0) return { ...fallback, description: `${platformInput ? 'platform light estimate' : 'static'}: no probe built yet` };
@@ -108,7 +107,7 @@ export class SceneLighting {
     this.firstCapturedAt ??= nowSeconds;
     const first = { lighting: built.get(near[0]!.probe)!.lighting!, scale: 1 };
     const fade = Math.min(1, (nowSeconds - this.firstCapturedAt) / CROSSFADE_SECONDS);
-    if (fade < 1) return { a: staticInputOrPlatform, b: first, mixB: fade, description: `fading in probe ${near[0]!.probe}` };
+    if (fade < 1) return { a: fallback.a, b: first, mixB: fade, description: `fading in probe ${near[0]!.probe}` };
     if (near.length === 1) return { a: first, b: first, mixB: 0, description: `probe ${near[0]!.probe}` };
     const d0 = Math.max(near[0]!.horizontalDistance, 1e-3);
     const d1 = Math.max(near[1]!.horizontalDistance, 1e-3);
