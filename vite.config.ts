@@ -14,6 +14,9 @@ export default defineConfig({
     emptyOutDir: true,
     target: 'es2022',
     assetsInlineLimit: 0,
+    // Two entries: the app (index.html) and the lab (lab.html: eval, bench and test
+    // helpers), so the app's bundle holds none of the lab's code.
+    rollupOptions: { input: { app: 'web/index.html', lab: 'web/lab.html' } },
   },
   server: { port: 5173, strictPort: false, fs: { allow: ['..'] } },
   preview: { port: 4173, strictPort: true },

@@ -2,40 +2,45 @@
 // ground-truth cube of the same panorama, the SDR baseline, seams, the accumulation
 // maths on constant frames, GPU vs core coverage, and the debug view.
 import { expect, test } from '@playwright/test';
-import { compareCubes, coveredFraction } from '../web/src/eval/cubeMetrics';
-import { decodeFaces, playToEnd } from './helpers/cubeReadback';
+import { compareCubes, coveredFraction } from '../web/src/lab/cubeMetrics';
+import { decodeFaces } from './helpers/cubeReadback';
+import { openLab } from './helpers/lab';
 
 const FACE = 64;
 // A dawn sky with the sun low on the horizon (top 0.1% of texels ~45x the mean).
-const SCENE = `synthetic=kiara_1_dawn_1k.hdr&seed=3&duration=24&width=320&height=240&exposure=bracketed&encoding=png&poses=clean&speed=max&face=${FACE}&trajectory=look-around`;
+const SCENE = 'synthetic=kiara_1_dawn_1k.hdr&seed=3&duration=24&width=320&height=240&exposure=bracketed&encoding=png&poses=clean&trajectory=look-around';
 
-async function capturedAndTruth(page: import('@playwright/test').Page) {
-  return page.evaluate(async (face) => {
-    const l = window.lumicap!;
-    const lab = l.lab!;
-    const app = l.app!;
-    const engine = app.capture!;
-    const gl = app.gl;
+/** The session through a capture (face size FACE), probe 0 built now; its map and the ground truth. */
+async function capturedAndTruth(page: import('@playwright/test').Page, mode: 'hdr' | 'sdr') {
+  await openLab(page);
+  return page.evaluate(async ({ face, query, mode }) => {
+    const { gl, gpu, core, blocks: lab } = window.lumicapLab!;
+    const ibl = new lab.IblProcessor(gpu);
+    const source = await lab.syntheticSourceFromQuery(gpu, query);
+    const pipeline = await lab.captureSource(gpu, core, ibl, source, { mode, faceSize: face });
+    const engine = pipeline.capture;
     engine.buildNow(0);
     const maps = engine.probeMaps(0)!;
-    const source = app.currentPlayer!.source as unknown as { panorama: ConstructorParameters<typeof lab.EquirectToCubePass>[1]; config: { radianceScale: number } };
     const truthCube = lab.createCubeTarget(gl, face, gl.RGBA32F, 'truth');
-    const pass = new lab.EquirectToCubePass(gl, source.panorama);
+    const pass = new lab.EquirectToCubePass(gpu, source.panorama);
     pass.run(truthCube, source.config.radianceScale);
     const b64 = lab.floatsToBase64;
-    const captured = [0, 1, 2, 3, 4, 5].map((f) => b64(lab.readFace(gl, maps.radiance!, f)));
-    const truth = [0, 1, 2, 3, 4, 5].map((f) => b64(lab.readFace(gl, truthCube, f)));
+    const captured = lab.readFaces(gl, maps.radiance!).map(b64);
+    const truth = lab.readFaces(gl, truthCube).map(b64);
     pass.dispose();
     lab.disposeTarget(gl, truthCube);
     const info = engine.scheduler.probeInfo(0)!;
-    return { captured, truth, coreSeen: info.seenSolidAngleFraction, readyCones: info.readyCones, builds: engine.completedBuilds.length, buildCosts: engine.completedBuilds.map((b) => `${b.images} images ${b.milliseconds.toFixed(0)} ms`) };
-  }, FACE);
+    const result = { captured, truth, coreSeen: info.seenSolidAngleFraction, readyCones: info.readyCones, builds: engine.completedBuilds.length, buildCosts: engine.completedBuilds.map((b) => `${b.images} images ${b.milliseconds.toFixed(0)} ms`) };
+    pipeline.dispose();
+    ibl.dispose();
+    source.dispose();
+    return result;
+  }, { face: FACE, query: SCENE, mode });
 }
 
 test('HDR capture matches the ground-truth cube; the SDR baseline clips the sun', async ({ page }) => {
   test.setTimeout(600000);
-  await playToEnd(page, `${SCENE}&capture=hdr`);
-  const hdr = await capturedAndTruth(page);
+  const hdr = await capturedAndTruth(page, 'hdr');
   const truth = decodeFaces(hdr.truth);
   const q = compareCubes(decodeFaces(hdr.captured), truth, FACE);
   console.log(`HDR: coverage ${q.coverage.toFixed(3)}, log RMSE ${q.logRmse.toFixed(4)} (scale ${q.scale.toExponential(3)}), peak ratio ${q.peakRatio.toFixed(3)} over ${q.peakTexels} texels; ready cones ${hdr.readyCones}, builds ${hdr.builds}`);
@@ -55,8 +60,7 @@ test('HDR capture matches the ground-truth cube; the SDR baseline clips the sun'
   console.log(`  seen: GPU ${gpuSeen.toFixed(4)}, core estimate ${hdr.coreSeen.toFixed(4)}`);
   expect(Math.abs(gpuSeen - hdr.coreSeen)).toBeLessThan(0.03);
 
-  await playToEnd(page, `${SCENE}&capture=sdr`);
-  const sdr = await capturedAndTruth(page);
+  const sdr = await capturedAndTruth(page, 'sdr');
   const s = compareCubes(decodeFaces(sdr.captured), decodeFaces(sdr.truth), FACE);
   console.log(`SDR: coverage ${s.coverage.toFixed(3)}, log RMSE ${s.logRmse.toFixed(4)}, peak ratio ${s.peakRatio.toFixed(3)}`);
   // The SDR map cannot exceed the clip level of the frame that wrote a texel (1/t of
@@ -66,16 +70,14 @@ test('HDR capture matches the ground-truth cube; the SDR baseline clips the sun'
 });
 
 test('accumulation maths: constant frames at known exposures give the exact radiance', async ({ page }) => {
-  await page.goto('/?autoplay=0');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   const result = await page.evaluate(() => {
-    const l = window.lumicap!;
-    const lab = l.lab!;
-    const gl = l.app!.gl;
+    const { gl, gpu, core, blocks: lab } = window.lumicapLab!;
     const code = [100, 150, 200];
     const exposures = [1 / 100, 1 / 50, 1 / 25];
     const run = (options: Record<string, unknown>) => {
-      const engine = new lab.CaptureEngine(gl, l.core.module, { kind: 'named', name: 'srgb' }, { faceSize: 32, scheduler: { minIntervalSeconds: 0 }, ...options });
+      const ibl = new lab.IblProcessor(gpu);
+      const engine = new lab.ProbePipeline(gpu, core, ibl, { kind: 'named', name: 'srgb' }, { faceSize: 32, scheduler: { minIntervalSeconds: 0 }, ...options });
       const w = 64;
       const h = 48;
       const pixels = new Uint8Array(w * h * 4);
@@ -87,14 +89,16 @@ test('accumulation maths: constant frames at known exposures give the exact radi
         );
         if (!d.keep) throw new Error(`frame ${i} was not kept`);
       });
-      engine.buildNow(0);
-      const maps = engine.probeMaps(0)!;
+      engine.capture.buildNow(0);
+      const maps = engine.capture.probeMaps(0)!;
       const faces = [0, 1, 2, 3, 4, 5].map((f) => Array.from(lab.readFace(gl, maps.radiance!, f)));
       // IBL after the build: the map is uniform (covered texels and ambient alike), so its
       // SH9 irradiance is pi L and every prefiltered level is L.
-      const sh9 = engine.ibl.readSh9(maps.lighting!);
-      const rough = Array.from(lab.readCubeLevel(gl, maps.lighting!.specular, 0, 3, 4));
+      const lighting = engine.lightingOf(0)!;
+      const sh9 = ibl.readSh9(lighting);
+      const rough = Array.from(lab.readCubeLevel(gl, lighting.specular, 0, 3, 4));
       engine.dispose();
+      ibl.dispose();
       return { faces, sh9, rough };
     };
     return { ours: run({}), thesis: run({ falloffInWeights: false, perChannelWeights: false, distrustClipped: false, coverageGain: 1 }), inverse: code.map((c) => lab.inverseResponseTable('srgb')[c]!) };
@@ -132,15 +136,12 @@ test('accumulation maths: constant frames at known exposures give the exact radi
 });
 
 test('an image spanning a cube corner lands without seams across face borders', async ({ page }) => {
-  await page.goto('/?autoplay=0');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   const faces64 = await page.evaluate(async () => {
-    const l = window.lumicap!;
-    const lab = l.lab!;
-    const gl = l.app!.gl;
+    const { gl, gpu, core, blocks: lab } = window.lumicapLab!;
     const pano = lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/lebombo_1k.hdr')).arrayBuffer()));
     const config = { ...lab.DEFAULT_SYNTHETIC, width: 320, height: 240, noise: true, response: 'lumicap-s-curve' as const };
-    const camera = new lab.SyntheticCameraPass(gl, pano, config.width, config.height);
+    const camera = new lab.SyntheticCameraPass(gpu, pano, config.width, config.height);
     // Looking at the (+X, +Y, -Z) corner: the image covers three faces and their shared corner.
     const d = [1 / Math.sqrt(3), 1 / Math.sqrt(3), -1 / Math.sqrt(3)];
     const axis = [d[1]!, -d[0]!, 0];
@@ -150,15 +151,18 @@ test('an image spanning a cube corner lands without seams across face borders', 
     const pose = { position: [0, 1.5, 0] as [number, number, number], orientation: q };
     const planned = { index: 0, timestampSeconds: 0, truePose: pose, reportedPose: pose, exposureSeconds: 1 / 500, exposureSource: 'metadata' as const, iso: 100 };
     const pixels = camera.render(planned, { intrinsics: lab.intrinsicsOf(config), response: config.response, radianceScale: 100, noise: true, seed: 1 }).slice();
-    const engine = new lab.CaptureEngine(gl, l.core.module, { kind: 'named', name: 'lumicap-s-curve' }, { faceSize: 64 });
+    const ibl = new lab.IblProcessor(gpu);
+    const engine = new lab.ProbePipeline(gpu, core, ibl, { kind: 'named', name: 'lumicap-s-curve' }, { faceSize: 64 });
     engine.onFrame({ index: 0, timestampSeconds: 0, worldFromCamera: pose, intrinsics: lab.intrinsicsOf(config), exposure: { seconds: 1 / 500, iso: 100, source: 'metadata' }, image: { width: 320, height: 240, pixels } }, { canSetExposure: false, knowsResponse: true });
-    engine.buildNow(0);
-    const faces = [0, 1, 2, 3, 4, 5].map((f) => Array.from(lab.readFace(gl, engine.probeMaps(0)!.radiance!, f)));
+    engine.capture.buildNow(0);
+    const faces = [0, 1, 2, 3, 4, 5].map((f) => Array.from(lab.readFace(gl, engine.capture.probeMaps(0)!.radiance!, f)));
     engine.dispose();
+    ibl.dispose();
     camera.dispose();
     return faces;
   });
-  const { directionToTexel, cubeFaceDirection, normalize } = await import('../web/src/ibl/cubeMath');
+  const { directionToTexel, cubeFaceDirection } = await import('../web/src/common/cubeMath');
+  const { normalize } = await import('../web/src/common/vec');
   const n = 64;
   const lum = (f: number, i: number, j: number) => {
     const k = (j * n + i) * 4;
@@ -207,19 +211,14 @@ test('an image spanning a cube corner lands without seams across face borders', 
 });
 
 test('the debug view shows the six faces of a probe in a cross', async ({ page }) => {
-  await page.goto('/?autoplay=0');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   const cells = await page.evaluate(async () => {
-    const l = window.lumicap!;
-    const lab = l.lab!;
-    const app = l.app!;
-    app.showPreview = false; // this test draws its own view
-    const gl = app.gl;
+    const { gl, gpu, blocks: lab } = window.lumicapLab!;
     const pano = lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/lebombo_1k.hdr')).arrayBuffer()));
     const cube = lab.createCubeTarget(gl, 64, gl.RGBA16F, 'view test');
-    const pass = new lab.EquirectToCubePass(gl, pano);
+    const pass = new lab.EquirectToCubePass(gpu, pano);
     pass.run(cube);
-    const preview = new lab.CubePreviewPass(gl);
+    const preview = new lab.CubePreviewPass(gpu);
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
     gl.viewport(0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight);
     gl.clearColor(0, 0, 0, 1);
@@ -253,20 +252,19 @@ test('the debug view shows the six faces of a probe in a cross', async ({ page }
   // any amount) and colours by 0.1 (Playwright's YIQ threshold): SwiftShader is
   // deterministic on one machine, but other Chromium builds round texture filtering
   // slightly differently.
-  await expect(page.locator('#view')).toHaveScreenshot('cube-cross.png', { maxDiffPixelRatio: 0.01, threshold: 0.1 });
+  await expect(page.locator('#lab')).toHaveScreenshot('cube-cross.png', { maxDiffPixelRatio: 0.01, threshold: 0.1 });
 });
 
 test('over the memory budget, the least recently used probe drops its images but keeps its map', async ({ page }) => {
-  await page.goto('/?autoplay=0');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   const r = await page.evaluate(() => {
-    const l = window.lumicap!;
-    const lab = l.lab!;
-    const gl = l.app!.gl;
+    const { gl, gpu, core, blocks: lab } = window.lumicapLab!;
     const w = 64;
     const h = 48;
     const imageBytes = w * h * 4;
-    const engine = new lab.CaptureEngine(gl, l.core.module, null, { faceSize: 32, memoryBudgetBytes: Number.MAX_SAFE_INTEGER, scheduler: { minIntervalSeconds: 0 } });
+    const ibl = new lab.IblProcessor(gpu);
+    const pipeline = new lab.ProbePipeline(gpu, core, ibl, null, { faceSize: 32, memoryBudgetBytes: Number.MAX_SAFE_INTEGER, scheduler: { minIntervalSeconds: 0 } });
+    const engine = pipeline.capture;
     let mapBytes = 0;
     const pixels = new Uint8Array(w * h * 4).fill(128);
     let index = 0;
@@ -288,11 +286,13 @@ test('over the memory budget, the least recently used probe drops its images but
         mapBytes = engine.memoryBytes().maps;
         engine.options.memoryBudgetBytes = 3 * mapBytes + 6 * imageBytes;
       }
-      snapshots.push([0, 1, 2].map((p) => ({ images: engine.images.probeBytes(p), map: engine.probeMaps(p)?.radiance ? 1 : 0 })));
+      snapshots.push([0, 1, 2].map((p) => ({ images: engine.imageBytes(p), map: engine.probeMaps(p)?.radiance ? 1 : 0 })));
     }
-    const total = engine.images.bytes + engine.memoryBytes().maps;
+    const memory = engine.memoryBytes();
+    const total = memory.images + memory.maps;
     const budget = engine.options.memoryBudgetBytes;
-    engine.dispose();
+    pipeline.dispose();
+    ibl.dispose();
     return { snapshots, total, budget, imageBytes };
   });
   const last = r.snapshots[2]!;

@@ -8,41 +8,40 @@ test('context loss during capture: rendering resumes and the built probe is stil
   test.setTimeout(300000);
   await page.goto('/?session=data/sessions/demo.zip&speed=max&face=64');
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
-  await page.evaluate(() => (window.lumicap!.app!.currentPlayer!.loop = true));
-  await page.waitForFunction(() => (window.lumicap!.app!.capture?.builtProbes().filter((m) => m.lighting).length ?? 0) > 0, null, { timeout: 240000, polling: 200 });
+  await page.evaluate(() => window.lumicap!.player.setLoop(true));
+  // A built map whose CPU copy is kept (what a lost context can bring back).
+  await page.waitForFunction(() => (window.lumicap!.state().capture?.savedProbes ?? 0) > 0, null, { timeout: 240000, polling: 200 });
   const before = await page.evaluate(() => {
     const l = window.lumicap!;
-    const engine = l.app!.capture!;
-    const probe = engine.builtProbes().filter((m) => m.lighting)[0]!.probe;
-    return { probe, faces: [0, 1, 2, 3, 4, 5].map((f) => l.lab!.floatsToBase64(l.lab!.readFace(l.app!.gl, engine.probeMaps(probe)!.radiance!, f))), frames: l.app!.framesShown };
+    const probe = l.state().capture!.litProbes[0]!;
+    return { probe, faces: l.probeMap(probe)!, frames: l.state().framesShown };
   });
   // Lose the context while playing (capture running), then let the browser restore it.
-  await page.evaluate(() => {
-    const gl = window.lumicap!.app!.gl;
-    (window as unknown as { loseExt: WEBGL_lose_context }).loseExt = gl.getExtension('WEBGL_lose_context')!;
-    (window as unknown as { loseExt: WEBGL_lose_context }).loseExt.loseContext();
+  const canvas = page.locator('#view');
+  await canvas.evaluate((c: HTMLCanvasElement) => {
+    const ext = c.getContext('webgl2')!.getExtension('WEBGL_lose_context')!;
+    (window as unknown as { loseExt: WEBGL_lose_context }).loseExt = ext;
+    ext.loseContext();
   });
-  await page.waitForFunction(() => window.lumicap!.app!.gpuLost);
+  await page.waitForFunction(() => window.lumicap!.state().gpu.lost);
   await expect(page.locator('#message')).toContainText('GPU context was lost');
   await page.evaluate(() => (window as unknown as { loseExt: WEBGL_lose_context }).loseExt.restoreContext());
-  await page.waitForFunction(() => window.lumicap!.app!.gpuRestores === 1, null, { timeout: 60000 });
-  const framesAtRestore = await page.evaluate(() => window.lumicap!.app!.framesShown);
+  await page.waitForFunction(() => window.lumicap!.state().gpu.restores === 1, null, { timeout: 60000 });
+  const framesAtRestore = await page.evaluate(() => window.lumicap!.state().framesShown);
   // Rendering resumes: more frames shown, the object lit by the same probe.
-  await page.waitForFunction((n) => window.lumicap!.app!.framesShown > n + 5, framesAtRestore, { timeout: 60000 });
+  await page.waitForFunction((n) => window.lumicap!.state().framesShown > n + 5, framesAtRestore, { timeout: 60000 });
   await page.waitForFunction(() => /probe/.test(document.getElementById('lighting-info')!.textContent ?? ''), null, { timeout: 30000 });
   const after = await page.evaluate((probe) => {
     const l = window.lumicap!;
-    const engine = l.app!.capture!;
-    const m = engine.probeMaps(probe)!;
-    const gl = l.app!.gl;
+    const gl = (document.getElementById('view') as HTMLCanvasElement).getContext('webgl2')!;
     const px = new Uint8Array(4 * 64 * 64);
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
     gl.readPixels(gl.drawingBufferWidth / 2 - 32, gl.drawingBufferHeight / 2 - 32, 64, 64, gl.RGBA, gl.UNSIGNED_BYTE, px);
     let lit = 0;
     for (let i = 0; i < px.length; i += 4) if (px[i]! + px[i + 1]! + px[i + 2]! > 30) lit++;
     return {
-      hasLighting: m.lighting !== null,
-      faces: [0, 1, 2, 3, 4, 5].map((f) => l.lab!.floatsToBase64(l.lab!.readFace(gl, m.radiance!, f))),
+      hasLighting: l.state().capture!.litProbes.includes(probe),
+      faces: l.probeMap(probe)!,
       lighting: document.getElementById('lighting-info')!.textContent,
       lit,
       message: document.getElementById('message')!.hidden,

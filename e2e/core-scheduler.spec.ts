@@ -1,12 +1,12 @@
 // The browser build of the wasm core runs the capture scheduler (the per-frame path
 // through shared Float64Arrays) the same as the Node build the unit tests use.
 import { expect, test } from '@playwright/test';
+import { openLab } from './helpers/lab';
 
 test('the browser wasm core classifies frames into cones and schedules a build', async ({ page }) => {
-  await page.goto('/');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   const result = await page.evaluate(() => {
-    const core = window.lumicap!.core.module;
+    const core = window.lumicapLab!.core;
     const config = { ...core.defaultSchedulerConfig(), firstBuildReadyCones: 1 };
     const s = new core.CaptureScheduler(config);
     const at = Object.fromEntries(core.frameLayout().input.map((n, i) => [n, i])) as Record<string, number>;

@@ -4,6 +4,7 @@ import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { expect, test } from '@playwright/test';
+import { openLab } from './helpers/lab';
 import { writeBenchReport } from '../tools/bench/report';
 import { SMOKE_BENCH, runBench } from '../tools/bench/runBench';
 import { reproducibleFigures, writeReport } from '../tools/eval/report';
@@ -11,8 +12,7 @@ import { SMOKE_SCENES, SMOKE_SETTINGS, machineInfo, runEval } from '../tools/eva
 
 test('eval smoke: every method and metric, the report, and the same figures on a second run', async ({ page }) => {
   test.setTimeout(300000);
-  await page.goto('/?autoplay=0&model=none');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   const first = await runEval(page, SMOKE_SCENES, SMOKE_SETTINGS, () => {});
   const second = await runEval(page, SMOKE_SCENES, SMOKE_SETTINGS, () => {});
   const r = first[0]!;

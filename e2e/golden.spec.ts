@@ -7,7 +7,8 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { gunzipSync, gzipSync } from 'node:zlib';
 import { type Page, expect, test } from '@playwright/test';
-import { objectRmsDb } from '../web/src/eval/imageMetrics';
+import { objectRmsDb } from '../web/src/lab/imageMetrics';
+import { openLab } from './helpers/lab';
 
 const SIZE = 256;
 const golden = path.resolve(import.meta.dirname, 'golden');
@@ -15,25 +16,20 @@ const golden = path.resolve(import.meta.dirname, 'golden');
 async function render(page: Page, url: string, environment: 'lebombo' | 'warm'): Promise<Uint8Array> {
   const b64 = await page.evaluate(
     async ({ url, size, environment }) => {
-      const l = window.lumicap!;
-      const lab = l.lab!;
-      const app = l.app!;
-      const gl = app.gl;
+      const { gl, gpu, core, blocks: lab } = window.lumicapLab!;
       const pano =
         environment === 'lebombo'
           ? lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/lebombo_1k.hdr')).arrayBuffer()))
           : { width: 8, height: 4, rgba: new Float32Array(Array.from({ length: 32 }, () => [0.72, 0.36, 0.18, 1]).flat()) };
       const cube = lab.createCubeTarget(gl, 64, gl.RGBA16F, 'golden probe', 7);
-      const toCube = new lab.EquirectToCubePass(gl, pano);
+      const toCube = new lab.EquirectToCubePass(gpu, pano);
       toCube.run(cube);
-      const ibl = new lab.IblProcessor(gl);
+      const ibl = new lab.IblProcessor(gpu);
       const lighting = ibl.process(cube, null);
-      await app.loadModel(url);
-      const r = app.objects;
-      const lo = r.boundsMin;
-      const hi = r.boundsMax;
-      const s = 0.35 / (hi[1]! - lo[1]!);
-      const worldFromObject = lab.scaleTranslate(s, [-s * (lo[0]! + hi[0]!) / 2, -s * lo[1]!, -s * (lo[2]! + hi[2]!) / 2]);
+      const r = new lab.ObjectRenderer(gpu);
+      await r.setModel(await lab.loadGltfAsset(core, url));
+      // Standing at the origin, 0.35 m tall, as the app places it.
+      const worldFromObject = lab.standingTransform({ min: r.boundsMin, max: r.boundsMax }, [0, 0, 0]);
       const pose = { position: [0, 0.175, 1] as [number, number, number], orientation: [0, 0, 0, 1] as [number, number, number, number] };
       const k = { fx: 500, fy: 500, cx: size / 2, cy: size / 2, width: size, height: size };
       const forward = lab.createForwardResponseTexture(gl, { kind: 'named', name: 'srgb' });
@@ -61,8 +57,7 @@ for (const scene of [
   { name: 'waterbottle', url: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf' },
 ]) {
   test(`golden image: ${scene.name} under a probe made from lebombo`, async ({ page }) => {
-    await page.goto('/?autoplay=0&model=none');
-    await page.waitForFunction(() => document.body.dataset.ready === 'true');
+    await openLab(page);
     const got = await render(page, scene.url, 'lebombo');
     const file = path.join(golden, `${scene.name}.rgba.gz`);
     if (process.env['LUMICAP_UPDATE_GOLDEN'] === '1') fs.writeFileSync(file, gzipSync(got, { level: 9 }));

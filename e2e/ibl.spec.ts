@@ -2,46 +2,43 @@
 // level (brute-force convolution), SH9 irradiance (furnace, brute-force hemisphere
 // integration) and the split-sum BRDF lookup (same samples in float64).
 import { expect, test } from '@playwright/test';
-import { brdfScaleBias } from '../web/src/ibl/brdfLut';
-import { prefilterReference } from '../web/src/ibl/prefilterReference';
-import { bruteForceIrradiance, projectSh9, sh9Irradiance } from '../web/src/ibl/sh9';
+import { brdfScaleBias } from '../web/src/ibl/reference/brdfLutReference';
+import { prefilterReference } from '../web/src/ibl/reference/prefilterReference';
+import { bruteForceIrradiance, projectSh9 } from '../web/src/ibl/reference/shReference';
+import { sh9Irradiance } from '../web/src/ibl/sh9';
 import { decodeFaces } from './helpers/cubeReadback';
+import { openLab } from './helpers/lab';
 
 const SOURCE = 32; // face size of the radiance cube under test (SwiftShader: keep it small)
 const LEVELS = 5; // 32 .. 2 texels, roughness 0, 0.25, 0.5, 0.75, 1
 
 async function gpuIbl(page: import('@playwright/test').Page, panorama: string | null) {
-  await page.goto('/?autoplay=0');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   return page.evaluate(
     async ({ panorama, source, levels }) => {
-      const l = window.lumicap!;
-      const lab = l.lab!;
+      const { gl, gpu, blocks: lab } = window.lumicapLab!;
       const enc = lab.floatsToBase64;
-      const gl = l.app!.gl;
       const pano = panorama
         ? lab.decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${panorama}`)).arrayBuffer()))
         : { width: 8, height: 4, rgba: new Float32Array(8 * 4 * 4).fill(2.5) }; // the white furnace
       const radiance = lab.createCubeTarget(gl, source, gl.RGBA16F, 'radiance', Math.log2(source) + 1);
-      const toCube = new lab.EquirectToCubePass(gl, pano);
+      const toCube = new lab.EquirectToCubePass(gpu, pano);
       toCube.run(radiance);
-      gl.bindTexture(gl.TEXTURE_CUBE_MAP, radiance.texture);
-      gl.generateMipmap(gl.TEXTURE_CUBE_MAP);
-      gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+      lab.generateCubeMips(gl, radiance.texture);
       const specular = gl.createTexture()!;
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, specular);
       gl.texStorage2D(gl.TEXTURE_CUBE_MAP, levels, gl.RGBA16F, source, source);
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
-      const prefilter = new lab.GgxPrefilterPass(gl);
+      const prefilter = new lab.GgxPrefilterPass(gpu);
       prefilter.run(radiance, specular, source, levels);
-      const sh = new lab.ShProjectPass(gl);
+      const sh = new lab.ShProjectPass(gpu);
       const shTarget = sh.createTarget();
       sh.run(radiance, 0, shTarget);
       const coefficients = sh.readCoefficients(shTarget);
       const irradianceCube = lab.createCubeTarget(gl, 16, gl.RGBA32F, 'irradiance');
-      new lab.IrradianceCubePass(gl).run(radiance, irradianceCube);
+      new lab.IrradianceConvolvePass(gpu).run(radiance, irradianceCube);
       const irradianceFaces = [0, 1, 2, 3, 4, 5].map((f) => enc(lab.readFace(gl, irradianceCube, f)));
-      const lut = new lab.BrdfLutPass(gl).create(128, 1024);
+      const lut = new lab.BrdfLutPass(gpu).create(128, 1024);
       const lutPixels = new Float32Array(128 * 128 * 4);
       gl.bindFramebuffer(gl.FRAMEBUFFER, lut.framebuffer);
       gl.readPixels(0, 0, 128, 128, gl.RGBA, gl.FLOAT, lutPixels);
@@ -101,7 +98,7 @@ for (const panorama of ['lebombo_1k.hdr', 'kiara_1_dawn_1k.hdr']) {
     // The irradiance cube (the thesis's alternative to SH, not band-limited): every texel
     // of its 16-texel faces against brute-force integration at the texel's normal.
     {
-      const { texelDirection } = await import('../web/src/ibl/cubeMath');
+      const { texelDirection } = await import('../web/src/common/cubeMath');
       const irr = decodeFaces(r.irradianceFaces);
       let sq2 = 0;
       let ref2 = 0;

@@ -4,14 +4,15 @@
 // code path runs as on a phone: session start, pose per frame, camera copy, core
 // decisions, capture, probe build, hit-test placement, rendering and recording.
 import { type Page, expect, test } from '@playwright/test';
-import { compareCubes } from '../web/src/eval/cubeMetrics';
+import { compareCubes } from '../web/src/lab/cubeMetrics';
 import { xrTestRuntimeScript } from './helpers/bundleXrRuntime';
 import { decodeFaces } from './helpers/cubeReadback';
+import { openLab } from './helpers/lab';
 
 const FACE = 32;
 
 async function openWithXr(page: Page, query: string): Promise<void> {
-  await page.addInitScript({ content: xrTestRuntimeScript() });
+  await page.addInitScript({ content: await xrTestRuntimeScript() });
   await page.goto(`/?autoplay=0&${query}`);
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
 }
@@ -32,18 +33,15 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
   await expect(page.locator('#ar-record')).toHaveText('Stop recording');
   await page.evaluate(() => (window as unknown as { __xrTest: { startLookAround(): void } }).__xrTest.startLookAround());
   // The first build: at least 4 ready cones of 3 images each, 0.5 s apart (exposure unknown).
-  await page.waitForFunction(() => (window.lumicap!.live?.()?.captureEngine.builtProbes().filter((m) => m.lighting).length ?? 0) > 0, null, { timeout: 300000, polling: 500 });
-  await page.waitForFunction(() => window.lumicap!.live?.() && document.getElementById('ar-progress')!.textContent!.includes('tap or Place'), null, { timeout: 60000 });
+  await page.waitForFunction(() => (window.lumicap!.live()?.builtProbes ?? 0) > 0, null, { timeout: 300000, polling: 500 });
+  await page.waitForFunction(() => window.lumicap!.live() && document.getElementById('ar-progress')!.textContent!.includes('tap or Place'), null, { timeout: 60000 });
   await expect(page.locator('#ar-progress')).toContainText('HDR capture'); // the mode chosen before entering AR
   await page.click('#ar-place');
   await page.waitForFunction(() => document.getElementById('ar-lighting')!.textContent!.includes('probe'), null, { timeout: 60000 });
   const live = await page.evaluate(() => {
     const l = window.lumicap!;
-    const session = l.live!()!;
-    const engine = session.captureEngine;
-    const maps = engine.builtProbes().filter((m) => m.lighting);
-    const probe = maps[0]!.probe;
-    const gl = l.app!.gl;
+    const probe = l.state().capture!.litProbes[0]!;
+    const gl = (document.getElementById('view') as HTMLCanvasElement).getContext('webgl2')!;
     // Object pixels in the XR layer (drawn over a transparent clear): the object is there.
     const px = new Uint8Array(gl.drawingBufferWidth * gl.drawingBufferHeight * 4);
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
@@ -53,37 +51,40 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
     const lightingText = document.getElementById('ar-lighting')!.textContent;
     // In one turn, with no XR frame in between: the probe built from every image kept so
     // far, and Stop recording (the file then holds exactly those kept frames, and context).
-    engine.buildNow(probe);
-    const faces = [0, 1, 2, 3, 4, 5].map((f) => l.lab!.floatsToBase64(l.lab!.readFace(gl, engine.probeMaps(probe)!.radiance!, f)));
+    l.buildNow(probe);
+    const faces = l.probeMap(probe)!;
     document.getElementById('ar-record')!.click();
-    return { probe, faces, objectPixels, anchor: l.app!.anchor, lighting: lightingText, info: engine.scheduler.probeInfo(probe) };
+    const status = l.live()!;
+    return { probe, faces, objectPixels, anchor: l.state().anchor, lighting: lightingText, kept: status.kept, readyCones: status.readyCones };
   });
-  console.log(`live: probe ${live.probe} built from ${live.info?.keptImages} images (${live.info?.readyCones} ready cones); object at ${live.anchor?.map((v) => v.toFixed(2))}, ${live.objectPixels} object pixels; ${live.lighting}`);
+  console.log(`live: probe ${live.probe} built from ${live.kept} kept images (${live.readyCones} ready cones); object at ${live.anchor?.map((v) => v.toFixed(2))}, ${live.objectPixels} object pixels; ${live.lighting}`);
   expect(live.objectPixels).toBeGreaterThan(50);
   expect(live.anchor![1]).toBeCloseTo(0, 3); // on the floor the hit test found
   // The recording stopped: the download appears; the file is a valid session.
   await expect(page.locator('#ar-download')).toBeVisible({ timeout: 60000 });
-  const replay = await page.evaluate(async ({ face, probe }) => {
-    const l = window.lumicap!;
-    const lab = l.lab!;
-    const gl = l.app!.gl;
+  const recording = await page.evaluate(async () => {
     const bytes = new Uint8Array(await (await fetch((document.getElementById('ar-download') as HTMLAnchorElement).href)).arrayBuffer());
-    const source = await lab.replaySourceFromBytes(bytes);
+    let s = '';
+    for (let k = 0; k < bytes.length; k += 0x8000) s += String.fromCharCode(...bytes.subarray(k, k + 0x8000));
+    return btoa(s);
+  });
+  // The recorded frames through a fresh capture in the lab, as a replay of the file would.
+  const lab = await page.context().newPage();
+  await openLab(lab);
+  const replay = await lab.evaluate(async ({ face, probe, recording }) => {
+    const { gl, gpu, core, blocks: b } = window.lumicapLab!;
+    const bytes = Uint8Array.from(atob(recording), (c) => c.charCodeAt(0));
+    const source = await b.replaySourceFromBytes(bytes);
     const m = source.reader.manifest;
-    // The recorded frames through a fresh engine, as a replay of the file would.
-    const engine = new lab.CaptureEngine(gl, l.core.module, source.cameraResponse, { faceSize: face });
-    for (let i = 0; i < source.frameCount; i++) {
-      const f = await source.frame(i);
-      engine.onFrame(f, source.capabilities);
-      f.image.bitmap?.close();
-    }
-    engine.finishPendingWork();
-    const built = engine.builtProbes().map((b) => b.probe);
+    const ibl = new b.IblProcessor(gpu);
+    const pipeline = await b.captureSource(gpu, core, ibl, source, { faceSize: face });
+    const built = pipeline.capture.builtProbes().map((x) => x.probe);
     const target = built.includes(probe) ? probe : built[0]!;
-    const faces = [0, 1, 2, 3, 4, 5].map((f) => lab.floatsToBase64(lab.readFace(gl, engine.probeMaps(target)!.radiance!, f)));
-    engine.dispose();
+    const faces = b.readFaces(gl, pipeline.capture.probeMaps(target)!.radiance!).map(b.floatsToBase64);
+    pipeline.dispose();
+    ibl.dispose();
     return { frames: m.frames.length, device: m.device, intrinsics: m.intrinsics, faces, built, bytes: bytes.length };
-  }, { face: FACE, probe: live.probe });
+  }, { face: FACE, probe: live.probe, recording });
   console.log(`recording: ${replay.frames} frames, ${(replay.bytes / 1e6).toFixed(2)} MB; replay built probes ${replay.built.join(', ')}`);
   expect(replay.frames).toBeGreaterThan(10);
   expect(replay.device.capabilities).toEqual({ canSetExposure: false, knowsResponse: false });
@@ -109,7 +110,7 @@ test('without WebXR, or where the browser cannot do immersive AR, Enter AR expla
   await expect(page.locator('#ar-message')).toContainText('demo');
   expect(await page.evaluate(() => document.body.dataset.ar)).toBe('unavailable');
   await page.click('#play');
-  await page.waitForFunction(() => (window.lumicap!.app!.framesShown ?? 0) > 3);
+  await page.waitForFunction(() => (window.lumicap!.state().framesShown ?? 0) > 3);
 });
 
 test("Debian Chromium's own WebXR (no AR device) gives a clear message too", async ({ page }) => {
@@ -127,7 +128,7 @@ test('permission denied: a clear message, nothing broken', async ({ page }) => {
   await expect(page.locator('#ar-message')).toContainText('not allowed');
   await expect(page.locator('#ar-message')).toContainText('denied');
   await page.click('#play');
-  await page.waitForFunction(() => (window.lumicap!.app!.framesShown ?? 0) > 3);
+  await page.waitForFunction(() => (window.lumicap!.state().framesShown ?? 0) > 3);
 });
 
 test('no camera access: AR runs, and the overlay says capture needs camera access', async ({ page }) => {
@@ -137,21 +138,18 @@ test('no camera access: AR runs, and the overlay says capture needs camera acces
   await page.click('#ar-exit');
   await page.waitForFunction(() => document.body.dataset.ar === 'ended');
   // Back to the demo.
-  await page.waitForFunction(() => (window.lumicap!.app!.framesShown ?? 0) > 3, null, { timeout: 60000 });
+  await page.waitForFunction(() => (window.lumicap!.state().framesShown ?? 0) > 3, null, { timeout: 60000 });
 });
 
 test('recording streams to OPFS: a 5-minute session (synthetic stand-in) keeps memory bounded and gives a valid session', async ({ page }) => {
   test.setTimeout(300000);
-  await page.goto('/?autoplay=0&model=none');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   const r = await page.evaluate(async () => {
-    const l = window.lumicap!;
-    const lab = l.lab!;
-    const gl = l.app!.gl;
+    const { gl, gpu, blocks: lab } = window.lumicapLab!;
     const pano = lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/lebombo_1k.hdr')).arrayBuffer()));
     const w = 640;
     const h = 480;
-    const camera = new lab.SyntheticCameraPass(gl, pano, w, h);
+    const camera = new lab.SyntheticCameraPass(gpu, pano, w, h);
     const k = { fx: 512, fy: 512, cx: 320, cy: 240, width: w, height: h };
     const texture = gl.createTexture()!;
     gl.bindTexture(gl.TEXTURE_2D, texture);
@@ -159,8 +157,7 @@ test('recording streams to OPFS: a 5-minute session (synthetic stand-in) keeps m
     const root = await navigator.storage.getDirectory();
     const name = 'lumicap-test-recording.zip';
     await root.removeEntry(name).catch(() => {});
-    const { opfsRecordingFile } = await lab.loadLiveRecording();
-    const recorder = new lab.LiveRecorder(await opfsRecordingFile(name), (intrinsics) => ({ createdBy: 'test', device: { description: 'synthetic stand-in', capabilities: { canSetExposure: false, knowsResponse: false } }, intrinsics, cameraResponse: null }), new lab.CameraReadback(gl));
+    const recorder = new lab.LiveRecorder(await lab.opfsRecordingFile(name), (intrinsics) => ({ createdBy: 'test', device: { description: 'synthetic stand-in', capabilities: { canSetExposure: false, knowsResponse: false } }, intrinsics, cameraResponse: null }), new lab.CameraReadback(gl));
     // 5 minutes at 10 frames/s, looking around; every 8th frame "kept" (the core's rate in
     // the eval sessions), the recorder adds a context frame each second.
     let maxPending = 0;
@@ -202,31 +199,32 @@ test('recording streams to OPFS: a 5-minute session (synthetic stand-in) keeps m
 });
 
 test("the platform's light estimate (SH9 radiance) becomes a probe that stands in for the static room", async ({ page }) => {
-  await page.goto('/?autoplay=0&model=none');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   // L(d) = a + b d.y per channel: coefficients c0 = a / Y00, c1 (the y term) = b / Y1.
   const a = [1.0, 0.8, 0.6];
   const b = [0.5, 0.3, 0.1];
   const r = await page.evaluate(({ a, b }) => {
-    const l = window.lumicap!;
-    const lab = l.lab!;
-    const gl = l.app!.gl;
+    const { gl, gpu, blocks: lab } = window.lumicapLab!;
     const c = new Float32Array(27);
     for (let ch = 0; ch < 3; ch++) {
       c[ch] = a[ch]! / 0.282094791773878;
       c[3 + ch] = b[ch]! / 0.48860251190292;
     }
     const cube = lab.createCubeTarget(gl, 16, gl.RGBA32F, 'sh test');
-    new lab.ShToCubePass(gl).run(c, cube);
+    new lab.ShToCubePass(gpu).run(c, cube);
     const faces = [0, 1, 2, 3, 4, 5].map((f) => Array.from(lab.readFace(gl, cube, f)));
-    const lighting = l.app!.sceneLighting;
+    const ibl = new lab.IblProcessor(gpu);
+    const lighting = new lab.SceneLighting(gpu, ibl);
     lighting.setPlatformSh(c);
     const choice = lighting.choose(null, [0, 0, 0], 1, 0);
-    const sh = l.app!.capture!.ibl.readSh9(choice.a.lighting);
+    const sh = ibl.readSh9(choice.a.lighting);
     lighting.reset();
-    return { faces, description: choice.description, sh, after: lighting.choose(null, [0, 0, 0], 1, 0).description };
+    const after = lighting.choose(null, [0, 0, 0], 1, 0).description;
+    lighting.dispose();
+    ibl.dispose();
+    return { faces, description: choice.description, sh, after };
   }, { a, b });
-  const { texelDirection } = await import('../web/src/ibl/cubeMath');
+  const { texelDirection } = await import('../web/src/common/cubeMath');
   const { sh9Irradiance } = await import('../web/src/ibl/sh9');
   // Every texel is the SH function at its direction (float32 target: 1e-5).
   for (let f = 0; f < 6; f++) for (let j = 0; j < 16; j++) for (let i = 0; i < 16; i++) {

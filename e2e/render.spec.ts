@@ -2,22 +2,20 @@
 // must render uniform), and the placed Lantern lit by the captured probe in the demo.
 import { expect, test } from '@playwright/test';
 import { srgbDecode } from '../web/src/sources/synthetic/cameraResponse';
+import { openLab } from './helpers/lab';
 
 test('white furnace: a white metallic sphere in a uniform environment renders uniform', async ({ page }) => {
-  await page.goto('/?autoplay=0&model=none');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   const result = await page.evaluate(async () => {
-    const l = window.lumicap!;
-    const lab = l.lab!;
-    const gl = l.app!.gl;
+    const { gl, gpu, blocks: lab } = window.lumicapLab!;
     const out: Record<string, number[]> = {};
     const pano = { width: 8, height: 4, rgba: new Float32Array(8 * 4 * 4).fill(1) };
     const cube = lab.createCubeTarget(gl, 32, gl.RGBA16F, 'furnace', 6);
-    const toCube = new lab.EquirectToCubePass(gl, pano);
+    const toCube = new lab.EquirectToCubePass(gpu, pano);
     toCube.run(cube);
-    const ibl = new lab.IblProcessor(gl);
+    const ibl = new lab.IblProcessor(gpu);
     const lighting = ibl.process(cube, null);
-    const renderer = new lab.ObjectRenderer(gl);
+    const renderer = new lab.ObjectRenderer(gpu);
     const forward = lab.createForwardResponseTexture(gl, { kind: 'named', name: 'srgb' });
     for (const [name, roughness, multi, metallic, cube] of [
       ['rough, energy-compensated', 1, true, 1, false],
@@ -73,14 +71,14 @@ test('the demo places the Lantern and lights it from the captured probe, or stat
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended', null, { timeout: 120000 });
   await expect(page.locator('#message')).toBeHidden();
-  // After the first build the object is lit by probe 0 (the cross-fade takes 1 s of wall time).
-  await page.waitForTimeout(1100);
-  await page.evaluate(() => window.lumicap!.app!.currentPlayer!.seek(110));
+  // After the first build the object is lit by probe 0 (the cross-fade takes 1 s of session
+  // time, on the app's frame clock: over by the end of the 12 s demo).
+  await page.evaluate(() => window.lumicap!.player.seek(110));
   await expect(page.locator('#lighting-info')).toHaveText(/^probe 0/);
-  const anchor = await page.evaluate(() => window.lumicap!.app!.anchor);
+  const anchor = await page.evaluate(() => window.lumicap!.state().anchor);
   expect(anchor![1]).toBe(0); // on the floor
   await page.selectOption('#lighting-mode', 'static');
-  await page.evaluate(() => window.lumicap!.app!.currentPlayer!.seek(111));
+  await page.evaluate(() => window.lumicap!.player.seek(111));
   await expect(page.locator('#lighting-info')).toHaveText('static (chosen)');
   expect(errors).toEqual([]);
 });
@@ -89,19 +87,16 @@ test('split view: the object under captured light beside the same object under t
   await page.goto('/?speed=max&split=1');
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended', null, { timeout: 120000 });
-  await page.waitForTimeout(1100);
-  await page.evaluate(() => window.lumicap!.app!.currentPlayer!.seek(110));
+  await page.evaluate(() => window.lumicap!.player.seek(110));
   await expect(page.locator('#lighting-info')).toHaveText(/^left: probe 0; right: ground truth \(st_fagans_interior_1k.hdr\)$/);
 });
 
 test('two probes in different light: the object between them blends them by inverse distance', async ({ page }) => {
-  await page.goto('/?autoplay=0&model=none');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLab(page);
   const r = await page.evaluate(() => {
-    const l = window.lumicap!;
-    const lab = l.lab!;
-    const gl = l.app!.gl;
-    const engine = new lab.CaptureEngine(gl, l.core.module, null, { faceSize: 32, scheduler: { minIntervalSeconds: 0, firstBuildReadyCones: 1 } });
+    const { gpu, core, blocks: lab } = window.lumicapLab!;
+    const ibl = new lab.IblProcessor(gpu);
+    const engine = new lab.ProbePipeline(gpu, core, ibl, null, { faceSize: 32, scheduler: { minIntervalSeconds: 0, firstBuildReadyCones: 1 } });
     let index = 0;
     const visit = (x: number, rgb: number[]) => {
       const pixels = new Uint8Array(64 * 48 * 4);
@@ -112,17 +107,18 @@ test('two probes in different light: the object between them blends them by inve
       }
     };
     visit(0, [200, 60, 40]); // a warm room around probe 0
-    engine.buildNow(0);
+    engine.capture.buildNow(0);
     visit(2, [40, 60, 200]); // a cold one around probe 1, 2 m away
-    engine.buildNow(1);
-    const lighting = new lab.SceneLighting(gl, engine.ibl);
+    engine.capture.buildNow(1);
+    const lighting = new lab.SceneLighting(gpu, ibl);
     const at = (x: number, t: number) => {
       const c = lighting.choose(engine, [x, 0, 0], 0.01, t);
-      return { mixB: c.mixB, description: c.description, a: engine.builtProbes().find((m) => m.lighting === c.a.lighting)?.probe ?? -1 };
+      return { mixB: c.mixB, description: c.description, a: engine.litProbes().find((p) => engine.lightingOf(p) === c.a.lighting) ?? -1 };
     };
     const out = { fading: at(0.5, 0), quarter: at(0.5, 2), middle: at(1, 3), near1: at(1.8, 4) };
     lighting.dispose();
     engine.dispose();
+    ibl.dispose();
     return out;
   });
   expect(r.fading.description).toBe('fading in probe 0'); // first light: static -> captured over 1 s

@@ -4,23 +4,29 @@ import { createHash } from 'node:crypto';
 import { type Page, expect, test } from '@playwright/test';
 import { SessionReader } from '../web/src/sources/sessionReader';
 import { renderFrameCpu } from '../web/src/sources/synthetic/cpuRenderer';
-import { decodeHdr } from '../web/src/sources/synthetic/panorama';
+import { decodeHdr } from '../web/src/common/panorama';
 import { intrinsicsOf, planSession } from '../web/src/sources/synthetic/plan';
 import { proceduralTrajectory } from '../web/src/sources/synthetic/trajectory';
 import { syntheticConfigFromParams } from '../web/src/sources/synthetic/configFromParams';
+import { openLab } from './helpers/lab';
 
 const QUERY = 'synthetic=lebombo_1k.hdr&seed=5&duration=1&width=160&height=120&encoding=png&autoplay=0&exposure=bracketed';
 
-async function gpuFrames(page: Page, indices: number[]): Promise<Uint8Array[]> {
-  const b64 = await page.evaluate((list) => {
-    const source = window.lumicap!.app!.currentPlayer!.source as unknown as { renderPixels(i: number): Uint8Array };
-    return list.map((i) => {
+/** Frames of the synthetic session `query` rendered by the GPU source, in a freshly loaded lab page. */
+async function gpuFrames(page: Page, query: string, indices: number[]): Promise<Uint8Array[]> {
+  await openLab(page);
+  const b64 = await page.evaluate(async ({ query, list }) => {
+    const { gpu, blocks: lab } = window.lumicapLab!;
+    const source = await lab.syntheticSourceFromQuery(gpu, query);
+    const out = list.map((i) => {
       const px = source.renderPixels(i);
       let s = '';
       for (let k = 0; k < px.length; k += 0x8000) s += String.fromCharCode(...px.subarray(k, k + 0x8000));
       return btoa(s);
     });
-  }, indices);
+    source.dispose();
+    return out;
+  }, { query, list: indices });
   return b64.map((s) => new Uint8Array(Buffer.from(s, 'base64')));
 }
 
@@ -34,12 +40,11 @@ async function openSynthetic(page: Page, query: string): Promise<void> {
 for (const noise of ['0', '1']) {
   test(`GPU frames match the CPU reference renderer (noise ${noise === '1' ? 'on' : 'off'})`, async ({ page }) => {
     const query = `${QUERY}&noise=${noise}`;
-    await openSynthetic(page, query);
     const pano = decodeHdr(new Uint8Array(await (await page.request.get('/data/hdri/lebombo_1k.hdr')).body()));
     const { config } = syntheticConfigFromParams(new URLSearchParams(query));
     const plan = planSession(config, proceduralTrajectory(config.seed, config.durationSeconds), pano);
     const indices = [0, 4, 8];
-    const gpu = await gpuFrames(page, indices);
+    const gpu = await gpuFrames(page, query, indices);
     indices.forEach((i, n) => {
       const cpu = renderFrameCpu(pano, plan[i]!, { intrinsics: intrinsicsOf(config), response: config.response, radianceScale: config.radianceScale, noise: config.noise, seed: config.seed });
       let sum = 0;
@@ -57,13 +62,10 @@ for (const noise of ['0', '1']) {
 
 test('the same seed gives byte-identical GPU frames, across page loads', async ({ page }) => {
   const hash = (b: Uint8Array) => createHash('sha256').update(b).digest('hex');
-  await openSynthetic(page, `${QUERY}&noise=1`);
-  const first = (await gpuFrames(page, [2, 2])).map(hash);
+  const first = (await gpuFrames(page, `${QUERY}&noise=1`, [2, 2])).map(hash);
   expect(first[0]).toBe(first[1]);
-  await openSynthetic(page, `${QUERY}&noise=1`);
-  expect((await gpuFrames(page, [2])).map(hash)[0]).toBe(first[0]);
-  await openSynthetic(page, `${QUERY.replace('seed=5', 'seed=6')}&noise=1`);
-  expect((await gpuFrames(page, [2])).map(hash)[0]).not.toBe(first[0]);
+  expect((await gpuFrames(page, `${QUERY}&noise=1`, [2])).map(hash)[0]).toBe(first[0]);
+  expect((await gpuFrames(page, `${QUERY.replace('seed=5', 'seed=6')}&noise=1`, [2])).map(hash)[0]).not.toBe(first[0]);
 });
 
 test('a synthetic session saves as a valid session file with ground truth', async ({ page }) => {

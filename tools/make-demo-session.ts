@@ -7,7 +7,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import jpeg from 'jpeg-js';
 import { renderFrameCpu } from '../web/src/sources/synthetic/cpuRenderer';
-import { decodeHdr } from '../web/src/sources/synthetic/panorama';
+import { decodeHdr } from '../web/src/common/panorama';
 import { DEFAULT_SYNTHETIC, type SyntheticConfig, intrinsicsOf, planSession } from '../web/src/sources/synthetic/plan';
 import { syntheticFrame, syntheticHeader } from '../web/src/sources/synthetic/syntheticSession';
 import { proceduralTrajectory } from '../web/src/sources/synthetic/trajectory';

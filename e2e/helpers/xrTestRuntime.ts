@@ -3,14 +3,16 @@
 // ar, hit test, anchors, DOM overlay), a floor for its hit test, and a small camera-
 // access shim IWER lacks: every view gets a `camera`, and XRWebGLBinding.getCameraImage
 // returns a texture (in the app's context) rendered by the synthetic camera from a
-// fetched panorama at the view's current pose. The app's live code runs unchanged.
+// fetched panorama at the view's current pose (lumicap's own synthetic camera pass,
+// bundled into this script: the app's page has no test hooks). The app's live code
+// runs unchanged.
 import { XRDevice, XRView, XRWebGLBinding } from 'iwer';
+import { type Panorama, decodeHdr } from '../../web/src/common/panorama';
+import { GpuContext } from '../../web/src/gpu/gpuContext';
+import type { PlannedFrame } from '../../web/src/sources/synthetic/plan';
+import { SyntheticCameraPass } from '../../web/src/sources/synthetic/syntheticCamera';
 
 type Vec = [number, number, number];
-interface LumicapLab {
-  decodeHdr(b: Uint8Array): unknown;
-  SyntheticCameraPass: new (gl: WebGL2RenderingContext, pano: unknown, w: number, h: number) => { render(frame: unknown, o: unknown): Uint8Array };
-}
 interface XrTestControls {
   ready: boolean;
   device: XRDevice;
@@ -111,43 +113,53 @@ if (mode === 'camera') {
       return camera;
     },
   });
-  let pass: { render(frame: unknown, o: unknown): Uint8Array } | null = null;
-  let texture: WebGLTexture | null = null;
-  let pano: unknown = null;
+  let pano: Panorama | null = null;
   (async () => {
-    while (!(window as unknown as { lumicap?: { lab?: LumicapLab } }).lumicap?.lab) await new Promise((r) => setTimeout(r, 50));
-    const lab = (window as unknown as { lumicap: { lab: LumicapLab } }).lumicap.lab;
-    pano = lab.decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${controls.panorama}`)).arrayBuffer()));
+    pano = decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${controls.panorama}`)).arrayBuffer()));
     controls.ready = true;
   })();
-  (XRWebGLBinding.prototype as unknown as { getCameraImage(c: object): WebGLTexture | null }).getCameraImage = function (this: { _gl?: WebGL2RenderingContext }, camera: object) {
-    const view = views.get(camera);
-    const lumicap = (window as unknown as { lumicap?: { lab?: LumicapLab; app?: { gl: WebGL2RenderingContext } } }).lumicap;
-    const gl = lumicap?.app?.gl;
-    if (!view || !gl || !pano || !lumicap?.lab) return null;
-    pass ??= new lumicap.lab.SyntheticCameraPass(gl, pano, CAMERA.width, CAMERA.height);
-    const p = view.transform.position;
-    const q = view.transform.orientation;
-    const pose = { position: [p.x, p.y, p.z], orientation: [q.x, q.y, q.z, q.w] };
-    const m = view.projectionMatrix;
-    const intrinsics = { fx: (m[0]! * CAMERA.width) / 2, fy: (m[5]! * CAMERA.height) / 2, cx: ((1 - m[8]!) * CAMERA.width) / 2, cy: ((1 + m[9]!) * CAMERA.height) / 2, width: CAMERA.width, height: CAMERA.height };
-    const planned = { index: controls.cameraImages, timestampSeconds: 0, truePose: pose, reportedPose: pose, exposureSeconds: CAMERA.exposureSeconds, exposureSource: 'unknown', iso: 100 };
-    const topDown = pass.render(planned, { intrinsics, response: 'srgb', radianceScale: CAMERA.radianceScale, noise: false, seed: 1 });
-    // GL convention for the camera texture: rows bottom-up.
-    const rows = new Uint8Array(topDown.length);
-    const stride = CAMERA.width * 4;
-    for (let y = 0; y < CAMERA.height; y++) rows.set(topDown.subarray((CAMERA.height - 1 - y) * stride, (CAMERA.height - y) * stride), y * stride);
-    const previous = gl.getParameter(gl.TEXTURE_BINDING_2D) as WebGLTexture | null;
-    if (!texture) {
-      texture = gl.createTexture()!;
-      gl.bindTexture(gl.TEXTURE_2D, texture);
-      gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, CAMERA.width, CAMERA.height);
+  // IWER's binding forgets the WebGL context it was made with: keep it, the camera image
+  // must be a texture of that context.
+  const contexts = new WeakMap<object, WebGL2RenderingContext>();
+  const renderers = new WeakMap<WebGL2RenderingContext, { pass: SyntheticCameraPass; texture: WebGLTexture }>();
+  class CameraBinding extends XRWebGLBinding {
+    constructor(session: XRSession, gl: WebGL2RenderingContext) {
+      super(session as never, gl as never);
+      contexts.set(this, gl);
     }
-    gl.bindTexture(gl.TEXTURE_2D, texture);
-    gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
-    gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, CAMERA.width, CAMERA.height, gl.RGBA, gl.UNSIGNED_BYTE, rows);
-    gl.bindTexture(gl.TEXTURE_2D, previous);
-    controls.cameraImages++;
-    return texture;
-  };
+    getCameraImage(camera: object): WebGLTexture | null {
+      const view = views.get(camera);
+      const gl = contexts.get(this);
+      if (!view || !gl || !pano || gl.isContextLost()) return null;
+      let r = renderers.get(gl);
+      if (!r) {
+        const texture = gl.createTexture()!;
+        const previous = gl.getParameter(gl.TEXTURE_BINDING_2D) as WebGLTexture | null;
+        gl.bindTexture(gl.TEXTURE_2D, texture);
+        gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA8, CAMERA.width, CAMERA.height);
+        gl.bindTexture(gl.TEXTURE_2D, previous);
+        r = { pass: new SyntheticCameraPass(new GpuContext(gl), pano, CAMERA.width, CAMERA.height), texture };
+        renderers.set(gl, r);
+      }
+      const p = view.transform.position;
+      const q = view.transform.orientation;
+      const pose = { position: [p.x, p.y, p.z] as Vec, orientation: [q.x, q.y, q.z, q.w] as [number, number, number, number] };
+      const m = view.projectionMatrix;
+      const intrinsics = { fx: (m[0]! * CAMERA.width) / 2, fy: (m[5]! * CAMERA.height) / 2, cx: ((1 - m[8]!) * CAMERA.width) / 2, cy: ((1 + m[9]!) * CAMERA.height) / 2, width: CAMERA.width, height: CAMERA.height };
+      const planned: PlannedFrame = { index: controls.cameraImages, timestampSeconds: 0, truePose: pose, reportedPose: pose, exposureSeconds: CAMERA.exposureSeconds, exposureSource: 'unknown', iso: 100 };
+      const topDown = r.pass.render(planned, { intrinsics, response: 'srgb', radianceScale: CAMERA.radianceScale, noise: false, seed: 1 });
+      // GL convention for the camera texture: rows bottom-up.
+      const rows = new Uint8Array(topDown.length);
+      const stride = CAMERA.width * 4;
+      for (let y = 0; y < CAMERA.height; y++) rows.set(topDown.subarray((CAMERA.height - 1 - y) * stride, (CAMERA.height - y) * stride), y * stride);
+      const previous = gl.getParameter(gl.TEXTURE_BINDING_2D) as WebGLTexture | null;
+      gl.bindTexture(gl.TEXTURE_2D, r.texture);
+      gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, CAMERA.width, CAMERA.height, gl.RGBA, gl.UNSIGNED_BYTE, rows);
+      gl.bindTexture(gl.TEXTURE_2D, previous);
+      controls.cameraImages++;
+      return r.texture;
+    }
+  }
+  (globalThis as unknown as { XRWebGLBinding: typeof CameraBinding }).XRWebGLBinding = CameraBinding;
 }

@@ -1,14 +1,14 @@
-// Cube-map face geometry in the OpenGL convention (OpenGL 4.6, table 8.19), the same
-// as wasm-core/src/grid/cube_faces.cpp. Faces: 0 +X, 1 -X, 2 +Y, 3 -Y, 4 +Z, 5 -Z.
-// s, t in [-1, 1] are sc/|ma| and tc/|ma|; texel (i, j) of an N-texel face has its
-// centre at s = (2i + 1)/N - 1, t = (2j + 1)/N - 1 (row j = 0 is the first row).
+// Cube-map face geometry in the OpenGL convention (OpenGL 4.6, table 8.19), built from
+// the face table the program loader injects (CUBE_FACE_*, web/src/common/cubeFaces.ts).
+// Faces: 0 +X, 1 -X, 2 +Y, 3 -Y, 4 +Z, 5 -Z. A face point (s, t) in [-1, 1]^2 has
+// direction major + s sAxis + t tAxis; texel (i, j) of an N-texel face has its centre at
+// s = (2i + 1)/N - 1, t = (2j + 1)/N - 1 (row j = 0 is the first row).
+const vec3 kCubeFaceMajor[6] = CUBE_FACE_MAJOR;
+const vec3 kCubeFaceSAxis[6] = CUBE_FACE_S_AXIS;
+const vec3 kCubeFaceTAxis[6] = CUBE_FACE_T_AXIS;
+
 vec3 cubeFaceDirection(int face, float s, float t) {
-  if (face == 0) return vec3(1.0, -t, -s);
-  if (face == 1) return vec3(-1.0, -t, s);
-  if (face == 2) return vec3(s, 1.0, t);
-  if (face == 3) return vec3(s, -1.0, -t);
-  if (face == 4) return vec3(s, -t, 1.0);
-  return vec3(-s, -t, -1.0);
+  return kCubeFaceMajor[face] + s * kCubeFaceSAxis[face] + t * kCubeFaceTAxis[face];
 }
 
 // Direction through the centre of the texel under gl_FragCoord when rendering face

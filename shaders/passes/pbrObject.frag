@@ -24,7 +24,7 @@ uniform float uRoughnessFactor;
 uniform vec3 uEmissiveFactor;
 uniform float uNormalScale;
 uniform float uOcclusionStrength;
-uniform int uAlphaMode;     // 0 opaque, 1 mask, 2 blend
+uniform int uAlphaMode;     // ALPHA_MODE_OPAQUE, _MASK or _BLEND (objectRenderer.ts)
 uniform float uAlphaCutoff;
 uniform ivec4 uHasTexture;  // base colour, metallic-roughness, normal, occlusion
 uniform int uHasEmissiveTexture;
@@ -71,7 +71,7 @@ vec3 irradiance(sampler2D sh, vec3 n) {
 void main() {
   vec4 base = uBaseColorFactor;
   if (uHasTexture.x != 0) base *= texture(uBaseColorTexture, vTexcoord);
-  if (uAlphaMode == 1 && base.a < uAlphaCutoff) discard;
+  if (uAlphaMode == ALPHA_MODE_MASK && base.a < uAlphaCutoff) discard;
   float metallic = uMetallicFactor;
   float perceptualRoughness = uRoughnessFactor;
   if (uHasTexture.y != 0) {
@@ -130,5 +130,5 @@ void main() {
   vec3 y = vec3(texture(uForwardResponse, vec2(x.r * (1023.0 / 1024.0) + 0.5 / 1024.0, 0.5)).r,
                 texture(uForwardResponse, vec2(x.g * (1023.0 / 1024.0) + 0.5 / 1024.0, 0.5)).r,
                 texture(uForwardResponse, vec2(x.b * (1023.0 / 1024.0) + 0.5 / 1024.0, 0.5)).r);
-  outColor = vec4(y, uAlphaMode == 2 ? base.a : 1.0);
+  outColor = vec4(y, uAlphaMode == ALPHA_MODE_BLEND ? base.a : 1.0);
 }

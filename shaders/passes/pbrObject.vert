@@ -1,9 +1,10 @@
 #version 300 es
 // glTF object vertices to the camera's clip space; world-space normal, tangent frame, uv.
-layout(location = 0) in vec3 aPosition;
-layout(location = 1) in vec3 aNormal;
-layout(location = 2) in vec4 aTangent;
-layout(location = 3) in vec2 aTexcoord;
+// Attribute locations come from web/src/gpu/shaderConstants.ts (ATTRIBUTE_*).
+layout(location = ATTRIBUTE_POSITION) in vec3 aPosition;
+layout(location = ATTRIBUTE_NORMAL) in vec3 aNormal;
+layout(location = ATTRIBUTE_TANGENT) in vec4 aTangent;
+layout(location = ATTRIBUTE_TEXCOORD) in vec2 aTexcoord;
 
 uniform mat4 uClipFromWorld;
 uniform mat4 uWorldFromModel;

@@ -1,10 +1,11 @@
 // CPU IBL references: SH9 (furnace, against brute-force irradiance), the BRDF lookup
 // (against a dense integration), and the brute-force prefilter's limits.
 import { describe, expect, it } from 'vitest';
-import { brdfScaleBias } from '../../web/src/ibl/brdfLut';
-import { texelDirection } from '../../web/src/ibl/cubeMath';
-import { prefilterReference } from '../../web/src/ibl/prefilterReference';
-import { bruteForceIrradiance, projectSh9, sh9Irradiance } from '../../web/src/ibl/sh9';
+import { brdfScaleBias } from '../../web/src/ibl/reference/brdfLutReference';
+import { texelDirection } from '../../web/src/common/cubeMath';
+import { prefilterReference } from '../../web/src/ibl/reference/prefilterReference';
+import { bruteForceIrradiance, projectSh9 } from '../../web/src/ibl/reference/shReference';
+import { sh9Irradiance } from '../../web/src/ibl/sh9';
 
 const constantCube = (v: number, n: number) => Array.from({ length: 6 }, () => new Float32Array(n * n * 4).fill(v));
 

@@ -1,6 +1,6 @@
 // Live AR helpers that need no browser: camera intrinsics from a WebXR projection matrix.
 import { describe, expect, it } from 'vitest';
-import { intrinsicsFromProjection } from '../../web/src/live/cameraIntrinsics';
+import { intrinsicsFromProjection } from '../../web/src/sources/live/cameraIntrinsics';
 
 // An asymmetric OpenGL frustum, as a phone's camera view has (principal point off centre).
 function frustum(l: number, r: number, b: number, t: number, n: number, f: number): number[] {

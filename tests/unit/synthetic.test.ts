@@ -14,7 +14,7 @@ import { SessionReader } from '../../web/src/sources/sessionReader';
 import { MemorySink, SessionWriter } from '../../web/src/sources/sessionWriter';
 import { inverseResponseTable, responseDecode, responseEncode, sCurveEncode } from '../../web/src/sources/synthetic/cameraResponse';
 import { renderFrameCpu } from '../../web/src/sources/synthetic/cpuRenderer';
-import { type Panorama, decodeHdr } from '../../web/src/sources/synthetic/panorama';
+import { type Panorama, decodeHdr } from '../../web/src/common/panorama';
 import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig, intrinsicsOf, planSession } from '../../web/src/sources/synthetic/plan';
 import { SENSOR } from '../../web/src/sources/synthetic/sensor';
 import { syntheticFrame, syntheticHeader } from '../../web/src/sources/synthetic/syntheticSession';

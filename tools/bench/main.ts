@@ -5,7 +5,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { parseArgs } from 'node:util';
-import { openApp } from '../lib/chromium.mjs';
+import { openLab } from '../lib/chromium.mjs';
 import { serveStatic } from '../lib/static-server.mjs';
 import { machineInfo } from '../eval/runEval';
 import { benchLines, writeBenchReport } from './report';
@@ -20,7 +20,7 @@ if (!fs.existsSync(path.join(webRoot, 'index.html'))) throw new Error('build/web
 
 const started = Date.now();
 const server = await serveStatic(webRoot);
-const { browser, page, errors } = await openApp(server.url);
+const { browser, page, errors } = await openLab(server.url);
 try {
   const machine = await machineInfo(page);
   console.log(`bench: ${machine.cpu} (${machine.cores} cores), ${machine.browser}, ${machine.glRenderer}`);

@@ -12,7 +12,7 @@ import { gzipSync } from 'node:zlib';
 import type { Page } from '@playwright/test';
 import { knownHomography, makeTexture, renderWarped } from '../../web/src/core/selfCheck';
 import { maxCornerDistance } from '../../web/src/core/warp';
-import { prefilterReference } from '../../web/src/ibl/prefilterReference';
+import { prefilterReference } from '../../web/src/ibl/reference/prefilterReference';
 
 const root = path.resolve(import.meta.dirname, '..', '..');
 const cacheRoot = process.env['LUMICAP_CACHE'] || path.join(os.homedir(), '.cache', 'lumicap');
@@ -103,11 +103,10 @@ function gridError(samples: Float32Array, reference: Float32Array[], grid: numbe
 export async function measurePrefilter(page: Page, o: BenchOptions, size: number, log: (s: string) => void): Promise<PrefilterRow> {
   const r = await page.evaluate(
     async ({ panorama, size, repetitions, grid }) => {
-      const lab = window.lumicap!.lab!;
-      const gl = window.lumicap!.app!.gl;
+      const { gpu, blocks: lab } = window.lumicapLab!;
       const m = await lab.loadPrefilterBench();
       const pano = lab.decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${panorama}`)).arrayBuffer()));
-      const b = m.benchPrefilter(gl, pano, size, repetitions, grid);
+      const b = m.benchPrefilter(gpu, pano, size, repetitions, grid);
       const enc = lab.floatsToBase64;
       return {
         roughness: m.BENCH_ROUGHNESS, source: b.sourceFaces.map(enc),
@@ -130,25 +129,70 @@ export async function measurePrefilter(page: Page, o: BenchOptions, size: number
   return { size, oursMs: r.ours.ms, oursIblMs: r.oursIblMs, pmremMs: r.pmrem.ms, speedup: r.pmrem.ms / r.ours.ms, oursOutputSize: r.ours.outputSize, pmremOutputSize: r.pmrem.outputSize, oursError, pmremError, roughness: r.roughness };
 }
 
+/** Records performance.now() of every frame the app shows, from the very first (an init script). */
+const RECORD_FRAME_TIMES = () => {
+  const times: number[] = [];
+  let api: unknown;
+  (window as unknown as { __frameTimes: number[] }).__frameTimes = times;
+  Object.defineProperty(window, 'lumicap', {
+    configurable: true,
+    get: () => api,
+    set: (value: { on(e: string, f: () => void): void }) => {
+      api = value;
+      value.on('frame', () => times.push(performance.now()));
+    },
+  });
+};
+
+/** The app replays the session as fast as it can, capture off or on; frame times from its 'frame' events. */
 async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr'): Promise<ReplayRow> {
+  await page.addInitScript(RECORD_FRAME_TIMES);
   await page.goto(`/?${o.replayQuery}&speed=max&model=lantern&capture=${capture}`);
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended' || !!document.body.dataset.error, null, { timeout: 600000 });
   const r = await page.evaluate(() => {
-    const app = window.lumicap!.app!;
-    const src = app.currentPlayer!.source;
-    return { error: document.body.dataset.error ?? '', clock: app.frameClock, first: src.timestampOf(0), last: src.timestampOf(src.frameCount - 1) };
+    const s = window.lumicap!.state().source!;
+    return { error: document.body.dataset.error ?? '', clock: (window as unknown as { __frameTimes: number[] }).__frameTimes, label: s.label };
   });
   if (r.error) throw new Error(`replay failed: ${r.error}`);
+  const session = await sessionSpan(page, o.replayQuery);
   const intervals = r.clock.slice(1).map((t, i) => t - r.clock[i]!).sort((a, b) => a - b);
   const wall = (r.clock[r.clock.length - 1]! - r.clock[0]!) / 1000;
-  const session = r.last - r.first;
   return { capture, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
 }
 
-/** After a replay with capture on: rebuild the probe with the most kept images, timed. */
-async function rebuild(page: Page, repetitions: number) {
-  return page.evaluate((repetitions) => window.lumicap!.lab!.timeRebuild(window.lumicap!.app!.gl, window.lumicap!.app!.capture!, repetitions), repetitions);
+/** First to last frame time of the session in `query` (in the lab). */
+async function sessionSpan(page: Page, query: string): Promise<number> {
+  await openLabPage(page);
+  return page.evaluate(async (query) => {
+    const { gpu, blocks: lab } = window.lumicapLab!;
+    const source = await lab.sourceFromUrl(`?${query}`, gpu);
+    const span = source.timestampOf(source.frameCount - 1) - source.timestampOf(0);
+    source.dispose();
+    return span;
+  }, query);
+}
+
+async function openLabPage(page: Page): Promise<void> {
+  await page.goto('/lab.html');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+}
+
+/** The session through a capture in the lab, then the probe with the most kept images rebuilt, timed. */
+async function rebuild(page: Page, o: BenchOptions) {
+  await openLabPage(page);
+  return page.evaluate(async ({ query, repetitions }) => {
+    const { gl, gpu, core, blocks: lab } = window.lumicapLab!;
+    const source = await lab.sourceFromUrl(`?${query}`, gpu);
+    const ibl = new lab.IblProcessor(gpu);
+    const face = Number(new URLSearchParams(query).get('face') ?? 128);
+    const pipeline = await lab.captureSource(gpu, core, ibl, source, { faceSize: face });
+    const r = lab.timeRebuild(gl, pipeline, repetitions);
+    pipeline.dispose();
+    ibl.dispose();
+    source.dispose();
+    return r;
+  }, { query: o.replayQuery, repetitions: o.repetitions });
 }
 
 export function coreBench(frames: number) {
@@ -217,15 +261,14 @@ export function downloadSizes(fetchOpenCv: boolean): BenchResult['download'] {
 }
 
 export async function runBench(page: Page, o: BenchOptions, log: (s: string) => void = console.log): Promise<BenchResult> {
-  await page.goto('/?autoplay=0&model=none');
-  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await openLabPage(page);
   const prefilter: PrefilterRow[] = [];
   for (const size of o.prefilterSizes) prefilter.push(await measurePrefilter(page, o, size, log));
   const off = await replay(page, o, 'off');
   log(`replay, capture off: ${off.meanFrameMs.toFixed(1)} ms/frame`);
   const on = await replay(page, o, 'hdr');
   log(`replay, capture on: ${on.meanFrameMs.toFixed(1)} ms/frame`);
-  const rb = await rebuild(page, o.repetitions);
+  const rb = await rebuild(page, o);
   log(`rebuild: ${rb.medianMs.toFixed(0)} ms (${rb.images} images, face ${rb.faceSize})`);
   const pmremAtSize = prefilter.find((p) => p.size === rb.faceSize);
   const core = coreBench(o.coreFrames);

@@ -5,7 +5,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { parseArgs } from 'node:util';
-import { openApp } from '../lib/chromium.mjs';
+import { openLab } from '../lib/chromium.mjs';
 import { serveStatic } from '../lib/static-server.mjs';
 import { printTable, writeReport } from './report';
 import { EVAL_SCENES, FULL_SETTINGS, SMOKE_SCENES, SMOKE_SETTINGS, machineInfo, runEval } from './runEval';
@@ -30,7 +30,7 @@ if (!fs.existsSync(path.join(webRoot, 'index.html'))) throw new Error('build/web
 
 const started = Date.now();
 const server = await serveStatic(webRoot);
-const { browser, page, errors } = await openApp(server.url);
+const { browser, page, errors } = await openLab(server.url);
 try {
   const machine = await machineInfo(page);
   console.log(`eval: ${scenes.length} scene(s), ${settings.durationSeconds} s each, face ${settings.faceSize}; ${machine.cpu}, ${machine.browser}, ${machine.glRenderer}`);

@@ -2,7 +2,7 @@
 // definitions, images), coverage.svg (coverage over time) and images/*.png.
 import fs from 'node:fs';
 import path from 'node:path';
-import type { MethodResult, SceneResult } from '../../web/src/eval/evalScene';
+import type { MethodResult, SceneResult } from '../../web/src/lab/evalScene';
 import type { MachineInfo } from './runEval';
 
 export const METRIC_DEFINITIONS = `

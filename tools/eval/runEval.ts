@@ -1,7 +1,7 @@
 // `npm run eval`'s driver, shared with its smoke test (e2e/eval-bench-smoke.spec.ts):
-// runs each scene in the page (web/src/eval/evalScene.ts) and collects the results.
+// runs each scene in the page (web/src/lab/evalScene.ts) and collects the results.
 import type { Page } from '@playwright/test';
-import type { EvalSceneSpec, EvalSettings, SceneResult } from '../../web/src/eval/evalScene';
+import type { EvalSceneSpec, EvalSettings, SceneResult } from '../../web/src/lab/evalScene';
 
 const scenes: Array<Omit<EvalSceneSpec, 'id' | 'exposure'>> = [
   { panorama: 'lebombo_1k.hdr', kind: 'indoor', trajectory: 'euroc', seed: 11 },
@@ -35,7 +35,7 @@ export async function machineInfo(page: Page): Promise<MachineInfo> {
   const os = await import('node:os');
   const browser = page.context().browser()?.version() ?? 'unknown';
   const glRenderer = await page.evaluate(() => {
-    const gl = window.lumicap!.app!.gl;
+    const gl = window.lumicapLab!.gl;
     const ext = gl.getExtension('WEBGL_debug_renderer_info');
     return String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
   });
@@ -45,8 +45,8 @@ export async function machineInfo(page: Page): Promise<MachineInfo> {
 export async function runScene(page: Page, spec: EvalSceneSpec, settings: EvalSettings): Promise<SceneResult> {
   return page.evaluate(
     ({ spec, settings }) => {
-      const l = window.lumicap!;
-      return l.lab!.runEvalScene(l.app!.gl, l.core.module, spec, settings, (s: string) => console.log(`[eval] ${s}`));
+      const lab = window.lumicapLab!;
+      return lab.blocks.runEvalScene(lab.gpu, lab.core, spec, settings, (s: string) => console.log(`[eval] ${s}`));
     },
     { spec, settings },
   );

@@ -15,6 +15,7 @@
 #include "lumicap/alignment.h"
 #include "lumicap/build_info.h"
 #include "lumicap/capture_scheduler.h"
+#include "lumicap/cube_faces.h"
 #include "lumicap/gltf_model.h"
 
 using emscripten::val;
@@ -102,6 +103,35 @@ val frameLayout() {
 }
 
 std::string frameStatusText(int status) { return lumicap::frameStatusMessage(static_cast<lumicap::FrameStatus>(status)); }
+
+// The numbering of the enums that cross into JavaScript as numbers (the frame layout's
+// exposureSource field, alignEcc's motion argument, frame status codes): the TypeScript
+// wrappers read the values from here by name, so each enum is defined once, in the core.
+val enumValues() {
+  val out = val::object();
+  val exposure = val::object();
+  exposure.set("unknown", static_cast<int>(lumicap::ExposureSource::Unknown));
+  exposure.set("metadata", static_cast<int>(lumicap::ExposureSource::Metadata));
+  exposure.set("requested", static_cast<int>(lumicap::ExposureSource::Requested));
+  out.set("ExposureSource", exposure);
+  val motion = val::object();
+  motion.set("Translation", static_cast<int>(lumicap::MotionModel::Translation));
+  motion.set("Euclidean", static_cast<int>(lumicap::MotionModel::Euclidean));
+  motion.set("Affine", static_cast<int>(lumicap::MotionModel::Affine));
+  motion.set("Homography", static_cast<int>(lumicap::MotionModel::Homography));
+  out.set("MotionModel", motion);
+  val status = val::object();
+  status.set("Ok", static_cast<int>(lumicap::FrameStatus::Ok));
+  out.set("FrameStatus", status);
+  return out;
+}
+
+// One direction of the core's cube-face table (the test of the face mapping evaluates it
+// beside the TypeScript and GLSL copies on the same points).
+val cubeFaceDirectionJs(int face, double s, double t) {
+  const glm::dvec3 d = lumicap::cubeFaceDirection(face, s, t);
+  return val::array(std::vector<double>{d.x, d.y, d.z});
+}
 
 val coneDirectionsJs() {
   std::vector<double> flat;
@@ -287,7 +317,8 @@ val loadGltfJs(const val& mainBytes, bool binary, const val& names, const val& f
     o.set("occlusionStrength", m.occlusionStrength);
     o.set("emissiveTexture", textureRefJs(m.emissiveTexture));
     o.set("emissiveFactor", val::array(std::vector<float>(m.emissiveFactor.begin(), m.emissiveFactor.end())));
-    o.set("alphaMode", static_cast<int>(m.alphaMode));
+    // glTF's own spelling: no numbering to keep equal across languages.
+    o.set("alphaMode", std::string(m.alphaMode == lumicap::AlphaMode::Mask ? "MASK" : m.alphaMode == lumicap::AlphaMode::Blend ? "BLEND" : "OPAQUE"));
     o.set("alphaCutoff", m.alphaCutoff);
     o.set("doubleSided", m.doubleSided);
     mats.call<void>("push", o);
@@ -324,7 +355,9 @@ EMSCRIPTEN_BINDINGS(lumicap_core) {
   emscripten::function("validateSchedulerConfig", &validateSchedulerConfig);
   emscripten::function("frameLayout", &frameLayout);
   emscripten::function("frameStatusText", &frameStatusText);
+  emscripten::function("enumValues", &enumValues);
   emscripten::function("coneDirections", &coneDirectionsJs);
+  emscripten::function("cubeFaceDirection", &cubeFaceDirectionJs);
   emscripten::function("coneCoveringRadiusDegrees", +[] { return lumicap::coneCoveringRadius() * 180.0 / M_PI; });
   emscripten::class_<SchedulerBinding>("CaptureScheduler")
       .constructor<const SchedulerConfig&>()

@@ -1,18 +1,15 @@
 // Kept camera images on the GPU, one RGBA8 texture each, downscaled (default to at
 // most 320 px wide: 640x480 -> 320x240, 300 KB) with their pose, intrinsics and
 // exposure. An image dropped by the core's slot policy releases its texture at once.
-import type { Frame, Intrinsics, Pose } from '../sources/frame';
+import type { ProjectedImage } from '../gpu/passes/projectedImage';
+import type { Frame } from '../sources/frame';
 
-export interface StoredImage {
+/** A kept image: what the projection passes read (intrinsics of the stored, downscaled
+ * image; exposure 1 when the source does not know it: relative radiance only), and whose it is. */
+export interface StoredImage extends ProjectedImage {
   imageId: number;
   probe: number;
   cone: number;
-  texture: WebGLTexture;
-  worldFromCamera: Pose;
-  /** Of the stored (downscaled) image. */
-  intrinsics: Intrinsics;
-  /** 1 when the source does not know it (relative radiance only). */
-  exposureSeconds: number;
   bytes: number;
 }
 

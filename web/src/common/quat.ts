@@ -1,6 +1,6 @@
 // Unit quaternions (x, y, z, w), Hamilton product, acting on column vectors:
 // rotate(q, v) = q v q*. Matches glm::dquat with (w, x, y, z) reordered.
-import type { Quat, Vec3 } from '../sources/frame';
+import type { Quat, Vec3 } from './vec';
 
 export const IDENTITY_QUAT: Quat = [0, 0, 0, 1];
 

@@ -2,10 +2,9 @@
 // Float64Array shared with wasm memory and the decision comes back in another; the
 // field offsets come from the core itself (frameLayout()), so the layout is defined
 // once, in the bindings. onFrame() reuses one decision object: no garbage per frame.
-import type { CaptureSchedulerHandle, LumicapCoreModule, PlannedImage, ProbeDistance, ProbeInfo, SchedulerConfig } from './lumicap_core';
+import type { CaptureSchedulerHandle, CoreEnums, LumicapCoreModule, PlannedImage, ProbeDistance, ProbeInfo, SchedulerConfig } from './lumicap_core';
 
-export const ExposureSource = { unknown: 0, metadata: 1, requested: 2 } as const;
-export type ExposureSourceName = keyof typeof ExposureSource;
+export type ExposureSourceName = keyof CoreEnums['ExposureSource'];
 
 /** What the scheduler needs of a frame (see web/src/sources for the full frame model). */
 export interface SchedulerFrame {
@@ -57,6 +56,8 @@ export class CoreScheduler {
   private readonly handle: CaptureSchedulerHandle;
   private readonly inAt: Record<InputName, number>;
   private readonly outAt: Record<OutputName, number>;
+  /** The core's numbering of exposure sources (enumValues): defined once, in the core. */
+  private readonly exposureSource: CoreEnums['ExposureSource'];
   private input: Float64Array;
   private output: Float64Array;
   private readonly decision: FrameDecision = {
@@ -72,6 +73,7 @@ export class CoreScheduler {
     this.config = full;
     const problem = core.validateSchedulerConfig(full);
     if (problem) throw new Error(`invalid scheduler configuration: ${problem}`);
+    this.exposureSource = core.enumValues().ExposureSource;
     const layout = core.frameLayout();
     this.inAt = offsets(INPUT, layout.input, 'input');
     this.outAt = offsets(OUTPUT, layout.output, 'output');
@@ -103,7 +105,7 @@ export class CoreScheduler {
     i[a.height] = f.intrinsics.height;
     i[a.exposureSeconds] = f.exposure.seconds;
     i[a.iso] = f.exposure.iso;
-    i[a.exposureSource] = ExposureSource[f.exposure.source];
+    i[a.exposureSource] = this.exposureSource[f.exposure.source];
     i[a.canSetExposure] = f.canSetExposure ? 1 : 0;
     this.handle.onFrame();
     if (this.output.length === 0) this.output = this.handle.outputView();

@@ -3,18 +3,24 @@
 // size is known exactly.
 import type { LumicapCoreFactory, LumicapCoreModule } from './lumicap_core';
 
-export const CORE_API_NAMES = [
-  'buildInfo',
-  'alignEcc',
-  'defaultSchedulerConfig',
-  'validateSchedulerConfig',
-  'frameLayout',
-  'frameStatusText',
-  'coneDirections',
-  'coneCoveringRadiusDegrees',
-  'CaptureScheduler',
-  'loadGltf',
-] as const;
+// Every member of the declared API, once: `satisfies` makes the compiler reject a name
+// missing from, or not in, LumicapCoreModule (lumicap_core.d.ts).
+const CORE_API = {
+  buildInfo: true,
+  alignEcc: true,
+  enumValues: true,
+  defaultSchedulerConfig: true,
+  validateSchedulerConfig: true,
+  frameLayout: true,
+  frameStatusText: true,
+  coneDirections: true,
+  coneCoveringRadiusDegrees: true,
+  cubeFaceDirection: true,
+  CaptureScheduler: true,
+  loadGltf: true,
+} as const satisfies Record<keyof LumicapCoreModule, true>;
+
+export const CORE_API_NAMES = Object.keys(CORE_API) as Array<keyof LumicapCoreModule>;
 
 export interface LoadedCore {
   module: LumicapCoreModule;

@@ -1,6 +1,7 @@
 // Hand-written declaration of the embind API in wasm-core/bindings/jsbindings.cpp.
-// Keep the two in step: tests/unit/coreApi.test.ts checks that every name declared
-// here exists on the loaded module.
+// coreModule.ts lists every function name of LumicapCoreModule in an object the compiler
+// checks against this interface (no name missing, none extra), and the loader checks that
+// the wasm module has each of them.
 
 export interface BuildInfo {
   coreVersion: string;
@@ -112,7 +113,15 @@ export interface CaptureSchedulerHandle {
   delete(): void;
 }
 
+/** The numbering of the core's enums that cross into JavaScript as numbers (enumValues()). */
+export interface CoreEnums {
+  ExposureSource: Record<'unknown' | 'metadata' | 'requested', number>;
+  MotionModel: Record<'Translation' | 'Euclidean' | 'Affine' | 'Homography', MotionModelValue>;
+  FrameStatus: { Ok: number };
+}
+
 export interface LumicapCoreModule {
+  enumValues(): CoreEnums;
   defaultSchedulerConfig(): SchedulerConfig;
   validateSchedulerConfig(config: SchedulerConfig): string;
   frameLayout(): FrameLayout;
@@ -120,6 +129,8 @@ export interface LumicapCoreModule {
   /** 54 x 3 numbers: unit directions of the direction cones. */
   coneDirections(): number[];
   coneCoveringRadiusDegrees(): number;
+  /** The core's cube-face table: the (unnormalised) direction of face point (s, t). */
+  cubeFaceDirection(face: number, s: number, t: number): [number, number, number];
   CaptureScheduler: new (config: SchedulerConfig) => CaptureSchedulerHandle;
 }
 
@@ -144,11 +155,13 @@ export interface GltfMaterialData {
   occlusionStrength: number;
   emissiveTexture: GltfTextureRef;
   emissiveFactor: [number, number, number];
-  /** 0 OPAQUE, 1 MASK, 2 BLEND */
-  alphaMode: 0 | 1 | 2;
+  /** glTF's own spelling (material.alphaMode). */
+  alphaMode: GltfAlphaMode;
   alphaCutoff: number;
   doubleSided: boolean;
 }
+
+export type GltfAlphaMode = 'OPAQUE' | 'MASK' | 'BLEND';
 
 export interface GltfPrimitiveData {
   positions: Float32Array;

@@ -9,7 +9,6 @@
 // pair in C++ for the native test.)
 import { SplitMix64 } from '../common/rng';
 import type { LumicapCoreModule } from './lumicap_core';
-import { MotionModel } from './motionModel';
 import { IDENTITY3, type Mat3, applyWarp, invert3, maxCornerDistance } from './warp';
 
 interface Wave {
@@ -68,7 +67,7 @@ export function runEccSelfCheck(core: LumicapCoreModule, size = 128, seed = 7): 
   const templ = renderWarped(waves, IDENTITY3, size, size);
   const input = renderWarped(waves, truth, size, size);
   const t0 = performance.now();
-  const r = core.alignEcc(templ, input, size, size, MotionModel.Homography, 200, 1e-7);
+  const r = core.alignEcc(templ, input, size, size, core.enumValues().MotionModel.Homography, 200, 1e-7);
   const milliseconds = performance.now() - t0;
   return {
     ok: r.ok,

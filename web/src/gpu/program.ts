@@ -1,6 +1,8 @@
 // A linked WebGL2 program whose uniform lookups fail loudly: an unknown or
-// misspelt uniform throws instead of silently doing nothing.
-import { expandIncludes } from './shaderSource';
+// misspelt uniform throws instead of silently doing nothing. Sources get the shared
+// constants as #defines (shaderSource.ts), plus the program's own.
+import type { ShaderDefines } from './shaderConstants';
+import { shaderSource } from './shaderSource';
 
 export class ShaderError extends Error {
   override name = 'ShaderError';
@@ -28,9 +30,10 @@ export class Program {
     vertexSource: string,
     fragmentSource: string,
     readonly label: string,
+    defines: ShaderDefines = {},
   ) {
-    const vs = compile(gl, gl.VERTEX_SHADER, expandIncludes(vertexSource), `${label}.vert`);
-    const fs = compile(gl, gl.FRAGMENT_SHADER, expandIncludes(fragmentSource), `${label}.frag`);
+    const vs = compile(gl, gl.VERTEX_SHADER, shaderSource(vertexSource, defines), `${label}.vert`);
+    const fs = compile(gl, gl.FRAGMENT_SHADER, shaderSource(fragmentSource, defines), `${label}.frag`);
     const program = gl.createProgram();
     if (!program) throw new ShaderError(`${label}: could not create a program`);
     gl.attachShader(program, vs);

@@ -1,6 +1,9 @@
 // Render targets: six-layer 2D-array textures (one layer per cube face, read with
 // texelFetch) and cube maps (sampled by direction), each with one framebuffer per face.
-export const CUBE_FACES = 6;
+// The helpers leave the texture and framebuffer bindings as they found them.
+import { CUBE_FACE_COUNT } from '../common/cubeFaces';
+
+export const CUBE_FACES = CUBE_FACE_COUNT;
 
 export interface LayeredTarget {
   texture: WebGLTexture;
@@ -23,37 +26,49 @@ function bytesPerTexel(gl: WebGL2RenderingContext, internalFormat: number): numb
 function framebufferFor(gl: WebGL2RenderingContext, attach: () => void, label: string): WebGLFramebuffer {
   const fb = gl.createFramebuffer();
   if (!fb) throw new Error(`${label}: could not create a framebuffer (context lost?)`);
+  const previous = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
   gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
   attach();
   const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
-  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  gl.bindFramebuffer(gl.FRAMEBUFFER, previous);
   if (status !== gl.FRAMEBUFFER_COMPLETE && !gl.isContextLost()) throw new Error(`${label}: framebuffer incomplete (0x${status.toString(16)})`);
   return fb;
 }
 
+/** Runs `body` with `texture` bound to `target` on the active unit, then rebinds what was there. */
+function withTexture(gl: WebGL2RenderingContext, target: number, binding: number, texture: WebGLTexture, body: () => void): void {
+  const previous = gl.getParameter(binding) as WebGLTexture | null;
+  gl.bindTexture(target, texture);
+  try {
+    body();
+  } finally {
+    gl.bindTexture(target, previous);
+  }
+}
+
 export function createFaceArray(gl: WebGL2RenderingContext, size: number, internalFormat: number, label: string): LayeredTarget {
   const texture = gl.createTexture()!;
-  gl.bindTexture(gl.TEXTURE_2D_ARRAY, texture);
-  gl.texStorage3D(gl.TEXTURE_2D_ARRAY, 1, internalFormat, size, size, CUBE_FACES);
-  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
-  gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
-  gl.bindTexture(gl.TEXTURE_2D_ARRAY, null);
+  withTexture(gl, gl.TEXTURE_2D_ARRAY, gl.TEXTURE_BINDING_2D_ARRAY, texture, () => {
+    gl.texStorage3D(gl.TEXTURE_2D_ARRAY, 1, internalFormat, size, size, CUBE_FACES);
+    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+  });
   const framebuffers = Array.from({ length: CUBE_FACES }, (_, face) =>
     framebufferFor(gl, () => gl.framebufferTextureLayer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, texture, 0, face), `${label} face ${face}`),
   );
   return { texture, framebuffers, size, internalFormat, bytes: size * size * CUBE_FACES * bytesPerTexel(gl, internalFormat) };
 }
 
-/** A cube map with a full mip chain allocated (level 0 is rendered; the IBL pass fills the rest). */
+/** A cube map with `levels` mips allocated (level 0 is rendered; the IBL pass fills the rest). */
 export function createCubeTarget(gl: WebGL2RenderingContext, size: number, internalFormat: number, label: string, levels = 1): LayeredTarget {
   const texture = gl.createTexture()!;
-  gl.bindTexture(gl.TEXTURE_CUBE_MAP, texture);
-  gl.texStorage2D(gl.TEXTURE_CUBE_MAP, levels, internalFormat, size, size);
-  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, levels > 1 ? gl.LINEAR_MIPMAP_LINEAR : gl.LINEAR);
-  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
-  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
-  gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
-  gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+  withTexture(gl, gl.TEXTURE_CUBE_MAP, gl.TEXTURE_BINDING_CUBE_MAP, texture, () => {
+    gl.texStorage2D(gl.TEXTURE_CUBE_MAP, levels, internalFormat, size, size);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, levels > 1 ? gl.LINEAR_MIPMAP_LINEAR : gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+  });
   const framebuffers = Array.from({ length: CUBE_FACES }, (_, face) =>
     framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, texture, 0), `${label} face ${face}`),
   );
@@ -62,47 +77,51 @@ export function createCubeTarget(gl: WebGL2RenderingContext, size: number, inter
   return { texture, framebuffers, size, internalFormat, bytes };
 }
 
+/** Uploads six float RGBA faces into level 0 of a cube target. */
+export function uploadCubeFaces(gl: WebGL2RenderingContext, target: LayeredTarget, faces: readonly Float32Array[]): void {
+  withTexture(gl, gl.TEXTURE_CUBE_MAP, gl.TEXTURE_BINDING_CUBE_MAP, target.texture, () => {
+    for (let f = 0; f < CUBE_FACES; f++) gl.texSubImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, 0, 0, target.size, target.size, gl.RGBA, gl.FLOAT, faces[f]!);
+  });
+}
+
+/** Fills the mip chain of a cube texture from level 0 (generateMipmap's box filter). */
+export function generateCubeMips(gl: WebGL2RenderingContext, texture: WebGLTexture): void {
+  withTexture(gl, gl.TEXTURE_CUBE_MAP, gl.TEXTURE_BINDING_CUBE_MAP, texture, () => gl.generateMipmap(gl.TEXTURE_CUBE_MAP));
+}
+
 export function disposeTarget(gl: WebGL2RenderingContext, t: LayeredTarget): void {
   for (const fb of t.framebuffers) gl.deleteFramebuffer(fb);
   gl.deleteTexture(t.texture);
 }
 
-/** Reads one face as float RGBA (row 0 = face row 0). For tests, eval and debug only: it stalls. */
-export function readFace(gl: WebGL2RenderingContext, t: LayeredTarget, face: number): Float32Array {
-  const out = new Float32Array(t.size * t.size * 4);
-  gl.bindFramebuffer(gl.FRAMEBUFFER, t.framebuffers[face]!);
-  gl.readPixels(0, 0, t.size, t.size, gl.RGBA, gl.FLOAT, out);
-  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+function readBound(gl: WebGL2RenderingContext, framebuffer: WebGLFramebuffer, width: number, height: number): Float32Array {
+  const out = new Float32Array(width * height * 4);
+  const previous = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, framebuffer);
+  gl.readPixels(0, 0, width, height, gl.RGBA, gl.FLOAT, out);
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previous);
   return out;
 }
 
-/** Saves and restores the GL state a pass changes (framebuffer, viewport, blending, program). */
-export function withPassState<T>(gl: WebGL2RenderingContext, run: () => T): T {
-  const framebuffer = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-  const viewport = gl.getParameter(gl.VIEWPORT) as Int32Array;
-  const blend = gl.isEnabled(gl.BLEND);
-  const program = gl.getParameter(gl.CURRENT_PROGRAM) as WebGLProgram | null;
-  try {
-    return run();
-  } finally {
-    gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
-    gl.viewport(viewport[0]!, viewport[1]!, viewport[2]!, viewport[3]!);
-    if (blend) gl.enable(gl.BLEND);
-    else gl.disable(gl.BLEND);
-    gl.blendEquation(gl.FUNC_ADD);
-    gl.blendFunc(gl.ONE, gl.ZERO);
-    gl.useProgram(program);
-  }
+/** Reads one face as float RGBA (row 0 = face row 0). For tests, eval and debug only: it stalls. */
+export function readFace(gl: WebGL2RenderingContext, t: LayeredTarget, face: number): Float32Array {
+  return readBound(gl, t.framebuffers[face]!, t.size, t.size);
+}
+
+/** Reads all six faces of level 0 (tests, eval, CPU copies). */
+export function readFaces(gl: WebGL2RenderingContext, t: LayeredTarget): Float32Array[] {
+  return Array.from({ length: CUBE_FACES }, (_, f) => readFace(gl, t, f));
 }
 
 /** Reads mip `level` of one face of a cube texture as float RGBA. Tests and eval only. */
 export function readCubeLevel(gl: WebGL2RenderingContext, texture: WebGLTexture, face: number, level: number, size: number): Float32Array {
   const fb = gl.createFramebuffer()!;
-  gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
-  gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, texture, level);
+  const previous = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, fb);
+  gl.framebufferTexture2D(gl.READ_FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, texture, level);
   const out = new Float32Array(size * size * 4);
   gl.readPixels(0, 0, size, size, gl.RGBA, gl.FLOAT, out);
-  gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previous);
   gl.deleteFramebuffer(fb);
   return out;
 }
@@ -110,13 +129,13 @@ export function readCubeLevel(gl: WebGL2RenderingContext, texture: WebGLTexture,
 /** A small RGBA32F 2D render target (coefficients, sums, lookup tables) and its framebuffer. */
 export function createFloatTarget2D(gl: WebGL2RenderingContext, width: number, height: number, filter: number = gl.NEAREST): { texture: WebGLTexture; framebuffer: WebGLFramebuffer } {
   const texture = gl.createTexture()!;
-  gl.bindTexture(gl.TEXTURE_2D, texture);
-  gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, width, height);
-  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter);
-  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter);
-  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
-  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
-  gl.bindTexture(gl.TEXTURE_2D, null);
+  withTexture(gl, gl.TEXTURE_2D, gl.TEXTURE_BINDING_2D, texture, () => {
+    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, width, height);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+  });
   const framebuffer = framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0), `float target ${width}x${height}`);
   return { texture, framebuffer };
 }

@@ -2,8 +2,12 @@
 // the radiance cube's mip chain, the GGX-prefiltered specular cube (one roughness per
 // mip) and the SH9 irradiance coefficients, all on the GPU (no readback, no stall);
 // the BRDF lookup once per context.
-import { BrdfLutPass, GgxPrefilterPass, IrradianceCubePass, ShProjectPass } from '../gpu/passes/iblPasses';
-import { type LayeredTarget, createCubeTarget, disposeTarget } from '../gpu/targets';
+import type { GpuContext } from '../gpu/gpuContext';
+import { type BrdfLut, BrdfLutPass } from '../gpu/passes/brdfLut';
+import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
+import { IrradianceConvolvePass } from '../gpu/passes/irradianceConvolve';
+import { ShProjectPass, type ShTarget } from '../gpu/passes/shProject';
+import { type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips } from '../gpu/targets';
 
 export interface ProbeLighting {
   /** Prefiltered specular cube: mip l at perceptual roughness l / (levels - 1). */
@@ -11,7 +15,7 @@ export interface ProbeLighting {
   levels: number;
   size: number;
   /** SH9 radiance coefficients, 9 x 6 RGBA32F (per-face rows; see ShProjectPass). */
-  sh9: { texture: WebGLTexture; framebuffer: WebGLFramebuffer };
+  sh9: ShTarget;
   /** Irradiance / pi as a 16-texel cube (not band-limited; the alternative diffuse source). */
   irradiance: LayeredTarget;
   bytes: number;
@@ -24,11 +28,12 @@ export const SPECULAR_LEVELS = 6;
 /** The prefiltered specular cube: RGBA16F, `levels` mips, trilinear (shading reads between levels). */
 export function createSpecularCube(gl: WebGL2RenderingContext, size: number, levels: number): WebGLTexture {
   const specular = gl.createTexture()!;
+  const previous = gl.getParameter(gl.TEXTURE_BINDING_CUBE_MAP) as WebGLTexture | null;
   gl.bindTexture(gl.TEXTURE_CUBE_MAP, specular);
   gl.texStorage2D(gl.TEXTURE_CUBE_MAP, levels, gl.RGBA16F, size, size);
   gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
   gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
-  gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, previous);
   return specular;
 }
 
@@ -39,18 +44,21 @@ export interface IblJob {
   next: number;
 }
 
+/** One per GPU context: every probe, the static room, the platform estimate and the ground truth share it. */
 export class IblProcessor {
+  private readonly gl: WebGL2RenderingContext;
   private readonly prefilter: GgxPrefilterPass;
   private readonly sh: ShProjectPass;
   private readonly lutPass: BrdfLutPass;
-  private readonly irradiancePass: IrradianceCubePass;
-  private lutTexture: { texture: WebGLTexture; framebuffer: WebGLFramebuffer; size: number } | null = null;
+  private readonly irradiancePass: IrradianceConvolvePass;
+  private lutTexture: BrdfLut | null = null;
 
-  constructor(private readonly gl: WebGL2RenderingContext) {
-    this.prefilter = new GgxPrefilterPass(gl);
-    this.sh = new ShProjectPass(gl);
-    this.lutPass = new BrdfLutPass(gl);
-    this.irradiancePass = new IrradianceCubePass(gl);
+  constructor(gpu: GpuContext) {
+    this.gl = gpu.gl;
+    this.prefilter = new GgxPrefilterPass(gpu);
+    this.sh = new ShProjectPass(gpu);
+    this.lutPass = new BrdfLutPass(gpu);
+    this.irradiancePass = new IrradianceConvolvePass(gpu);
   }
 
   /** The split-sum BRDF lookup (128 x 128, 1024 samples), made on first use. */
@@ -76,9 +84,7 @@ export class IblProcessor {
    */
   start(radiance: LayeredTarget, previous: ProbeLighting | null): IblJob {
     const gl = this.gl;
-    gl.bindTexture(gl.TEXTURE_CUBE_MAP, radiance.texture);
-    gl.generateMipmap(gl.TEXTURE_CUBE_MAP);
-    gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+    generateCubeMips(gl, radiance.texture);
     const size = radiance.size;
     const levels = Math.min(SPECULAR_LEVELS, Math.log2(size) + 1);
     let lighting = previous;

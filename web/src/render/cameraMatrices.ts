@@ -1,6 +1,6 @@
 // Camera matrices from a frame's pose and pinhole intrinsics (column-major, OpenGL clip
 // space; the camera looks down -Z, image y down).
-import type { Intrinsics, Pose } from '../sources/frame';
+import type { Intrinsics, Pose } from '../common/camera';
 import { quatRotate } from '../common/quat';
 
 export type Mat4 = Float32Array;

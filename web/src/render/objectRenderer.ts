@@ -3,8 +3,11 @@
 // frame one draw per primitive with the lighting sets chosen by the caller.
 import frag from '../../../shaders/passes/pbrObject.frag?raw';
 import vert from '../../../shaders/passes/pbrObject.vert?raw';
-import type { GltfMaterialData, GltfSceneData } from '../core/lumicap_core';
-import { Program } from '../gpu/program';
+import type { GltfAlphaMode, GltfMaterialData, GltfSceneData } from '../core/lumicap_core';
+import type { GpuContext } from '../gpu/gpuContext';
+import { type PassState, withPassState } from '../gpu/passState';
+import type { Program } from '../gpu/program';
+import { ATTRIBUTE } from '../gpu/shaderConstants';
 import type { ProbeLighting } from '../ibl/iblProcessor';
 import { type Mat4, multiply, normalMatrix } from './cameraMatrices';
 
@@ -43,15 +46,23 @@ export interface DrawParams {
   diffuse?: DiffuseSource;
 }
 
+/** glTF alpha modes as the shader's uAlphaMode values (defined here, injected as ALPHA_MODE_*). */
+const ALPHA_MODE: Record<GltfAlphaMode, number> = { OPAQUE: 0, MASK: 1, BLEND: 2 };
+
+/** Texture units: 0-4 material textures, 5-12 lighting (two sets) and lookups. */
+const TEXTURE_UNITS = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12] as const;
+
 const DEFAULT_MATERIAL: GltfMaterialData = {
   name: 'default', baseColorFactor: [1, 1, 1, 1], baseColorTexture: { image: -1, texCoord: 0 }, metallicFactor: 1, roughnessFactor: 1,
   metallicRoughnessTexture: { image: -1, texCoord: 0 }, normalTexture: { image: -1, texCoord: 0 }, normalScale: 1,
   occlusionTexture: { image: -1, texCoord: 0 }, occlusionStrength: 1, emissiveTexture: { image: -1, texCoord: 0 }, emissiveFactor: [0, 0, 0],
-  alphaMode: 0, alphaCutoff: 0.5, doubleSided: false,
+  alphaMode: 'OPAQUE', alphaCutoff: 0.5, doubleSided: false,
 };
 
 export class ObjectRenderer {
+  private readonly gl: WebGL2RenderingContext;
   private readonly program: Program;
+  private readonly state: PassState;
   private primitives: GpuPrimitive[] = [];
   private materials: GltfMaterialData[] = [];
   private textures = new Map<string, WebGLTexture>(); // `${image}:${srgb}`
@@ -60,12 +71,20 @@ export class ObjectRenderer {
   boundsMin: number[] = [0, 0, 0];
   boundsMax: number[] = [0, 0, 0];
 
-  constructor(private readonly gl: WebGL2RenderingContext) {
-    this.program = new Program(gl, vert, frag, 'pbrObject');
+  constructor(gpu: GpuContext) {
+    const gl = gpu.gl;
+    this.gl = gl;
+    const defines = Object.fromEntries(Object.entries(ALPHA_MODE).map(([name, value]) => [`ALPHA_MODE_${name}`, value]));
+    this.program = gpu.program('pbrObject', frag, defines, vert);
+    // Blending (for BLEND materials) and culling are switched per material inside draw();
+    // the helper restores them and the blend factors afterwards.
+    const over = { equationRgb: gl.FUNC_ADD, equationAlpha: gl.FUNC_ADD, srcRgb: gl.SRC_ALPHA, dstRgb: gl.ONE_MINUS_SRC_ALPHA, srcAlpha: gl.SRC_ALPHA, dstAlpha: gl.ONE_MINUS_SRC_ALPHA };
+    this.state = { blend: over, depthTest: true, cullFace: false, textureUnits: TEXTURE_UNITS };
     this.white = gl.createTexture()!;
+    const previous = gl.getParameter(gl.TEXTURE_BINDING_2D) as WebGLTexture | null;
     gl.bindTexture(gl.TEXTURE_2D, this.white);
     gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, 1, 1, 0, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array([255, 255, 255, 255]));
-    gl.bindTexture(gl.TEXTURE_2D, null);
+    gl.bindTexture(gl.TEXTURE_2D, previous);
   }
 
   get loaded(): boolean {
@@ -97,10 +116,10 @@ export class ObjectRenderer {
         gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
         buffers.push(b);
       };
-      attribute(0, p.positions, 3);
-      attribute(1, p.normals, 3);
-      attribute(2, p.tangents, 4);
-      attribute(3, p.texcoords, 2);
+      attribute(ATTRIBUTE.position, p.positions, 3);
+      attribute(ATTRIBUTE.normal, p.normals, 3);
+      attribute(ATTRIBUTE.tangent, p.tangents, 4);
+      attribute(ATTRIBUTE.texcoord, p.texcoords, 2);
       const ib = gl.createBuffer()!;
       gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ib);
       gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, p.indices, gl.STATIC_DRAW);
@@ -143,13 +162,15 @@ export class ObjectRenderer {
     return t;
   }
 
-  /** Draws into the bound framebuffer's current viewport, with depth testing. */
+  /** Draws into the bound framebuffer's current viewport, with depth testing; leaves the GL state as it was. */
   draw(d: DrawParams): void {
+    withPassState(this.gl, this.state, () => this.drawPrimitives(d));
+  }
+
+  private drawPrimitives(d: DrawParams): void {
     const gl = this.gl;
     const p = this.program;
     p.use();
-    gl.enable(gl.DEPTH_TEST);
-    gl.depthFunc(gl.LEQUAL);
     if (!d.keepDepth) gl.clear(gl.DEPTH_BUFFER_BIT);
     gl.uniformMatrix4fv(p.uniform('uClipFromWorld'), false, d.clipFromWorld);
     gl.uniform3fv(p.uniform('uCameraPosition'), d.cameraPosition);
@@ -183,7 +204,7 @@ export class ObjectRenderer {
       gl.uniform3fv(p.uniform('uEmissiveFactor'), m.emissiveFactor);
       gl.uniform1f(p.uniform('uNormalScale'), m.normalScale);
       gl.uniform1f(p.uniform('uOcclusionStrength'), m.occlusionStrength);
-      gl.uniform1i(p.uniform('uAlphaMode'), m.alphaMode);
+      gl.uniform1i(p.uniform('uAlphaMode'), ALPHA_MODE[m.alphaMode]);
       gl.uniform1f(p.uniform('uAlphaCutoff'), m.alphaCutoff);
       const has = (t: { image: number }) => (t.image >= 0 && this.images[t.image] ? 1 : 0);
       gl.uniform4i(p.uniform('uHasTexture'), has(m.baseColorTexture), has(m.metallicRoughnessTexture), has(m.normalTexture), has(m.occlusionTexture));
@@ -195,23 +216,11 @@ export class ObjectRenderer {
       bindTex(4, 'uEmissiveTexture', gl.TEXTURE_2D, this.texture(m.emissiveTexture.image, true));
       if (m.doubleSided) gl.disable(gl.CULL_FACE);
       else gl.enable(gl.CULL_FACE);
-      if (m.alphaMode === 2) {
-        gl.enable(gl.BLEND);
-        gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
-      } else gl.disable(gl.BLEND);
+      if (m.alphaMode === 'BLEND') gl.enable(gl.BLEND);
+      else gl.disable(gl.BLEND);
       gl.bindVertexArray(prim.vao);
       gl.drawElements(gl.TRIANGLES, prim.count, gl.UNSIGNED_INT, 0);
     }
-    gl.bindVertexArray(null);
-    gl.disable(gl.DEPTH_TEST);
-    gl.disable(gl.CULL_FACE);
-    gl.disable(gl.BLEND);
-    for (let u = 0; u <= 12; u++) {
-      gl.activeTexture(gl.TEXTURE0 + u);
-      gl.bindTexture(gl.TEXTURE_2D, null);
-      gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
-    }
-    gl.activeTexture(gl.TEXTURE0);
   }
 
   private disposeModel(): void {
@@ -229,7 +238,6 @@ export class ObjectRenderer {
 
   dispose(): void {
     this.disposeModel();
-    this.program.dispose();
     this.gl.deleteTexture(this.white);
   }
 }

@@ -1,6 +1,8 @@
 // The hit-test reticle of live AR: a flat ring where the placement ray meets a surface.
+import type { GpuContext } from '../gpu/gpuContext';
+import { type PassState, withPassState } from '../gpu/passState';
+import type { Program } from '../gpu/program';
 import type { Mat4 } from './cameraMatrices';
-import { Program } from '../gpu/program';
 
 const VERT = `#version 300 es
 layout(location = 0) in vec2 aRing; // (angle index, inner/outer)
@@ -19,16 +21,24 @@ out vec4 outColour;
 void main() { outColour = vec4(1.0, 1.0, 1.0, 0.9); }`;
 
 export class ReticleRenderer {
+  private readonly gl: WebGL2RenderingContext;
   private readonly program: Program;
   private readonly vao: WebGLVertexArrayObject;
   private readonly buffer: WebGLBuffer;
   private readonly count: number;
+  private readonly state: PassState;
 
-  constructor(private readonly gl: WebGL2RenderingContext) {
-    this.program = new Program(gl, VERT, FRAG, 'reticle');
+  constructor(gpu: GpuContext) {
+    const gl = gpu.gl;
+    this.gl = gl;
+    this.program = gpu.program('reticle', FRAG, {}, VERT);
+    // Alpha blending over the camera image, no depth test; restored after each draw.
+    this.state = { blend: { equationRgb: gl.FUNC_ADD, equationAlpha: gl.FUNC_ADD, srcRgb: gl.SRC_ALPHA, dstRgb: gl.ONE_MINUS_SRC_ALPHA, srcAlpha: gl.SRC_ALPHA, dstAlpha: gl.ONE_MINUS_SRC_ALPHA }, textureUnits: [] };
     const v: number[] = [];
     for (let i = 0; i <= 48; i++) v.push(i, 0, i, 1); // a triangle strip around the ring
     this.count = v.length / 2;
+    const previousVao = gl.getParameter(gl.VERTEX_ARRAY_BINDING) as WebGLVertexArrayObject | null;
+    const previousBuffer = gl.getParameter(gl.ARRAY_BUFFER_BINDING) as WebGLBuffer | null;
     this.vao = gl.createVertexArray()!;
     gl.bindVertexArray(this.vao);
     this.buffer = gl.createBuffer()!;
@@ -36,25 +46,23 @@ export class ReticleRenderer {
     gl.bufferData(gl.ARRAY_BUFFER, new Float32Array(v), gl.STATIC_DRAW);
     gl.enableVertexAttribArray(0);
     gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
-    gl.bindVertexArray(null);
+    gl.bindVertexArray(previousVao);
+    gl.bindBuffer(gl.ARRAY_BUFFER, previousBuffer);
   }
 
+  /** Into the bound framebuffer and viewport; leaves the GL state as it was. */
   draw(clipFromWorld: Mat4, worldFromReticle: Float32Array): void {
     const gl = this.gl;
-    this.program.use();
-    gl.uniformMatrix4fv(this.program.uniform('uClipFromWorld'), false, clipFromWorld);
-    gl.uniformMatrix4fv(this.program.uniform('uWorldFromReticle'), false, worldFromReticle);
-    gl.enable(gl.BLEND);
-    gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
-    gl.disable(gl.DEPTH_TEST);
-    gl.bindVertexArray(this.vao);
-    gl.drawArrays(gl.TRIANGLE_STRIP, 0, this.count);
-    gl.bindVertexArray(null);
-    gl.disable(gl.BLEND);
+    withPassState(gl, this.state, () => {
+      this.program.use();
+      gl.uniformMatrix4fv(this.program.uniform('uClipFromWorld'), false, clipFromWorld);
+      gl.uniformMatrix4fv(this.program.uniform('uWorldFromReticle'), false, worldFromReticle);
+      gl.bindVertexArray(this.vao);
+      gl.drawArrays(gl.TRIANGLE_STRIP, 0, this.count);
+    });
   }
 
   dispose(): void {
-    this.program.dispose();
     this.gl.deleteVertexArray(this.vao);
     this.gl.deleteBuffer(this.buffer);
   }

@@ -15,7 +15,7 @@ function material(s: SphereSpec, index: number): GltfMaterialData {
   return {
     name: `sphere ${index}`, baseColorFactor: [s.baseColor[0], s.baseColor[1], s.baseColor[2], 1], baseColorTexture: none, metallicFactor: s.metallic, roughnessFactor: s.roughness,
     metallicRoughnessTexture: none, normalTexture: none, normalScale: 1, occlusionTexture: none, occlusionStrength: 1,
-    emissiveTexture: none, emissiveFactor: [0, 0, 0], alphaMode: 0, alphaCutoff: 0.5, doubleSided: false,
+    emissiveTexture: none, emissiveFactor: [0, 0, 0], alphaMode: 'OPAQUE', alphaCutoff: 0.5, doubleSided: false,
   };
 }
 

@@ -1,26 +1,8 @@
 // The frame model shared by every source (live WebXR, replay, synthetic).
 // Conventions (WebXR local-floor): metres, right-handed, Y up; the camera looks down
-// its -Z, +Y up in the image; orientation quaternions are (x, y, z, w).
-
-export type Vec3 = [number, number, number];
-export type Quat = [number, number, number, number];
-
-export interface Pose {
-  /** worldFromCamera translation, metres. */
-  position: Vec3;
-  /** worldFromCamera rotation, unit quaternion (x, y, z, w). */
-  orientation: Quat;
-}
-
-/** Pinhole intrinsics in pixels of the delivered image (y down, origin at the top-left corner). */
-export interface Intrinsics {
-  fx: number;
-  fy: number;
-  cx: number;
-  cy: number;
-  width: number;
-  height: number;
-}
+// its -Z, +Y up in the image; orientation quaternions are (x, y, z, w). The camera
+// model (Pose, Intrinsics) is common/camera.ts.
+import type { Intrinsics, Pose } from '../common/camera';
 
 export type ExposureSourceKind = 'metadata' | 'requested' | 'unknown';
 

@@ -1,22 +1,31 @@
-// A source of frames with random access: replay and synthetic sessions implement it;
-// SessionPlayer adds the clock (play, pause, seek, loop, speed).
+// Where frames come from. Every source describes itself the same way (SourceInfo): the
+// capture session is made from that, whatever the source. Recorded and rendered sessions
+// (replay, synthetic) also give random access to their frames (FrameSource), and
+// SessionPlayer adds the clock; live AR pushes its frames as the XR session delivers
+// them (sources/live/xrCamera.ts).
+import type { GpuContext } from '../gpu/gpuContext';
 import type { Frame, SourceCapabilities } from './frame';
 import type { CameraResponse } from './sessionSchema';
 
-export interface FrameSource {
+export interface SourceInfo {
   readonly kind: 'replay' | 'synthetic' | 'live';
   /** A short description for the UI. */
   readonly label: string;
   readonly capabilities: SourceCapabilities;
-  readonly frameCount: number;
   /** The camera's inverse response if known (else capture assumes sRGB). */
   readonly cameraResponse: CameraResponse | null;
   /** Synthetic sessions: the panorama the frames were rendered from, and its radiance scale. */
   readonly groundTruthPanorama: { name: string; radianceScale: number } | null;
+}
+
+export interface FrameSource extends SourceInfo {
+  readonly kind: 'replay' | 'synthetic';
+  readonly frameCount: number;
   timestampOf(index: number): number;
   /** The frame, decoded; the caller releases it (releaseFrame) when done. */
   frame(index: number): Promise<Frame>;
   /** Sources with GPU resources make them again after a lost WebGL context. */
-  restoreGpu?(gl: WebGL2RenderingContext): void;
+  restoreGpu?(gpu: GpuContext): void;
   dispose(): void;
 }
+

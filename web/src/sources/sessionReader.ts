@@ -5,7 +5,8 @@
 // fflate does the zip work: small, fast, well kept, and the same code in the
 // browser and in Node.
 import { unzipSync } from 'fflate';
-import type { Exposure, Frame, FrameGroundTruth, FrameImage, Intrinsics, Pose } from './frame';
+import type { Intrinsics, Pose } from '../common/camera';
+import type { Exposure, Frame, FrameGroundTruth, FrameImage } from './frame';
 import { SessionError } from './sessionErrors';
 import { type FrameEntry, MAX_FRAMES, MAX_IMAGE_SIDE, SESSION_FORMAT, SESSION_VERSION, type SessionManifest, manifestSchema } from './sessionSchema';
 

@@ -3,6 +3,7 @@
 //   ?synthetic=<panorama.hdr>&...  render a synthetic session on the GPU
 //                                  (seed, duration, exposure, trajectory, response, noise, encoding, roll)
 //   (nothing)                      the bundled demo session
+import type { GpuContext } from '../gpu/gpuContext';
 import { decodeWithBrowser } from './browserImageCodec';
 import type { FrameSource } from './frameSource';
 import { ReplaySource } from './replaySource';
@@ -11,11 +12,11 @@ import { SyntheticSource } from './synthetic/syntheticSource';
 
 export const DEMO_SESSION_URL = 'data/sessions/demo.zip';
 
-export async function sourceFromUrl(search: string, gl: WebGL2RenderingContext): Promise<FrameSource> {
+export async function sourceFromUrl(search: string, gpu: GpuContext): Promise<FrameSource> {
   const p = new URLSearchParams(search);
   if (p.has('synthetic')) {
     const { config, trajectory } = syntheticConfigFromParams(p);
-    return SyntheticSource.create(gl, config, trajectory);
+    return SyntheticSource.create(gpu, config, trajectory);
   }
   return ReplaySource.fromUrl(p.get('session') ?? DEMO_SESSION_URL, decodeWithBrowser);
 }

@@ -1,5 +1,5 @@
 // The frame and capture panels: what the current frame is and what the core made of it.
-import type { CaptureEngine } from '../capture/captureEngine';
+import type { CaptureSession } from '../capture/captureSession';
 import type { FrameDecision } from '../core/captureScheduler';
 import type { Frame } from '../sources/frame';
 import { fillDefinitionList } from './definitionList';
@@ -19,7 +19,7 @@ export function showFrame(dl: HTMLElement, frame: Frame, count: number): void {
   dl.dataset.pose = JSON.stringify(frame.worldFromCamera);
 }
 
-export function showCapture(dl: HTMLElement, engine: CaptureEngine, d: FrameDecision): void {
+export function showCapture(dl: HTMLElement, engine: CaptureSession, d: FrameDecision): void {
   if (d.status !== 0) {
     fillDefinitionList(dl, [['frame rejected', d.statusText, 'bad']]);
     return;

@@ -1,27 +1,34 @@
-// GPU pass: accumulates one stored image into the six faces of a probe's HDR
-// accumulation targets (shaders/passes/projectAccumulate.frag), with additive
-// blending on two targets at once (MRT): RGBA32F accumulation and RGBA32F falloff +
-// per-channel weight sums (float blending needs EXT_float_blend).
-import fullscreenVert from '../../../../shaders/passes/fullscreen.vert?raw';
+// GPU pass: accumulates one camera image into the six faces of a probe's HDR
+// accumulation targets (shaders/passes/projectAccumulate.frag), with additive blending
+// on two targets at once (MRT): RGBA32F accumulation and RGBA32F falloff + per-channel
+// weight sums (float blending needs EXT_float_blend).
 import frag from '../../../../shaders/passes/projectAccumulate.frag?raw';
-import { FullscreenTriangle } from '../fullscreen';
-import { Program } from '../program';
-import { bindImageProjection, unbindImageProjection } from './imageProjection';
-import { CUBE_FACES, type LayeredTarget, withPassState } from '../targets';
-import type { StoredImage } from '../../capture/imageStore';
+import { FullscreenPass } from '../fullscreenPass';
+import type { GpuContext } from '../gpuContext';
+import { ADDITIVE_BLEND } from '../passState';
+import { CUBE_FACES, type LayeredTarget } from '../targets';
+import { PROJECTION_TEXTURE_UNITS, type ProjectedImage, bindImageProjection } from './projectedImage';
 
-export class ProjectAccumulatePass {
-  private readonly program: Program;
-  private readonly triangle: FullscreenTriangle;
+export interface AccumulateOptions {
+  /** Width of the linear border ramp, pixels of the image. */
+  falloffPixels: number;
+  /** Multiply Robertson weights by the ramp (ours) or use it for coverage only (thesis listing 4.2). */
+  falloffInWeights: boolean;
+  /** Clipped or black values get almost no weight (ours). */
+  distrustClipped: boolean;
+}
+
+export class ProjectAccumulatePass extends FullscreenPass {
   private readonly framebuffers: WebGLFramebuffer[] = [];
 
   constructor(
-    private readonly gl: WebGL2RenderingContext,
+    gpu: GpuContext,
     readonly accumulation: LayeredTarget,
     readonly falloff: LayeredTarget,
   ) {
-    this.program = new Program(gl, fullscreenVert, frag, 'projectAccumulate');
-    this.triangle = new FullscreenTriangle(gl);
+    super(gpu, 'projectAccumulate', frag, { blend: ADDITIVE_BLEND(gpu.gl), textureUnits: PROJECTION_TEXTURE_UNITS });
+    const gl = this.gl;
+    const previous = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     for (let face = 0; face < CUBE_FACES; face++) {
       const fb = gl.createFramebuffer()!;
       gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
@@ -30,12 +37,12 @@ export class ProjectAccumulatePass {
       gl.drawBuffers([gl.COLOR_ATTACHMENT0, gl.COLOR_ATTACHMENT1]);
       this.framebuffers.push(fb);
     }
-    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, previous);
   }
 
   clear(): void {
     const gl = this.gl;
-    withPassState(gl, () => {
+    this.withState(() => {
       for (const fb of this.framebuffers) {
         gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
         gl.clearBufferfv(gl.COLOR, 0, [0, 0, 0, 0]);
@@ -45,28 +52,19 @@ export class ProjectAccumulatePass {
   }
 
   /** Adds one image to every face it reaches. */
-  accumulate(image: StoredImage, inverseResponse: WebGLTexture, options: { falloffPixels: number; falloffInWeights: boolean; distrustClipped: boolean }): void {
+  accumulate(image: ProjectedImage, inverseResponse: WebGLTexture, options: AccumulateOptions): void {
     const gl = this.gl;
-    const p = this.program;
     const size = this.accumulation.size;
-    withPassState(gl, () => {
-      p.use();
-      gl.enable(gl.BLEND);
-      gl.blendEquation(gl.FUNC_ADD);
-      gl.blendFunc(gl.ONE, gl.ONE);
-      gl.viewport(0, 0, size, size);
+    this.withState((p) => {
       bindImageProjection(gl, p, image, inverseResponse, size);
       gl.uniform1f(p.uniform('uFalloffPixels'), options.falloffPixels);
       gl.uniform1i(p.uniform('uFalloffInWeights'), options.falloffInWeights ? 1 : 0);
       gl.uniform1i(p.uniform('uDistrustClipped'), options.distrustClipped ? 1 : 0);
-      this.triangle.drawFaces(this.framebuffers, p.uniform('uFace'));
-      unbindImageProjection(gl);
+      this.drawFaces(this.framebuffers, size);
     });
   }
 
-  dispose(): void {
-    this.program.dispose();
-    this.triangle.dispose();
+  override dispose(): void {
     for (const fb of this.framebuffers) this.gl.deleteFramebuffer(fb);
   }
 }

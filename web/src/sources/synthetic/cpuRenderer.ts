@@ -3,9 +3,9 @@
 // Also used in Node to make the bundled demo session at set-up.
 import { pcgHash } from '../../common/rng';
 import { quatRotate } from '../../common/quat';
-import type { Intrinsics } from '../frame';
+import type { Intrinsics } from '../../common/camera';
 import { type ResponseName, responseEncode } from './cameraResponse';
-import { type Panorama, sampleEquirect } from './panorama';
+import { type Panorama, sampleEquirect } from '../../common/panorama';
 import type { PlannedFrame } from './plan';
 import { SENSOR } from './sensor';
 

@@ -3,9 +3,11 @@
 // The GPU renderer and the CPU reference both render from this plan.
 import { SplitMix64 } from '../../common/rng';
 import { quatFromAxisAngle, quatMultiply, quatNormalize, quatRotate } from '../../common/quat';
-import type { ExposureSourceKind, Intrinsics, Pose, Vec3 } from '../frame';
+import type { Intrinsics, Pose } from '../../common/camera';
+import type { Vec3 } from '../../common/vec';
+import type { ExposureSourceKind } from '../frame';
 import type { ResponseName } from './cameraResponse';
-import { type Panorama, luminance, sampleEquirect } from './panorama';
+import { type Panorama, luminance, sampleEquirect } from '../../common/panorama';
 import { SENSOR } from './sensor';
 import type { Trajectory } from './trajectory';
 

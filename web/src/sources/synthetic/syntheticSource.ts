@@ -3,10 +3,11 @@
 import type { Frame } from '../frame';
 import type { FrameSource } from '../frameSource';
 import { decodeWithBrowser, encodeWithBrowser } from '../browserImageCodec';
-import { SyntheticCameraPass } from '../../gpu/passes/syntheticCamera';
+import { type Panorama, decodeHdr } from '../../common/panorama';
+import type { GpuContext } from '../../gpu/gpuContext';
 import type { CameraResponse } from '../sessionSchema';
 import { inverseResponseTable } from './cameraResponse';
-import { type Panorama, decodeHdr } from './panorama';
+import { SyntheticCameraPass } from './syntheticCamera';
 import { type PlannedFrame, type SyntheticConfig, intrinsicsOf, planSession } from './plan';
 import { SYNTHETIC_CAPABILITIES, syntheticFrame } from './syntheticSession';
 import type { TrajectoryKind } from './configFromParams';
@@ -35,16 +36,16 @@ export class SyntheticSource implements FrameSource {
   private pass: SyntheticCameraPass;
 
   private constructor(
-    gl: WebGL2RenderingContext,
+    gpu: GpuContext,
     readonly config: SyntheticConfig,
     readonly panorama: Panorama,
     readonly panoramaSha256: string,
     readonly plan: PlannedFrame[],
   ) {
-    this.pass = new SyntheticCameraPass(gl, panorama, config.width, config.height);
+    this.pass = new SyntheticCameraPass(gpu, panorama, config.width, config.height);
   }
 
-  static async create(gl: WebGL2RenderingContext, config: SyntheticConfig, trajectory: TrajectoryKind, dataRoot = 'data'): Promise<SyntheticSource> {
+  static async create(gpu: GpuContext, config: SyntheticConfig, trajectory: TrajectoryKind, dataRoot = 'data'): Promise<SyntheticSource> {
     const hdr = await fetchBytes(`${dataRoot}/hdri/${config.panoramaName}`, 'panorama');
     const pano = decodeHdr(hdr);
     let path: Trajectory;
@@ -54,7 +55,7 @@ export class SyntheticSource implements FrameSource {
     } else {
       path = proceduralTrajectory(config.seed, config.durationSeconds, { walk: trajectory === 'procedural' });
     }
-    return new SyntheticSource(gl, config, pano, await sha256Hex(hdr), planSession(config, path, pano));
+    return new SyntheticSource(gpu, config, pano, await sha256Hex(hdr), planSession(config, path, pano));
   }
 
   get label(): string {
@@ -92,8 +93,8 @@ export class SyntheticSource implements FrameSource {
     return frame;
   }
 
-  restoreGpu(gl: WebGL2RenderingContext): void {
-    this.pass = new SyntheticCameraPass(gl, this.panorama, this.config.width, this.config.height);
+  restoreGpu(gpu: GpuContext): void {
+    this.pass = new SyntheticCameraPass(gpu, this.panorama, this.config.width, this.config.height);
   }
 
   dispose(): void {

@@ -4,7 +4,8 @@
 //               rescaled and re-centred to a room-sized walk
 import { SplitMix64 } from '../../common/rng';
 import { quatConjugate, quatFromAxisAngle, quatFromYawPitchRoll, quatMultiply, quatNormalize, quatSlerp } from '../../common/quat';
-import type { Pose, Quat, Vec3 } from '../frame';
+import type { Pose } from '../../common/camera';
+import type { Quat, Vec3 } from '../../common/vec';
 
 export interface Trajectory {
   durationSeconds: number;

@@ -1,0 +1,365 @@
+// The app's data flow, one path for every source:
+//   source (a SessionPlayer over a replay or synthetic session, or live AR's XR frames)
+//     -> ProbePipeline (the core's decision, GPU capture, then IBL after each build)
+//     -> SceneRenderer (the frame drawn from the scene's state).
+// The controller holds that state (the current source and its capture, the object and
+// where it stands, the user's settings), switches sources, and restores everything
+// after a lost WebGL context.
+import type { Vec3 } from '../common/vec';
+import type { CaptureOptions } from '../capture/captureOptions';
+import type { CaptureSession } from '../capture/captureSession';
+import type { FrameDecision } from '../core/captureScheduler';
+import type { GltfSceneData, LumicapCoreModule } from '../core/lumicap_core';
+import { probeGpu } from '../gpu/capabilities';
+import { GpuContext } from '../gpu/gpuContext';
+import { IblProcessor } from '../ibl/iblProcessor';
+import { ProbePipeline } from '../ibl/probePipeline';
+import { loadGltfAsset } from '../render/gltfAsset';
+import type { DiffuseSource } from '../render/objectRenderer';
+import { type FloorPlacement, floorAhead } from '../render/placement';
+import type { LightingMode } from '../render/sceneLighting';
+import { type CameraView, type GroundTruthLighting, type SceneState, SceneRenderer } from '../render/sceneRenderer';
+import type { Frame } from '../sources/frame';
+import type { FrameSource, SourceInfo } from '../sources/frameSource';
+import { type PlaybackSpeed, SessionPlayer } from '../sources/sessionPlayer';
+import { FrameClock } from './frameClock';
+import { watchContextLoss } from './gpuLifecycle';
+import { loadGroundTruth } from './groundTruth';
+
+export interface AppView {
+  frame(frame: Frame, count: number): void;
+  capture(session: CaptureSession, decision: FrameDecision): void;
+  source(source: FrameSource, player: SessionPlayer): void;
+  playing(isPlaying: boolean, ended: boolean): void;
+  error(message: string): void;
+  lighting?(description: string): void;
+}
+
+/** What the user chose; changed through the controller's setters. */
+export interface AppSettings {
+  capture: Partial<CaptureOptions>;
+  /** false: frames are shown and the object lit, but nothing is captured (?capture=off). */
+  captureEnabled: boolean;
+  /** A second copy of the object, beside the first, lit by the ground-truth panorama (synthetic sessions). */
+  splitView: boolean;
+  showPreview: boolean;
+  /** Diffuse from the irradiance cube (default) or SH9 (?diffuse=sh9). */
+  diffuse: DiffuseSource;
+  lightingMode: LightingMode;
+}
+
+export const DEFAULT_SETTINGS: AppSettings = { capture: {}, captureEnabled: true, splitView: false, showPreview: true, diffuse: 'irradiance-cube', lightingMode: 'captured' };
+
+export type AppEvent = 'frame' | 'build' | 'gpu-lost' | 'gpu-restored';
+
+export class AppController {
+  readonly settings: AppSettings;
+  // GPU objects: made again after a lost WebGL context.
+  private gpu!: GpuContext;
+  private ibl!: IblProcessor;
+  private scene!: SceneRenderer;
+  private source: SourceInfo | null = null;
+  private player: SessionPlayer | null = null;
+  private pipeline: ProbePipeline | null = null;
+  /** The loaded object's data, kept to upload it again after a lost context. */
+  private model: GltfSceneData | null = null;
+  private placement: FloorPlacement | null = null;
+  private placementGiven = false;
+  private groundTruth: GroundTruthLighting | null = null;
+  private readonly clock = new FrameClock();
+  /** Per probe, the exposure its debug cross is shown at (18% grey at the ambient level). */
+  private readonly previewExposure = new Map<number, number>();
+  /** Frames at or before this time were captured already (a seek back shows them only). */
+  private lastCapturedSeconds = -Infinity;
+  private shown = 0;
+  private lastLighting = '';
+  private gpuLost = false;
+  private gpuRestores = 0;
+  private resumeAfterRestore = false;
+  private readonly listeners = new Map<AppEvent, Set<() => void>>();
+
+  constructor(
+    readonly gl: WebGL2RenderingContext,
+    private readonly core: LumicapCoreModule,
+    private readonly view: AppView,
+    settings: Partial<AppSettings> = {},
+  ) {
+    this.settings = { ...DEFAULT_SETTINGS, ...settings };
+    this.createGpu();
+    watchContextLoss(gl.canvas as HTMLCanvasElement, {
+      lost: () => {
+        this.gpuLost = true;
+        this.resumeAfterRestore = this.player?.isPlaying ?? false;
+        this.player?.pause();
+        this.view.error('The GPU context was lost; restoring it (captured probes are kept)…');
+        this.emit('gpu-lost');
+      },
+      restored: () => this.restoreGpu(),
+      failed: (message) => this.view.error(message),
+    });
+  }
+
+  private createGpu(): void {
+    this.gpu = new GpuContext(this.gl);
+    this.ibl = new IblProcessor(this.gpu);
+    this.scene = new SceneRenderer(this.gpu, this.ibl);
+    this.scene.lighting.mode = this.settings.lightingMode;
+    this.scene.setCameraResponse(this.source?.cameraResponse ?? null);
+  }
+
+  /** Everything on the GPU made again; built probe maps come back from their CPU copies. */
+  private async restoreGpu(): Promise<void> {
+    // Extensions belong to the context: the float render targets need them enabled again.
+    const gpu = probeGpu(this.gl);
+    if (gpu.missing.length > 0) throw new Error(`the restored context lacks ${gpu.missing.join(', ')}`);
+    this.createGpu();
+    if (this.model) await this.scene.objects.setModel(this.model);
+    this.pipeline?.restoreGpu(this.gpu, this.ibl);
+    const source = this.player?.source ?? null;
+    source?.restoreGpu?.(this.gpu);
+    this.groundTruth = null;
+    if (source) void this.loadGroundTruthOf(source);
+    this.gpuLost = false;
+    this.gpuRestores++;
+    this.view.error('');
+    this.emit('gpu-restored');
+    if (this.resumeAfterRestore) this.player?.play();
+  }
+
+  // ---- events ----
+
+  on(event: AppEvent, listener: () => void): () => void {
+    let set = this.listeners.get(event);
+    if (!set) this.listeners.set(event, (set = new Set()));
+    set.add(listener);
+    return () => set.delete(listener);
+  }
+
+  private emit(event: AppEvent): void {
+    for (const l of this.listeners.get(event) ?? []) l();
+  }
+
+  // ---- state, read-only ----
+
+  get currentPlayer(): SessionPlayer | null {
+    return this.player;
+  }
+  /** The capture of the current source (replay, synthetic or live). */
+  get capture(): ProbePipeline | null {
+    return this.pipeline;
+  }
+  get anchor(): Vec3 | null {
+    return this.placement?.anchor ?? null;
+  }
+  get framesShown(): number {
+    return this.shown;
+  }
+  get lighting(): string {
+    return this.lastLighting;
+  }
+  get gpuState(): { lost: boolean; restores: number } {
+    return { lost: this.gpuLost, restores: this.gpuRestores };
+  }
+  get hasGroundTruth(): boolean {
+    return this.groundTruth !== null;
+  }
+  get modelLoaded(): boolean {
+    return this.scene.objects.loaded;
+  }
+  /** The app's frame clock (session seconds shown), which times the cross-fade. */
+  get clockSeconds(): number {
+    return this.clock.seconds;
+  }
+
+  // ---- settings ----
+
+  setCaptureEnabled(on: boolean): void {
+    this.settings.captureEnabled = on;
+  }
+  setSplitView(on: boolean): void {
+    this.settings.splitView = on;
+  }
+  setDiffuse(d: DiffuseSource): void {
+    this.settings.diffuse = d;
+  }
+  setLightingMode(mode: LightingMode): void {
+    this.settings.lightingMode = mode;
+    this.scene.lighting.mode = mode;
+  }
+  /** A new capture method (HDR or SDR) re-opens the current session from the start. */
+  setCaptureMode(mode: 'hdr' | 'sdr', speed: PlaybackSpeed): void {
+    if ((this.settings.capture.mode ?? 'hdr') === mode) return;
+    this.settings.capture = { ...this.settings.capture, mode };
+    if (this.player?.source) this.reopen(speed);
+  }
+  /** Where the object stands (world, metres), instead of 1 m ahead of the first frame. */
+  setAnchor(anchor: Vec3): void {
+    this.placement = { anchor, right: this.placement?.right ?? [1, 0, 0] };
+    this.placementGiven = true;
+  }
+  /** The platform's light estimate (live AR: WebXR light estimation's SH9). */
+  setPlatformSh(coefficients: ArrayLike<number>): void {
+    this.scene.lighting.setPlatformSh(coefficients);
+  }
+
+  /** Loads the glTF object to place (errors are the caller's to show). */
+  async loadModel(url: string): Promise<void> {
+    const model = await loadGltfAsset(this.core, url);
+    await this.scene.objects.setModel(model);
+    this.model = model;
+  }
+
+  // ---- sources ----
+
+  /** Restarts the current source from its first frame with the current capture options. */
+  reopen(speed: PlaybackSpeed): void {
+    const source = this.player?.source;
+    if (!source) return;
+    this.player!.pause();
+    this.player = null;
+    this.open(source, { speed });
+  }
+
+  /** Switches to a new recorded or rendered source; the previous one is stopped and released. */
+  open(source: FrameSource, { autoplay = true, speed = 1 as PlaybackSpeed } = {}): void {
+    this.player?.pause();
+    if (this.player && this.player.source !== source) this.player.source.dispose();
+    this.begin(source);
+    void this.loadGroundTruthOf(source);
+    const player = new SessionPlayer(source, {
+      frame: (f) => this.onPlayedFrame(f, source),
+      ended: () => this.view.playing(false, true),
+      error: (e) => {
+        this.view.error(e.message);
+        this.view.playing(false, false);
+      },
+    });
+    player.speed = speed;
+    this.player = player;
+    this.view.source(source, player);
+    if (autoplay) {
+      player.play();
+      this.view.playing(true, false);
+    } else {
+      void player.seek(0);
+    }
+  }
+
+  /**
+   * Live AR: the same capture for the XR camera's frames (relative radiance: WebXR gives
+   * no exposure or response), replacing any replay. Frames come in through processLiveFrame.
+   */
+  beginLive(source: SourceInfo): ProbePipeline {
+    this.player?.pause();
+    this.player?.source.dispose();
+    this.player = null;
+    return this.begin(source);
+  }
+
+  /** A fresh capture and scene state for a source. */
+  private begin(source: SourceInfo): ProbePipeline {
+    this.pipeline?.dispose();
+    this.source = source;
+    this.pipeline = new ProbePipeline(this.gpu, this.core, this.ibl, source.cameraResponse, this.settings.capture);
+    this.scene.setCameraResponse(source.cameraResponse);
+    this.scene.lighting.reset();
+    if (this.groundTruth) this.ibl.release(this.groundTruth.lighting), (this.groundTruth = null);
+    if (!this.placementGiven) this.placement = null;
+    this.previewExposure.clear();
+    this.lastCapturedSeconds = -Infinity;
+    this.shown = 0;
+    this.clock.reset();
+    return this.pipeline;
+  }
+
+  private async loadGroundTruthOf(source: SourceInfo): Promise<void> {
+    const gt = await loadGroundTruth(this.gpu, this.ibl, source);
+    if (this.source === source) this.groundTruth = gt;
+    else if (gt) this.ibl.release(gt.lighting);
+  }
+
+  // ---- per frame ----
+
+  /** One frame through the capture (core decision, GPU capture, a share of the build work). */
+  private captureFrame(frame: Frame, source: SourceInfo): FrameDecision {
+    const pipeline = this.pipeline!;
+    const buildsBefore = pipeline.capture.completedBuilds.length;
+    const decision = pipeline.onFrame(frame, source.capabilities);
+    const builds = pipeline.capture.completedBuilds;
+    if (builds.length > buildsBefore) {
+      // Tone-map the debug view around the new map's ambient level (18% grey).
+      const a = pipeline.capture.lastAmbient();
+      const lum = 0.2126 * a[0] + 0.7152 * a[1] + 0.0722 * a[2];
+      this.previewExposure.set(builds[builds.length - 1]!.probe, lum > 0 ? 0.18 / lum : 1);
+      this.emit('build');
+    }
+    return decision;
+  }
+
+  /** A frame delivered by the player: captured (unless off or already seen), then drawn. */
+  private onPlayedFrame(frame: Frame, source: FrameSource): void {
+    if (this.gpuLost) return; // playback is paused; a frame decoded just before the loss is dropped
+    // The default placement: on the floor, 1 m ahead of the first frame.
+    if (!this.placement) this.placement = floorAhead(frame.worldFromCamera);
+    // After a seek back or a loop, frames already captured are shown but not fed to the
+    // core again (it requires time order); capture resumes past the latest one.
+    let decision: FrameDecision | null = null;
+    if (this.settings.captureEnabled && frame.timestampSeconds >= this.lastCapturedSeconds) {
+      this.lastCapturedSeconds = frame.timestampSeconds;
+      decision = this.captureFrame(frame, source);
+    }
+    const now = this.clock.advance(frame.timestampSeconds);
+    const lighting = this.scene.drawFrame(frame, this.sceneState(decision), now);
+    if (lighting !== null) {
+      this.lastLighting = lighting;
+      this.view.lighting?.(lighting);
+    }
+    this.shown++;
+    this.view.frame(frame, source.frameCount);
+    if (decision) this.view.capture(this.pipeline!.capture, decision);
+    this.emit('frame');
+  }
+
+  /** Live AR: a camera frame from the XR session through the same capture. */
+  processLiveFrame(frame: Frame): FrameDecision {
+    return this.captureFrame(frame, this.source!);
+  }
+
+  /** Live AR: advances the frame clock to the XR frame's time (seconds). */
+  tick(timeSeconds: number): void {
+    this.clock.advance(timeSeconds);
+  }
+
+  /** Live AR: places the object (a hit-test result or 1 m ahead on the floor). */
+  place(anchor: Vec3, right: Vec3 = this.placement?.right ?? [1, 0, 0]): void {
+    this.placement = { anchor, right };
+  }
+
+  /**
+   * Live AR: the object with one XR view's matrices, into the framebuffer and viewport the
+   * caller bound (the XR layer's); returns which light it got (null: nothing placed).
+   */
+  drawObjectForView(view: CameraView, exposureSeconds: number): string | null {
+    const lighting = this.scene.drawObject(view, this.sceneState(null), exposureSeconds, this.clock.seconds);
+    if (lighting !== null) this.lastLighting = lighting;
+    return lighting;
+  }
+
+  private sceneState(decision: FrameDecision | null): SceneState {
+    const probe = decision && decision.probe >= 0 ? decision.probe : -1;
+    const radiance = probe >= 0 && this.settings.showPreview ? this.pipeline?.capture.probeMaps(probe)?.radiance : null;
+    return {
+      pipeline: this.pipeline,
+      placement: this.placement,
+      splitView: this.settings.splitView,
+      groundTruth: this.groundTruth,
+      diffuse: this.settings.diffuse,
+      preview: radiance ? { radiance: radiance.texture, exposure: this.previewExposure.get(probe) ?? 1 } : null,
+    };
+  }
+
+  /** The app's GPU context (live AR's layers and the camera shim use the same WebGL context). */
+  get gpuContext(): GpuContext {
+    return this.gpu;
+  }
+}

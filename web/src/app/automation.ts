@@ -1,0 +1,106 @@
+// The page's public automation API, window.lumicap: what the end-to-end tests and the
+// benchmark drive, read-only snapshots and a few commands, so nothing outside the app
+// reaches into its internals. Waiting is on events or document.body.dataset signals
+// (ready, playback, ar), never on sleeps: the app's own clock is the frames it shows.
+import type { CoreEnums } from '../core/lumicap_core';
+import type { SelfCheckResult } from '../core/selfCheck';
+import type { GpuCapabilities } from '../gpu/capabilities';
+import { CUBE_FACES, readFace } from '../gpu/targets';
+import type { AppController, AppEvent } from './appController';
+import type { LiveArSession, LiveStatus } from './liveArSession';
+
+export interface AppSnapshot {
+  framesShown: number;
+  /** The frame clock (session seconds shown), which times the cross-fade to captured light. */
+  clockSeconds: number;
+  source: { kind: string; label: string; frameCount: number; position: number; playing: boolean } | null;
+  capture: {
+    mode: 'hdr' | 'sdr';
+    /** Builds finished, in order. */
+    builds: Array<{ probe: number; images: number }>;
+    /** Probes whose lighting is published (what the object can be lit by). */
+    litProbes: number[];
+    /** Probes whose radiance map could come back after a lost context. */
+    savedProbes: number;
+    probeCount: number;
+    keptImages: number;
+  } | null;
+  /** Where the object stands (world metres), null until placed. */
+  anchor: [number, number, number] | null;
+  /** Which light the object got in the last frame drawn. */
+  lighting: string;
+  gpu: { lost: boolean; restores: number };
+  groundTruth: boolean;
+}
+
+export interface LumicapPageApi {
+  readonly version: 1;
+  readonly gpu: GpuCapabilities;
+  readonly selfCheck: SelfCheckResult;
+  runSelfCheck(size: number, seed: number): SelfCheckResult;
+  readonly enums: CoreEnums;
+  state(): AppSnapshot;
+  /** Calls `listener` after each such event; returns the unsubscribe function. */
+  on(event: AppEvent, listener: () => void): () => void;
+  player: { play(): void; pause(): void; seek(index: number): Promise<void>; setLoop(on: boolean): void };
+  /** A probe's radiance map: six float RGBA faces, base64 (tests compare maps texel for texel). */
+  probeMap(probe: number): string[] | null;
+  /** Builds a probe now from every image kept so far, its IBL included. */
+  buildNow(probe: number): void;
+  /** The running live AR session's status, or null. */
+  live(): LiveStatus | null;
+}
+
+function floatsToBase64(f: Float32Array): string {
+  const u = new Uint8Array(f.buffer, f.byteOffset, f.byteLength);
+  let s = '';
+  for (let k = 0; k < u.length; k += 0x8000) s += String.fromCharCode(...u.subarray(k, k + 0x8000));
+  return btoa(s);
+}
+
+export function automationApi(app: AppController, fixed: { gpu: GpuCapabilities; selfCheck: SelfCheckResult; runSelfCheck(size: number, seed: number): SelfCheckResult; enums: CoreEnums }, live: () => LiveArSession | null): LumicapPageApi {
+  return {
+    version: 1,
+    ...fixed,
+    state(): AppSnapshot {
+      const player = app.currentPlayer;
+      const pipeline = app.capture;
+      const capture = pipeline?.capture;
+      return {
+        framesShown: app.framesShown,
+        clockSeconds: app.clockSeconds,
+        source: player ? { kind: player.source.kind, label: player.source.label, frameCount: player.source.frameCount, position: player.position, playing: player.isPlaying } : null,
+        capture: capture
+          ? {
+              mode: capture.options.mode,
+              builds: capture.completedBuilds.map((b) => ({ probe: b.probe, images: b.images })),
+              litProbes: pipeline!.litProbes(),
+              savedProbes: capture.savedProbeCount,
+              probeCount: capture.scheduler.probeCount(),
+              keptImages: capture.imageCount,
+            }
+          : null,
+        anchor: app.anchor ? [...app.anchor] : null,
+        lighting: app.lighting,
+        gpu: app.gpuState,
+        groundTruth: app.hasGroundTruth,
+      };
+    },
+    on: (event, listener) => app.on(event, listener),
+    player: {
+      play: () => app.currentPlayer?.play(),
+      pause: () => app.currentPlayer?.pause(),
+      seek: async (index) => app.currentPlayer?.seek(index),
+      setLoop: (on) => {
+        if (app.currentPlayer) app.currentPlayer.loop = on;
+      },
+    },
+    probeMap(probe) {
+      const radiance = app.capture?.capture.probeMaps(probe)?.radiance;
+      if (!radiance) return null;
+      return Array.from({ length: CUBE_FACES }, (_, f) => floatsToBase64(readFace(app.gl, radiance, f)));
+    },
+    buildNow: (probe) => app.capture?.capture.buildNow(probe),
+    live: () => live()?.latestStatus ?? null,
+  };
+}

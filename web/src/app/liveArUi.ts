@@ -1,0 +1,106 @@
+// The page side of live AR: the Enter AR button, the DOM overlay (ui/liveArOverlay.ts:
+// capture progress, a map of the probe grid with the user and the object, lighting;
+// place, record, exit), and the messages when AR cannot run. The session logic is in
+// liveArSession.ts.
+import { probeExposureControl } from '../sources/live/exposureCapability';
+import { opfsRecordingFile } from '../sources/live/liveRecorder';
+import { detectImmersiveAr } from '../sources/live/xrSupport';
+import { drawProbeMap, lightingText, progressText } from '../ui/liveArOverlay';
+import type { AppController } from './appController';
+import { LiveArSession } from './liveArSession';
+
+const byId = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
+
+const recordingName = () => `lumicap-live-${new Date().toISOString().replace(/[:.]/g, '-')}.zip`;
+
+/** Wires the AR controls; returns the running session, if any, for the automation API. */
+export function setUpLiveAr(app: AppController, afterSession: () => void): () => LiveArSession | null {
+  const button = byId<HTMLButtonElement>('enter-ar');
+  const message = byId('ar-message');
+  const overlay = byId('ar-overlay');
+  const overlayMessage = byId('ar-overlay-message');
+  const record = byId<HTMLButtonElement>('ar-record');
+  const download = byId<HTMLAnchorElement>('ar-download');
+  const say = (el: HTMLElement, text: string) => {
+    el.textContent = text;
+    el.hidden = text === '';
+  };
+  let live: LiveArSession | null = null;
+  void detectImmersiveAr().then((s) => {
+    if (!s.ok) say(message, `${s.reason} The replay and synthetic demo work here.`);
+  });
+  button.addEventListener('click', async () => {
+    if (live) return;
+    const support = await detectImmersiveAr();
+    if (!support.ok) {
+      say(message, `${support.reason} The replay and synthetic demo work here.`);
+      document.body.dataset.ar = 'unavailable';
+      return;
+    }
+    button.disabled = true;
+    say(message, 'starting AR…');
+    try {
+      const exposure = await probeExposureControl();
+      // Recording from the start keeps every frame the core keeps (a replay then rebuilds the same maps).
+      const recordTo = byId<HTMLInputElement>('ar-record-start').checked ? await opfsRecordingFile(recordingName()) : null;
+      if (recordTo) record.textContent = 'Stop recording';
+      live = await LiveArSession.start(
+        app,
+        overlay,
+        {
+          status(s) {
+            say(byId('ar-progress'), progressText(s, (app.settings.capture.mode ?? 'hdr').toUpperCase()));
+            say(byId('ar-lighting'), lightingText(s));
+            drawProbeMap(byId<HTMLCanvasElement>('ar-map'), s);
+            document.body.dataset.arFrames = String(s.frames);
+          },
+          message: (text) => say(overlayMessage, text),
+          ended(reason) {
+            overlay.hidden = true;
+            record.textContent = 'Record';
+            live = null;
+            button.disabled = false;
+            document.body.dataset.ar = 'ended';
+            say(message, `${reason}.`);
+            afterSession();
+          },
+        },
+        exposure,
+        recordTo,
+      );
+      overlay.hidden = false;
+      say(message, '');
+      document.body.dataset.ar = 'running';
+    } catch (e) {
+      button.disabled = false;
+      document.body.dataset.ar = 'failed';
+      say(message, `${(e as Error).message} The replay and synthetic demo keep working.`);
+    }
+  });
+  byId('ar-place').addEventListener('click', () => live?.requestPlace());
+  byId('ar-exit').addEventListener('click', () => void live?.end());
+  record.addEventListener('click', async () => {
+    if (!live) return;
+    try {
+      if (!live.recording) {
+        live.startRecording(await opfsRecordingFile(recordingName()), `live AR: ${navigator.userAgent}`);
+        record.textContent = 'Stop recording';
+        download.hidden = true;
+      } else {
+        record.disabled = true;
+        const blob = await live.stopRecording();
+        record.textContent = 'Record';
+        if (blob) {
+          if (download.href) URL.revokeObjectURL(download.href);
+          download.href = URL.createObjectURL(blob);
+          download.hidden = false;
+        }
+      }
+    } catch (e) {
+      say(overlayMessage, (e as Error).message);
+    } finally {
+      record.disabled = false;
+    }
+  });
+  return () => live;
+}

@@ -1,0 +1,205 @@
+// Entry point of the app (web/index.html): builds the page's parts, opens the source the
+// URL names (the bundled demo session by default) and publishes the automation API
+// (window.lumicap, automation.ts). Data flow lives in AppController. The eval, bench and
+// test harness is a separate entry (web/lab.html): none of it is in this bundle.
+import buildSizes from '../../generated/build-info.json';
+import { loadBrowserCore } from '../core/browserCore';
+import type { LoadedCore } from '../core/coreModule';
+import { runEccSelfCheck, type SelfCheckResult } from '../core/selfCheck';
+import { type GpuCapabilities, probeGpu } from '../gpu/capabilities';
+import { decodeWithBrowser } from '../sources/browserImageCodec';
+import { recordSession } from '../sources/recorder';
+import { ReplaySource } from '../sources/replaySource';
+import { MemorySink } from '../sources/sessionWriter';
+import { sourceFromUrl } from '../sources/sourceFromUrl';
+import { SyntheticSource } from '../sources/synthetic/syntheticSource';
+import { fillDefinitionList } from '../ui/definitionList';
+import { showCapture, showFrame } from '../ui/panels';
+import { bindPlayerControls } from '../ui/playerControls';
+import { AppController, type AppView } from './appController';
+import { type LumicapPageApi, automationApi } from './automation';
+import { setUpLiveAr } from './liveArUi';
+
+declare global {
+  interface Window {
+    lumicap?: LumicapPageApi;
+  }
+}
+
+function byId<T extends HTMLElement = HTMLElement>(id: string): T {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`page is missing #${id}`);
+  return el as T;
+}
+
+function showError(text: string): void {
+  if (text === '') return clearError(); // the problem is over (a restored GPU context)
+  const p = byId('message');
+  p.textContent = text;
+  p.hidden = false;
+  document.body.dataset.error = text;
+}
+
+function clearError(): void {
+  byId('message').hidden = true;
+  delete document.body.dataset.error;
+}
+
+const mb = (bytes: number) => `${(bytes / 1e6).toFixed(2)} MB`;
+
+function showBuildInfo(core: LoadedCore, gpu: GpuCapabilities): SelfCheckResult {
+  fillDefinitionList(byId('gpu-info'), [
+    ['WebGL2', gpu.webgl2 ? 'yes' : 'no', gpu.webgl2 ? 'good' : 'bad'],
+    ...Object.entries(gpu.extensions).map(([n, ok]): [string, string, 'good' | 'bad'] => [n, ok ? 'yes' : 'no', ok ? 'good' : 'bad']),
+    ['renderer', gpu.renderer],
+    ['max cube face', `${gpu.maxCubeMapSize} px`],
+  ]);
+  const info = core.module.buildInfo();
+  fillDefinitionList(byId('build-info'), [
+    ['lumicap core', info.coreVersion],
+    ['OpenCV', info.opencvVersion],
+    ['target', `${info.target} (${info.buildType})`],
+    ['compiler', info.compiler],
+    ['wasm size', `${mb(core.wasmBytes)} raw, ${mb(buildSizes.wasm.gzip)} gzip`],
+    ['loader size', `${mb(buildSizes.js.raw)} raw, ${mb(buildSizes.js.gzip)} gzip`],
+  ]);
+  const check = runEccSelfCheck(core.module);
+  fillDefinitionList(byId('self-check'), [
+    ['ECC homography', check.ok ? `corner error ${check.cornerErrorPx.toFixed(4)} px` : `failed: ${check.error}`, check.ok && check.cornerErrorPx < 0.05 ? 'good' : 'bad'],
+    ['correlation', check.correlation.toFixed(6)],
+    ['time', `${check.milliseconds.toFixed(1)} ms (128x128)`],
+  ]);
+  return check;
+}
+
+async function main(): Promise<void> {
+  const canvas = byId<HTMLCanvasElement>('view');
+  const gl = canvas.getContext('webgl2', { antialias: false, premultipliedAlpha: false, preserveDrawingBuffer: true });
+  const gpu = probeGpu(gl);
+  const core = await loadBrowserCore();
+  const check = showBuildInfo(core, gpu);
+  const diagnostics = { gpu, selfCheck: check, runSelfCheck: (size: number, seed: number) => runEccSelfCheck(core.module, size, seed), enums: core.module.enumValues() };
+  if (!gl || gpu.missing.length > 0) {
+    showError(`This browser lacks ${gpu.missing.join(', ')}: lumicap needs WebGL2 with float render targets.`);
+    document.body.dataset.ready = 'true';
+    return;
+  }
+
+  const play = byId<HTMLButtonElement>('play');
+  const seek = byId<HTMLInputElement>('seek');
+  const save = byId<HTMLButtonElement>('save-session');
+  const view: AppView = {
+    frame(frame, count) {
+      showFrame(byId('frame-info'), frame, count);
+      seek.value = String(frame.index);
+    },
+    capture(session, decision) {
+      showCapture(byId('capture-info'), session, decision);
+    },
+    source(source, player) {
+      byId('source-label').textContent = `${source.label}: ${source.frameCount} frames`;
+      seek.max = String(Math.max(source.frameCount - 1, 0));
+      byId<HTMLInputElement>('loop').checked = player.loop;
+      save.hidden = !(source instanceof SyntheticSource);
+      delete document.body.dataset.playback;
+    },
+    playing(isPlaying, ended) {
+      play.textContent = isPlaying ? 'Pause' : 'Play';
+      if (ended) document.body.dataset.playback = 'ended';
+    },
+    error: showError,
+    lighting(description) {
+      byId('lighting-info').textContent = description;
+    },
+  };
+  const params = new URLSearchParams(location.search);
+  const captureParam = params.get('capture') ?? 'hdr';
+  if (!['hdr', 'sdr', 'off'].includes(captureParam)) showError(`URL parameter capture=${captureParam} must be hdr, sdr or off; using hdr`);
+  const mode = captureParam === 'sdr' ? 'sdr' : 'hdr';
+  const faceSize = Number(params.get('face') ?? 128);
+  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128 }, captureEnabled: captureParam !== 'off' });
+  const models: Record<string, string> = {
+    lantern: 'data/models/Lantern/glTF/Lantern.gltf',
+    waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',
+    duck: 'data/models/KhronosSampleModels/Duck/glTF_Binary/Duck.glb',
+  };
+  const modelName = params.get('model') ?? 'lantern';
+  if (modelName !== 'none') {
+    try {
+      await app.loadModel(models[modelName] ?? modelName);
+    } catch (e) {
+      showError(`the object could not be loaded: ${(e as Error).message}`);
+    }
+  }
+  const anchorParam = params.get('anchor')?.split(',').map(Number);
+  if (anchorParam?.length === 3 && anchorParam.every(Number.isFinite)) app.setAnchor(anchorParam as [number, number, number]);
+  const diffuse = params.get('diffuse');
+  if (diffuse === 'sh9' || diffuse === 'cube') app.setDiffuse(diffuse === 'sh9' ? 'sh9' : 'irradiance-cube');
+  else if (diffuse !== null) showError(`URL parameter diffuse=${diffuse} must be cube or sh9; using cube`);
+  const split = byId<HTMLInputElement>('split-view');
+  split.checked = params.get('split') === '1';
+  app.setSplitView(split.checked);
+  split.addEventListener('change', () => app.setSplitView(split.checked));
+  const lightingSelect = byId<HTMLSelectElement>('lighting-mode');
+  lightingSelect.addEventListener('change', () => app.setLightingMode(lightingSelect.value === 'static' || lightingSelect.value === 'platform' ? lightingSelect.value : 'captured'));
+  const modeSelect = byId<HTMLSelectElement>('capture-mode');
+  modeSelect.value = app.settings.captureEnabled ? mode : 'off';
+  modeSelect.addEventListener('change', () => {
+    // Off keeps what was captured; another method re-opens the session from the start.
+    app.setCaptureEnabled(modeSelect.value !== 'off');
+    if (modeSelect.value !== 'off') app.setCaptureMode(modeSelect.value === 'sdr' ? 'sdr' : 'hdr', selectedSpeed());
+  });
+  // After live AR, the page returns to the demo (or the session in the URL).
+  const live = setUpLiveAr(app, () => void sourceFromUrl(location.search, app.gpuContext).then((s) => app.open(s, { speed: selectedSpeed() })).catch((e: Error) => showError(e.message)));
+  window.lumicap = automationApi(app, diagnostics, live);
+
+  const speedSelect = byId<HTMLSelectElement>('speed');
+  const selectedSpeed = () => (speedSelect.value === 'max' ? 'max' : Number(speedSelect.value)) as 'max' | number;
+  const openFile = async (file: File) => {
+    clearError();
+    try {
+      app.open(await ReplaySource.fromFile(file, decodeWithBrowser), { speed: selectedSpeed() });
+    } catch (e) {
+      showError((e as Error).message);
+    }
+  };
+  bindPlayerControls(
+    { play, seek, speed: speedSelect, loop: byId<HTMLInputElement>('loop'), file: byId<HTMLInputElement>('session-file'), dropHint: byId('drop-hint') },
+    () => app.currentPlayer,
+    (f) => void openFile(f),
+  );
+  save.addEventListener('click', async () => {
+    const source = app.currentPlayer?.source;
+    if (!source) return;
+    save.disabled = true;
+    try {
+      const sink = new MemorySink();
+      await recordSession(source, sink, (done, total) => (save.textContent = `Saving ${done}/${total}…`));
+      const url = URL.createObjectURL(new Blob([sink.bytes() as BlobPart], { type: 'application/zip' }));
+      const a = document.createElement('a');
+      a.href = url;
+      a.download = 'lumicap-session.zip';
+      a.click();
+      setTimeout(() => URL.revokeObjectURL(url), 60000);
+    } catch (e) {
+      showError(`saving the session failed: ${(e as Error).message}`);
+    } finally {
+      save.disabled = false;
+      save.textContent = 'Save as session';
+    }
+  });
+
+  const speedParam = params.get('speed');
+  if (speedParam === 'max' || speedParam === '2') speedSelect.value = speedParam;
+  try {
+    app.open(await sourceFromUrl(location.search, app.gpuContext), { autoplay: params.get('autoplay') !== '0', speed: selectedSpeed() });
+  } catch (e) {
+    showError((e as Error).message);
+  }
+  document.body.dataset.ready = 'true';
+}
+
+main().catch((e: unknown) => {
+  showError(e instanceof Error ? e.message : String(e));
+  document.body.dataset.ready = 'true';
+});

@@ -1,0 +1,108 @@
+// The build schedule (thesis 3.3.4, figure 4.4's processing side), time-sliced so
+// rendering never stalls: the core names the probes whose build is due; one build runs
+// at a time, a few images per frame (buildImagesPerFrame), then its extraction; then
+// the work that depends on the new map (the IBL processing, given as PostBuildWork by
+// the layer above) runs one unit per frame, and only when it is complete does the next
+// build start. buildNow and finishPending run everything at once (tests, eval).
+
+import type { LayeredTarget } from '../gpu/targets';
+
+/** Work that follows a build of a probe's radiance map (the IBL processing). */
+export interface PostBuildWork {
+  /** The probe's map was (re)built: start the dependent work (its first unit may run now). */
+  start(probe: number, radiance: LayeredTarget): void;
+  /** Runs one unit of the started work; true when it is complete (then it is published). */
+  step(): boolean;
+  /** The probe whose work is in flight, if any. */
+  readonly inFlight: number | null;
+}
+
+/** What the queue drives (the capture session). */
+export interface BuildSteps {
+  pendingBuilds(): number[];
+  /** Starts a build of `probe`; false when it must not run (its images were dropped). */
+  begin(probe: number): boolean;
+  /** Accumulates up to `imageBudget` images of the build in progress; true when all are in. */
+  step(imageBudget: number): boolean;
+  /** Extracts the build in progress into the probe's map and marks it built. */
+  finish(): { probe: number; radiance: LayeredTarget };
+  /** After a build and the start of its dependent work (the memory budget is checked here). */
+  settle(): void;
+  /** The dependent work of `probe` completed (its lighting is published). */
+  completed(probe: number): void;
+}
+
+export class BuildQueue {
+  private building: number | null = null;
+
+  constructor(
+    private readonly steps: BuildSteps,
+    private readonly post: PostBuildWork | null,
+    private readonly imagesPerFrame: number,
+  ) {}
+
+  /** The probe being built now, if any. */
+  get inProgress(): number | null {
+    return this.building;
+  }
+
+  /** The probe whose dependent work (IBL) is in flight, if any. */
+  get postInFlight(): number | null {
+    return this.post?.inFlight ?? null;
+  }
+
+  /** One frame's share of work; returns true when a build finished now. */
+  advance(imageBudget = this.imagesPerFrame): boolean {
+    if (this.post && this.post.inFlight !== null) {
+      const probe = this.post.inFlight;
+      if (this.post.step()) this.steps.completed(probe);
+      return false;
+    }
+    if (this.building === null) {
+      const next = this.steps.pendingBuilds()[0];
+      if (next === undefined || !this.steps.begin(next)) return false;
+      this.building = next;
+    }
+    if (!this.steps.step(imageBudget)) return false;
+    const { probe, radiance } = this.steps.finish();
+    this.post?.start(probe, radiance);
+    this.building = null;
+    this.steps.settle();
+    return true;
+  }
+
+  /** Builds a probe completely, now, dependent work included. */
+  buildNow(probe: number): void {
+    this.finishPost();
+    if (this.building !== null && this.building !== probe) this.advance(Number.MAX_SAFE_INTEGER);
+    this.finishPost();
+    if (this.building === null) {
+      if (!this.steps.begin(probe)) return;
+      this.building = probe;
+    }
+    this.advance(Number.MAX_SAFE_INTEGER);
+    this.finishPost();
+  }
+
+  /** Runs every due build and its dependent work to completion now (end of a session, eval). */
+  finishPending(): void {
+    this.finishPost();
+    for (let guard = 0; guard < 10000 && (this.building !== null || this.steps.pendingBuilds().length > 0); guard++) {
+      this.advance(Number.MAX_SAFE_INTEGER); // a refused build leaves the pending list too
+      this.finishPost();
+    }
+    this.finishPost();
+  }
+
+  /** Drops the build in progress (a lost context: it starts over). */
+  reset(): void {
+    this.building = null;
+  }
+
+  private finishPost(): void {
+    while (this.post && this.post.inFlight !== null) {
+      const probe = this.post.inFlight;
+      if (this.post.step()) this.steps.completed(probe);
+    }
+  }
+}

@@ -1,0 +1,49 @@
+// What a capture session can be told: the method (HDR accumulation or the thesis's SDR
+// baseline), sizes, the memory budget, time slicing, and the HDR refinements beyond the
+// thesis (each selectable; THESIS_HDR restores the thesis as written, 4.5.2-4.5.3).
+import type { SchedulerConfig } from '../core/lumicap_core';
+
+export type CaptureMode = 'hdr' | 'sdr';
+
+export interface CaptureOptions {
+  mode: CaptureMode;
+  faceSize: number;
+  imageMaxWidth: number;
+  memoryBudgetBytes: number;
+  /** Width of the linear border ramp of each image, as a fraction of its shorter side. */
+  falloffFraction: number;
+  /** Multiply Robertson weights by the border ramp (ours) or only use it for coverage (thesis listing 4.2). */
+  falloffInWeights: boolean;
+  /** Divide each channel by its own weight sum (Robertson; ours) or by the channel mean (thesis eq. 4.6). */
+  perChannelWeights: boolean;
+  /** Clipped (255) or black (0) values get almost no weight (ours) or the plain Robertson weight (thesis). */
+  distrustClipped: boolean;
+  /** Coverage (the blend towards ambient) = clamp(gain x summed falloff): 1 is the thesis, ours 4. */
+  coverageGain: number;
+  /** Images accumulated per frame while a build runs (time slicing: rendering never stalls). */
+  buildImagesPerFrame: number;
+  scheduler: Partial<SchedulerConfig>;
+}
+
+export const DEFAULT_CAPTURE: CaptureOptions = {
+  mode: 'hdr',
+  faceSize: 128,
+  imageMaxWidth: 320,
+  memoryBudgetBytes: 256 * 1024 * 1024,
+  falloffFraction: 0.1,
+  falloffInWeights: true,
+  perChannelWeights: true,
+  distrustClipped: true,
+  coverageGain: 4,
+  buildImagesPerFrame: 24,
+  scheduler: {},
+};
+
+/** The thesis's HDR method as written (4.5.2-4.5.3), selectable for comparison. */
+export const THESIS_HDR: Partial<CaptureOptions> = { falloffInWeights: false, perChannelWeights: false, distrustClipped: false, coverageGain: 1 };
+
+export function resolveCaptureOptions(options: Partial<CaptureOptions>): CaptureOptions {
+  const o = { ...DEFAULT_CAPTURE, ...options };
+  if (o.faceSize < 32 || o.faceSize > 512) throw new Error(`face size ${o.faceSize} is outside 32..512`);
+  return o;
+}

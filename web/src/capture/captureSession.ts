@@ -1,0 +1,241 @@
+// One capture session per source (replay, synthetic, live AR alike), thesis 4.3-4.5:
+//   every frame -> the core's scheduler (probe, cone, keep?, replaced?, build due?)
+//               -> the method (CaptureStrategy: HDR stores kept images, SDR projects)
+//               -> one frame's share of the build queue (builds, then their IBL)
+// The probe store holds the maps, their CPU copies and the memory budget.
+//
+// Memory per probe at face size 128: radiance cube RGBA16F with mips 1.05 MB, its
+// prefiltered specular cube (6 levels) 1.05 MB and SH9 (counted through PostBuildWork),
+// the method's data (see hdrCapture.ts, sdrCapture.ts). Over the budget, the least
+// recently used probe loses its kept images first (its built map stays); radiance maps
+// go only when no images are left to drop.
+import { CoreScheduler, type FrameDecision, type SchedulerFrame } from '../core/captureScheduler';
+import type { LumicapCoreModule } from '../core/lumicap_core';
+import type { GpuContext } from '../gpu/gpuContext';
+import type { LayeredTarget } from '../gpu/targets';
+import type { Frame, SourceCapabilities } from '../sources/frame';
+import type { CameraResponse } from '../sources/sessionSchema';
+import { BuildQueue, type PostBuildWork } from './buildQueue';
+import { type CaptureOptions, resolveCaptureOptions } from './captureOptions';
+import type { CaptureStrategy } from './captureStrategy';
+import { HdrCapture } from './hdrCapture';
+import { ImageStore, type StoredImage } from './imageStore';
+import { createInverseResponseTexture } from './inverseResponseTexture';
+import { type ProbeMaps, ProbeStore } from './probeStore';
+import { SdrCapture } from './sdrCapture';
+
+/** The layer above's part in a build: its dependent work, its bytes, and map drops. */
+export interface ProbeDependents extends PostBuildWork {
+  /** GPU bytes held for a probe (its lighting), counted in the budget. */
+  bytes(probe: number): number;
+  /** The probe's map went over the budget: free what depends on it. */
+  dropped(probe: number): void;
+  /** A map came back after a lost context: recompute what depends on it now. */
+  restored(probe: number, radiance: LayeredTarget): void;
+}
+
+export interface CompletedBuild {
+  probe: number;
+  images: number;
+  /** CPU time from the build's start to its extraction being submitted (GPU time: the bench). */
+  milliseconds: number;
+}
+
+export class CaptureSession {
+  readonly options: CaptureOptions;
+  readonly scheduler: CoreScheduler;
+  /** Builds finished, in order, for the UI and tests. */
+  readonly completedBuilds: CompletedBuild[] = [];
+  // GPU resources: made again by restoreGpu() after a lost WebGL context.
+  private gpu: GpuContext;
+  private images: ImageStore;
+  private inverseResponse!: WebGLTexture;
+  private strategy!: CaptureStrategy;
+  private readonly probes: ProbeStore;
+  private readonly queue: BuildQueue;
+  private readonly schedulerFrame: SchedulerFrame = {
+    timestampSeconds: 0, imageId: 0, position: [0, 0, 0], orientation: [0, 0, 0, 1],
+    intrinsics: { fx: 1, fy: 1, cx: 0, cy: 0, width: 1, height: 1 }, exposure: { seconds: 0, iso: 0, source: 'unknown' }, canSetExposure: false,
+  };
+  private clock = 0;
+  private buildStarted = 0;
+  private buildImages = 0;
+
+  constructor(
+    gpu: GpuContext,
+    core: LumicapCoreModule,
+    private readonly response: CameraResponse | null,
+    options: Partial<CaptureOptions> = {},
+    private readonly dependents: ProbeDependents | null = null,
+  ) {
+    this.options = resolveCaptureOptions(options);
+    this.gpu = gpu;
+    this.scheduler = new CoreScheduler(core, this.options.scheduler);
+    this.images = new ImageStore(gpu.gl, this.options.imageMaxWidth);
+    this.probes = new ProbeStore(gpu.gl, this.options.faceSize);
+    this.createMethod();
+    this.queue = new BuildQueue(
+      {
+        pendingBuilds: () => this.scheduler.pendingBuilds(),
+        begin: (probe) => this.beginBuild(probe),
+        step: (n) => this.strategy.stepBuild(n),
+        finish: () => this.finishBuild(),
+        settle: () => this.enforceBudget(),
+        completed: (probe) => {
+          this.probes.saveCpuCopy(probe);
+          this.enforceBudget(); // the new lighting counts now
+        },
+      },
+      dependents,
+      this.options.buildImagesPerFrame,
+    );
+  }
+
+  private createMethod(): void {
+    this.inverseResponse = createInverseResponseTexture(this.gpu.gl, this.response);
+    this.strategy = this.options.mode === 'hdr' ? new HdrCapture(this.gpu, this.images, this.inverseResponse, this.options) : new SdrCapture(this.gpu, this.images, this.inverseResponse, this.options);
+  }
+
+  /**
+   * After a lost WebGL context is restored: every GPU resource is made again, and each
+   * built probe's map comes back from its CPU copy (its dependents recomputed). The core's
+   * state is in wasm memory and survives; the kept images were GPU textures and are gone,
+   * so a probe rebuilds only from images kept from now on (a rebuild from fewer images
+   * than the core plans is refused). A build in flight starts over.
+   */
+  restoreGpu(gpu: GpuContext): void {
+    this.gpu = gpu;
+    this.queue.reset();
+    this.images = new ImageStore(gpu.gl, this.options.imageMaxWidth);
+    this.createMethod();
+    for (const probe of this.probes.restoreGpu(gpu.gl)) this.dependents?.restored(probe, this.probes.get(probe)!.radiance!);
+  }
+
+  get savedProbeCount(): number {
+    return this.probes.savedProbeCount;
+  }
+  /** Keep CPU copies of built maps (default), so a lost context loses no probe. */
+  set keepCpuCopies(on: boolean) {
+    this.probes.keepCpuCopies = on;
+  }
+
+  get buildInProgress(): number | null {
+    return this.queue.inProgress;
+  }
+
+  probeMaps(probe: number): ProbeMaps | undefined {
+    return this.probes.get(probe);
+  }
+
+  builtProbes(): ProbeMaps[] {
+    return this.probes.built();
+  }
+
+  /** One frame through the core and the GPU capture; also advances the build queue. */
+  onFrame(frame: Frame, capabilities: SourceCapabilities): FrameDecision {
+    this.clock++;
+    const s = this.schedulerFrame;
+    s.timestampSeconds = frame.timestampSeconds;
+    s.imageId = frame.index;
+    s.position = frame.worldFromCamera.position;
+    s.orientation = frame.worldFromCamera.orientation;
+    s.intrinsics = frame.intrinsics;
+    s.exposure = frame.exposure;
+    s.canSetExposure = capabilities.canSetExposure;
+    const d = this.scheduler.onFrame(s);
+    if (d.status !== 0) return d;
+    if (d.probe >= 0) this.probes.entry(d.probe, this.clock).lastUsed = this.clock;
+    if (d.replacedImageId >= 0) this.images.release(d.replacedImageId);
+    this.strategy.onDecision(frame, d);
+    this.enforceBudget();
+    this.queue.advance();
+    return d;
+  }
+
+  /** Runs the build queue's share of one frame; true when a build finished now. */
+  advanceBuild(imageBudget = this.options.buildImagesPerFrame): boolean {
+    return this.queue.advance(imageBudget);
+  }
+
+  /** Builds a probe completely, now, its IBL included (tests, eval, the debug view). */
+  buildNow(probe: number): void {
+    this.queue.buildNow(probe);
+  }
+
+  /** Runs every due build and its IBL to completion now (end of a session, eval). */
+  finishPendingWork(): void {
+    this.queue.finishPending();
+  }
+
+  private beginBuild(probe: number): boolean {
+    this.buildStarted = performance.now();
+    const plan = this.scheduler.buildPlan(probe);
+    const images = plan.map((p) => this.images.get(p.imageId)).filter((img): img is StoredImage => img !== undefined);
+    if (!this.strategy.mayRebuildFrom(images.length, plan.length) && this.probes.get(probe)?.radiance) {
+      // Rebuilding from what is left would throw away data the built map holds: keep it.
+      this.scheduler.markBuilt(probe);
+      return false;
+    }
+    this.buildImages = images.length;
+    this.strategy.beginBuild(probe, images);
+    return true;
+  }
+
+  private finishBuild(): { probe: number; radiance: LayeredTarget } {
+    const probe = this.queue.inProgress!;
+    const radiance = this.probes.radianceTarget(probe, this.clock);
+    this.strategy.extract(probe, radiance);
+    this.probes.get(probe)!.builds++;
+    this.scheduler.markBuilt(probe);
+    this.completedBuilds.push({ probe, images: this.buildImages, milliseconds: performance.now() - this.buildStarted });
+    return { probe, radiance };
+  }
+
+  /** The ambient colour of the last build (reads back 6 texels). */
+  lastAmbient(): [number, number, number] {
+    return this.strategy.lastAmbient();
+  }
+
+  memoryBytes(): { images: number; maps: number } {
+    let maps = this.probes.mapBytes();
+    for (const m of this.probes.all()) maps += this.strategy.probeBytes(m.probe) + (this.dependents?.bytes(m.probe) ?? 0);
+    return { images: this.images.bytes, maps };
+  }
+
+  private enforceBudget(): void {
+    const busy = new Set([this.queue.inProgress, this.queue.postInFlight].filter((p): p is number => p !== null));
+    this.probes.enforceBudget({
+      budgetBytes: this.options.memoryBudgetBytes,
+      totalBytes: () => {
+        const m = this.memoryBytes();
+        return m.images + m.maps;
+      },
+      releaseImages: (probe) => this.images.releaseProbe(probe),
+      dropMap: (probe) => {
+        this.strategy.dropProbe(probe);
+        this.probes.dropMap(probe);
+        this.dependents?.dropped(probe);
+      },
+      keepImages: new Set([this.queue.inProgress].filter((p): p is number => p !== null)),
+      keepMap: busy,
+    });
+  }
+
+  /** Kept images on the GPU: the UI and tests. */
+  get imageCount(): number {
+    return this.images.count;
+  }
+
+  /** GPU bytes of the kept images of one probe, or of all. */
+  imageBytes(probe?: number): number {
+    return probe === undefined ? this.images.bytes : this.images.probeBytes(probe);
+  }
+
+  dispose(): void {
+    this.scheduler.dispose();
+    this.images.dispose();
+    this.probes.dispose();
+    this.strategy.dispose();
+    this.gpu.gl.deleteTexture(this.inverseResponse);
+  }
+}

@@ -1,0 +1,33 @@
+// How a capture method turns frames into a probe's radiance map. The session (capture
+// Session.ts) runs the core's decision for every frame and the build schedule; a
+// strategy does the method's part:
+//   hdr (thesis 4.5, hdrCapture.ts): kept images are stored; a build accumulates them
+//        (Robertson weights, f^-1, exposure) a few per frame, then extracts;
+//   sdr (thesis 4.4, sdrCapture.ts): every frame inside a probe's capture radius is
+//        projected into the probe's SDR target as it comes; a build only extracts.
+import type { FrameDecision } from '../core/captureScheduler';
+import type { LayeredTarget } from '../gpu/targets';
+import type { Frame } from '../sources/frame';
+import type { CaptureMode } from './captureOptions';
+import type { StoredImage } from './imageStore';
+
+export interface CaptureStrategy {
+  readonly mode: CaptureMode;
+  /** After the core's decision for a frame (status ok). */
+  onDecision(frame: Frame, d: FrameDecision): void;
+  /** A build of `probe` begins with these stored images (HDR accumulates them). */
+  beginBuild(probe: number, images: readonly StoredImage[]): void;
+  /** Accumulates up to `imageBudget` more images; true when all are in. */
+  stepBuild(imageBudget: number): boolean;
+  /** Writes the build's radiance (and coverage) into `output`. */
+  extract(probe: number, output: LayeredTarget): void;
+  /** Whether a build from `available` of `planned` images may replace a built map. */
+  mayRebuildFrom(available: number, planned: number): boolean;
+  /** The ambient colour of the last extraction (reads back 6 texels). */
+  lastAmbient(): [number, number, number];
+  /** GPU bytes the method holds for a probe beyond its radiance map (SDR target). */
+  probeBytes(probe: number): number;
+  /** The probe's map went over the memory budget: free the method's data of it. */
+  dropProbe(probe: number): void;
+  dispose(): void;
+}

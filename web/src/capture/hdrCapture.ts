@@ -1,0 +1,85 @@
+// The HDR method (thesis 4.5.2-4.5.3): a kept frame is stored on the GPU (ImageStore); a
+// build clears the shared accumulation targets, adds the probe's kept images a few per
+// frame (Robertson weights, f^-1, exposure; projectAccumulate), then extracts radiance
+// with ambient fill.
+//
+// Memory per probe at face size 128: up to 162 kept images of 320x240 RGBA8, 49.8 MB.
+// Shared scratch for the build in progress: RGBA32F accumulation 1.57 MB + RGBA32F
+// falloff and per-channel weights 1.57 MB.
+import type { FrameDecision } from '../core/captureScheduler';
+import type { GpuContext } from '../gpu/gpuContext';
+import { ProjectAccumulatePass } from '../gpu/passes/projectAccumulate';
+import { type LayeredTarget, createFaceArray, disposeTarget } from '../gpu/targets';
+import type { Frame } from '../sources/frame';
+import type { CaptureOptions } from './captureOptions';
+import type { CaptureStrategy } from './captureStrategy';
+import type { ImageStore, StoredImage } from './imageStore';
+import { RadianceExtractor } from './radianceExtractor';
+
+export class HdrCapture implements CaptureStrategy {
+  readonly mode = 'hdr';
+  private readonly accumulate: ProjectAccumulatePass;
+  private readonly extractor: RadianceExtractor;
+  private images: readonly StoredImage[] = [];
+  private next = 0;
+
+  constructor(
+    private readonly gpu: GpuContext,
+    private readonly store: ImageStore,
+    private readonly inverseResponse: WebGLTexture,
+    private readonly options: CaptureOptions,
+  ) {
+    const gl = gpu.gl;
+    const n = options.faceSize;
+    this.accumulate = new ProjectAccumulatePass(gpu, createFaceArray(gl, n, gl.RGBA32F, 'accumulation'), createFaceArray(gl, n, gl.RGBA32F, 'falloff and weights'));
+    this.extractor = new RadianceExtractor(gpu);
+  }
+
+  onDecision(frame: Frame, d: FrameDecision): void {
+    if (d.keep) this.store.store(frame, frame.index, d.probe, d.cone);
+  }
+
+  beginBuild(_probe: number, images: readonly StoredImage[]): void {
+    this.images = images;
+    this.next = 0;
+    this.accumulate.clear();
+  }
+
+  stepBuild(imageBudget: number): boolean {
+    const o = this.options;
+    for (let n = 0; n < imageBudget && this.next < this.images.length; n++, this.next++) {
+      const img = this.images[this.next]!;
+      const falloffPixels = Math.max(1, o.falloffFraction * Math.min(img.intrinsics.width, img.intrinsics.height));
+      this.accumulate.accumulate(img, this.inverseResponse, { falloffPixels, falloffInWeights: o.falloffInWeights, distrustClipped: o.distrustClipped });
+    }
+    return this.next >= this.images.length;
+  }
+
+  extract(_probe: number, output: LayeredTarget): void {
+    this.extractor.run({ mode: 'hdr', accumulation: this.accumulate.accumulation, falloff: this.accumulate.falloff, perChannel: this.options.perChannelWeights, coverageGain: this.options.coverageGain }, output);
+    this.images = [];
+  }
+
+  /** Rebuilding from fewer images than the core plans would throw away data the built map holds. */
+  mayRebuildFrom(available: number, planned: number): boolean {
+    return available >= planned;
+  }
+
+  lastAmbient(): [number, number, number] {
+    return this.extractor.lastAmbient();
+  }
+
+  probeBytes(): number {
+    return 0;
+  }
+
+  dropProbe(): void {}
+
+  dispose(): void {
+    const gl = this.gpu.gl;
+    disposeTarget(gl, this.accumulate.accumulation);
+    disposeTarget(gl, this.accumulate.falloff);
+    this.accumulate.dispose();
+    this.extractor.dispose();
+  }
+}

@@ -1,0 +1,22 @@
+// Constants shared by TypeScript and GLSL, defined once here and injected into every
+// shader as #defines by the program loader (shaderSource.ts). A program can add its
+// own (for example the core's enum values: the object renderer passes AlphaMode).
+import { CUBE_FACE_AXES } from '../common/cubeFaces';
+
+/** Vertex attribute locations of the object renderer (pbrObject.vert uses the defines). */
+export const ATTRIBUTE = { position: 0, normal: 1, tangent: 2, texcoord: 3 } as const;
+
+export type ShaderDefines = Readonly<Record<string, string | number>>;
+
+const vec3 = (v: readonly number[]) => `vec3(${v.map((x) => x.toFixed(1)).join(', ')})`;
+const faceTable = (pick: (f: (typeof CUBE_FACE_AXES)[number]) => readonly number[]) => `vec3[6](${CUBE_FACE_AXES.map((f) => vec3(pick(f))).join(', ')})`;
+
+export const SHADER_CONSTANTS: ShaderDefines = {
+  CUBE_FACE_MAJOR: faceTable((f) => f.major),
+  CUBE_FACE_S_AXIS: faceTable((f) => f.sAxis),
+  CUBE_FACE_T_AXIS: faceTable((f) => f.tAxis),
+  ATTRIBUTE_POSITION: ATTRIBUTE.position,
+  ATTRIBUTE_NORMAL: ATTRIBUTE.normal,
+  ATTRIBUTE_TANGENT: ATTRIBUTE.tangent,
+  ATTRIBUTE_TEXCOORD: ATTRIBUTE.texcoord,
+};

@@ -1,0 +1,496 @@
+// One scene of `npm run eval`, in the page: a synthetic session (known ground truth)
+// through the real capture pipeline, then every method's radiance map against the
+// truth. Three capture engines take the same frames (the session is planned up front,
+// so their core decisions are identical): lumicap's HDR, the thesis's HDR as written
+// (THESIS_HDR) and the thesis's SDR baseline. The metrics are defined in
+// tools/eval/report.mjs (the report states them next to the tables).
+import { THESIS_HDR } from '../capture/captureOptions';
+import { createForwardResponseTexture } from '../capture/inverseResponseTexture';
+import type { LumicapCoreModule } from '../core/lumicap_core';
+import type { GpuContext } from '../gpu/gpuContext';
+import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
+import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
+import { type LayeredTarget, createCubeTarget, disposeTarget, readCubeLevel, readFaces, uploadCubeFaces } from '../gpu/targets';
+import { directionToTexel, faceSolidAngles } from '../common/cubeMath';
+import type { Pose } from '../common/camera';
+import { IblProcessor, type ProbeLighting } from '../ibl/iblProcessor';
+import { ProbePipeline } from '../ibl/probePipeline';
+import { sh9Irradiance } from '../ibl/sh9';
+import { type Mat4, clipFromCamera, cameraFromWorld, multiply } from '../render/cameraMatrices';
+import { loadGltfAsset } from '../render/gltfAsset';
+import { ObjectRenderer } from '../render/objectRenderer';
+import { floorAhead, standingTransform } from '../render/placement';
+import { neutralPanorama } from '../render/sceneLighting';
+import { sphereScene } from '../render/sphereScene';
+import { releaseFrame } from '../sources/frame';
+import type { TrajectoryKind } from '../sources/synthetic/configFromParams';
+import { srgbEncode } from '../sources/synthetic/cameraResponse';
+import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig } from '../sources/synthetic/plan';
+import { SyntheticSource } from '../sources/synthetic/syntheticSource';
+import { type CubeFaces, compareCubes } from './cubeMetrics';
+import { objectRmsDb } from './imageMetrics';
+
+export interface EvalSceneSpec {
+  id: string;
+  panorama: string;
+  kind: 'indoor' | 'outdoor';
+  trajectory: TrajectoryKind;
+  exposure: 'bracketed' | 'auto';
+  seed: number;
+}
+
+export interface EvalSettings {
+  durationSeconds: number;
+  fps: number;
+  width: number;
+  height: number;
+  faceSize: number;
+  /** Side of one rendered object image (the sphere row is 4 of them wide). */
+  renderSize: number;
+  thumbnails: boolean;
+}
+
+export const METHODS = ['static', 'ambient', 'oracle-16-srgb8', 'sdr-thesis', 'hdr-thesis', 'hdr-lumicap'] as const;
+export type MethodName = (typeof METHODS)[number];
+
+export interface MethodResult {
+  method: MethodName;
+  /** Solid-angle fraction of texels whose value comes mostly from data (alpha >= 0.5). */
+  coverage: number;
+  /** Log-radiance RMSE over covered texels (null: the method has none), after `scale`. */
+  radianceLogRmse: number | null;
+  /** The same over the whole sphere (ambient fill counted), same scale. */
+  radianceLogRmseSphere: number;
+  scale: number;
+  irradianceRelRmse: number;
+  specularRelRmse: { r025: number; r050: number };
+  renderDb: { spheres: number; lantern: number };
+  peakRatio: number;
+}
+
+export interface SceneResult {
+  spec: EvalSceneSpec;
+  settings: EvalSettings;
+  frames: number;
+  keptImages: number;
+  probesCreated: number;
+  probesBuilt: number;
+  evaluatedProbe: number;
+  builds: number;
+  firstBuildSeconds: number | null;
+  coverage80Seconds: number | null;
+  /** [session seconds, core coverage estimate of the probe nearest the object]. */
+  timeline: Array<[number, number]>;
+  methods: MethodResult[];
+  /** PNG data URLs: map thumbnails and renders, by name. */
+  images: Record<string, string>;
+  wallSeconds: number;
+}
+
+const SPHERES = [
+  { label: 'smooth metal', metallic: 1, roughness: 0.2, baseColor: [0.95, 0.93, 0.88] as const },
+  { label: 'rough metal', metallic: 1, roughness: 0.6, baseColor: [0.95, 0.93, 0.88] as const },
+  { label: 'smooth dielectric', metallic: 0, roughness: 0.2, baseColor: [0.8, 0.8, 0.8] as const },
+  { label: 'rough dielectric', metallic: 0, roughness: 0.6, baseColor: [0.8, 0.8, 0.8] as const },
+];
+
+const luminance = (r: number, g: number, b: number) => 0.2126 * r + 0.7152 * g + 0.0722 * b;
+
+function solidAngleMean(faces: CubeFaces, n: number): [number, number, number] {
+  const omega = faceSolidAngles(n);
+  const s = [0, 0, 0];
+  let w = 0;
+  for (const f of faces) for (let t = 0; t < n * n; t++) {
+    for (let c = 0; c < 3; c++) s[c] = s[c]! + f[t * 4 + c]! * omega[t]!;
+    w += omega[t]!;
+  }
+  return [s[0]! / w, s[1]! / w, s[2]! / w];
+}
+
+function constantFaces(n: number, v: readonly number[], alpha: number): CubeFaces {
+  return Array.from({ length: 6 }, () => {
+    const f = new Float32Array(n * n * 4);
+    for (let t = 0; t < n * n; t++) f.set([v[0]!, v[1]!, v[2]!, alpha], t * 4);
+    return f;
+  });
+}
+
+/**
+ * The best map in WebXR's default reflection format: the truth box-filtered (solid-angle
+ * weighted) to 16 texels per face, exposed like the camera (x the session's median
+ * metered exposure), clipped to [0, 1], quantised to sRGB8, back to radiance units, and
+ * nearest-upsampled to the evaluation's face size.
+ */
+function oracleFaces(truth: CubeFaces, n: number, exposureSeconds: number): CubeFaces {
+  const m = 16;
+  const k = n / m;
+  const omega = faceSolidAngles(n);
+  return truth.map((f) => {
+    const out = new Float32Array(n * n * 4);
+    for (let bj = 0; bj < m; bj++) for (let bi = 0; bi < m; bi++) {
+      const s = [0, 0, 0];
+      let w = 0;
+      for (let j = bj * k; j < (bj + 1) * k; j++) for (let i = bi * k; i < (bi + 1) * k; i++) {
+        const t = j * n + i;
+        for (let c = 0; c < 3; c++) s[c] = s[c]! + f[t * 4 + c]! * omega[t]!;
+        w += omega[t]!;
+      }
+      const v = s.map((x) => {
+        const code = Math.round(255 * srgbEncode(Math.min(1, Math.max(0, (x / w) * exposureSeconds))));
+        const y = code / 255;
+        return (y <= 0.04045 ? y / 12.92 : ((y + 0.055) / 1.055) ** 2.4) / exposureSeconds;
+      });
+      for (let j = bj * k; j < (bj + 1) * k; j++) for (let i = bi * k; i < (bi + 1) * k; i++) out.set([v[0]!, v[1]!, v[2]!, 1], (j * n + i) * 4);
+    }
+    return out;
+  });
+}
+
+/** A float32 cube of the faces' radiance x scale (alpha 1), with room for its mip chain. */
+function uploadCube(gl: WebGL2RenderingContext, faces: CubeFaces, n: number, scale: number): LayeredTarget {
+  const cube = createCubeTarget(gl, n, gl.RGBA32F, 'eval map', Math.log2(n) + 1);
+  uploadCubeFaces(gl, cube, faces.map((face) => {
+    const data = new Float32Array(face.length);
+    for (let t = 0; t < data.length; t += 4) {
+      for (let c = 0; c < 3; c++) data[t + c] = face[t + c]! * scale;
+      data[t + 3] = 1;
+    }
+    return data;
+  }));
+  return cube;
+}
+
+/** Solid-angle-weighted relative RMSE of two cube levels (RGB). */
+function relativeRmse(a: CubeFaces, b: CubeFaces, n: number): number {
+  const omega = faceSolidAngles(n);
+  let sq = 0;
+  let ref = 0;
+  for (let f = 0; f < 6; f++) for (let t = 0; t < n * n; t++) for (let c = 0; c < 3; c++) {
+    sq += omega[t]! * (a[f]![t * 4 + c]! - b[f]![t * 4 + c]!) ** 2;
+    ref += omega[t]! * b[f]![t * 4 + c]! ** 2;
+  }
+  return Math.sqrt(sq / ref);
+}
+
+/** 1000 normals on a Fibonacci sphere. */
+const NORMALS = Array.from({ length: 1000 }, (_, k) => {
+  const z = 1 - (2 * (k + 0.5)) / 1000;
+  const r = Math.sqrt(1 - z * z);
+  return [r * Math.cos(k * 2.399963229728653), z, r * Math.sin(k * 2.399963229728653)];
+});
+
+interface Rendered {
+  spheres: Uint8Array;
+  lantern: Uint8Array;
+}
+
+/** Renders the sphere row and the Lantern under one lighting into an offscreen RGBA8 target. */
+class ObjectBench {
+  private readonly spheres: ObjectRenderer;
+  private readonly lantern: ObjectRenderer;
+  private readonly forward: WebGLTexture;
+  private readonly fb: WebGLFramebuffer;
+  private readonly colour: WebGLRenderbuffer;
+  private readonly depth: WebGLRenderbuffer;
+
+  private readonly gl: WebGL2RenderingContext;
+
+  private constructor(gpu: GpuContext, private readonly size: number, spheres: ObjectRenderer, lantern: ObjectRenderer) {
+    const gl = gpu.gl;
+    this.gl = gl;
+    this.spheres = spheres;
+    this.lantern = lantern;
+    this.forward = createForwardResponseTexture(gl, { kind: 'named', name: 'srgb' });
+    this.fb = gl.createFramebuffer()!;
+    this.colour = gl.createRenderbuffer()!;
+    this.depth = gl.createRenderbuffer()!;
+    gl.bindRenderbuffer(gl.RENDERBUFFER, this.colour);
+    gl.renderbufferStorage(gl.RENDERBUFFER, gl.RGBA8, 4 * size, size);
+    gl.bindRenderbuffer(gl.RENDERBUFFER, this.depth);
+    gl.renderbufferStorage(gl.RENDERBUFFER, gl.DEPTH_COMPONENT24, 4 * size, size);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, this.fb);
+    gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, this.colour);
+    gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.RENDERBUFFER, this.depth);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  }
+
+  static async create(gpu: GpuContext, core: LumicapCoreModule, size: number): Promise<ObjectBench> {
+    const spheres = new ObjectRenderer(gpu);
+    // A row of four spheres 1.25 m apart, seen from 4 m: one `size` square each.
+    await spheres.setModel(sphereScene(SPHERES.map((s, i) => ({ center: [(i - 1.5) * 1.25, 0, 0], radius: 0.5, baseColor: s.baseColor, metallic: s.metallic, roughness: s.roughness }))));
+    const lantern = new ObjectRenderer(gpu);
+    await lantern.setModel(await loadGltfAsset(core, 'data/models/Lantern/glTF/Lantern.gltf'));
+    return new ObjectBench(gpu, size, spheres, lantern);
+  }
+
+  render(lighting: ProbeLighting, brdfLut: WebGLTexture, exposureSeconds: number): Rendered {
+    const gl = this.gl;
+    const n = this.size;
+    const draw = (renderer: ObjectRenderer, w: number, pose: Pose, fx: number, worldFromObject: Mat4) => {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, this.fb);
+      gl.viewport(0, 0, w, n);
+      gl.clearColor(0, 0, 0, 0);
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+      const k = { fx, fy: fx, cx: w / 2, cy: n / 2, width: w, height: n };
+      renderer.draw({
+        clipFromWorld: multiply(clipFromCamera(k), cameraFromWorld(pose)), cameraPosition: pose.position, worldFromObject,
+        a: { lighting, scale: 1 }, b: { lighting, scale: 1 }, mixB: 0, brdfLut, forwardResponse: this.forward, exposureSeconds, keepDepth: true,
+      });
+      const px = new Uint8Array(w * n * 4);
+      gl.readPixels(0, 0, w, n, gl.RGBA, gl.UNSIGNED_BYTE, px);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      return px;
+    };
+    const identity = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
+    const spheres = draw(this.spheres, 4 * n, { position: [0, 0, 4], orientation: [0, 0, 0, 1] }, 3.2 * n, identity);
+    // The Lantern standing at the origin, as the app places it (0.35 m tall), seen from 1 m.
+    const lantern = draw(this.lantern, n, { position: [0, 0.175, 1], orientation: [0, 0, 0, 1] }, 1.95 * n, standingTransform({ min: this.lantern.boundsMin, max: this.lantern.boundsMax }, [0, 0, 0]));
+    return { spheres, lantern };
+  }
+
+  dispose(): void {
+    this.spheres.dispose();
+    this.lantern.dispose();
+    this.gl.deleteTexture(this.forward);
+    this.gl.deleteFramebuffer(this.fb);
+    this.gl.deleteRenderbuffer(this.colour);
+    this.gl.deleteRenderbuffer(this.depth);
+  }
+}
+
+/** An RGBA8 image (rows bottom-up, as readPixels gives) as a PNG data URL. */
+function pngDataUrl(rgba: Uint8Array, w: number, h: number, flipY: boolean): string {
+  const canvas = document.createElement('canvas');
+  canvas.width = w;
+  canvas.height = h;
+  const ctx = canvas.getContext('2d')!;
+  const img = ctx.createImageData(w, h);
+  for (let y = 0; y < h; y++) img.data.set(rgba.subarray((flipY ? h - 1 - y : y) * w * 4, ((flipY ? h - 1 - y : y) + 1) * w * 4), y * w * 4);
+  ctx.putImageData(img, 0, 0);
+  return canvas.toDataURL('image/png');
+}
+
+/** A cube map as a 2:1 panorama in the ground truth's own layout, exposed and sRGB-encoded. */
+function panoramaThumbnail(faces: CubeFaces, n: number, exposureSeconds: number, scale: number, w = 256): string {
+  const h = w / 2;
+  const px = new Uint8Array(w * h * 4);
+  for (let y = 0; y < h; y++) {
+    const th = ((y + 0.5) / h) * Math.PI;
+    for (let x = 0; x < w; x++) {
+      const a = ((x + 0.5) / w - 0.5) * 2 * Math.PI;
+      const d = [Math.sin(a) * Math.sin(th), Math.cos(th), -Math.cos(a) * Math.sin(th)];
+      const { face, i, j } = directionToTexel(d, n);
+      const k = (j * n + i) * 4;
+      const f = faces[face]!;
+      // Texels mostly ambient fill (alpha < 0.5) are shown darker, so holes are visible.
+      const dim = f[k + 3]! >= 0.5 ? 1 : 0.45;
+      for (let c = 0; c < 3; c++) px[(y * w + x) * 4 + c] = Math.round(255 * srgbEncode(Math.min(1, f[k + c]! * scale * exposureSeconds * dim)));
+      px[(y * w + x) * 4 + 3] = 255;
+    }
+  }
+  return pngDataUrl(px, w, h, false);
+}
+
+/** The eval's synthetic session: the scene's panorama, seed and exposure mode, a realistic camera. */
+function sessionConfig(spec: EvalSceneSpec, settings: EvalSettings): SyntheticConfig {
+  return {
+    ...DEFAULT_SYNTHETIC,
+    panoramaName: spec.panorama, seed: spec.seed, durationSeconds: settings.durationSeconds, fps: settings.fps,
+    width: settings.width, height: settings.height, exposure: spec.exposure, noise: true, encoding: 'jpeg', poseError: REALISTIC_POSES,
+  };
+}
+
+/** The three capture engines on the same frames (their core decisions are identical). */
+type Engines = Record<'hdr-lumicap' | 'hdr-thesis' | 'sdr-thesis', ProbePipeline>;
+
+interface CaptureRun {
+  kept: number;
+  timeline: Array<[number, number]>;
+  firstBuildSeconds: number | null;
+  coverage80Seconds: number | null;
+}
+
+/** Plays every frame through the engines and tracks lumicap's progress at the object's place. */
+async function captureSession(source: SyntheticSource, engines: Engines, anchor: readonly number[], spec: EvalSceneSpec, log: (s: string) => void): Promise<CaptureRun> {
+  const ours = engines['hdr-lumicap'];
+  const run: CaptureRun = { kept: 0, timeline: [], firstBuildSeconds: null, coverage80Seconds: null };
+  for (let i = 0; i < source.frameCount; i++) {
+    const frame = await source.frame(i);
+    for (const engine of Object.values(engines)) {
+      const d = engine.onFrame(frame, source.capabilities);
+      if (engine === ours && d.keep) run.kept++;
+    }
+    releaseFrame(frame);
+    const t = frame.timestampSeconds;
+    const near = ours.nearestProbes(anchor[0]!, anchor[2]!, 1)[0];
+    const seen = near ? ours.capture.scheduler.probeInfo(near.probe)?.seenSolidAngleFraction ?? 0 : 0;
+    run.timeline.push([t, seen]);
+    if (run.firstBuildSeconds === null && ours.litProbes().length > 0) run.firstBuildSeconds = t;
+    if (run.coverage80Seconds === null && seen >= 0.8) run.coverage80Seconds = t;
+    if (i % 100 === 99) log(`  ${spec.id}: frame ${i + 1}/${source.frameCount}`);
+  }
+  for (const engine of Object.values(engines)) engine.capture.finishPendingWork();
+  return run;
+}
+
+interface MethodMap {
+  faces: CubeFaces;
+  /** The map holds captured data (coverage in alpha); false: a fixed environment. */
+  dataCoverage: boolean;
+}
+
+/** Every method's radiance map of the evaluated probe (null: the engine built none). */
+function methodMaps(gpu: GpuContext, engines: Engines, probe: number, truth: CubeFaces, n: number, meteredSeconds: number): Record<MethodName, MethodMap | null> {
+  const gl = gpu.gl;
+  const staticCube = createCubeTarget(gl, n, gl.RGBA32F, 'static');
+  const pass = new EquirectToCubePass(gpu, neutralPanorama());
+  pass.run(staticCube);
+  pass.dispose();
+  const staticFaces = readFaces(gl, staticCube);
+  disposeTarget(gl, staticCube);
+  const captured = (name: keyof Engines): MethodMap | null => {
+    const m = engines[name].capture.probeMaps(probe);
+    return m?.radiance ? { faces: readFaces(gl, m.radiance), dataCoverage: true } : null;
+  };
+  return {
+    static: { faces: staticFaces, dataCoverage: false },
+    ambient: { faces: constantFaces(n, solidAngleMean(truth, n), 1), dataCoverage: false },
+    'oracle-16-srgb8': { faces: oracleFaces(truth, n, meteredSeconds), dataCoverage: true },
+    'sdr-thesis': captured('sdr-thesis'),
+    'hdr-thesis': captured('hdr-thesis'),
+    'hdr-lumicap': captured('hdr-lumicap'),
+  };
+}
+
+interface Lit {
+  irradiance: Array<[number, number, number]>;
+  levels: CubeFaces[];
+  rendered: Rendered;
+}
+
+/**
+ * What a map gives the object: SH9 irradiance over the dense normals, the prefiltered
+ * cube at roughness 0.25 and 0.5 (5 levels: 0, 0.25, 0.5, 0.75, 1) and the renders.
+ */
+function lightMap(gpu: GpuContext, ibl: IblProcessor, prefilter: GgxPrefilterPass, bench: ObjectBench, faces: CubeFaces, n: number, scale: number, renderExposure: number): Lit {
+  const gl = gpu.gl;
+  const cube = uploadCube(gl, faces, n, scale);
+  const lighting = ibl.process(cube, null);
+  const sh = ibl.readSh9(lighting);
+  const irradiance = NORMALS.map((nn) => sh9Irradiance(sh, nn));
+  const spec = gl.createTexture()!;
+  const previous = gl.getParameter(gl.TEXTURE_BINDING_CUBE_MAP) as WebGLTexture | null;
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, spec);
+  gl.texStorage2D(gl.TEXTURE_CUBE_MAP, 5, gl.RGBA32F, n, n);
+  gl.bindTexture(gl.TEXTURE_CUBE_MAP, previous);
+  prefilter.run(cube, spec, n, 5);
+  const levels = [1, 2].map((l) => [0, 1, 2, 3, 4, 5].map((f) => readCubeLevel(gl, spec, f, l, n >> l)));
+  gl.deleteTexture(spec);
+  const rendered = bench.render(lighting, ibl.brdfLut, renderExposure);
+  ibl.release(lighting);
+  disposeTarget(gl, cube);
+  return { irradiance, levels, rendered };
+}
+
+/** One method's figures against the truth (the metrics are defined in tools/eval/report.ts). */
+function scoreMethod(method: MethodName, m: MethodMap, truth: CubeFaces, reference: Lit, n: number, light: (faces: CubeFaces, scale: number) => Lit): { result: MethodResult; lit: Lit } {
+  const faces = m.faces;
+  const covered = compareCubes(faces, truth, n);
+  const sphereFaces = faces.map((f) => {
+    const g = f.slice();
+    for (let t = 3; t < g.length; t += 4) g[t] = 1;
+    return g;
+  });
+  // Scale: fitted over covered texels (the issue's definition); over the whole sphere
+  // for maps without data (static, ambient).
+  const scale = m.dataCoverage && covered.coverage > 0 ? covered.scale : compareCubes(sphereFaces, truth, n).scale;
+  const sphere = compareCubes(sphereFaces, truth, n, { scale });
+  const coveredAtScale = compareCubes(faces, truth, n, { scale });
+  const lit = light(faces, scale);
+  let sq = 0;
+  let ref = 0;
+  lit.irradiance.forEach((e, k) => e.forEach((v, c) => ((sq += (v - reference.irradiance[k]![c]!) ** 2), (ref += reference.irradiance[k]![c]! ** 2))));
+  const result: MethodResult = {
+    method,
+    coverage: m.dataCoverage ? covered.coverage : 0,
+    radianceLogRmse: m.dataCoverage && covered.coverage > 0 ? coveredAtScale.logRmse : null,
+    radianceLogRmseSphere: sphere.logRmse,
+    scale,
+    irradianceRelRmse: Math.sqrt(sq / ref),
+    specularRelRmse: { r025: relativeRmse(lit.levels[0]!, reference.levels[0]!, n >> 1), r050: relativeRmse(lit.levels[1]!, reference.levels[1]!, n >> 2) },
+    renderDb: { spheres: objectRmsDb(lit.rendered.spheres, reference.rendered.spheres).db, lantern: objectRmsDb(lit.rendered.lantern, reference.rendered.lantern).db },
+    peakRatio: sphere.peakRatio,
+  };
+  return { result, lit };
+}
+
+/** The ground truth at the eval's face size, float32 (a window or sun can exceed half float). */
+function truthFaces(gpu: GpuContext, source: SyntheticSource, n: number): CubeFaces {
+  const gl = gpu.gl;
+  const cube = createCubeTarget(gl, n, gl.RGBA32F, 'truth', Math.log2(n) + 1);
+  const toCube = new EquirectToCubePass(gpu, source.panorama);
+  toCube.run(cube, source.config.radianceScale);
+  toCube.dispose();
+  const faces = readFaces(gl, cube);
+  disposeTarget(gl, cube);
+  return faces;
+}
+
+export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spec: EvalSceneSpec, settings: EvalSettings, log: (s: string) => void = () => {}): Promise<SceneResult> {
+  const started = performance.now();
+  const n = settings.faceSize;
+  const source = await SyntheticSource.create(gpu, sessionConfig(spec, settings), spec.trajectory);
+  const ibl = new IblProcessor(gpu);
+  const engines: Engines = {
+    'hdr-lumicap': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n }),
+    'hdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, ...THESIS_HDR }),
+    'sdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, mode: 'sdr' }),
+  };
+  const ours = engines['hdr-lumicap'];
+  // The object's place, as the app chooses it: on the floor, 1 m ahead of the first pose.
+  const anchor = floorAhead(source.plan[0]!.reportedPose).anchor;
+  const run = await captureSession(source, engines, anchor, spec, log);
+  // The probe that lights the object at the end: the nearest built one.
+  const built = new Set(ours.capture.builtProbes().map((m) => m.probe));
+  const evaluatedProbe = ours.nearestProbes(anchor[0], anchor[2], 64).find((p) => built.has(p.probe))?.probe ?? -1;
+
+  const truth = truthFaces(gpu, source, n);
+  const meteredSeconds = [...source.plan.map((p) => p.exposureSeconds)].sort((a, b) => a - b)[Math.floor(source.plan.length / 2)]!;
+  const renderExposure = 0.18 / luminance(...solidAngleMean(truth, n));
+  const maps = methodMaps(gpu, engines, evaluatedProbe, truth, n, meteredSeconds);
+
+  const prefilter = new GgxPrefilterPass(gpu);
+  const bench = await ObjectBench.create(gpu, core, settings.renderSize);
+  const light = (faces: CubeFaces, scale: number) => lightMap(gpu, ibl, prefilter, bench, faces, n, scale, renderExposure);
+  const reference = light(truth, 1);
+  const images: Record<string, string> = {};
+  const thumbnails = (name: string, faces: CubeFaces, scale: number, lit: Lit) => {
+    if (!settings.thumbnails) return;
+    images[`${name}-map`] = panoramaThumbnail(faces, n, renderExposure, scale);
+    images[`${name}-spheres`] = pngDataUrl(lit.rendered.spheres, 4 * settings.renderSize, settings.renderSize, true);
+    images[`${name}-lantern`] = pngDataUrl(lit.rendered.lantern, settings.renderSize, settings.renderSize, true);
+  };
+  thumbnails('truth', truth, 1, reference);
+  const methods: MethodResult[] = [];
+  for (const method of METHODS) {
+    const m = maps[method];
+    if (!m) {
+      log(`  ${spec.id}: ${method} built no map for probe ${evaluatedProbe}`);
+      continue;
+    }
+    const { result, lit } = scoreMethod(method, m, truth, reference, n, light);
+    methods.push(result);
+    thumbnails(method, m.faces, result.scale, lit);
+  }
+  const result: SceneResult = {
+    spec, settings, frames: source.frameCount, keptImages: run.kept, probesCreated: ours.capture.scheduler.probeCount(), probesBuilt: built.size, evaluatedProbe,
+    builds: ours.capture.completedBuilds.length, firstBuildSeconds: run.firstBuildSeconds, coverage80Seconds: run.coverage80Seconds, timeline: run.timeline, methods, images,
+    wallSeconds: (performance.now() - started) / 1000,
+  };
+  bench.dispose();
+  prefilter.dispose();
+  for (const engine of Object.values(engines)) engine.dispose();
+  ibl.dispose();
+  source.dispose();
+  return result;
+}

@@ -1,0 +1,210 @@
+// `npm run bench`'s prefilter comparison, in the page: our GGX prefilter (filtered
+// importance sampling, iblPasses.ts) against three.js PMREMGenerator.fromCubemap on the
+// same HDR cube map, each in its own WebGL2 context of the same page. Loaded on demand
+// (a separate chunk) so three's renderer never weighs on the app.
+//
+// Timing: median of `repetitions` runs after one warm-up; each run ends with gl.finish()
+// and a one-texel readback of the result, so the GPU work is complete when the clock stops.
+// Quality: both results sampled at the same directions (a stratified `grid` x `grid` per
+// face) at roughness 0.2 .. 1.0, for the caller to compare with the brute-force reference.
+import {
+  CubeTexture, DataTexture, FloatType, LinearFilter, LinearSRGBColorSpace, Mesh, NoToneMapping, OrthographicCamera, PMREMGenerator,
+  PlaneGeometry, RGBAFormat, Scene, ShaderMaterial, WebGLRenderTarget, WebGLRenderer, type WebGLCubeRenderTarget,
+} from 'three';
+import type { Panorama } from '../common/panorama';
+import { FullscreenPass } from '../gpu/fullscreenPass';
+import type { GpuContext } from '../gpu/gpuContext';
+import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
+import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
+import { shaderBody } from '../gpu/shaderSource';
+import { createCubeTarget, createFloatTarget2D, disposeTarget, generateCubeMips, readFace } from '../gpu/targets';
+import { IblProcessor, SPECULAR_LEVELS, createSpecularCube } from '../ibl/iblProcessor';
+import { finishWithReadback } from './benchPage';
+
+// Our levels sit at 0, 0.2, .., 1 (face >= 32); the odd tenths read between two levels, as
+// shading at those roughnesses does (PMREM is read between its levels at most of them too).
+export const BENCH_ROUGHNESS = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0];
+
+// The direction of pixel (x, y) of a (6 grid) x grid target: face x / grid, texel
+// (x mod grid, y), from the injected face table (shaders/chunks/cubeFace.glsl).
+const GRID_DIRECTION = `
+#include "cubeFace.glsl"
+vec3 gridDirection(vec2 fragCoord, float grid) {
+  int face = int(floor(fragCoord.x / grid));
+  float s = 2.0 * mod(fragCoord.x, grid) / grid - 1.0;
+  float t = 2.0 * fragCoord.y / grid - 1.0;
+  return normalize(cubeFaceDirection(face, s, t));
+}`;
+
+const OURS_SAMPLE_FRAG = `#version 300 es
+precision highp float;
+uniform highp samplerCube uSpecular;
+uniform float uGrid;
+uniform float uLevel;
+out vec4 outColour;
+${GRID_DIRECTION}
+void main() { outColour = vec4(textureLod(uSpecular, gridDirection(gl_FragCoord.xy, uGrid), uLevel).rgb, 1.0); }`;
+
+// three compiles ShaderMaterial as GLSL ES 3.00 with gl_FragColor mapped to its output
+// (our defines and includes expanded first: shaderBody).
+const PMREM_SAMPLE_FRAG = shaderBody(`
+precision highp float;
+uniform samplerCube envMap;
+uniform float grid;
+uniform float lod;
+${GRID_DIRECTION}
+void main() {
+  vec3 d = gridDirection(gl_FragCoord.xy, grid);
+  // PMREM of a CubeTexture holds the input mirrored in x (three's cube-texture convention).
+  gl_FragColor = vec4(textureLod(envMap, vec3(-d.x, d.y, d.z), lod).rgb, 1.0);
+}`);
+
+export interface PrefilterTiming {
+  medianMs: number;
+  samplesMs: number[];
+}
+
+export interface PrefilterBenchResult {
+  size: number;
+  /** The source cube map's faces (float RGBA; the half-float values both methods get). */
+  sourceFaces: Float32Array[];
+  grid: number;
+  ours: PrefilterTiming & { samples: Float32Array[]; outputSize: number };
+  oursIbl: PrefilterTiming;
+  pmrem: PrefilterTiming & { samples: Float32Array[]; outputSize: number };
+}
+
+function median(v: number[]): number {
+  const s = [...v].sort((a, b) => a - b);
+  return s[Math.floor(s.length / 2)]!;
+}
+
+function timeRuns(repetitions: number, run: () => void): PrefilterTiming {
+  run(); // warm-up: shader compilation, allocation
+  const samplesMs: number[] = [];
+  for (let k = 0; k < repetitions; k++) {
+    const t0 = performance.now();
+    run();
+    samplesMs.push(performance.now() - t0);
+  }
+  return { medianMs: median(samplesMs), samplesMs };
+}
+
+/** Reads a prefiltered cube at the grid's directions at one LOD, as shading reads it (trilinear). */
+class GridSamplePass extends FullscreenPass {
+  constructor(gpu: GpuContext) {
+    super(gpu, 'prefilterBenchSample', OURS_SAMPLE_FRAG, { blend: null, textureUnits: [0] });
+  }
+
+  sample(specular: WebGLTexture, grid: number, lod: number, target: { framebuffer: WebGLFramebuffer }): Float32Array {
+    const gl = this.gl;
+    const out = new Float32Array(6 * grid * grid * 4);
+    this.withState((p) => {
+      this.bindTexture(0, gl.TEXTURE_CUBE_MAP, specular, 'uSpecular');
+      gl.uniform1f(p.uniform('uGrid'), grid);
+      gl.uniform1f(p.uniform('uLevel'), lod);
+      this.drawInto(target.framebuffer, [0, 0, 6 * grid, grid]);
+      gl.readPixels(0, 0, 6 * grid, grid, gl.RGBA, gl.FLOAT, out);
+    });
+    return out;
+  }
+}
+
+export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number, repetitions: number, grid: number): PrefilterBenchResult {
+  const gl = gpu.gl;
+  // The source: a half-float cube from the panorama, as a probe's radiance map is.
+  const radiance = createCubeTarget(gl, size, gl.RGBA16F, 'bench radiance', Math.log2(size) + 1);
+  const toCube = new EquirectToCubePass(gpu, panorama);
+  toCube.run(radiance);
+  toCube.dispose();
+  const sourceFaces = [0, 1, 2, 3, 4, 5].map((f) => readFace(gl, radiance, f));
+
+  // Ours: the mip chain plus every prefilter level, as after a build.
+  const levels = Math.min(SPECULAR_LEVELS, Math.log2(size) + 1);
+  const specular = createSpecularCube(gl, size, levels);
+  const prefilter = new GgxPrefilterPass(gpu);
+  const finishOurs = (texture: WebGLTexture) => finishWithReadback(gl, texture, levels - 1);
+  const ours = timeRuns(repetitions, () => {
+    generateCubeMips(gl, radiance.texture);
+    prefilter.run(radiance, specular, size, levels);
+    finishOurs(specular);
+  });
+  // All of our IBL after a build (mips, SH9, irradiance cube, prefilter), for reference.
+  const ibl = new IblProcessor(gpu);
+  let lighting = ibl.process(radiance, null);
+  const oursIbl = timeRuns(repetitions, () => {
+    lighting = ibl.process(radiance, lighting);
+    finishOurs(lighting.specular);
+  });
+  ibl.release(lighting);
+  ibl.dispose();
+  // Sample ours at the grid directions, at each level (level l = roughness l / (levels - 1)).
+  const sampler = new GridSamplePass(gpu);
+  const target = createFloatTarget2D(gl, 6 * grid, grid);
+  const oursSamples = BENCH_ROUGHNESS.map((r) => sampler.sample(specular, grid, r * (levels - 1), target));
+  sampler.dispose();
+  gl.deleteTexture(target.texture);
+  gl.deleteFramebuffer(target.framebuffer);
+  prefilter.dispose();
+  gl.deleteTexture(specular);
+  disposeTarget(gl, radiance);
+
+  // three.js: the same values as a float CubeTexture, in its own renderer and context.
+  const canvas = document.createElement('canvas');
+  canvas.width = 6 * grid;
+  canvas.height = grid;
+  const renderer = new WebGLRenderer({ canvas, antialias: false, alpha: false });
+  renderer.toneMapping = NoToneMapping;
+  const images = sourceFaces.map((f) => new DataTexture(f, size, size, RGBAFormat, FloatType));
+  const cube = new CubeTexture(images as never);
+  cube.format = RGBAFormat;
+  cube.type = FloatType;
+  cube.minFilter = LinearFilter;
+  cube.magFilter = LinearFilter;
+  cube.generateMipmaps = false;
+  cube.colorSpace = LinearSRGBColorSpace;
+  cube.needsUpdate = true;
+  renderer.initTexture(cube); // upload outside the clock, as ours is already on the GPU
+  const pmremGenerator = new PMREMGenerator(renderer);
+  pmremGenerator.compileCubemapShader();
+  const three = renderer.getContext() as WebGL2RenderingContext;
+  const half = new Uint16Array(4);
+  let result: WebGLCubeRenderTarget | null = null;
+  const pmrem = timeRuns(repetitions, () => {
+    result?.dispose();
+    result = pmremGenerator.fromCubemap(cube);
+    three.finish();
+    renderer.readRenderTargetPixels(result as never, 0, 0, 1, 1, half, 0); // face 0 of the cube target
+  });
+  const pmremTarget = result as unknown as WebGLCubeRenderTarget;
+  const maxLod = pmremTarget.texture.mipmaps.length - 1;
+  const material = new ShaderMaterial({ uniforms: { envMap: { value: pmremTarget.texture }, grid: { value: grid }, lod: { value: 0 } }, vertexShader: 'void main() { gl_Position = vec4(position.xy, 0.0, 1.0); }', fragmentShader: PMREM_SAMPLE_FRAG });
+  const scene = new Scene();
+  scene.add(new Mesh(new PlaneGeometry(2, 2), material));
+  const camera = new OrthographicCamera();
+  const sampleTarget = new WebGLRenderTarget(6 * grid, grid, { type: FloatType, depthBuffer: false });
+  const pmremSamples = BENCH_ROUGHNESS.map((r) => {
+    // three's materials read roughness r at LOD maxLod r (2 - r) (roughnessToMip).
+    material.uniforms['lod']!.value = maxLod * r * (2 - r);
+    renderer.setRenderTarget(sampleTarget);
+    renderer.render(scene, camera);
+    const out = new Float32Array(6 * grid * grid * 4);
+    renderer.readRenderTargetPixels(sampleTarget, 0, 0, 6 * grid, grid, out);
+    renderer.setRenderTarget(null);
+    return out;
+  });
+  const pmremSize = pmremTarget.width;
+  sampleTarget.dispose();
+  material.dispose();
+  pmremTarget.dispose();
+  pmremGenerator.dispose();
+  cube.dispose();
+  renderer.dispose();
+  renderer.forceContextLoss();
+  return {
+    size, sourceFaces, grid,
+    ours: { ...ours, samples: oursSamples, outputSize: size },
+    oursIbl,
+    pmrem: { ...pmrem, samples: pmremSamples, outputSize: pmremSize },
+  };
+}

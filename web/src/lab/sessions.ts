@@ -1,0 +1,29 @@
+// Whole sessions through a capture in the lab, without the app's view: the frames of a
+// synthetic session (given as the app's URL parameters) or of any source, in order,
+// through a ProbePipeline, its pending builds finished at the end.
+import type { CaptureOptions } from '../capture/captureOptions';
+import type { LumicapCoreModule } from '../core/lumicap_core';
+import type { GpuContext } from '../gpu/gpuContext';
+import type { IblProcessor } from '../ibl/iblProcessor';
+import { ProbePipeline } from '../ibl/probePipeline';
+import { releaseFrame } from '../sources/frame';
+import type { FrameSource } from '../sources/frameSource';
+import { syntheticConfigFromParams } from '../sources/synthetic/configFromParams';
+import { SyntheticSource } from '../sources/synthetic/syntheticSource';
+
+export async function syntheticSourceFromQuery(gpu: GpuContext, query: string): Promise<SyntheticSource> {
+  const { config, trajectory } = syntheticConfigFromParams(new URLSearchParams(query));
+  return SyntheticSource.create(gpu, config, trajectory);
+}
+
+/** Every frame of `source` through a new pipeline; the caller disposes it. */
+export async function captureSource(gpu: GpuContext, core: LumicapCoreModule, ibl: IblProcessor, source: FrameSource, options: Partial<CaptureOptions>): Promise<ProbePipeline> {
+  const pipeline = new ProbePipeline(gpu, core, ibl, source.cameraResponse, options);
+  for (let i = 0; i < source.frameCount; i++) {
+    const frame = await source.frame(i);
+    pipeline.onFrame(frame, source.capabilities);
+    releaseFrame(frame);
+  }
+  pipeline.capture.finishPendingWork();
+  return pipeline;
+}
