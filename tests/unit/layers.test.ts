@@ -1,0 +1,66 @@
+// The architecture's one rule, checked on the source: data flows
+//   source -> core decision -> GPU capture -> IBL -> rendering -> UI / app
+// and imports only point down that chain. Below the chain sit the shared maths (common)
+// and the WebGL2 helpers and passes (gpu); the lab (eval, bench, test harness) sits on
+// top and may use anything. A module may import its own layer or any lower one.
+import fs from 'node:fs';
+import path from 'node:path';
+import { describe, expect, it } from 'vitest';
+
+const SRC = path.resolve(import.meta.dirname, '..', '..', 'web', 'src');
+const LAYERS = ['common', 'gpu', 'sources', 'core', 'capture', 'ibl', 'render', 'ui', 'app', 'lab'] as const;
+
+function layerOf(file: string): number {
+  const top = path.relative(SRC, file).split(path.sep)[0]!;
+  const rank = (LAYERS as readonly string[]).indexOf(top);
+  if (rank < 0) throw new Error(`${path.relative(SRC, file)} is in no layer (web/src/<layer>/...): add it to LAYERS or move it`);
+  return rank;
+}
+
+function sourceFiles(dir: string): string[] {
+  return fs.readdirSync(dir, { withFileTypes: true }).flatMap((e) => {
+    const p = path.join(dir, e.name);
+    if (e.isDirectory()) return sourceFiles(p);
+    return /\.ts$/.test(e.name) ? [p] : [];
+  });
+}
+
+/** Relative imports of a module that resolve inside web/src (static, type-only and dynamic). */
+function importsOf(file: string): string[] {
+  const text = fs.readFileSync(file, 'utf8');
+  const specifiers = [...text.matchAll(/(?:^|\n)\s*(?:import|export)\b[^'"]*?\bfrom\s*'([^']+)'|import\(\s*'([^']+)'\s*\)/g)].map((m) => m[1] ?? m[2]!);
+  return specifiers
+    .filter((s) => s.startsWith('.'))
+    .map((s) => path.resolve(path.dirname(file), s.replace(/\?raw$/, '')))
+    .filter((p) => p.startsWith(SRC + path.sep))
+    .map((p) => (fs.existsSync(`${p}.ts`) ? `${p}.ts` : p));
+}
+
+export function upwardImports(): string[] {
+  const out: string[] = [];
+  for (const file of sourceFiles(SRC)) {
+    const from = layerOf(file);
+    for (const target of importsOf(file)) {
+      if (target.endsWith('.d.ts') || !target.endsWith('.ts')) continue;
+      const to = layerOf(target);
+      if (to > from) out.push(`${path.relative(SRC, file)} (${LAYERS[from]}) imports ${path.relative(SRC, target)} (${LAYERS[to]})`);
+    }
+  }
+  return out;
+}
+
+describe('layers', () => {
+  it('every import points down the chain (or stays in its layer)', () => {
+    expect(upwardImports()).toEqual([]);
+  });
+
+  it('the check finds an upward import (it can fail)', () => {
+    const probe = path.join(SRC, 'common', '__layer_probe__.ts');
+    fs.writeFileSync(probe, "import type { CaptureSession } from '../capture/captureSession';\nexport type X = CaptureSession;\n");
+    try {
+      expect(upwardImports()).toContain('common/__layer_probe__.ts (common) imports capture/captureSession.ts (capture)');
+    } finally {
+      fs.rmSync(probe);
+    }
+  });
+});
