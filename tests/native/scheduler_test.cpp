@@ -95,6 +95,113 @@ void fillCone(CaptureScheduler& s, double& t, int cone) {
   for (int i = 0; i < 3; ++i, t += 0.6) s.onFrame(frameAt(t, kHere, coneDir(cone)));
 }
 
+TEST(Scheduler, EstimatedExposureKeepsTheWidestSpanOfDistinctViews) {
+  CaptureScheduler s;  // Z = 3, interval 0.5 s
+  const auto est = ExposureSource::Estimated;
+  ASSERT_TRUE(s.onFrame(frameAt(0.0, kHere, coneDir(7), 0, 1.0 / 100, est)).keep);
+  // 0.2 s later with another exposure: a measured frame would be kept (different
+  // exposure), an estimated one is not (same view, noisy estimate).
+  EXPECT_FALSE(s.onFrame(frameAt(0.2, kHere, coneDir(7), 0, 1.0 / 400, est)).keep);
+  CaptureScheduler measured;
+  measured.onFrame(frameAt(0.0, kHere, coneDir(7), 0, 1.0 / 100, ExposureSource::Metadata));
+  EXPECT_TRUE(measured.onFrame(frameAt(0.2, kHere, coneDir(7), 0, 1.0 / 400, ExposureSource::Metadata)).keep);
+  EXPECT_EQ(s.onFrame(frameAt(0.6, kHere, coneDir(7), 0, 1.0 / 200, est)).slot, 1);
+  EXPECT_EQ(s.onFrame(frameAt(1.2, kHere, coneDir(7), 0, 1.0 / 400, est)).slot, 2);
+  EXPECT_TRUE(s.coneReady(0, 7));
+  // Full {1/100, 1/200, 1/400}: 1/25 widens the span to 4 stops; replacing 1/200 keeps
+  // the largest smallest gap, as for measured exposures.
+  auto d = s.onFrame(frameAt(2.0, kHere, coneDir(7), 0, 1.0 / 25, est));
+  EXPECT_TRUE(d.keep);
+  EXPECT_EQ(d.slot, 1);
+  EXPECT_FALSE(s.onFrame(frameAt(3.0, kHere, coneDir(7), 0, 1.0 / 200, est)).keep) << "no better spread";
+  EXPECT_TRUE(s.onFrame(frameAt(4.0, kHere, coneDir(7), 0, 1.0 / 1600, est)).keep) << "6 stops";
+  for (const auto& img : s.probe(0).cones[7].images) EXPECT_EQ(img.exposure.source, est);
+}
+
+TEST(Scheduler, EstimatedReplacesUnknownFirstAndNeverAMeasuredImage) {
+  const auto est = ExposureSource::Estimated, meta = ExposureSource::Metadata;
+  CaptureScheduler s;
+  for (double t : {0.0, 1.0, 2.0}) s.onFrame(frameAt(t, kHere, coneDir(0)));
+  auto d = s.onFrame(frameAt(3.0, kHere, coneDir(0), 0, 1.0 / 60, est));
+  EXPECT_TRUE(d.keep);
+  EXPECT_EQ(d.slot, 0);
+  EXPECT_EQ(s.onFrame(frameAt(3.2, kHere, coneDir(0), 0, 1.0 / 500, est)).keep, false) << "within the interval of slot 0";
+  EXPECT_EQ(s.onFrame(frameAt(4.0, kHere, coneDir(0), 0, 1.0 / 500, est)).slot, 1) << "the next Unknown one";
+  // A cone of measured images: an estimated frame never replaces one, however wide.
+  for (double e : {1.0 / 100, 1.0 / 200, 1.0 / 400}) s.onFrame(frameAt(5.0, kHere, coneDir(9), 0, e, meta));
+  ASSERT_TRUE(s.coneReady(0, 9));
+  EXPECT_FALSE(s.onFrame(frameAt(9.0, kHere, coneDir(9), 0, 1.0 / 4, est)).keep);
+  // A measured frame replaces Unknown first (slot 2 of cone 0), then Estimated (slot 0).
+  d = s.onFrame(frameAt(10.0, kHere, coneDir(0), 0, 1.0 / 60, meta));
+  EXPECT_EQ(d.slot, 2);
+  d = s.onFrame(frameAt(11.0, kHere, coneDir(0), 0, 1.0 / 250, meta));
+  EXPECT_EQ(d.slot, 0);
+  EXPECT_EQ(s.probe(0).cones[0].images[1].exposure.source, est);
+}
+
+TEST(Scheduler, SetEstimatedExposuresUpdatesUnmeasuredKeptImagesOnly) {
+  CaptureScheduler s;
+  const auto a = frameAt(0.0, kHere, coneDir(3)), b = frameAt(1.0, kHere, coneDir(3));
+  const auto m = frameAt(2.0, kHere, coneDir(3), 0, 1.0 / 50, ExposureSource::Metadata);
+  for (const auto& f : {a, b, m}) ASSERT_TRUE(s.onFrame(f).keep);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const int n = s.setEstimatedExposures({{a.imageId, -1.5}, {b.imageId, nan}, {m.imageId, 0.0}, {999999, 0.0}});
+  EXPECT_EQ(n, 1) << "b: NaN skipped; m: measured; 999999: not kept";
+  const auto& imgs = s.probe(0).cones[3].images;
+  EXPECT_EQ(imgs[0].exposure.source, ExposureSource::Estimated);
+  EXPECT_DOUBLE_EQ(imgs[0].exposure.seconds, std::exp(-1.5));
+  EXPECT_EQ(imgs[1].exposure.source, ExposureSource::Unknown);
+  EXPECT_EQ(imgs[2].exposure.source, ExposureSource::Metadata);
+  EXPECT_DOUBLE_EQ(imgs[2].exposure.seconds, 1.0 / 50);
+  EXPECT_EQ(s.setEstimatedExposures({{a.imageId, 0.25}, {b.imageId, 701.0}}), 1) << "re-estimate a; 701 overflows";
+  EXPECT_DOUBLE_EQ(imgs[0].exposure.seconds, std::exp(0.25));
+}
+
+TEST(Scheduler, ForgetImagesEmptiesAProbeButKeepsItsBuildsAndRebuildsAfterMNewCones) {
+  SchedulerParams p;
+  p.firstBuildReadyCones = 2;
+  p.rebuildNewReadyCones = 2;
+  CaptureScheduler s(p);
+  double t = 0;
+  fillCone(s, t, 0);
+  fillCone(s, t, 1);
+  ASSERT_EQ(s.pendingBuilds(), std::vector<int>{0});
+  s.markBuilt(0);
+  fillCone(s, t, 2);
+  s.onFrame(frameAt(t, kHere, coneDir(30)));
+  t += 0.6;
+  const auto plan = s.buildPlan(0);
+  const double seenBefore = s.stats(0).seenSolidAngleFraction;
+  const auto ids = s.forgetImages(0);
+  ASSERT_EQ(ids.size(), plan.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(ids[i], plan[i].image.imageId);
+  auto st = s.stats(0);
+  EXPECT_EQ(st.keptImages, 0);
+  EXPECT_EQ(st.readyCones, 0);
+  EXPECT_EQ(st.seenSolidAngleFraction, 0.0);
+  EXPECT_TRUE(st.built);
+  EXPECT_EQ(st.buildCount, 1);
+  EXPECT_TRUE(s.forgetImages(7).empty()) << "no probe 7";
+  EXPECT_TRUE(s.forgetImages(-1).empty());
+  // Cone 0 was ready at the last build; refilled after forgetting it counts as new.
+  fillCone(s, t, 0);
+  EXPECT_TRUE(s.pendingBuilds().empty()) << "1 new ready cone < M = 2";
+  EXPECT_GT(s.stats(0).seenSolidAngleFraction, 0.0);
+  fillCone(s, t, 1);
+  EXPECT_EQ(s.pendingBuilds(), std::vector<int>{0}) << "M = 2 new ready cones since forgetting";
+  EXPECT_LT(s.stats(0).seenSolidAngleFraction, seenBefore) << "coverage regrows from new images only";
+  // A pending build is cancelled by forgetting (its images are gone), and the state
+  // survives a round trip.
+  s.forgetImages(0);
+  EXPECT_TRUE(s.pendingBuilds().empty());
+  const auto bytes = s.serialize();
+  CaptureScheduler r;
+  ASSERT_EQ(r.deserialize(bytes.data(), bytes.size()), "");
+  EXPECT_EQ(r.serialize(), bytes);
+  EXPECT_EQ(r.stats(0).buildCount, 1);
+  EXPECT_TRUE(r.stats(0).built);
+}
+
 TEST(Scheduler, FirstBuildAfterNReadyConesThenEveryMNewOnes) {
   SchedulerParams p;
   p.firstBuildReadyCones = 4;

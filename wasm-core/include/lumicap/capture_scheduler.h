@@ -13,10 +13,31 @@
 //   M = 4: a rebuild (accumulate every kept image, extract, prefilter) costs about
 //     the same whatever changed, so batching four new cones caps a probe at about
 //     13 rebuilds over its 54 cones while still refining the map every few seconds.
+//
+// Slot policy (which Z images a cone keeps; thesis 3.3.4 leaves it open), by the
+// frame's exposure source:
+// - Metadata / Requested (measured seconds): while the cone has room, keep every frame
+//   except a near-duplicate (same exposure within 0.1 stop and within the minimum
+//   interval of a measured kept image); when full, replace an Unknown image first, then
+//   an Estimated one, else the image whose replacement widens the log-exposure range
+//   the most (then the smallest gap between neighbours), only if it strictly improves.
+// - Estimated (relative, noisy: radiometry.h): like measured, but the frame must be at
+//   least minIntervalSeconds from every kept image of the cone (distinct views, since
+//   two estimates of one view say little), it replaces an Unknown image first, and it
+//   competes on span only with the cone's Estimated images (one gauge), never
+//   replacing a measured one.
+// - Unknown: keep frames at least minIntervalSeconds from every kept one while the cone
+//   has room; a full cone keeps what it has.
+//
+// Unknown exposure on a phone (WebXR gives none): the caller estimates each frame's
+// exposure against the radiometry store (RadiometryStore::estimateExposure) and passes
+// it as Estimated; after each solve it updates the kept images with
+// setEstimatedExposures.
 #include <array>
 #include <bitset>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lumicap/cube_faces.h"
@@ -30,7 +51,7 @@ struct SchedulerParams {
   GridParams grid;
   double reachAngleRadians = defaultReachAngle();
   int imagesPerCone = 3;             // Z (thesis 3.3.4)
-  double minIntervalSeconds = 0.5;   // unknown exposure: kept frames at least this far apart
+  double minIntervalSeconds = 0.5;   // unknown or estimated exposure: kept frames at least this far apart
   int firstBuildReadyCones = 4;      // N
   int rebuildNewReadyCones = 4;      // M
   double bracketStopsEv = 2.0;       // bracket at EV -s, 0, +s around the metered exposure
@@ -134,6 +155,23 @@ class CaptureScheduler {
   std::vector<BuildImage> buildPlan(int probe) const;
   // The caller finished building the probe from buildPlan(probe).
   void markBuilt(int probe);
+
+  // After a radiometric solve: every kept image named here whose exposure was not
+  // measured (source Unknown or Estimated) gets seconds = exp(logExposure), source
+  // Estimated. Entries with a non-finite logExposure or |logExposure| > 700 (exp would
+  // overflow or underflow) are skipped, as are ids not kept. Returns how many kept
+  // images were updated. The build state is left alone: the caller decides whether new
+  // exposures warrant a rebuild.
+  int setEstimatedExposures(const std::vector<std::pair<std::int64_t, double>>& logExposures);
+
+  // Drops every kept image of the probe (their pixels were evicted for the memory
+  // budget, or lost with the GPU context) and returns their ids, in buildPlan order.
+  // The probe keeps `built` and its build count, so its map stays usable; its cones
+  // refill from new frames, and since no cone counts as ready at the last build any
+  // more, a rebuild is due after M (rebuildNewReadyCones) newly ready cones, as after
+  // any build (N if it was never built). A pending build is cancelled (its images are
+  // gone). Out-of-range probe: nothing happens, empty result.
+  std::vector<std::int64_t> forgetImages(int probe);
 
   // Versioned, checksummed state (see state_codec.cpp). deserialize returns an empty
   // string on success, else why the bytes were rejected (state then unchanged).

@@ -24,13 +24,22 @@ struct Intrinsics {
   int width = 0, height = 0;
 };
 
-enum class ExposureSource : int { Unknown = 0, Metadata = 1, Requested = 2 };
+// Metadata: reported by the source; Requested: the source was asked for it (a bracket);
+// Estimated: from the radiometric self-calibration (radiometry.h), seconds =
+// exp(logExposure) in that solve's gauge: relative to one image (log t = 0) unless some
+// exposure was known, so comparable with other Estimated exposures, not with measured ones.
+enum class ExposureSource : int { Unknown = 0, Metadata = 1, Requested = 2, Estimated = 3 };
 
 struct Exposure {
   double seconds = 0.0;  // exposure time; 0 when unknown
   double iso = 0.0;      // 0 when unknown
   ExposureSource source = ExposureSource::Unknown;
+  // Has a value: measured or estimated.
   bool known() const { return source != ExposureSource::Unknown && seconds > 0.0; }
+  // Measured by the source (Metadata or Requested), in seconds.
+  bool measured() const {
+    return (source == ExposureSource::Metadata || source == ExposureSource::Requested) && seconds > 0.0;
+  }
 };
 
 struct SourceCapabilities {

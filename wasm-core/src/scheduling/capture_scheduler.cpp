@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 #include <glm/geometric.hpp>
 
 #include "lumicap/cube_faces.h"
@@ -97,45 +98,70 @@ FrameStatus CaptureScheduler::check(const FrameInput& f) const {
   return FrameStatus::Ok;
 }
 
-// Slot policy (thesis 3.3.4 keeps Z images per cone; which ones is ours):
-// - known exposure: while the cone has room, keep every frame except a near-duplicate
-//   (same exposure within the minimum interval); when full, replace the image whose
-//   replacement widens the log-exposure range the most (then the smallest gap), and
-//   only if it strictly improves, because HDR needs exposure variety;
-// - unknown exposure: keep frames at least minIntervalSeconds from every kept one,
-//   so the Z images are distinct views; a full cone keeps what it has.
-// An image with unknown exposure in a cone is replaced first by a known one.
+// Slot policy: see the header. Measured (Metadata/Requested) frames follow the original
+// rules exactly; a kept Estimated image only adds "replace it after an Unknown one".
 bool CaptureScheduler::chooseSlot(const ConeImages& cone, const FrameInput& f, int& slot) const {
   const auto& imgs = cone.images;
   const int count = static_cast<int>(imgs.size());
-  const bool known = f.exposure.known();
   auto tooClose = [&](const KeptImage& k) { return std::abs(f.timestampSeconds - k.timestampSeconds) < mParams.minIntervalSeconds; };
-  if (!known) {
+  auto firstUnknown = [&] {
+    for (int i = 0; i < count; ++i)
+      if (!imgs[static_cast<std::size_t>(i)].exposure.known()) return i;
+    return -1;
+  };
+  // Among the slots `candidates`, the one whose replacement by `stop` gives the best
+  // spread of the set `stops` (parallel to imgs, only candidates' entries replaced), if
+  // it strictly improves; else -1.
+  auto bestSpreadSlot = [&](const std::vector<double>& stops, const std::vector<int>& candidates, double stop) {
+    ExposureSpread best = spreadOf(stops);
+    int bestSlot = -1;
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      std::vector<double> candidate = stops;
+      candidate[c] = stop;
+      const ExposureSpread s = spreadOf(candidate);
+      if (s.betterThan(best)) best = s, bestSlot = candidates[c];
+    }
+    return bestSlot;
+  };
+
+  if (!f.exposure.known()) {
     for (const auto& k : imgs)
       if (tooClose(k)) return false;
     if (count < mParams.imagesPerCone) return slot = count, true;
     return false;
   }
   const double stop = std::log2(f.exposure.seconds);
+
+  if (f.exposure.source == ExposureSource::Estimated) {
+    for (const auto& k : imgs)
+      if (tooClose(k)) return false;
+    if (count < mParams.imagesPerCone) return slot = count, true;
+    if (const int u = firstUnknown(); u >= 0) return slot = u, true;
+    // Compete with the Estimated images only: they share the solve's gauge.
+    std::vector<double> stops;
+    std::vector<int> candidates;
+    for (int i = 0; i < count; ++i) {
+      const Exposure& e = imgs[static_cast<std::size_t>(i)].exposure;
+      if (e.source == ExposureSource::Estimated) stops.push_back(std::log2(e.seconds)), candidates.push_back(i);
+    }
+    const int best = bestSpreadSlot(stops, candidates, stop);
+    if (best < 0) return false;
+    return slot = best, true;
+  }
+
   for (const auto& k : imgs)
-    if (k.exposure.known() && tooClose(k) && std::abs(std::log2(k.exposure.seconds) - stop) < kSameExposureStops) return false;
+    if (k.exposure.measured() && tooClose(k) && std::abs(std::log2(k.exposure.seconds) - stop) < kSameExposureStops) return false;
   if (count < mParams.imagesPerCone) return slot = count, true;
+  if (const int u = firstUnknown(); u >= 0) return slot = u, true;
   for (int i = 0; i < count; ++i)
-    if (!imgs[static_cast<std::size_t>(i)].exposure.known()) return slot = i, true;
+    if (imgs[static_cast<std::size_t>(i)].exposure.source == ExposureSource::Estimated) return slot = i, true;
 
   std::vector<double> stops;
-  stops.reserve(static_cast<std::size_t>(count));
-  for (const auto& k : imgs) stops.push_back(std::log2(k.exposure.seconds));
-  ExposureSpread best = spreadOf(stops);
-  int bestSlot = -1;
-  for (int i = 0; i < count; ++i) {
-    std::vector<double> candidate = stops;
-    candidate[static_cast<std::size_t>(i)] = stop;
-    const ExposureSpread s = spreadOf(candidate);
-    if (s.betterThan(best)) best = s, bestSlot = i;
-  }
-  if (bestSlot < 0) return false;
-  slot = bestSlot;
+  std::vector<int> candidates;
+  for (int i = 0; i < count; ++i) stops.push_back(std::log2(imgs[static_cast<std::size_t>(i)].exposure.seconds)), candidates.push_back(i);
+  const int best = bestSpreadSlot(stops, candidates, stop);
+  if (best < 0) return false;
+  slot = best;
   return true;
 }
 
@@ -257,6 +283,43 @@ void CaptureScheduler::markBuilt(int probe) {
   p.buildCount += 1;
   p.readyAtLastBuild = readyMask(probe);
   p.changedSinceBuild = 0;
+}
+
+int CaptureScheduler::setEstimatedExposures(const std::vector<std::pair<std::int64_t, double>>& logExposures) {
+  constexpr double kMaxAbsLog = 700.0;  // exp(709) is the largest finite double
+  std::unordered_map<std::int64_t, double> byId;
+  byId.reserve(logExposures.size());
+  for (const auto& [id, logE] : logExposures)
+    if (std::isfinite(logE) && std::abs(logE) <= kMaxAbsLog) byId[id] = logE;
+  int updated = 0;
+  for (auto& p : mProbes)
+    for (auto& cone : p.cones)
+      for (auto& img : cone.images) {
+        if (img.exposure.measured()) continue;
+        const auto it = byId.find(img.imageId);
+        if (it == byId.end()) continue;
+        img.exposure.seconds = std::exp(it->second);
+        img.exposure.source = ExposureSource::Estimated;
+        ++updated;
+      }
+  return updated;
+}
+
+std::vector<std::int64_t> CaptureScheduler::forgetImages(int probe) {
+  std::vector<std::int64_t> ids;
+  if (probe < 0 || probe >= probeCount()) return ids;
+  ProbeState& p = mProbes[static_cast<std::size_t>(probe)];
+  for (int c = 0; c < kConeCount; ++c) {
+    auto& images = p.cones[static_cast<std::size_t>(c)].images;
+    if (images.empty()) continue;
+    for (const auto& img : images) ids.push_back(img.imageId);
+    images.clear();  // keeps the reserved capacity
+    p.coneCoverage[static_cast<std::size_t>(c)].reset();
+    p.changedSinceBuild |= 1ull << c;
+  }
+  p.readyAtLastBuild = 0;
+  p.needsBuild = false;
+  return ids;
 }
 
 glm::dvec3 CaptureScheduler::coverageTexelDirection(int texel) {

@@ -1,9 +1,12 @@
-// Serialised scheduler state, format version 1 (all little-endian):
+// Serialised scheduler state, format version 2 (all little-endian):
 //   "LMCS" | u32 version | u64 payload size | payload | u32 CRC-32 of the payload
 // payload: params, the last-frame memory, the grid (anchor, origin), then per probe:
 //   cell i, k (i32), centre (3 f64), flags, build count, ready/changed masks (u64),
 //   last frame time, and for each of the 54 cones its kept images.
 // Derived state (coverage bits) is recomputed on load, not stored.
+// Versions: 1 had exposure sources 0..2; 2 (same layout) adds 3 = Estimated. Version-1
+// states still decode (their bytes are a valid version-2 payload); a version-1 reader
+// refuses version 2 by its number instead of misreading an Estimated image.
 #include <cmath>
 #include <cstring>
 
@@ -12,7 +15,8 @@
 namespace lumicap {
 namespace {
 
-constexpr std::uint32_t kStateVersion = 1;
+constexpr std::uint32_t kStateVersion = 2;
+constexpr std::uint32_t kOldestStateVersion = 1;
 constexpr char kMagic[4] = {'L', 'M', 'C', 'S'};
 
 // CRC-32 (IEEE 802.3, zlib's polynomial 0xEDB88320), table-driven.
@@ -115,7 +119,8 @@ struct StateCodec {
   }
 
   // Parses into fresh objects; the caller swaps them in only on success.
-  static std::string readPayload(Reader& r, CaptureScheduler& out) {
+  static std::string readPayload(Reader& r, std::uint32_t version, CaptureScheduler& out) {
+    const std::uint8_t maxSource = version >= 2 ? 3 : 2;
     SchedulerParams p;
     std::int32_t z = 0, n = 0, m = 0;
     if (!(r.get(p.grid.spacingMetres) && r.get(p.grid.captureRadiusMetres) && r.get(p.reachAngleRadians) && r.get(z) &&
@@ -168,7 +173,7 @@ struct StateCodec {
           ok = ok && r.get(img.intrinsics.fx) && r.get(img.intrinsics.fy) && r.get(img.intrinsics.cx) && r.get(img.intrinsics.cy) &&
                r.get(width) && r.get(height) && r.get(img.exposure.seconds) && r.get(img.exposure.iso) && r.get(source);
           if (!ok) return "state is truncated (image)";
-          if (source > 2) return "state has an unknown exposure source";
+          if (source > maxSource) return "state has an unknown exposure source";
           img.worldFromCamera.position = {v[0], v[1], v[2]};
           img.worldFromCamera.orientation = glm::dquat(v[3], v[4], v[5], v[6]);
           img.intrinsics.width = width;
@@ -209,14 +214,14 @@ std::string CaptureScheduler::deserialize(const std::uint8_t* bytes, std::size_t
   std::uint64_t payloadSize = 0;
   std::memcpy(&version, bytes + 4, 4);
   std::memcpy(&payloadSize, bytes + 8, 8);
-  if (version != kStateVersion) return "unsupported state version " + std::to_string(version);
+  if (version < kOldestStateVersion || version > kStateVersion) return "unsupported state version " + std::to_string(version);
   if (payloadSize != size - kHeader - kTrailer) return "state is truncated or has the wrong length";
   std::uint32_t stored = 0;
   std::memcpy(&stored, bytes + kHeader + payloadSize, 4);
   if (crc32(bytes + kHeader, payloadSize) != stored) return "state checksum mismatch (corrupted)";
   Reader r(bytes + kHeader, payloadSize);
   CaptureScheduler fresh;
-  std::string error = StateCodec::readPayload(r, fresh);
+  std::string error = StateCodec::readPayload(r, version, fresh);
   if (!error.empty()) return error;
   *this = std::move(fresh);
   return {};
