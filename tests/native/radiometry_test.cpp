@@ -391,6 +391,37 @@ TEST(RadiometrySolve, OneHundredSixtyThumbnails) {
   EXPECT_LE(median(err), 0.02);
 }
 
+TEST(RadiometrySolve, ANonMonotonicCameraIsRepairedOrRefusedNeverReturned) {
+  // A "camera" whose codes fall again above linear 0.5 (sRGB below): no monotonic
+  // response explains it, and the errors-in-variables shape comes out non-monotonic.
+  static const testing::RadianceField field(42);
+  testing::SplitMix64 rng(8);
+  RadiometryStore store;
+  const auto rotations = testing::lookAround(120, 7);
+  for (std::size_t i = 0; i < rotations.size(); ++i) {
+    testing::SyntheticView v;
+    v.worldFromCamera = rotations[i];
+    const auto radiance = testing::renderRadiance(field, v);
+    const double t = testing::autoExposure(radiance);
+    std::vector<std::uint8_t> full(radiance.size() * 3);
+    const double knee = testing::srgbEncode(0.5);
+    for (std::size_t k = 0; k < radiance.size(); ++k)
+      for (int c = 0; c < 3; ++c) {
+        const double x = std::min(1.0, t * radiance[k][c]), y = testing::srgbEncode(x);
+        full[k * 3 + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(std::lround(255 * (x <= 0.5 ? y : knee - 0.5 * (y - knee))));
+      }
+    const auto thumb = testing::boxDownsample(full, v.width, v.height, 5);
+    Pose p;
+    p.orientation = v.worldFromCamera;
+    ASSERT_EQ(store.addImage(static_cast<std::int64_t>(i), p, testing::intrinsicsOf(v, 5), thumb.data(), 64, 48), "");
+  }
+  const RadiometryResult r = store.solve();
+  ASSERT_TRUE(r.ok) << r.message;
+  std::printf("non-monotonic camera: solved %d, message '%s'\n", r.responseSolved, r.message.c_str());
+  EXPECT_EQ(r.response.checkMonotonic(), "");
+  EXPECT_EQ(r.message.rfind("errors-in-variables solution rejected (response is not monotonic", 0), 0u) << "said, not silent";
+}
+
 // ---- The per-frame estimate ----
 
 TEST(RadiometryEstimate, NewFramesAgainstTheStoreAreWithinThreePercent) {

@@ -230,6 +230,10 @@ class RadiometryStore {
   };
 
  private:
+  RadiometryResult solveImpl(const RadiometryOptions& options);
+  ExposureEstimate estimateImpl(const Pose& worldFromCamera, const Intrinsics& intrinsics, const std::uint8_t* rgb, int width, int height,
+                                int group) const;
+
   std::vector<StoredImage> mImages;
   std::unordered_map<std::int64_t, std::size_t> mIndex;  // id -> position in mImages
   RadiometryResult mCurrent;

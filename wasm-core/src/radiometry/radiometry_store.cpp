@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 #include <numeric>
 
@@ -825,6 +826,7 @@ JointSolve solveShapeTls(const Gauge& g, const std::vector<Pair>& pairs, const s
     cv::eigen(M, values, vectors);  // descending
     const cv::Mat z = vectors.row(nA - 1).t();
     const cv::Mat aVec = Dm * P * z;
+    if (!cv::checkRange(aVec)) return out.message = "the response eigenproblem has no finite solution", out;
     out.eigenRatio = values.at<double>(nA - 1) / std::max(values.at<double>(nA - 2), 1e-300);
     ResponseModel next = prior;
     for (int c = 0; c < 3; ++c)
@@ -1204,7 +1206,32 @@ bool RadiometryStore::removeImage(std::int64_t id) {
 
 bool RadiometryStore::hasImage(std::int64_t id) const { return mIndex.count(id) != 0; }
 
+// The public calls catch what OpenCV or the allocator might throw: nothing leaves the API.
 RadiometryResult RadiometryStore::solve(const RadiometryOptions& o) {
+  try {
+    return solveImpl(o);
+  } catch (const std::exception& e) {
+    RadiometryResult r;
+    r.response = o.prior;
+    r.message = std::string("internal error: ") + e.what();
+    mCurrent = r;
+    mCurrentOptions = o;
+    return r;
+  }
+}
+
+ExposureEstimate RadiometryStore::estimateExposure(const Pose& worldFromCamera, const Intrinsics& intrinsics, const std::uint8_t* rgb, int width,
+                                                   int height, int group) const {
+  try {
+    return estimateImpl(worldFromCamera, intrinsics, rgb, width, height, group);
+  } catch (const std::exception& e) {
+    ExposureEstimate out;
+    out.message = std::string("internal error: ") + e.what();
+    return out;
+  }
+}
+
+RadiometryResult RadiometryStore::solveImpl(const RadiometryOptions& o) {
   RadiometryResult r;
   r.response = o.prior;
   auto fail = [&](std::string message) {
@@ -1292,8 +1319,8 @@ RadiometryResult RadiometryStore::solve(const RadiometryOptions& o) {
                     o.minExposureSpanStops);
       r.message = note;
     } else if (bins < kMinFilledBins) {
-      std::snprintf(note, sizeof note, "samples fill only %d of the %d-code bins (need %d): response not observable, kept the prior", bins,
-                    kCodeBinWidth, kMinFilledBins);
+      std::snprintf(note, sizeof note, "samples fill only %d of the %d bins of %d codes (need %d): response not observable, kept the prior", bins,
+                    (o.highCode - o.lowCode) / kCodeBinWidth + 1, kCodeBinWidth, kMinFilledBins);
       r.message = note;
     } else {
       Gauge shapeGauge = makeGauge(mImages, pairs, o.minExposureSpanStops, /*ignoreKnown=*/true);
@@ -1404,8 +1431,8 @@ RadiometryResult RadiometryStore::solve(const RadiometryOptions& o) {
 // the frame's overlap with each solved image (its nearest maxPairsPerImage by optical
 // axis), weighted as in the solve; the weighted median over the component with the
 // most weight (each component has its own gauge).
-ExposureEstimate RadiometryStore::estimateExposure(const Pose& worldFromCamera, const Intrinsics& intrinsics, const std::uint8_t* rgb,
-                                                   int width, int height, int group) const {
+ExposureEstimate RadiometryStore::estimateImpl(const Pose& worldFromCamera, const Intrinsics& intrinsics, const std::uint8_t* rgb, int width,
+                                              int height, int group) const {
   ExposureEstimate out;
   if (auto e = checkImageInput(worldFromCamera, intrinsics, rgb, width, height); !e.empty()) return out.message = e, out;
   if (!mCurrent.ok) return out.message = mCurrent.message.empty() ? "no solve yet: call solve() first" : "the last solve failed: " + mCurrent.message, out;

@@ -2,6 +2,7 @@
 // and Tsui 2007) and its least-squares fit to a table.
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <mutex>
 #include <opencv2/core.hpp>
 
@@ -91,7 +92,22 @@ ResponseModel ResponseModel::srgb(int terms) {
 //   min_a sum_m (sum_k a_k phi_k(y_m) - log T(m))^2,  phi_k(y) = log(y) y^k,  y_m = m / 255,
 // solved by SVD of the design matrix (the monomial basis is ill-conditioned for large K,
 // and the system is tiny). Code 255 carries no information (phi(1) = 0 for every k).
+namespace {
+ResponseFit fitTable(const ResponseTable& inverse, int terms, int loCode, int hiCode);
+}
+
 ResponseFit ResponseModel::fromTable(const ResponseTable& inverse, int terms, int loCode, int hiCode) {
+  try {
+    return fitTable(inverse, terms, loCode, hiCode);
+  } catch (const std::exception& e) {  // OpenCV's SVD; nothing leaves the API
+    ResponseFit fit;
+    fit.message = std::string("internal error: ") + e.what();
+    return fit;
+  }
+}
+
+namespace {
+ResponseFit fitTable(const ResponseTable& inverse, int terms, int loCode, int hiCode) {
   ResponseFit fit;
   fit.model.terms = terms;
   if (!validTerms(terms)) return fit.message = "response model must have 1.." + std::to_string(kMaxResponseTerms) + " terms", fit;
@@ -132,5 +148,6 @@ ResponseFit ResponseModel::fromTable(const ResponseTable& inverse, int terms, in
   fit.ok = true;
   return fit;
 }
+}  // namespace
 
 }  // namespace lumicap
