@@ -338,6 +338,20 @@ inline Shot renderShot(const RadianceField& field, const SyntheticView& view, co
   return s;
 }
 
+// A still, flat, textured scene for brackets (MTB needs texture in every direction; the
+// sphere field above is too smooth for it at 320x240): radiance exp(contrast (T(x, y) -
+// 0.5)) times a colour, T the analytic plane-wave texture of test_pattern.h, seen with
+// its content moved by (dx, dy) pixels (image(x) = scene(x - d), exact: no resampling).
+// contrast 14 spans about four decades.
+inline std::vector<glm::dvec3> renderTexturedPlane(const std::vector<Wave>& waves, int width, int height, int dx, int dy, double contrast = 14.0,
+                                                   glm::dvec3 colour = {1.0, 0.9, 0.8}) {
+  std::vector<glm::dvec3> out(static_cast<std::size_t>(width * height));
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      out[static_cast<std::size_t>(y * width + x)] = std::exp(contrast * (textureAt(waves, x - dx + 0.5, y - dy + 0.5) - 0.5)) * colour;
+  return out;
+}
+
 // Rotation by `degrees` about a random axis.
 inline glm::dquat randomRotationError(SplitMix64& rng, double degrees) {
   return glm::angleAxis(degrees * M_PI / 180.0, randomDirection(rng));
