@@ -26,23 +26,13 @@ struct Bracket {
 
 // Content offsets of the three frames (image(x) = scene(x - d)): the second and third
 // moved by a few pixels, as a hand-held bracket.
-const int kDx[3] = {0, 3, -4}, kDy[3] = {0, -2, 1};
+const std::array<int, 3> kDx = {0, 3, -4}, kDy = {0, -2, 1};
 
-// EV -2, 0, +2 around the auto-exposure of a still textured scene (renderTexturedPlane:
-// four decades of radiance, texture MTB can lock on), 320x240 with the camera's noise.
+// EV -2, 0, +2 around the auto-exposure of a still textured scene
+// (testing::renderBracket: four decades of radiance, texture MTB can lock on).
 Bracket makeBracket(TestCurve curve, std::uint64_t seed, bool sceneChangesPerFrame = false) {
-  const testing::Quantiser q(curve);
-  testing::SplitMix64 rng(seed + 2);
-  Bracket b;
-  const auto waves = testing::makeTexture(seed);
-  const double t0 = testing::autoExposure(testing::renderTexturedPlane(waves, 320, 240, 0, 0));
-  for (int i = 0; i < 3; ++i) {
-    const auto scene = sceneChangesPerFrame ? testing::makeTexture(seed + 100 + static_cast<std::uint64_t>(i)) : waves;
-    const double t = t0 * std::pow(4.0, i - 1);
-    b.seconds.push_back(t);
-    b.pixels.push_back(testing::exposeImage(testing::renderTexturedPlane(scene, 320, 240, kDx[i], kDy[i]), t, q, rng));
-  }
-  return b;
+  testing::BracketFrames f = testing::renderBracket(curve, seed, kDx, kDy, sceneChangesPerFrame);
+  return {std::move(f.pixels), std::move(f.seconds)};
 }
 
 std::vector<std::uint8_t> toRgba(const std::vector<std::uint8_t>& rgb) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <tuple>
 
+#include "lumicap/bracket_calibration.h"
 #include "lumicap/radiometry.h"
 #include "synthetic_camera.h"
 
@@ -326,6 +327,37 @@ std::string curveTestName(const ::testing::TestParamInfo<TestCurve>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Curves, SelfCalibration,
                          ::testing::Values(TestCurve::Srgb, TestCurve::SCurve, TestCurve::PerChannelS, TestCurve::Shoulder), curveTestName);
+
+TEST(RadiometrySolve, ABracketCalibrationAsThePriorGivesAbsoluteCurveAndExposures) {
+  // The intended use: one bracket (Debevec + MTB) of the same camera fixes what the
+  // look-around cannot (gamma, the offsets). The S-curve, whose sRGB prior is far off.
+  const testing::BracketFrames frames = testing::renderBracket(TestCurve::SCurve, 4, {0, 3, -4}, {0, -2, 1});
+  std::vector<BracketImage> views;
+  for (const auto& p : frames.pixels) views.push_back({p.data(), 320, 240, 3});
+  const BracketCalibration bracket = calibrateFromBracket(views, frames.seconds);
+  ASSERT_TRUE(bracket.ok) << bracket.message;
+  const Sequence& seq = lookAround(TestCurve::SCurve, 120);
+  const auto truth = testing::trueInverseTable(TestCurve::SCurve);
+  RadiometryStore store;
+  fill(store, seq.shots);
+  RadiometryOptions o;
+  o.prior = bracket.model;
+  const RadiometryResult r = store.solve(o);
+  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.responseSolved);
+  const RadiometryResult blind = store.solve();
+  const auto abs = curveErrors(r.response, truth, 0), absBlind = curveErrors(blind.response, truth, 0), absBracket = curveErrors(bracket.model, truth, 0);
+  const auto exp = ratioErrors(r, seq.shots), expBlind = ratioErrors(blind, seq.shots);
+  std::printf("S-curve with the bracket's model as prior: absolute RMSE %.4f %.4f %.4f (the bracket alone %.4f %.4f %.4f; sRGB prior %.2f %.2f %.2f), "
+              "exposure ratios median %.2f%% p90 %.2f%% (sRGB prior %.0f%%)\n",
+              abs.rmse[0], abs.rmse[1], abs.rmse[2], absBracket.rmse[0], absBracket.rmse[1], absBracket.rmse[2], absBlind.rmse[0], absBlind.rmse[1],
+              absBlind.rmse[2], 100 * median(exp), 100 * p90(exp), 100 * median(expBlind));
+  // As good as the bracket (its 0.04..0.05 are the codes above 250 it cannot see) plus
+  // 0.02 of solve; exposures within the 3% of (b) above.
+  for (int c = 0; c < 3; ++c) EXPECT_LE(abs.rmse[static_cast<std::size_t>(c)], absBracket.rmse[static_cast<std::size_t>(c)] + 0.02);
+  EXPECT_LE(median(exp), 0.03);
+  EXPECT_GT(median(expBlind), 0.1) << "without it the scale is wrong: the test can fail";
+}
 
 TEST(RadiometrySolve, KnownExposuresGiveAbsoluteSecondsAndTheScale) {
   // Two images of known exposure (metadata) spanning > 1 stop: gamma from the data, the

@@ -352,6 +352,29 @@ inline std::vector<glm::dvec3> renderTexturedPlane(const std::vector<Wave>& wave
   return out;
 }
 
+// A hand-held bracket of that scene: EV -2, 0, +2 around its auto-exposure, 320x240 RGB8
+// with the camera's noise, the frames' content moved by dx[i], dy[i] pixels.
+struct BracketFrames {
+  std::vector<std::vector<std::uint8_t>> pixels;
+  std::vector<double> seconds;
+};
+
+inline BracketFrames renderBracket(TestCurve curve, std::uint64_t seed, const std::array<int, 3>& dx, const std::array<int, 3>& dy,
+                                   bool sceneChangesPerFrame = false) {
+  const Quantiser q(curve);
+  SplitMix64 rng(seed + 2);
+  BracketFrames b;
+  const auto waves = makeTexture(seed);
+  const double t0 = autoExposure(renderTexturedPlane(waves, 320, 240, 0, 0));
+  for (int i = 0; i < 3; ++i) {
+    const auto scene = sceneChangesPerFrame ? makeTexture(seed + 100 + static_cast<std::uint64_t>(i)) : waves;
+    const double t = t0 * std::pow(4.0, i - 1);
+    b.seconds.push_back(t);
+    b.pixels.push_back(exposeImage(renderTexturedPlane(scene, 320, 240, dx[static_cast<std::size_t>(i)], dy[static_cast<std::size_t>(i)]), t, q, rng));
+  }
+  return b;
+}
+
 // Rotation by `degrees` about a random axis.
 inline glm::dquat randomRotationError(SplitMix64& rng, double degrees) {
   return glm::angleAxis(degrees * M_PI / 180.0, randomDirection(rng));

@@ -204,14 +204,16 @@ class RadiometryStore {
   bool hasImage(std::int64_t id) const;
   int imageCount() const { return static_cast<int>(mImages.size()); }
 
-  // Joint solve over every stored image; also becomes current(). Typical cost: 160
-  // thumbnails of 64x48 in a few tens of milliseconds natively.
+  // Joint solve over every stored image; also becomes current(). Measured natively (on a
+  // shared 2-core machine): 160 thumbnails of 64x48 in 45..60 ms, 500 in 0.3 s (0.09 s
+  // without the response).
   RadiometryResult solve(const RadiometryOptions& options = {});
 
   // The frame's log exposure from its overlaps with the images of current() (images
   // added after that solve are not used), with current()'s response and the options of
-  // that solve: a weighted median of g(y_frame) - g(y_stored) + e_stored. Cheap (about
-  // a tenth of a millisecond for 64x48), for scheduling (ExposureSource::Estimated).
+  // that solve: a weighted median of g(y_frame) - g(y_stored) + e_stored over its
+  // overlaps with the maxPairsPerImage nearest solved images. Cheap (64x48: at most 0.7 ms
+  // natively in our test, about 500 samples), for scheduling (ExposureSource::Estimated).
   ExposureEstimate estimateExposure(const Pose& worldFromCamera, const Intrinsics& intrinsics, const std::uint8_t* rgb,
                                     int width, int height, int group = 0) const;
 

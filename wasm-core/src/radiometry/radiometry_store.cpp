@@ -540,7 +540,6 @@ bool solveGraph(const Gauge& g, const std::vector<Pair>& pairs, const std::vecto
 struct ExposureSolve {
   bool ok = false;
   std::vector<double> logExposure;  // per image
-  int rejected = 0;
 };
 
 ExposureSolve solveExposures(Gauge& g, std::vector<Pair>& pairs, const std::vector<PairRatio>& ratios, const RadiometryOptions& o,
@@ -588,7 +587,6 @@ ExposureSolve solveExposures(Gauge& g, std::vector<Pair>& pairs, const std::vect
         Pair& p = pairs[cp.second];
         if (uf.unite(p.a, p.b)) p.rejected = false;
       }
-      for (const auto& cp : candidates) out.rejected += pairs[cp.second].rejected ? 1 : 0;
       g = makeGauge(images, pairs, o.minExposureSpanStops, g.ignoresKnown);  // same components, same gauges
       for (std::size_t p = 0; p < pairs.size(); ++p) mult[p] = 1.0;
       for (int it = 0; it < std::min(iterations, 2); ++it) {
