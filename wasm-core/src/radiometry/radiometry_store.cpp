@@ -879,11 +879,9 @@ JointSolve solveShapeTls(const Gauge& g, const std::vector<Pair>& pairs, const s
 // previous iteration (the first from the exposure-only solution and the prior).
 // Then (no known exposure span) the scale gamma of the family, closed form
 //   gamma = sum_{c, m = 16..240} g_c(y_m) g_prior,c(y_m) / sum g_c(y_m)^2,
-// applied to a; the exposures are then re-solved with the final response (the
-// exposure-only solve above), which also handles components whose gauge is a known
-// exposure (e = log t_known + gamma (e - log t_known) is not exact there).
+// applied to a (the anchoring to the prior then fits gamma again, with the offsets).
 JointSolve solveJointConstrained(const Gauge& g, const std::vector<Pair>& pairs, const std::vector<Sample>& samples, const ModelTables& weightModel,
-                      const std::vector<double>& initialE, const RadiometryOptions& o) {
+                                 const std::vector<double>& initialE, const RadiometryOptions& o) {
   JointSolve out;
   const ResponseModel& prior = o.prior;
   const int K = prior.terms;
