@@ -33,6 +33,16 @@ test('eval smoke: every method and metric, the report, and the same figures on a
   expect(by['oracle-16-srgb8']!.irradianceRelRmse).toBeLessThan(by['static']!.irradianceRelRmse);
   expect(by['oracle-16-srgb8']!.renderDb.spheres).toBeLessThan(by['static']!.renderDb.spheres);
   expect(by['hdr-lumicap']!.radianceLogRmse!).toBeLessThan(by['sdr-thesis']!.radianceLogRmse!);
+  // The auto-exposure scene also runs the phone engines (no exposure times, no response):
+  // with the device's bracket calibration as the prior, the exposures and the S-curve come
+  // back from the pixels far better than with the sRGB prior (the exponential ambiguity).
+  const phone = Object.fromEntries(first[1]!.methods.map((m) => [m.method, m]));
+  expect(first[1]!.calibration?.ok, first[1]!.calibration?.message).toBe(true);
+  const calibrated = phone['hdr-lumicap-phone']!.radiometry!;
+  const uncalibrated = phone['hdr-lumicap-phone-srgb-prior']!.radiometry!;
+  for (const v of [calibrated.exposureErrorMedian, calibrated.exposureErrorP90, ...calibrated.responseLogRmse]) expect(Number.isFinite(v)).toBe(true);
+  expect(calibrated.exposureErrorMedian).toBeLessThan(uncalibrated.exposureErrorMedian);
+  expect(Math.max(...calibrated.responseLogRmse)).toBeLessThan(Math.min(...uncalibrated.responseLogRmse));
   // Reproducible: the same seed gives the same figures (wall time aside).
   expect(JSON.stringify(reproducibleFigures(second))).toBe(JSON.stringify(reproducibleFigures(first)));
   // The report: JSON, Markdown with every method, the plot and the images.
@@ -40,9 +50,9 @@ test('eval smoke: every method and metric, the report, and the same figures on a
   const { json, markdown } = writeReport(out, first, await machineInfo(page), 'npm run eval -- --smoke');
   const md = fs.readFileSync(markdown, 'utf8');
   for (const m of r.methods) expect(md).toContain(`| ${m.method} |`);
-  expect(JSON.parse(fs.readFileSync(json, 'utf8')).scenes).toHaveLength(1);
+  expect(JSON.parse(fs.readFileSync(json, 'utf8')).scenes).toHaveLength(SMOKE_SCENES.length);
   expect(fs.readFileSync(path.join(out, 'coverage.svg'), 'utf8')).toContain('<polyline');
-  expect(fs.readdirSync(path.join(out, 'images')).length).toBe(3 * (1 + r.methods.length));
+  expect(fs.readdirSync(path.join(out, 'images')).length).toBe(first.reduce((n, scene) => n + 3 * (1 + scene.methods.length), 0));
   fs.rmSync(out, { recursive: true });
 });
 

@@ -1,7 +1,7 @@
 // Rendering: the white furnace (a white rough metal sphere in a uniform environment
 // must render uniform), and the placed Lantern lit by the captured probe in the demo.
 import { expect, test } from '@playwright/test';
-import { srgbDecode } from '../web/src/sources/synthetic/cameraResponse';
+import { srgbDecode } from '../web/src/common/cameraResponse';
 import { openLab } from './helpers/lab';
 
 test('white furnace: a white metallic sphere in a uniform environment renders uniform', async ({ page }) => {

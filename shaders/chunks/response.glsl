@@ -1,5 +1,6 @@
-// Camera response curves of web/src/sources/synthetic/cameraResponse.ts (linear
-// exposure in [0, 1] -> pixel value). The S-curve's constants come in as uniforms.
+// Camera response curves of web/src/common/cameraResponse.ts (linear exposure in [0, 1]
+// -> pixel value), one per channel; the kinds and their constants come in as uniforms
+// from RESPONSE_CURVES there.
 float srgbEncode(float x) {
   return x <= 0.0031308 ? 12.92 * x : 1.055 * pow(x, 1.0 / 2.4) - 0.055;
 }
@@ -11,8 +12,11 @@ float sCurveEncode(float x, vec2 gammaContrast) {
   return a / (a + b);
 }
 
-// response: 0 sRGB, 1 lumicap S-curve.
-float responseEncode(int response, vec2 gammaContrast, float x) {
+// kind: 0 sRGB, 1 S-curve (params: gamma, contrast), 2 highlight shoulder before sRGB
+// (params.x = k: srgb(k x / (1 + (k - 1) x))).
+float responseEncode(int kind, vec2 params, float x) {
   float c = clamp(x, 0.0, 1.0);
-  return response == 0 ? srgbEncode(c) : sCurveEncode(c, gammaContrast);
+  if (kind == 0) return srgbEncode(c);
+  if (kind == 1) return sCurveEncode(c, params);
+  return srgbEncode(params.x * c / (1.0 + (params.x - 1.0) * c));
 }

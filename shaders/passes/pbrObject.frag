@@ -48,7 +48,7 @@ uniform sampler2D uBrdfLut;
 
 uniform int uMultiScatter;          // 1: energy-compensated split-sum (Fdez-Aguera 2019); 0: Karis 2013
 uniform float uExposureSeconds;     // the current frame's: radiance -> sensor exposure
-uniform sampler2D uForwardResponse; // 1024 x 1: linear exposure [0,1] -> pixel value
+uniform sampler2D uForwardResponse; // 1024 x 1, RGB = f per channel: linear exposure [0,1] -> pixel value
 
 out vec4 outColor;
 
@@ -128,7 +128,7 @@ void main() {
   // Camera output transform: exposure, saturation, the camera's response.
   vec3 x = clamp(radiance * uExposureSeconds, 0.0, 1.0);
   vec3 y = vec3(texture(uForwardResponse, vec2(x.r * (1023.0 / 1024.0) + 0.5 / 1024.0, 0.5)).r,
-                texture(uForwardResponse, vec2(x.g * (1023.0 / 1024.0) + 0.5 / 1024.0, 0.5)).r,
-                texture(uForwardResponse, vec2(x.b * (1023.0 / 1024.0) + 0.5 / 1024.0, 0.5)).r);
+                texture(uForwardResponse, vec2(x.g * (1023.0 / 1024.0) + 0.5 / 1024.0, 0.5)).g,
+                texture(uForwardResponse, vec2(x.b * (1023.0 / 1024.0) + 0.5 / 1024.0, 0.5)).b);
   outColor = vec4(y, uAlphaMode == ALPHA_MODE_BLEND ? base.a : 1.0);
 }

@@ -18,8 +18,8 @@ uniform vec4 uOrientation;          // worldFromCamera (x, y, z, w), the true po
 uniform float uGain;                // exposureSeconds * radianceScale * iso / 100
 uniform float uShotScale;           // (iso / 100) / fullWell
 uniform float uReadNoise;
-uniform int uResponse;
-uniform vec2 uSCurve;               // gamma, contrast
+uniform ivec3 uCurveKind;           // per channel: 0 sRGB, 1 S-curve, 2 shoulder (response.glsl)
+uniform vec2 uCurveParams[3];       // per channel: (gamma, contrast) or (k, 0)
 uniform uint uSeed;
 uniform uint uFrame;
 uniform int uNoise;
@@ -39,7 +39,7 @@ void main() {
   for (int c = 0; c < 3; c++) {
     float x = radiance[c] * uGain;
     if (uNoise != 0) x += sqrt(max(x, 0.0) * uShotScale + uReadNoise * uReadNoise) * hashNormal(uSeed, uFrame, pixel * 3u + uint(c));
-    code[c] = floor(255.0 * responseEncode(uResponse, uSCurve, x) + 0.5);
+    code[c] = floor(255.0 * responseEncode(uCurveKind[c], uCurveParams[c], x) + 0.5);
   }
   outColor = vec4(code / 255.0, 1.0);
 }

@@ -99,20 +99,20 @@ TEST(Scheduler, EstimatedExposureKeepsTheWidestSpanOfDistinctViews) {
   CaptureScheduler s;  // Z = 3, interval 0.5 s
   const auto est = ExposureSource::Estimated;
   ASSERT_TRUE(s.onFrame(frameAt(0.0, kHere, coneDir(7), 0, 1.0 / 100, est)).keep);
-  // 0.2 s later with another exposure: a measured frame would be kept (different
-  // exposure), an estimated one is not (same view, noisy estimate).
-  EXPECT_FALSE(s.onFrame(frameAt(0.2, kHere, coneDir(7), 0, 1.0 / 400, est)).keep);
+  // 0.2 s later, 2 stops darker (auto-exposure turning to a window): kept, as a measured
+  // frame would be; 0.14 stops off (within an estimate's noise margin): not kept.
+  EXPECT_EQ(s.onFrame(frameAt(0.2, kHere, coneDir(7), 0, 1.0 / 400, est)).slot, 1);
+  EXPECT_FALSE(s.onFrame(frameAt(0.3, kHere, coneDir(7), 0, 1.0 / 110, est)).keep) << "same moment, same exposure within 0.25 stops";
   CaptureScheduler measured;
   measured.onFrame(frameAt(0.0, kHere, coneDir(7), 0, 1.0 / 100, ExposureSource::Metadata));
   EXPECT_TRUE(measured.onFrame(frameAt(0.2, kHere, coneDir(7), 0, 1.0 / 400, ExposureSource::Metadata)).keep);
-  EXPECT_EQ(s.onFrame(frameAt(0.6, kHere, coneDir(7), 0, 1.0 / 200, est)).slot, 1);
-  EXPECT_EQ(s.onFrame(frameAt(1.2, kHere, coneDir(7), 0, 1.0 / 400, est)).slot, 2);
+  EXPECT_EQ(s.onFrame(frameAt(0.8, kHere, coneDir(7), 0, 1.0 / 200, est)).slot, 2);
   EXPECT_TRUE(s.coneReady(0, 7));
-  // Full {1/100, 1/200, 1/400}: 1/25 widens the span to 4 stops; replacing 1/200 keeps
+  // Full {1/100, 1/400, 1/200}: 1/25 widens the span to 4 stops; replacing 1/200 keeps
   // the largest smallest gap, as for measured exposures.
   auto d = s.onFrame(frameAt(2.0, kHere, coneDir(7), 0, 1.0 / 25, est));
   EXPECT_TRUE(d.keep);
-  EXPECT_EQ(d.slot, 1);
+  EXPECT_EQ(d.slot, 2);
   EXPECT_FALSE(s.onFrame(frameAt(3.0, kHere, coneDir(7), 0, 1.0 / 200, est)).keep) << "no better spread";
   EXPECT_TRUE(s.onFrame(frameAt(4.0, kHere, coneDir(7), 0, 1.0 / 1600, est)).keep) << "6 stops";
   for (const auto& img : s.probe(0).cones[7].images) EXPECT_EQ(img.exposure.source, est);
@@ -125,7 +125,7 @@ TEST(Scheduler, EstimatedReplacesUnknownFirstAndNeverAMeasuredImage) {
   auto d = s.onFrame(frameAt(3.0, kHere, coneDir(0), 0, 1.0 / 60, est));
   EXPECT_TRUE(d.keep);
   EXPECT_EQ(d.slot, 0);
-  EXPECT_EQ(s.onFrame(frameAt(3.2, kHere, coneDir(0), 0, 1.0 / 500, est)).keep, false) << "within the interval of slot 0";
+  EXPECT_EQ(s.onFrame(frameAt(3.2, kHere, coneDir(0), 0, 1.0 / 64, est)).keep, false) << "within the interval of slot 0, the same exposure";
   EXPECT_EQ(s.onFrame(frameAt(4.0, kHere, coneDir(0), 0, 1.0 / 500, est)).slot, 1) << "the next Unknown one";
   // A cone of measured images: an estimated frame never replaces one, however wide.
   for (double e : {1.0 / 100, 1.0 / 200, 1.0 / 400}) s.onFrame(frameAt(5.0, kHere, coneDir(9), 0, e, meta));

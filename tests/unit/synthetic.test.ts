@@ -12,7 +12,7 @@ import { recordSession } from '../../web/src/sources/recorder';
 import { ReplaySource } from '../../web/src/sources/replaySource';
 import { SessionReader } from '../../web/src/sources/sessionReader';
 import { MemorySink, SessionWriter } from '../../web/src/sources/sessionWriter';
-import { inverseResponseTable, responseDecode, responseEncode, sCurveEncode } from '../../web/src/sources/synthetic/cameraResponse';
+import { inverseResponseTable, responseDecode, responseEncode, sCurveEncode } from '../../web/src/common/cameraResponse';
 import { renderFrameCpu } from '../../web/src/sources/synthetic/cpuRenderer';
 import { type Panorama, decodeHdr } from '../../web/src/common/panorama';
 import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig, intrinsicsOf, planSession } from '../../web/src/sources/synthetic/plan';

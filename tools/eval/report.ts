@@ -2,7 +2,23 @@
 // definitions, images), coverage.svg (coverage over time) and images/*.png.
 import fs from 'node:fs';
 import path from 'node:path';
+import { METHODS } from '../../web/src/lab/evalMethods';
 import type { MethodResult, SceneResult } from '../../web/src/lab/evalScene';
+
+/** The phone engines' radiometry, per scene: one table row each. */
+function radiometryRows(results: SceneResult[]): string[] {
+  const rows: string[] = ['| scene | method | images | exposures median | exposures p90 | response R / G / B | response solved | calibration R / G / B |', '|---|---|---|---|---|---|---|---|'];
+  for (const r of results) {
+    for (const m of r.methods) {
+      const a = m.radiometry;
+      if (!a) continue;
+      const pct = (x: number) => `${(100 * x).toFixed(1)}%`;
+      const cal = r.calibration?.ok ? r.calibration.responseLogRmse.map((x) => f(x)).join(' / ') : r.calibration ? `failed: ${r.calibration.message}` : '-';
+      rows.push(`| ${r.spec.id} | ${m.method} | ${a.images} | ${pct(a.exposureErrorMedian)} | ${pct(a.exposureErrorP90)} | ${a.responseLogRmse.map((x) => f(x)).join(' / ')} | ${a.responseSolved ? 'yes' : `no (${a.message})`} | ${m.method === 'hdr-lumicap-phone' ? cal : '-'} |`);
+    }
+  }
+  return rows;
+}
 import type { MachineInfo } from './runEval';
 
 export const METRIC_DEFINITIONS = `
@@ -29,6 +45,11 @@ export const METRIC_DEFINITIONS = `
   texels, as a ratio to the truth (1 is exact; a clipped sun is far below 1).
 - **first build / 80%**: session seconds until the first probe build finished, and until
   the core's coverage estimate of the probe nearest the object reached 80% (never: -).
+- **exposures** (phone engines with exposures from the pixels): each image's estimated
+  exposure relative to the first image of the last solve, against the true ratio:
+  |estimated / true - 1|, median and 90th percentile over the solve's images.
+- **response**: RMSE of log f^-1 over codes 16..240 against the synthetic camera's true
+  curve, per channel (R / G / B).
 `;
 
 const f = (x: number | null | undefined, digits = 3) => (x === null || x === undefined || !Number.isFinite(x) ? '-' : x.toFixed(digits));
@@ -47,7 +68,7 @@ export function summarise(results: SceneResult[]): MethodResult[] {
     const ok = v.filter((x): x is number => x !== null && Number.isFinite(x));
     return ok.length ? ok.reduce((a, b) => a + b, 0) / ok.length : Number.NaN;
   };
-  return [...byMethod.entries()].map(([method, ms]) => ({
+  return [...byMethod.entries()].sort(([a], [b]) => METHODS.indexOf(a as MethodResult['method']) - METHODS.indexOf(b as MethodResult['method'])).map(([method, ms]) => ({
     method: method as MethodResult['method'],
     coverage: mean(ms.map((m) => m.coverage)),
     radianceLogRmse: mean(ms.map((m) => m.radianceLogRmse)),
@@ -107,14 +128,25 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     '# lumicap capture quality against ground truth',
     '',
     `Command: \`${command}\`. Machine: ${machine.cpu} (${machine.cores} cores), ${machine.os}, ${machine.browser}, WebGL on ${machine.glRenderer}, Node ${machine.node}.`,
-    s ? `Sessions: synthetic, ${s.durationSeconds} s at ${s.fps} frames/s, ${s.width}x${s.height} JPEG, noise, 3 deg/min yaw drift with jitter and position noise, lumicap S-curve response; cube face ${s.faceSize}.` : '',
+    s ? `Sessions: synthetic, ${s.durationSeconds} s at ${s.fps} frames/s, ${s.width}x${s.height} JPEG, noise, 3 deg/min yaw drift with jitter and position noise, a response curve per panorama (scene headings); cube face ${s.faceSize}.` : '',
     '',
     'Methods: **static** (the app\'s neutral fallback room), **ambient** (one colour: the ground truth\'s solid-angle mean), **oracle-16-srgb8** (the truth at 16 texels per face, exposed like the camera, clipped to [0, 1], sRGB8: the best map in WebXR\'s default reflection format), **sdr-thesis** (thesis 4.4), **hdr-thesis** (thesis 4.5 as written), **hdr-lumicap** (the thesis\'s HDR method with our corrections: per-channel weights, clipped values distrusted, border falloff in the weights, coverage gain).',
     '',
-    '## Mean over scenes',
+    '## Phone camera: mean over the auto-exposure scenes',
+    '',
+    'The same frames through every engine: the **-phone** engines get pixels and poses only (no exposure time, no response), as a phone browser gives them; the others get the exposure times and the response (the metadata camera: an upper bound). **sdr-thesis-phone** and **hdr-t1-phone**: t = 1 and sRGB (what live capture did before); **hdr-lumicap-phone-srgb-prior**: exposures and response from the pixels, the response\'s exponent from the sRGB prior (no calibration); **hdr-lumicap-phone**: the same with a device calibration from one bracket of a still view (the thesis\'s method, once per device) as the prior.',
+    '',
+    HEADER,
+    ...summarise(results.filter((r) => r.spec.exposure === 'auto')).map(methodRow),
+    '',
+    '## Mean over all scenes',
     '',
     HEADER,
     ...summary.map(methodRow),
+    '',
+    '## Exposures and response recovered from the pixels (phone engines)',
+    '',
+    ...radiometryRows(results),
     '',
     '## Metrics',
     METRIC_DEFINITIONS,
@@ -125,7 +157,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
   ];
   for (const r of results) {
     md.push(`## ${r.spec.id}`, '');
-    md.push(`${r.spec.panorama} (${r.spec.kind}), ${r.spec.trajectory} trajectory, ${r.spec.exposure} exposure, seed ${r.spec.seed}: ${r.frames} frames, ${r.keptImages} kept, ${r.probesCreated} probe(s) created, ${r.probesBuilt} built (${r.builds} builds); evaluated probe ${r.evaluatedProbe}. First build at ${f(r.firstBuildSeconds, 1)} s, 80% coverage at ${f(r.coverage80Seconds, 1)} s. Wall time ${r.wallSeconds.toFixed(0)} s.`, '');
+    md.push(`${r.spec.panorama} (${r.spec.kind}), ${r.spec.trajectory} trajectory, ${r.spec.exposure} exposure, ${r.spec.response} response, seed ${r.spec.seed}: ${r.frames} frames, ${r.keptImages} kept, ${r.probesCreated} probe(s) created, ${r.probesBuilt} built (${r.builds} builds); evaluated probe ${r.evaluatedProbe}. First build at ${f(r.firstBuildSeconds, 1)} s, 80% coverage at ${f(r.coverage80Seconds, 1)} s. Wall time ${r.wallSeconds.toFixed(0)} s.`, '');
     md.push(HEADER, ...r.methods.map(methodRow), '');
     const names = Object.keys(r.images);
     if (names.length) {
@@ -145,11 +177,19 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
 /** The console table: one line per scene and method. */
 export function printTable(results: SceneResult[], log: (s: string) => void = console.log): void {
   const pad = (s: string, n: number) => s.padEnd(n);
-  log(`${pad('scene', 44)}${pad('method', 17)}${['cover', 'rad', 'radSph', 'irr', 'spec.25', 'spec.5', 'sphDb', 'lanDb', 'peak'].map((x) => x.padStart(8)).join('')}`);
+  log(`${pad('scene', 44)}${pad("method", 30)}${['cover', 'rad', 'radSph', 'irr', 'spec.25', 'spec.5', 'sphDb', 'lanDb', 'peak'].map((x) => x.padStart(8)).join('')}`);
   const rows = (id: string, ms: MethodResult[]) => {
-    for (const m of ms) log(`${pad(id, 44)}${pad(m.method, 17)}${[f(m.coverage), f(m.radianceLogRmse), f(m.radianceLogRmseSphere), f(m.irradianceRelRmse), f(m.specularRelRmse.r025), f(m.specularRelRmse.r050), f(m.renderDb.spheres, 1), f(m.renderDb.lantern, 1), f(m.peakRatio)].map((x) => x.padStart(8)).join('')}`);
+    for (const m of ms) log(`${pad(id, 44)}${pad(m.method, 30)}${[f(m.coverage), f(m.radianceLogRmse), f(m.radianceLogRmseSphere), f(m.irradianceRelRmse), f(m.specularRelRmse.r025), f(m.specularRelRmse.r050), f(m.renderDb.spheres, 1), f(m.renderDb.lantern, 1), f(m.peakRatio)].map((x) => x.padStart(8)).join('')}`);
   };
   for (const r of results) rows(r.spec.id, r.methods);
   rows('MEAN', summarise(results));
+  rows('MEAN auto (phone)', summarise(results.filter((r) => r.spec.exposure === 'auto')));
   for (const r of results) log(`${pad(r.spec.id, 44)}first build ${f(r.firstBuildSeconds, 1)} s, 80% coverage ${f(r.coverage80Seconds, 1)} s, ${r.keptImages} kept, ${r.probesBuilt}/${r.probesCreated} probes built`);
+  for (const r of results) {
+    for (const m of r.methods) {
+      const a = m.radiometry;
+      if (a) log(`${pad(r.spec.id, 44)}${pad(m.method, 30)} exposures median ${(100 * a.exposureErrorMedian).toFixed(1)}% p90 ${(100 * a.exposureErrorP90).toFixed(1)}% over ${a.images}; response log RMSE ${a.responseLogRmse.map((x) => f(x)).join('/')}${a.responseSolved ? '' : ` (not solved: ${a.message})`}`);
+    }
+    if (r.calibration) log(`${pad(r.spec.id, 44)}bracket calibration ${r.calibration.ok ? `log RMSE ${r.calibration.responseLogRmse.map((x) => f(x)).join('/')}` : `failed: ${r.calibration.message}`}`);
+  }
 }

@@ -3,14 +3,20 @@
 import type { Page } from '@playwright/test';
 import type { EvalSceneSpec, EvalSettings, SceneResult } from '../../web/src/lab/evalScene';
 
+// Each panorama with its own camera response curve (common/cameraResponse.ts), so the
+// phone camera's self-calibration meets every curve.
 const scenes: Array<Omit<EvalSceneSpec, 'id' | 'exposure'>> = [
-  { panorama: 'lebombo_1k.hdr', kind: 'indoor', trajectory: 'euroc', seed: 11 },
-  { panorama: 'st_fagans_interior_1k.hdr', kind: 'indoor', trajectory: 'procedural', seed: 12 },
-  { panorama: 'kiara_1_dawn_1k.hdr', kind: 'outdoor', trajectory: 'procedural', seed: 13 },
-  { panorama: 'venice_sunset_1k.hdr', kind: 'outdoor', trajectory: 'euroc', seed: 14 },
+  { panorama: 'lebombo_1k.hdr', kind: 'indoor', trajectory: 'euroc', seed: 11, response: 'lumicap-s-curve' },
+  { panorama: 'st_fagans_interior_1k.hdr', kind: 'indoor', trajectory: 'procedural', seed: 12, response: 'lumicap-rgb-s-curves' },
+  { panorama: 'kiara_1_dawn_1k.hdr', kind: 'outdoor', trajectory: 'procedural', seed: 13, response: 'lumicap-shoulder' },
+  { panorama: 'venice_sunset_1k.hdr', kind: 'outdoor', trajectory: 'euroc', seed: 14, response: 'srgb' },
 ];
 
-/** Four panoramas (two indoor, two outdoor), each in both exposure modes. */
+/**
+ * Four panoramas (two indoor, two outdoor), each with bracketed and auto exposure; the
+ * auto scenes also feed the same frames, without exposure times or response, to the phone
+ * engines (the headline: what a phone browser gives).
+ */
 export const EVAL_SCENES: EvalSceneSpec[] = scenes.flatMap((s) =>
   (['bracketed', 'auto'] as const).map((exposure) => ({ ...s, exposure, id: `${s.panorama.replace(/_1k\.hdr$/, '')}-${s.trajectory}-${exposure}` })),
 );
@@ -19,8 +25,12 @@ export const EVAL_SCENES: EvalSceneSpec[] = scenes.flatMap((s) =>
 export const FULL_SETTINGS: EvalSettings = { durationSeconds: 60, fps: 10, width: 640, height: 480, faceSize: 128, renderSize: 96, thumbnails: true };
 
 /** A tiny run that exercises every step, a build included (npm test). */
-export const SMOKE_SETTINGS: EvalSettings = { durationSeconds: 6, fps: 10, width: 160, height: 120, faceSize: 32, renderSize: 32, thumbnails: true };
-export const SMOKE_SCENES: EvalSceneSpec[] = [{ id: 'smoke-kiara-look-around-bracketed', panorama: 'kiara_1_dawn_1k.hdr', kind: 'outdoor', trajectory: 'look-around', exposure: 'bracketed', seed: 3 }];
+export const SMOKE_SETTINGS: EvalSettings = { durationSeconds: 10, fps: 10, width: 160, height: 120, faceSize: 32, renderSize: 32, thumbnails: true };
+export const SMOKE_SCENES: EvalSceneSpec[] = [
+  { id: 'smoke-kiara-look-around-bracketed', panorama: 'kiara_1_dawn_1k.hdr', kind: 'outdoor', trajectory: 'look-around', exposure: 'bracketed', response: 'lumicap-s-curve', seed: 3 },
+  // The phone engines need auto exposure (they get the same frames without its metadata).
+  { id: 'smoke-lebombo-look-around-auto', panorama: 'lebombo_1k.hdr', kind: 'indoor', trajectory: 'look-around', exposure: 'auto', response: 'lumicap-s-curve', seed: 4 },
+];
 
 export interface MachineInfo {
   os: string;

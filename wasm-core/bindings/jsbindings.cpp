@@ -13,10 +13,12 @@
 #include <vector>
 
 #include "lumicap/alignment.h"
+#include "lumicap/bracket_calibration.h"
 #include "lumicap/build_info.h"
 #include "lumicap/capture_scheduler.h"
 #include "lumicap/cube_faces.h"
 #include "lumicap/gltf_model.h"
+#include "lumicap/radiometry.h"
 
 using emscripten::val;
 
@@ -113,6 +115,7 @@ val enumValues() {
   exposure.set("unknown", static_cast<int>(lumicap::ExposureSource::Unknown));
   exposure.set("metadata", static_cast<int>(lumicap::ExposureSource::Metadata));
   exposure.set("requested", static_cast<int>(lumicap::ExposureSource::Requested));
+  exposure.set("estimated", static_cast<int>(lumicap::ExposureSource::Estimated));
   out.set("ExposureSource", exposure);
   val motion = val::object();
   motion.set("Translation", static_cast<int>(lumicap::MotionModel::Translation));
@@ -173,7 +176,7 @@ class SchedulerBinding {
     f.exposure.seconds = in[15];
     f.exposure.iso = in[16];
     const int source = toInt(in[17]);
-    f.exposure.source = source >= 0 && source <= 2 ? static_cast<lumicap::ExposureSource>(source) : lumicap::ExposureSource::Unknown;
+    f.exposure.source = source >= 0 && source <= static_cast<int>(lumicap::ExposureSource::Estimated) ? static_cast<lumicap::ExposureSource>(source) : lumicap::ExposureSource::Unknown;
     f.capabilities.canSetExposure = in[18] != 0.0;
     const lumicap::FrameDecision d = mScheduler.onFrame(f);
     double* o = mOut.data();
@@ -226,6 +229,22 @@ class SchedulerBinding {
     return arr;
   }
 
+  // After a radiometry solve: ids and natural-log exposures (relative) of kept images.
+  int setEstimatedExposures(const val& ids, const val& logExposures) {
+    const auto i = emscripten::convertJSArrayToNumberVector<double>(ids);
+    const auto e = emscripten::convertJSArrayToNumberVector<double>(logExposures);
+    std::vector<std::pair<std::int64_t, double>> pairs;
+    for (std::size_t k = 0; k < i.size() && k < e.size(); ++k) pairs.emplace_back(static_cast<std::int64_t>(i[k]), e[k]);
+    return mScheduler.setEstimatedExposures(pairs);
+  }
+
+  val forgetImages(int probe) {
+    val arr = val::array();
+    if (probe < 0 || probe >= mScheduler.probeCount()) return arr;
+    for (const auto id : mScheduler.forgetImages(probe)) arr.call<void>("push", static_cast<double>(id));
+    return arr;
+  }
+
   bool markBuilt(int probe) {
     if (probe < 0 || probe >= mScheduler.probeCount()) return false;
     mScheduler.markBuilt(probe);
@@ -261,6 +280,183 @@ class SchedulerBinding {
   std::array<double, kInputSize> mIn{};
   std::array<double, kOutputSize> mOut{};
 };
+
+// ---- Radiometry (lumicap/radiometry.h, lumicap/bracket_calibration.h) ----
+// Response models cross as { terms, a: [[...K], [...K], [...K]] } (R, G, B); tables as
+// { r, g, b } arrays of 256 f^-1 values; poses as [px, py, pz, qx, qy, qz, qw] and
+// intrinsics as [fx, fy, cx, cy, width, height], like the rest of the bindings.
+
+val responseModelJs(const lumicap::ResponseModel& m) {
+  val o = val::object();
+  o.set("terms", m.terms);
+  val a = val::array();
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> row(m.a[static_cast<std::size_t>(c)].begin(), m.a[static_cast<std::size_t>(c)].begin() + m.terms);
+    a.call<void>("push", val::array(row));
+  }
+  o.set("a", a);
+  return o;
+}
+
+lumicap::ResponseModel responseModelFrom(const val& o) {
+  lumicap::ResponseModel m;
+  m.terms = o["terms"].as<int>();
+  if (m.terms < 1 || m.terms > lumicap::kMaxResponseTerms) return m;  // validate() reports it
+  for (int c = 0; c < 3; ++c) {
+    const auto row = emscripten::convertJSArrayToNumberVector<double>(o["a"][c]);
+    for (int k = 0; k < m.terms && k < static_cast<int>(row.size()); ++k) m.a[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] = row[static_cast<std::size_t>(k)];
+  }
+  return m;
+}
+
+val tableJs(const lumicap::ResponseTable& t) {
+  val o = val::object();
+  const char* names[] = {"r", "g", "b"};
+  for (int c = 0; c < 3; ++c) o.set(names[c], val::array(std::vector<double>(t[static_cast<std::size_t>(c)].begin(), t[static_cast<std::size_t>(c)].end())));
+  return o;
+}
+
+lumicap::Pose poseFrom(const val& p) {
+  const auto v = emscripten::convertJSArrayToNumberVector<double>(p);
+  lumicap::Pose pose;
+  if (v.size() < 7) {
+    pose.orientation = glm::dquat(std::nan(""), 0, 0, 0);  // refused by the store as non-finite
+    return pose;
+  }
+  pose.position = {v[0], v[1], v[2]};
+  pose.orientation = glm::dquat(v[6], v[3], v[4], v[5]);  // (w, x, y, z)
+  return pose;
+}
+
+lumicap::Intrinsics intrinsicsFrom(const val& k) {
+  const auto v = emscripten::convertJSArrayToNumberVector<double>(k);
+  if (v.size() < 6) return {};
+  auto toInt = [](double x) { return std::isfinite(x) && std::abs(x) < 2e9 ? static_cast<int>(x) : -1; };
+  return {v[0], v[1], v[2], v[3], toInt(v[4]), toInt(v[5])};
+}
+
+val responseModelSrgbJs() { return responseModelJs(lumicap::ResponseModel::srgb()); }
+
+val responseModelFromTableJs(const val& table) {
+  lumicap::ResponseTable t{};
+  const char* names[] = {"r", "g", "b"};
+  for (int c = 0; c < 3; ++c) {
+    const auto v = emscripten::convertJSArrayToNumberVector<double>(table[names[c]]);
+    for (std::size_t i = 0; i < t[0].size() && i < v.size(); ++i) t[static_cast<std::size_t>(c)][i] = v[i];
+  }
+  const auto fit = lumicap::ResponseModel::fromTable(t);
+  val o = val::object();
+  o.set("ok", fit.ok);
+  o.set("message", fit.message);
+  o.set("model", responseModelJs(fit.model));
+  o.set("rmsLog", val::array(std::vector<double>(fit.rmsLog.begin(), fit.rmsLog.end())));
+  return o;
+}
+
+val responseInverseTableJs(const val& model) {
+  const auto m = responseModelFrom(model);
+  const auto problem = m.validate();
+  if (!problem.empty()) return val(problem);
+  return tableJs(m.inverseTable());
+}
+
+lumicap::RadiometryOptions radiometryOptionsFrom(const val& o) {
+  lumicap::RadiometryOptions opt;
+  if (o.hasOwnProperty("solveResponse")) opt.solveResponse = o["solveResponse"].as<bool>();
+  if (o.hasOwnProperty("prior")) opt.prior = responseModelFrom(o["prior"]);
+  if (o.hasOwnProperty("minExposureSpanStops")) opt.minExposureSpanStops = o["minExposureSpanStops"].as<double>();
+  if (o.hasOwnProperty("robust")) opt.robust = o["robust"].as<bool>();
+  return opt;
+}
+
+class RadiometryBinding {
+ public:
+  std::string addImage(double id, const val& pose, const val& intrinsics, const val& rgb, int width, int height, double knownSeconds, int group) {
+    const auto pixels = emscripten::convertJSArrayToNumberVector<std::uint8_t>(rgb);
+    const std::size_t expected = width > 0 && height > 0 ? static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3 : 0;
+    if (pixels.size() != expected) return "thumbnail must hold width*height*3 bytes (RGB8)";
+    return mStore.addImage(static_cast<std::int64_t>(id), poseFrom(pose), intrinsicsFrom(intrinsics), pixels.data(), width, height, knownSeconds, group);
+  }
+  bool removeImage(double id) { return mStore.removeImage(static_cast<std::int64_t>(id)); }
+  bool hasImage(double id) const { return mStore.hasImage(static_cast<std::int64_t>(id)); }
+  int imageCount() const { return mStore.imageCount(); }
+
+  val solve(const val& options) {
+    const auto r = mStore.solve(radiometryOptionsFrom(options));
+    val o = val::object();
+    o.set("ok", r.ok);
+    o.set("message", r.message);
+    val ids = val::array(), logs = val::array(), components = val::array();
+    for (const auto& img : r.images) {
+      ids.call<void>("push", static_cast<double>(img.id));
+      logs.call<void>("push", img.logExposure);
+      components.call<void>("push", img.component);
+    }
+    o.set("ids", ids);
+    o.set("logExposures", logs);
+    o.set("components", components);
+    o.set("response", responseModelJs(r.response));
+    o.set("responseSolved", r.responseSolved);
+    o.set("scaleFromData", r.scaleFromData);
+    o.set("exposureSpanStops", r.exposureSpanStops);
+    o.set("pairs", r.pairs);
+    o.set("rejectedPairs", r.rejectedPairs);
+    o.set("samples", r.samples);
+    o.set("residualRms", r.residualRms);
+    o.set("componentCount", r.components);
+    return o;
+  }
+
+  val estimateExposure(const val& pose, const val& intrinsics, const val& rgb, int width, int height, int group) const {
+    const auto pixels = emscripten::convertJSArrayToNumberVector<std::uint8_t>(rgb);
+    val o = val::object();
+    const std::size_t expected = width > 0 && height > 0 ? static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3 : 0;
+    if (pixels.size() != expected) {
+      o.set("ok", false);
+      o.set("message", std::string("thumbnail must hold width*height*3 bytes (RGB8)"));
+      return o;
+    }
+    const auto e = mStore.estimateExposure(poseFrom(pose), intrinsicsFrom(intrinsics), pixels.data(), width, height, group);
+    o.set("ok", e.ok);
+    o.set("message", e.message);
+    o.set("logExposure", e.logExposure);
+    o.set("overlappingImages", e.overlappingImages);
+    o.set("samples", e.samples);
+    return o;
+  }
+
+ private:
+  lumicap::RadiometryStore mStore;
+};
+
+// The thesis's calibration (3.3.1, 4.2): a bracket of a still view, AlignMTB, CalibrateDebevec.
+val calibrateFromBracketJs(const val& images, int width, int height, int channels, const val& seconds) {
+  const auto count = images["length"].as<unsigned>();
+  std::vector<std::vector<std::uint8_t>> pixels;
+  std::vector<lumicap::BracketImage> views;
+  for (unsigned i = 0; i < count; ++i) pixels.push_back(emscripten::convertJSArrayToNumberVector<std::uint8_t>(images[i]));
+  val o = val::object();
+  const std::size_t expected = width > 0 && height > 0 && (channels == 3 || channels == 4) ? static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(channels) : 0;
+  for (const auto& p : pixels) {
+    if (p.size() != expected) {
+      o.set("ok", false);
+      o.set("message", std::string("every bracket image must hold width*height*channels bytes (channels 3 or 4)"));
+      return o;
+    }
+    views.push_back({p.data(), width, height, channels});
+  }
+  const auto r = lumicap::calibrateFromBracket(views, emscripten::convertJSArrayToNumberVector<double>(seconds));
+  o.set("ok", r.ok);
+  o.set("message", r.message);
+  o.set("inverse", tableJs(r.inverse));
+  o.set("model", responseModelJs(r.model));
+  o.set("fitRmsLog", val::array(std::vector<double>(r.fitRmsLog.begin(), r.fitRmsLog.end())));
+  o.set("normalisedByClipping", r.normalisedByClipping);
+  val shifts = val::array();
+  for (const auto& sft : r.alignment.shifts) shifts.call<void>("push", val::array(std::vector<int>{sft.dx, sft.dy}));
+  o.set("shifts", shifts);
+  return o;
+}
 
 // ---- glTF ----
 template <typename T>
@@ -369,6 +565,8 @@ EMSCRIPTEN_BINDINGS(lumicap_core) {
       .function("pendingBuilds", &SchedulerBinding::pendingBuilds)
       .function("buildPlan", &SchedulerBinding::buildPlan)
       .function("markBuilt", &SchedulerBinding::markBuilt)
+      .function("setEstimatedExposures", &SchedulerBinding::setEstimatedExposures)
+      .function("forgetImages", &SchedulerBinding::forgetImages)
       .function("nearestProbes", &SchedulerBinding::nearestProbes)
       .function("serialize", &SchedulerBinding::serialize)
       .function("deserialize", &SchedulerBinding::deserialize);
@@ -381,4 +579,17 @@ EMSCRIPTEN_BINDINGS(lumicap_core) {
       .field("target", &lumicap::BuildInfo::target);
   emscripten::function("buildInfo", &lumicap::buildInfo);
   emscripten::function("alignEcc", &alignEccJs);
+
+  emscripten::function("responseModelSrgb", &responseModelSrgbJs);
+  emscripten::function("responseModelFromTable", &responseModelFromTableJs);
+  emscripten::function("responseInverseTable", &responseInverseTableJs);
+  emscripten::function("calibrateFromBracket", &calibrateFromBracketJs);
+  emscripten::class_<RadiometryBinding>("RadiometryStore")
+      .constructor<>()
+      .function("addImage", &RadiometryBinding::addImage)
+      .function("removeImage", &RadiometryBinding::removeImage)
+      .function("hasImage", &RadiometryBinding::hasImage)
+      .function("imageCount", &RadiometryBinding::imageCount)
+      .function("solve", &RadiometryBinding::solve)
+      .function("estimateExposure", &RadiometryBinding::estimateExposure);
 }

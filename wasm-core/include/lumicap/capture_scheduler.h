@@ -21,11 +21,12 @@
 //   interval of a measured kept image); when full, replace an Unknown image first, then
 //   an Estimated one, else the image whose replacement widens the log-exposure range
 //   the most (then the smallest gap between neighbours), only if it strictly improves.
-// - Estimated (relative, noisy: radiometry.h): like measured, but the frame must be at
-//   least minIntervalSeconds from every kept image of the cone (distinct views, since
-//   two estimates of one view say little), it replaces an Unknown image first, and it
-//   competes on span only with the cone's Estimated images (one gauge), never
-//   replacing a measured one.
+// - Estimated (relative, noisy: radiometry.h): like measured, with a near-duplicate
+//   being a frame within the minimum interval of a kept image that is Unknown or whose
+//   estimate is within 0.25 stop (wider than an estimate's noise): auto-exposure moving
+//   as the view turns brackets naturally, and those frames are kept. It replaces an
+//   Unknown image first, and it competes on span only with the cone's Estimated images
+//   (one gauge), never replacing a measured one.
 // - Unknown: keep frames at least minIntervalSeconds from every kept one while the cone
 //   has room; a full cone keeps what it has.
 //

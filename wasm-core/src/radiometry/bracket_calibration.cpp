@@ -70,9 +70,28 @@ Aligned alignFrames(const std::vector<cv::Mat>& rgb, const BracketOptions& o) {
   const cv::Ptr<cv::AlignMTB> mtb = cv::createAlignMTB(o.mtbMaxBits, o.mtbExcludeRange, false);
   a.shifts.assign(static_cast<std::size_t>(n), PixelShift{});
   const int bound = static_cast<int>(o.maxShiftFraction * std::min(w, h));
+  // Disagreement of frame i's bitmaps with the reference's when i is shifted by s (over
+  // the area both cover): MTB's coarse-to-fine search can be led astray by a frame whose
+  // bitmaps carry little (mostly black or clipped: the dark end of a bracket), so its
+  // answer is kept only if it agrees at least as well as no shift at all, which is what
+  // a bracket taken in a fraction of a second mostly needs.
+  const auto disagreementAt = [&](int i, cv::Point s) {
+    cv::Mat shifted;
+    mtb->shiftMat(gray[static_cast<std::size_t>(i)], shifted, s);
+    const cv::Rect common(std::max(0, s.x), std::max(0, s.y), w - std::abs(s.x), h - std::abs(s.y));
+    cv::Mat tbR, ebR, tbI, ebI, both, diff;
+    mtb->computeBitmaps(gray[static_cast<std::size_t>(a.reference)](common), tbR, ebR);
+    mtb->computeBitmaps(shifted(common), tbI, ebI);
+    cv::bitwise_and(ebR, ebI, both);
+    cv::bitwise_xor(tbR, tbI, diff);
+    cv::bitwise_and(diff, both, diff);
+    const int confident = cv::countNonZero(both);
+    return confident > 0 ? static_cast<double>(cv::countNonZero(diff)) / confident : 1.0;
+  };
   for (int i = 0; i < n; ++i) {
     if (i == a.reference) continue;
-    const cv::Point s = mtb->calculateShift(gray[static_cast<std::size_t>(a.reference)], gray[static_cast<std::size_t>(i)]);
+    cv::Point s = mtb->calculateShift(gray[static_cast<std::size_t>(a.reference)], gray[static_cast<std::size_t>(i)]);
+    if (s != cv::Point(0, 0) && disagreementAt(i, cv::Point(0, 0)) <= disagreementAt(i, s)) s = cv::Point(0, 0);
     a.shifts[static_cast<std::size_t>(i)] = {s.x, s.y};
     if (std::abs(s.x) > bound || std::abs(s.y) > bound) {
       a.message = "the bracket does not align: MTB shifts frame " + std::to_string(i) + " by (" + std::to_string(s.x) + ", " + std::to_string(s.y) +

@@ -14,6 +14,9 @@ constexpr double kUnitQuaternionTolerance = 1e-3;  // float32 poses from WebXR a
 constexpr int kMaxImageSide = 16384;
 // Kept frames whose exposures differ by less than this (in stops) count as the same exposure.
 constexpr double kSameExposureStops = 0.1;
+// The same for estimated exposures, wider than their noise (about 1-3% median, 0.01-0.04
+// stops, in the radiometry tests) so noise alone never makes two views of one moment.
+constexpr double kSameEstimatedExposureStops = 0.25;
 
 bool finite(double v) { return std::isfinite(v); }
 
@@ -133,8 +136,12 @@ bool CaptureScheduler::chooseSlot(const ConeImages& cone, const FrameInput& f, i
   const double stop = std::log2(f.exposure.seconds);
 
   if (f.exposure.source == ExposureSource::Estimated) {
+    // A near-duplicate: close in time to a kept image and not clearly exposed otherwise
+    // (an Unknown image, or an estimate within kSameEstimatedExposureStops: estimates are
+    // noisy). Auto-exposure moving as the view turns brackets naturally, so a frame close in
+    // time with a clearly different exposure is worth keeping, as for measured exposures.
     for (const auto& k : imgs)
-      if (tooClose(k)) return false;
+      if (tooClose(k) && (!k.exposure.known() || std::abs(std::log2(k.exposure.seconds) - stop) < kSameEstimatedExposureStops)) return false;
     if (count < mParams.imagesPerCone) return slot = count, true;
     if (const int u = firstUnknown(); u >= 0) return slot = u, true;
     // Compete with the Estimated images only: they share the solve's gauge.

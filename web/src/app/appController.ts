@@ -291,6 +291,8 @@ export class AppController {
       const a = pipeline.capture.lastAmbient();
       const lum = 0.2126 * a[0] + 0.7152 * a[1] + 0.0722 * a[2];
       this.previewExposure.set(builds[builds.length - 1]!.probe, lum > 0 ? 0.18 / lum : 1);
+      // The self-calibrated response (a phone) renders the object as the camera would.
+      this.scene.setCameraResponse(pipeline.capture.cameraResponse);
       this.emit('build');
     }
     return decision;
@@ -309,7 +311,10 @@ export class AppController {
       decision = this.captureFrame(frame, source);
     }
     const now = this.clock.advance(frame.timestampSeconds);
-    const lighting = this.scene.drawFrame(frame, this.sceneState(decision), now);
+    const measured = frame.exposure.source !== 'unknown' && frame.exposure.seconds > 0;
+    // Without an exposure time, the capture's estimate for this frame (when it captured it).
+    const exposure = measured ? frame.exposure.seconds : decision ? this.pipeline!.capture.frameExposureSeconds : 1;
+    const lighting = this.scene.drawFrame(frame, this.sceneState(decision), now, exposure);
     if (lighting !== null) {
       this.lastLighting = lighting;
       this.view.lighting?.(lighting);

@@ -251,7 +251,8 @@ export class LiveArSession {
       const clipFromWorld = multiply(new Float32Array(view.projectionMatrix), new Float32Array(view.transform.inverse.matrix));
       const p = view.transform.position;
       if (this.status.placed) {
-        lighting = this.app.drawObjectForView({ clipFromWorld, cameraPosition: [p.x, p.y, p.z] }, 1) ?? 'no object placed';
+        // Exposed like this frame's camera image (its exposure estimated from the pixels).
+        lighting = this.app.drawObjectForView({ clipFromWorld, cameraPosition: [p.x, p.y, p.z] }, this.app.capture?.capture.frameExposureSeconds ?? 1) ?? 'no object placed';
       } else if (this.lastHitMatrix) {
         this.reticle.draw(clipFromWorld, this.lastHitMatrix);
       }

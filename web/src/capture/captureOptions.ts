@@ -1,7 +1,7 @@
 // What a capture session can be told: the method (HDR accumulation or the thesis's SDR
 // baseline), sizes, the memory budget, time slicing, and the HDR refinements beyond the
 // thesis (each selectable; THESIS_HDR restores the thesis as written, 4.5.2-4.5.3).
-import type { SchedulerConfig } from '../core/lumicap_core';
+import type { ResponseModelData, SchedulerConfig } from '../core/lumicap_core';
 
 export type CaptureMode = 'hdr' | 'sdr';
 
@@ -22,6 +22,15 @@ export interface CaptureOptions {
   coverageGain: number;
   /** Images accumulated per frame while a build runs (time slicing: rendering never stalls). */
   buildImagesPerFrame: number;
+  /**
+   * Exposure (and the response) when the source does not give them, as on a phone:
+   * 'pixels' estimates them from the kept images' overlaps (pixelRadiometry.ts; ours);
+   * 'none' takes t = 1 and the session's response or sRGB (what the thesis could do with
+   * ARCore-controlled frames, 4.3). Frames with exposure times use them either way.
+   */
+  radiometry: 'pixels' | 'none';
+  /** The response prior of the self-calibration (its exponent is fixed by it): sRGB when null, else a calibration from a bracket. */
+  responsePrior: ResponseModelData | null;
   scheduler: Partial<SchedulerConfig>;
 }
 
@@ -36,6 +45,8 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   distrustClipped: true,
   coverageGain: 4,
   buildImagesPerFrame: 24,
+  radiometry: 'pixels',
+  responsePrior: null,
   scheduler: {},
 };
 

@@ -20,7 +20,8 @@ import { type CaptureOptions, resolveCaptureOptions } from './captureOptions';
 import type { CaptureStrategy } from './captureStrategy';
 import { HdrCapture } from './hdrCapture';
 import { ImageStore, type StoredImage } from './imageStore';
-import { createInverseResponseTexture } from './inverseResponseTexture';
+import { createInverseResponseTexture, updateInverseResponseTexture } from './inverseResponseTexture';
+import { PixelRadiometry } from './pixelRadiometry';
 import { type ProbeMaps, ProbeStore } from './probeStore';
 import { SdrCapture } from './sdrCapture';
 
@@ -60,10 +61,15 @@ export class CaptureSession {
   private clock = 0;
   private buildStarted = 0;
   private buildImages = 0;
+  /** Exposure and response from the pixels, made on the first frame without an exposure time. */
+  private radiometry: PixelRadiometry | null = null;
+  private lastProbe = 0;
+  /** The last frame's exposure for rendering: its own, its estimate, or 1 (relative radiance). */
+  private frameExposure = 1;
 
   constructor(
     gpu: GpuContext,
-    core: LumicapCoreModule,
+    private readonly core: LumicapCoreModule,
     private readonly response: CameraResponse | null,
     options: Partial<CaptureOptions> = {},
     private readonly dependents: ProbeDependents | null = null,
@@ -108,6 +114,8 @@ export class CaptureSession {
     this.queue.reset();
     this.images = new ImageStore(gpu.gl, this.options.imageMaxWidth);
     this.createMethod();
+    this.radiometry?.restoreGpu(gpu);
+    if (this.radiometry) updateInverseResponseTexture(gpu.gl, this.inverseResponse, this.cameraResponse);
     for (const probe of this.probes.restoreGpu(gpu.gl)) this.dependents?.restored(probe, this.probes.get(probe)!.radiance!);
   }
 
@@ -142,14 +150,75 @@ export class CaptureSession {
     s.intrinsics = frame.intrinsics;
     s.exposure = frame.exposure;
     s.canSetExposure = capabilities.canSetExposure;
+    const estimated = this.estimateExposure(frame);
+    if (estimated !== null) s.exposure = { seconds: estimated, iso: 0, source: 'estimated' };
     const d = this.scheduler.onFrame(s);
     if (d.status !== 0) return d;
+    this.lastProbe = d.probe;
     if (d.probe >= 0) this.probes.entry(d.probe, this.clock).lastUsed = this.clock;
-    if (d.replacedImageId >= 0) this.images.release(d.replacedImageId);
+    if (d.replacedImageId >= 0) this.releaseImage(d.replacedImageId);
     this.strategy.onDecision(frame, d);
+    const kept = d.keep ? this.images.get(frame.index) : undefined;
+    if (kept && this.radiometry) {
+      if (estimated !== null) kept.exposureSeconds = estimated;
+      this.radiometry.addKept(kept);
+      if (this.radiometry.solveDue && this.queue.inProgress === null) this.solveRadiometry();
+    }
     this.enforceBudget();
     this.queue.advance();
     return d;
+  }
+
+  /**
+   * A frame without an exposure time (a phone): its exposure estimated from the pixels
+   * against the last radiometry solve (null before one, or with radiometry 'none'). Frames
+   * with exposure times are used as they come (the metadata path is unchanged).
+   */
+  private estimateExposure(frame: Frame): number | null {
+    const measured = frame.exposure.source !== 'unknown' && frame.exposure.seconds > 0;
+    if (measured) {
+      this.frameExposure = frame.exposure.seconds;
+      return null;
+    }
+    this.frameExposure = 1;
+    if (this.options.mode !== 'hdr' || this.options.radiometry !== 'pixels') return null;
+    this.radiometry ??= new PixelRadiometry(this.gpu, this.core, this.response, this.options.responsePrior);
+    const t = this.radiometry.estimate(frame, this.images.frameTexture(frame), this.lastProbe);
+    if (t !== null) this.frameExposure = t;
+    return t;
+  }
+
+  /** Exposures and the response from every kept image, into the accumulation's inputs and the core's state. */
+  private solveRadiometry(): void {
+    const r = this.radiometry!;
+    if (!r.solve()) return;
+    updateInverseResponseTexture(this.gpu.gl, this.inverseResponse, r.cameraResponse ?? this.response);
+    const { ids, logExposures } = r.logExposures();
+    for (const id of ids) {
+      const img = this.images.get(id);
+      if (img) img.exposureSeconds = r.exposureOf(id)!;
+    }
+    this.scheduler.setEstimatedExposures(ids, logExposures);
+  }
+
+  private releaseImage(imageId: number): void {
+    this.images.release(imageId);
+    this.radiometry?.remove(imageId);
+  }
+
+  /** The response the capture uses now: the source's, the self-calibrated one, or null (sRGB). */
+  get cameraResponse(): CameraResponse | null {
+    return this.radiometry?.cameraResponse ?? this.response;
+  }
+
+  /** The last frame's exposure: its own, estimated from the pixels, or 1 (relative radiance). */
+  get frameExposureSeconds(): number {
+    return this.frameExposure;
+  }
+
+  /** The self-calibration's state (solves, the last solution), or null when it is not running. */
+  get radiometryState() {
+    return this.radiometry?.state ?? null;
   }
 
   /** Runs the build queue's share of one frame; true when a build finished now. */
@@ -169,6 +238,7 @@ export class CaptureSession {
 
   private beginBuild(probe: number): boolean {
     this.buildStarted = performance.now();
+    if (this.radiometry) this.solveRadiometry();
     const plan = this.scheduler.buildPlan(probe);
     const images = plan.map((p) => this.images.get(p.imageId)).filter((img): img is StoredImage => img !== undefined);
     if (!this.strategy.mayRebuildFrom(images.length, plan.length) && this.probes.get(probe)?.radiance) {
@@ -210,7 +280,9 @@ export class CaptureSession {
         const m = this.memoryBytes();
         return m.images + m.maps;
       },
-      releaseImages: (probe) => this.images.releaseProbe(probe),
+      releaseImages: (probe) => {
+        for (const id of this.images.releaseProbe(probe)) this.radiometry?.remove(id);
+      },
       dropMap: (probe) => {
         this.strategy.dropProbe(probe);
         this.probes.dropMap(probe);
@@ -236,6 +308,7 @@ export class CaptureSession {
     this.images.dispose();
     this.probes.dispose();
     this.strategy.dispose();
+    this.radiometry?.dispose();
     this.gpu.gl.deleteTexture(this.inverseResponse);
   }
 }

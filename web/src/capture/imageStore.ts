@@ -16,6 +16,8 @@ export interface StoredImage extends ProjectedImage {
 export class ImageStore {
   private readonly images = new Map<number, StoredImage>();
   private staging: WebGLTexture | null = null;
+  /** The frame image the staging texture holds (a frame is staged once, used twice: thumbnail and store). */
+  private staged: object | null = null;
   private stagingSize = [0, 0];
   private readonly readFramebuffer: WebGLFramebuffer;
   private readonly drawFramebuffer: WebGLFramebuffer;
@@ -94,10 +96,24 @@ export class ImageStore {
     return image;
   }
 
+  /**
+   * The frame's image as a GPU texture: a camera texture as it is (rows bottom-up), CPU
+   * pixels or a bitmap uploaded to the staging texture (rows top-down). Valid until the
+   * next frame.
+   */
+  frameTexture(frame: Frame): { texture: WebGLTexture; width: number; height: number; flipped: boolean } {
+    const { width, height } = frame.image;
+    if (frame.image.texture) return { texture: frame.image.texture, width, height, flipped: true };
+    this.upload(frame);
+    return { texture: this.staging!, width, height, flipped: false };
+  }
+
   /** CPU pixels or a bitmap into the staging texture (full size). */
   private upload(frame: Frame): void {
     const gl = this.gl;
     const { width, height } = frame.image;
+    if (this.staged === frame.image && this.staging) return;
+    this.staged = frame.image;
     if (!this.staging || this.stagingSize[0] !== width || this.stagingSize[1] !== height) {
       if (this.staging) gl.deleteTexture(this.staging);
       this.staging = gl.createTexture()!;
@@ -122,14 +138,15 @@ export class ImageStore {
     this.images.delete(imageId);
   }
 
-  releaseProbe(probe: number): number {
-    let freed = 0;
+  /** Frees every kept image of a probe; returns their ids. */
+  releaseProbe(probe: number): number[] {
+    const ids: number[] = [];
     for (const img of [...this.images.values()]) {
       if (img.probe !== probe) continue;
-      freed += img.bytes;
+      ids.push(img.imageId);
       this.release(img.imageId);
     }
-    return freed;
+    return ids;
   }
 
   dispose(): void {

@@ -145,6 +145,14 @@ export class CoreScheduler {
   markBuilt(probe: number): void {
     if (!this.handle.markBuilt(probe)) throw new Error(`no probe ${probe}`);
   }
+  /** After a radiometry solve: the kept images' natural-log relative exposures (source estimated). */
+  setEstimatedExposures(ids: number[], logExposures: number[]): number {
+    return this.handle.setEstimatedExposures(ids, logExposures);
+  }
+  /** Drops a probe's kept images (their ids returned); the probe keeps its builds and can rebuild from new ones. */
+  forgetImages(probe: number): number[] {
+    return this.handle.forgetImages(probe);
+  }
   nearestProbes(x: number, z: number, k: number): ProbeDistance[] {
     return this.handle.nearestProbes(x, z, k);
   }

@@ -18,6 +18,11 @@ const CORE_API = {
   cubeFaceDirection: true,
   CaptureScheduler: true,
   loadGltf: true,
+  responseModelSrgb: true,
+  responseModelFromTable: true,
+  responseInverseTable: true,
+  calibrateFromBracket: true,
+  RadiometryStore: true,
 } as const satisfies Record<keyof LumicapCoreModule, true>;
 
 export const CORE_API_NAMES = Object.keys(CORE_API) as Array<keyof LumicapCoreModule>;

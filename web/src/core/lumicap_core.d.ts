@@ -106,6 +106,10 @@ export interface CaptureSchedulerHandle {
   pendingBuilds(): number[];
   buildPlan(probe: number): PlannedImage[];
   markBuilt(probe: number): boolean;
+  /** After a radiometry solve: kept images' natural-log exposures (source estimated); returns how many changed. */
+  setEstimatedExposures(ids: number[], logExposures: number[]): number;
+  /** Drops a probe's kept images (ids returned) but keeps its builds: it can collect new ones and rebuild. */
+  forgetImages(probe: number): number[];
   nearestProbes(x: number, z: number, k: number): ProbeDistance[];
   serialize(): Uint8Array;
   /** Empty string on success, else why the bytes were rejected (state unchanged). */
@@ -115,7 +119,7 @@ export interface CaptureSchedulerHandle {
 
 /** The numbering of the core's enums that cross into JavaScript as numbers (enumValues()). */
 export interface CoreEnums {
-  ExposureSource: Record<'unknown' | 'metadata' | 'requested', number>;
+  ExposureSource: Record<'unknown' | 'metadata' | 'requested' | 'estimated', number>;
   MotionModel: Record<'Translation' | 'Euclidean' | 'Affine' | 'Homography', MotionModelValue>;
   FrameStatus: { Ok: number };
 }
@@ -189,4 +193,85 @@ export interface GltfSceneData {
 export interface LumicapCoreModule {
   /** names[i] is the URI (as written in the .gltf) of files[i]. */
   loadGltf(main: Uint8Array, binary: boolean, names: string[], files: Uint8Array[]): GltfSceneData;
+}
+
+// ---- Radiometry (wasm-core/include/lumicap/radiometry.h, bracket_calibration.h) ----
+
+/** Per channel g_c(y) = log f_c^-1(y) = log(y) sum_k a[c][k] y^k (Ng et al. 2007 form on f^-1). */
+export interface ResponseModelData {
+  terms: number;
+  a: [number[], number[], number[]];
+}
+
+/** f^-1 per channel at the 256 codes. */
+export interface ResponseTableData {
+  r: number[];
+  g: number[];
+  b: number[];
+}
+
+export interface RadiometryOptionsData {
+  solveResponse?: boolean;
+  /** The prior that fixes the exponential ambiguity (sRGB, or a bracket calibration). */
+  prior?: ResponseModelData;
+  minExposureSpanStops?: number;
+  robust?: boolean;
+}
+
+export interface RadiometrySolution {
+  ok: boolean;
+  message: string;
+  ids: number[];
+  /** Natural log of each image's exposure, relative (log t = 0 for the first image of its component). */
+  logExposures: number[];
+  components: number[];
+  response: ResponseModelData;
+  responseSolved: boolean;
+  scaleFromData: boolean;
+  exposureSpanStops: number;
+  pairs: number;
+  rejectedPairs: number;
+  samples: number;
+  residualRms: number;
+  componentCount: number;
+}
+
+export interface ExposureEstimateData {
+  ok: boolean;
+  message: string;
+  logExposure: number;
+  overlappingImages: number;
+  samples: number;
+}
+
+export interface RadiometryStoreHandle {
+  /** pose [px, py, pz, qx, qy, qz, qw], intrinsics [fx, fy, cx, cy, w, h] of the RGB8 thumbnail; '' or why refused. */
+  addImage(id: number, pose: number[], intrinsics: number[], rgb: Uint8Array, width: number, height: number, knownSeconds: number, group: number): string;
+  removeImage(id: number): boolean;
+  hasImage(id: number): boolean;
+  imageCount(): number;
+  solve(options: RadiometryOptionsData): RadiometrySolution;
+  estimateExposure(pose: number[], intrinsics: number[], rgb: Uint8Array, width: number, height: number, group: number): ExposureEstimateData;
+  delete(): void;
+}
+
+export interface BracketCalibrationData {
+  ok: boolean;
+  message: string;
+  inverse: ResponseTableData;
+  model: ResponseModelData;
+  fitRmsLog: number[];
+  normalisedByClipping: boolean;
+  /** Per image, the AlignMTB shift [dx, dy] to the middle frame. */
+  shifts: Array<[number, number]>;
+}
+
+export interface LumicapCoreModule {
+  responseModelSrgb(): ResponseModelData;
+  responseModelFromTable(table: ResponseTableData): { ok: boolean; message: string; model: ResponseModelData; rmsLog: number[] };
+  /** The model's f^-1 table, or why the model is invalid. */
+  responseInverseTable(model: ResponseModelData): ResponseTableData | string;
+  /** images: RGB8 or RGBA8 (channels 3 or 4), rows top-down; seconds: their exposure times. */
+  calibrateFromBracket(images: Uint8Array[], width: number, height: number, channels: number, seconds: number[]): BracketCalibrationData;
+  RadiometryStore: new () => RadiometryStoreHandle;
 }

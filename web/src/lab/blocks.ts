@@ -26,14 +26,15 @@ export { standingTransform } from '../render/placement';
 export { SceneLighting } from '../render/sceneLighting';
 export { sphereScene } from '../render/sphereScene';
 export { loadGltfAsset } from '../render/gltfAsset';
-export { inverseResponseTable, responseEncode } from '../sources/synthetic/cameraResponse';
+export { inverseResponseTable, responseEncode } from '../common/cameraResponse';
 export { intrinsicsOf, planSession, DEFAULT_SYNTHETIC } from '../sources/synthetic/plan';
 export { SyntheticCameraPass } from '../sources/synthetic/syntheticCamera';
 export { SyntheticSource } from '../sources/synthetic/syntheticSource';
 export { syntheticConfigFromParams } from '../sources/synthetic/configFromParams';
 export { intrinsicsFromProjection } from '../sources/live/cameraIntrinsics';
 export { LiveRecorder, opfsRecordingFile } from '../sources/live/liveRecorder';
-export { METHODS, runEvalScene } from './evalScene';
+export { runEvalScene } from './evalScene';
+export { METHODS } from './evalMethods';
 export { objectRmsDb } from './imageMetrics';
 export { floatsToBase64, timeRebuild } from './benchPage';
 /** The prefilter benchmark (three.js PMREM side by side), a separate chunk loaded on demand. */

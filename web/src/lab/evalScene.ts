@@ -22,11 +22,12 @@ import { ObjectRenderer } from '../render/objectRenderer';
 import { floorAhead, standingTransform } from '../render/placement';
 import { neutralPanorama } from '../render/sceneLighting';
 import { sphereScene } from '../render/sphereScene';
-import { releaseFrame } from '../sources/frame';
+import { type Frame, type SourceCapabilities, releaseFrame } from '../sources/frame';
 import type { TrajectoryKind } from '../sources/synthetic/configFromParams';
-import { srgbEncode } from '../sources/synthetic/cameraResponse';
+import { type ResponseName, inverseResponseTables, srgbEncode } from '../common/cameraResponse';
 import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig } from '../sources/synthetic/plan';
 import { SyntheticSource } from '../sources/synthetic/syntheticSource';
+import { type CapturedMethod, METHODS, type MethodName, PHONE_METHODS } from './evalMethods';
 import { type CubeFaces, compareCubes } from './cubeMetrics';
 import { objectRmsDb } from './imageMetrics';
 
@@ -35,7 +36,10 @@ export interface EvalSceneSpec {
   panorama: string;
   kind: 'indoor' | 'outdoor';
   trajectory: TrajectoryKind;
+  /** Auto-exposure scenes also run the phone engines (the same frames without exposure times or response). */
   exposure: 'bracketed' | 'auto';
+  /** The synthetic camera's response curve (common/cameraResponse.ts). */
+  response: ResponseName;
   seed: number;
 }
 
@@ -50,8 +54,18 @@ export interface EvalSettings {
   thumbnails: boolean;
 }
 
-export const METHODS = ['static', 'ambient', 'oracle-16-srgb8', 'sdr-thesis', 'hdr-thesis', 'hdr-lumicap'] as const;
-export type MethodName = (typeof METHODS)[number];
+/** What the phone engines recovered against the truth (their last radiometry solve). */
+export interface RadiometryAccuracy {
+  /** Images in the solve. */
+  images: number;
+  /** |estimated / true - 1| of each image's exposure relative to the first image of the solve: median, 90th percentile. */
+  exposureErrorMedian: number;
+  exposureErrorP90: number;
+  /** RMSE of log f^-1 over codes 16..240 against the true curve, per channel. */
+  responseLogRmse: [number, number, number];
+  responseSolved: boolean;
+  message: string;
+}
 
 export interface MethodResult {
   method: MethodName;
@@ -66,6 +80,8 @@ export interface MethodResult {
   specularRelRmse: { r025: number; r050: number };
   renderDb: { spheres: number; lantern: number };
   peakRatio: number;
+  /** Phone engines with exposures from the pixels: what they recovered. */
+  radiometry?: RadiometryAccuracy;
 }
 
 export interface SceneResult {
@@ -81,6 +97,8 @@ export interface SceneResult {
   coverage80Seconds: number | null;
   /** [session seconds, core coverage estimate of the probe nearest the object]. */
   timeline: Array<[number, number]>;
+  /** The device calibration the phone engine got (a bracket of a still view through Debevec and Malik): its f^-1 against the truth. */
+  calibration: { ok: boolean; message: string; responseLogRmse: [number, number, number] } | null;
   methods: MethodResult[];
   /** PNG data URLs: map thumbnails and renders, by name. */
   images: Record<string, string>;
@@ -297,11 +315,49 @@ function sessionConfig(spec: EvalSceneSpec, settings: EvalSettings): SyntheticCo
     ...DEFAULT_SYNTHETIC,
     panoramaName: spec.panorama, seed: spec.seed, durationSeconds: settings.durationSeconds, fps: settings.fps,
     width: settings.width, height: settings.height, exposure: spec.exposure, noise: true, encoding: 'jpeg', poseError: REALISTIC_POSES,
+    response: spec.response,
   };
 }
 
-/** The three capture engines on the same frames (their core decisions are identical). */
-type Engines = Record<'hdr-lumicap' | 'hdr-thesis' | 'sdr-thesis', ProbePipeline>;
+/** The capture engines on the same frames (their core decisions are identical per camera). */
+type Engines = Partial<Record<CapturedMethod, ProbePipeline>> & Record<'hdr-lumicap' | 'hdr-thesis' | 'sdr-thesis', ProbePipeline>;
+
+/** WebXR camera access: no bracket on request, no response. */
+const PHONE_CAPABILITIES: SourceCapabilities = { canSetExposure: false, knowsResponse: false };
+
+const isPhone = (m: string) => (PHONE_METHODS as readonly string[]).includes(m);
+
+/** A phone's view of a frame: the same pixels and pose, no exposure time. */
+const phoneFrame = (f: Frame): Frame => ({ ...f, exposure: { seconds: 0, iso: 0, source: 'unknown' } });
+
+/** RMSE of log f^-1 over codes 16..240, per channel. */
+function responseLogRmse(table: { r: number[]; g: number[]; b: number[] }, truth: ResponseName): [number, number, number] {
+  const t = inverseResponseTables(truth);
+  return ([['r', t.r], ['g', t.g], ['b', t.b]] as const).map(([c, tc]) => {
+    let sq = 0;
+    for (let code = 16; code <= 240; code++) sq += (Math.log(table[c][code]!) - Math.log(tc[code]!)) ** 2;
+    return Math.sqrt(sq / 225);
+  }) as [number, number, number];
+}
+
+/** The phone engine's last radiometry solve against the truth. */
+function radiometryAccuracy(core: LumicapCoreModule, engine: ProbePipeline, source: SyntheticSource, truth: ResponseName): RadiometryAccuracy | undefined {
+  const state = engine.capture.radiometryState;
+  const solve = state?.lastSolve;
+  if (!state || !solve?.ok || solve.ids.length === 0) return undefined;
+  const t0 = source.plan[solve.ids[0]!]!.exposureSeconds;
+  const e0 = solve.logExposures[0]!;
+  const errors = solve.ids.map((id, k) => Math.abs(Math.exp(solve.logExposures[k]! - e0) / (source.plan[id]!.exposureSeconds / t0) - 1)).sort((a, b) => a - b);
+  const table = core.responseInverseTable(solve.response);
+  return {
+    images: solve.ids.length,
+    exposureErrorMedian: errors[Math.floor(errors.length / 2)]!,
+    exposureErrorP90: errors[Math.min(errors.length - 1, Math.floor(errors.length * 0.9))]!,
+    responseLogRmse: typeof table === 'string' ? [Number.NaN, Number.NaN, Number.NaN] : responseLogRmse(table, truth),
+    responseSolved: solve.responseSolved,
+    message: solve.message,
+  };
+}
 
 interface CaptureRun {
   kept: number;
@@ -316,8 +372,9 @@ async function captureSession(source: SyntheticSource, engines: Engines, anchor:
   const run: CaptureRun = { kept: 0, timeline: [], firstBuildSeconds: null, coverage80Seconds: null };
   for (let i = 0; i < source.frameCount; i++) {
     const frame = await source.frame(i);
-    for (const engine of Object.values(engines)) {
-      const d = engine.onFrame(frame, source.capabilities);
+    const phone = phoneFrame(frame);
+    for (const [name, engine] of Object.entries(engines)) {
+      const d = isPhone(name) ? engine.onFrame(phone, PHONE_CAPABILITIES) : engine.onFrame(frame, source.capabilities);
       if (engine === ours && d.keep) run.kept++;
     }
     releaseFrame(frame);
@@ -348,8 +405,8 @@ function methodMaps(gpu: GpuContext, engines: Engines, probe: number, truth: Cub
   pass.dispose();
   const staticFaces = readFaces(gl, staticCube);
   disposeTarget(gl, staticCube);
-  const captured = (name: keyof Engines): MethodMap | null => {
-    const m = engines[name].capture.probeMaps(probe);
+  const captured = (name: CapturedMethod): MethodMap | null => {
+    const m = engines[name]?.capture.probeMaps(probe);
     return m?.radiance ? { faces: readFaces(gl, m.radiance), dataCoverage: true } : null;
   };
   return {
@@ -359,6 +416,10 @@ function methodMaps(gpu: GpuContext, engines: Engines, probe: number, truth: Cub
     'sdr-thesis': captured('sdr-thesis'),
     'hdr-thesis': captured('hdr-thesis'),
     'hdr-lumicap': captured('hdr-lumicap'),
+    'sdr-thesis-phone': captured('sdr-thesis-phone'),
+    'hdr-t1-phone': captured('hdr-t1-phone'),
+    'hdr-lumicap-phone-srgb-prior': captured('hdr-lumicap-phone-srgb-prior'),
+    'hdr-lumicap-phone': captured('hdr-lumicap-phone'),
   };
 }
 
@@ -446,6 +507,18 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
     'hdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, ...THESIS_HDR }),
     'sdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, mode: 'sdr' }),
   };
+  let calibration: SceneResult['calibration'] = null;
+  if (spec.exposure === 'auto') {
+    // The phone's device calibration: a bracket of a still view, as the app takes before AR.
+    const bracket = source.calibrationBracket();
+    const cal = core.calibrateFromBracket(bracket.images, bracket.width, bracket.height, 4, bracket.seconds);
+    calibration = { ok: cal.ok, message: cal.message, responseLogRmse: cal.ok ? responseLogRmse(cal.inverse, spec.response) : [Number.NaN, Number.NaN, Number.NaN] };
+    if (!cal.ok) log(`  ${spec.id}: bracket calibration failed: ${cal.message}`);
+    engines['sdr-thesis-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, mode: 'sdr' });
+    engines['hdr-t1-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'none' });
+    engines['hdr-lumicap-phone-srgb-prior'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: null });
+    engines['hdr-lumicap-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null });
+  }
   const ours = engines['hdr-lumicap'];
   // The object's place, as the app chooses it: on the floor, 1 m ahead of the first pose.
   const anchor = floorAhead(source.plan[0]!.reportedPose).anchor;
@@ -479,12 +552,17 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
       continue;
     }
     const { result, lit } = scoreMethod(method, m, truth, reference, n, light);
+    const engine = engines[method as CapturedMethod];
+    if (engine && isPhone(method)) {
+      const accuracy = radiometryAccuracy(core, engine, source, spec.response);
+      if (accuracy) result.radiometry = accuracy;
+    }
     methods.push(result);
     thumbnails(method, m.faces, result.scale, lit);
   }
   const result: SceneResult = {
     spec, settings, frames: source.frameCount, keptImages: run.kept, probesCreated: ours.capture.scheduler.probeCount(), probesBuilt: built.size, evaluatedProbe,
-    builds: ours.capture.completedBuilds.length, firstBuildSeconds: run.firstBuildSeconds, coverage80Seconds: run.coverage80Seconds, timeline: run.timeline, methods, images,
+    builds: ours.capture.completedBuilds.length, firstBuildSeconds: run.firstBuildSeconds, coverage80Seconds: run.coverage80Seconds, timeline: run.timeline, calibration, methods, images,
     wallSeconds: (performance.now() - started) / 1000,
   };
   bench.dispose();

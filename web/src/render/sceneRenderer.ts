@@ -85,12 +85,15 @@ export class SceneRenderer {
     return `left: ${choice.description}; right: ground truth (${truth.name})`;
   }
 
-  /** A replayed or synthetic frame on the canvas; returns which light the object got (null: no object). */
-  drawFrame(frame: Frame, state: SceneState, nowSeconds: number): string | null {
+  /**
+   * A replayed or synthetic frame on the canvas, the object exposed like the camera image
+   * (exposureSeconds: the frame's, its estimate, or 1); returns which light the object got
+   * (null: no object).
+   */
+  drawFrame(frame: Frame, state: SceneState, nowSeconds: number, exposure: number): string | null {
     const gl = this.gpu.gl;
     this.backdrop.upload(frame.image);
     this.backdrop.drawToCanvas();
-    const exposure = frame.exposure.source === 'unknown' || !(frame.exposure.seconds > 0) ? 1 : frame.exposure.seconds;
     const [x, y, w, h] = this.backdrop.imageRect();
     const previous = gl.getParameter(gl.VIEWPORT) as Int32Array;
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);

@@ -5,6 +5,7 @@
 // types from the same definition, precise paths in its errors, and a JSON Schema
 // export (sessionJsonSchema) for tools outside this code base.
 import { z } from 'zod';
+import { RESPONSE_NAMES } from '../common/cameraResponse';
 
 export const SESSION_FORMAT = 'lumicap-session';
 export const SESSION_VERSION = 1;
@@ -41,7 +42,7 @@ export const cameraResponseSchema = z.discriminatedUnion('kind', [
     /** Linear relative exposure for each 8-bit code value, per channel (f^-1). */
     inverse: z.object({ r: responseTable, g: responseTable, b: responseTable }),
   }),
-  z.object({ kind: z.literal('named'), name: z.enum(['srgb', 'lumicap-s-curve']) }),
+  z.object({ kind: z.literal('named'), name: z.enum(RESPONSE_NAMES) }),
 ]);
 
 const imagePath = z.string().min(1).max(512);
@@ -59,7 +60,7 @@ export const groundTruthSchema = z.object({
   panorama: z.object({ name: z.string(), sha256: z.string().regex(/^[0-9a-f]{64}$/) }),
   /** Radiance units -> linear sensor exposure: sensor = radiance * seconds * radianceScale. */
   radianceScale: finite,
-  response: z.enum(['srgb', 'lumicap-s-curve']),
+  response: z.enum(RESPONSE_NAMES),
   poses: z.array(z.object({ position: vec3, orientation: quat })),
   exposureSeconds: z.array(finite),
 });

@@ -1,6 +1,7 @@
 // A synthetic session's settings from URL parameters (the page, eval and tests share it):
 //   synthetic=<panorama.hdr> seed duration width height roll exposure response noise
-//   encoding poses=clean|realistic trajectory=procedural|euroc
+//   encoding poses=clean|realistic trajectory=procedural|euroc camera=metadata|phone
+import { RESPONSE_NAMES } from '../../common/cameraResponse';
 import { DEFAULT_SYNTHETIC, type ExposureMode, REALISTIC_POSES, type SyntheticConfig } from './plan';
 
 export type TrajectoryKind = 'procedural' | 'look-around' | 'euroc';
@@ -21,6 +22,7 @@ function number(value: string | null, fallback: number, name: string, lo: number
 export function syntheticConfigFromParams(p: URLSearchParams): { config: SyntheticConfig; trajectory: TrajectoryKind } {
   const name = p.get('synthetic')!;
   if (!/^[\w.-]+\.hdr$/.test(name)) throw new Error(`synthetic=${name} must name a fetched panorama, e.g. lebombo_1k.hdr`);
+  const phone = oneOf(p.get('camera'), ['metadata', 'phone'] as const, 'metadata', 'camera') === 'phone';
   const config: SyntheticConfig = {
     ...DEFAULT_SYNTHETIC,
     panoramaName: name,
@@ -29,12 +31,14 @@ export function syntheticConfigFromParams(p: URLSearchParams): { config: Synthet
     width: number(p.get('width'), DEFAULT_SYNTHETIC.width, 'width', 16, 4096),
     height: number(p.get('height'), DEFAULT_SYNTHETIC.height, 'height', 16, 4096),
     rollDegrees: number(p.get('roll'), 0, 'roll', -180, 180),
-    exposure: oneOf<ExposureMode>(p.get('exposure'), ['locked', 'bracketed', 'auto'], DEFAULT_SYNTHETIC.exposure, 'exposure'),
-    response: oneOf(p.get('response'), ['srgb', 'lumicap-s-curve'] as const, DEFAULT_SYNTHETIC.response, 'response'),
+    exposure: oneOf<ExposureMode>(p.get('exposure'), ['locked', 'bracketed', 'auto'], phone ? 'auto' : DEFAULT_SYNTHETIC.exposure, 'exposure'),
+    response: oneOf(p.get('response'), RESPONSE_NAMES, DEFAULT_SYNTHETIC.response, 'response'),
+    cameraMetadata: phone ? 'none' : 'full',
     noise: oneOf(p.get('noise'), ['0', '1'] as const, '1', 'noise') === '1',
     encoding: oneOf(p.get('encoding'), ['png', 'jpeg'] as const, DEFAULT_SYNTHETIC.encoding, 'encoding'),
     poseError: oneOf(p.get('poses'), ['clean', 'realistic'] as const, 'clean', 'poses') === 'realistic' ? REALISTIC_POSES : DEFAULT_SYNTHETIC.poseError,
   };
+  if (config.cameraMetadata === 'none' && config.exposure !== 'auto') throw new Error(`camera=phone has auto exposure only (the page cannot set a phone's exposure in AR): drop exposure=${config.exposure}`);
   return { config, trajectory: oneOf<TrajectoryKind>(p.get('trajectory'), ['procedural', 'look-around', 'euroc'], 'procedural', 'trajectory') };
 }
 

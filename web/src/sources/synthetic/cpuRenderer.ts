@@ -4,7 +4,7 @@
 import { pcgHash } from '../../common/rng';
 import { quatRotate } from '../../common/quat';
 import type { Intrinsics } from '../../common/camera';
-import { type ResponseName, responseEncode } from './cameraResponse';
+import { type ResponseName, responseEncode } from '../../common/cameraResponse';
 import { type Panorama, sampleEquirect } from '../../common/panorama';
 import type { PlannedFrame } from './plan';
 import { SENSOR } from './sensor';
@@ -43,7 +43,7 @@ export function renderFrameCpu(pano: Panorama, frame: PlannedFrame, o: CpuRender
       for (let c = 0; c < 3; c++) {
         let v = rgb[c]! * gain;
         if (o.noise) v += Math.sqrt(Math.max(v, 0) * shotScale + SENSOR.readNoise * SENSOR.readNoise) * hashNormal(o.seed, frame.index, p * 3 + c);
-        out[p * 4 + c] = Math.round(255 * responseEncode(o.response, v));
+        out[p * 4 + c] = Math.round(255 * responseEncode(o.response, v, c));
       }
       out[p * 4 + 3] = 255;
     }

@@ -6,12 +6,20 @@ import { quatFromAxisAngle, quatMultiply, quatNormalize, quatRotate } from '../.
 import type { Intrinsics, Pose } from '../../common/camera';
 import type { Vec3 } from '../../common/vec';
 import type { ExposureSourceKind } from '../frame';
-import type { ResponseName } from './cameraResponse';
+import type { ResponseName } from '../../common/cameraResponse';
 import { type Panorama, luminance, sampleEquirect } from '../../common/panorama';
 import { SENSOR } from './sensor';
 import type { Trajectory } from './trajectory';
 
 export type ExposureMode = 'locked' | 'bracketed' | 'auto';
+
+/**
+ * What the simulated camera tells the capture: 'full' (the metadata camera: exposure
+ * times and the response curve, which no phone browser gives; an upper bound) or 'none'
+ * (the phone-like camera: WebXR raw camera access gives pixels only). The ground truth
+ * keeps the true values either way.
+ */
+export type CameraMetadata = 'full' | 'none';
 
 export interface PoseErrorModel {
   yawDriftDegreesPerMinute: number;
@@ -33,6 +41,7 @@ export interface SyntheticConfig {
   /** Fixed camera roll: 0 landscape, 90 portrait, anything between. */
   rollDegrees: number;
   exposure: ExposureMode;
+  cameraMetadata: CameraMetadata;
   bracketStopsEv: number;
   iso: number;
   radianceScale: number;
@@ -53,6 +62,7 @@ export const DEFAULT_SYNTHETIC: SyntheticConfig = {
   hfovDegrees: 64,
   rollDegrees: 0,
   exposure: 'bracketed',
+  cameraMetadata: 'full',
   bracketStopsEv: 2,
   iso: 100,
   radianceScale: 100,
@@ -95,7 +105,23 @@ export function meterLuminance(pano: Panorama, pose: Pose, k: Intrinsics): numbe
   return sum / 192;
 }
 
-const clampExposure = (t: number) => Math.min(SENSOR.maxExposureSeconds, Math.max(SENSOR.minExposureSeconds, t));
+export const clampExposure = (t: number) => Math.min(SENSOR.maxExposureSeconds, Math.max(SENSOR.minExposureSeconds, t));
+
+/**
+ * The camera's calibration bracket (thesis 3.3.1, 4.2): three exposures, EV -2, 0, +2
+ * around the metered one, of a still view (the first frame's true pose), as a phone takes
+ * them in manual exposure before AR. Frame indices 1e6 + k keep their noise apart from
+ * the session's frames.
+ */
+export function planCalibrationBracket(config: SyntheticConfig, first: PlannedFrame, pano: Panorama): PlannedFrame[] {
+  const k = intrinsicsOf(config);
+  const gain = config.radianceScale * (config.iso / 100);
+  const metered = clampExposure(SENSOR.meteringTarget / (gain * Math.max(meterLuminance(pano, first.truePose, k), 1e-9)));
+  return [-2, 0, 2].map((ev, i) => ({
+    index: 1_000_000 + i, timestampSeconds: 0, truePose: first.truePose, reportedPose: first.truePose,
+    exposureSeconds: clampExposure(metered * 2 ** ev), exposureSource: 'requested', iso: config.iso,
+  }));
+}
 
 export function planSession(config: SyntheticConfig, trajectory: Trajectory, pano: Panorama): PlannedFrame[] {
   const rng = new SplitMix64(config.seed * 7919 + 17);
@@ -129,6 +155,7 @@ export function planSession(config: SyntheticConfig, trajectory: Trajectory, pan
       exposureSeconds = clampExposure(burstCentre * 2 ** ev);
       exposureSource = 'requested';
     }
+    if (config.cameraMetadata === 'none') exposureSource = 'unknown';
     frames.push({ index: i, timestampSeconds: t, truePose, reportedPose: reportPose(truePose, t, start, config.poseError, rng), exposureSeconds, exposureSource, iso: config.iso });
   }
   return frames;

@@ -7,10 +7,13 @@ import type { Panorama } from '../../common/panorama';
 import { FullscreenPass } from '../../gpu/fullscreenPass';
 import type { GpuContext } from '../../gpu/gpuContext';
 import { createPanoramaTexture } from '../../gpu/textures';
-import { S_CURVE } from './cameraResponse';
+import { type ChannelCurve, RESPONSE_CURVES } from '../../common/cameraResponse';
 import type { CpuRenderOptions } from './cpuRenderer';
 import type { PlannedFrame } from './plan';
 import { SENSOR } from './sensor';
+
+const curveKind = (c: ChannelCurve) => (c.kind === 'srgb' ? 0 : c.kind === 's-curve' ? 1 : 2);
+const curveParams = (c: ChannelCurve): [number, number] => (c.kind === 's-curve' ? [c.gamma, c.contrast] : c.kind === 'shoulder' ? [c.k, 0] : [0, 0]);
 
 export class SyntheticCameraPass extends FullscreenPass {
   private readonly panorama: WebGLTexture;
@@ -55,8 +58,9 @@ export class SyntheticCameraPass extends FullscreenPass {
       gl.uniform1f(p.uniform('uGain'), frame.exposureSeconds * o.radianceScale * (frame.iso / 100));
       gl.uniform1f(p.uniform('uShotScale'), frame.iso / 100 / SENSOR.fullWell);
       gl.uniform1f(p.uniform('uReadNoise'), SENSOR.readNoise);
-      gl.uniform1i(p.uniform('uResponse'), o.response === 'srgb' ? 0 : 1);
-      gl.uniform2f(p.uniform('uSCurve'), S_CURVE.gamma, S_CURVE.contrast);
+      const curves = RESPONSE_CURVES[o.response];
+      gl.uniform3iv(p.uniform('uCurveKind'), curves.map(curveKind));
+      gl.uniform2fv(p.uniform('uCurveParams'), curves.flatMap(curveParams));
       gl.uniform1ui(p.uniform('uSeed'), o.seed >>> 0);
       gl.uniform1ui(p.uniform('uFrame'), frame.index >>> 0);
       gl.uniform1i(p.uniform('uNoise'), o.noise ? 1 : 0);

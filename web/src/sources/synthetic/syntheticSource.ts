@@ -1,15 +1,14 @@
 // Synthetic frames rendered on the GPU from a real HDR panorama with a simulated
 // phone camera, with ground truth: known poses, exposures and the panorama itself.
-import type { Frame } from '../frame';
+import type { Frame, SourceCapabilities } from '../frame';
 import type { FrameSource } from '../frameSource';
 import { decodeWithBrowser, encodeWithBrowser } from '../browserImageCodec';
 import { type Panorama, decodeHdr } from '../../common/panorama';
 import type { GpuContext } from '../../gpu/gpuContext';
 import type { CameraResponse } from '../sessionSchema';
-import { inverseResponseTable } from './cameraResponse';
 import { SyntheticCameraPass } from './syntheticCamera';
-import { type PlannedFrame, type SyntheticConfig, intrinsicsOf, planSession } from './plan';
-import { SYNTHETIC_CAPABILITIES, syntheticFrame } from './syntheticSession';
+import { type PlannedFrame, type SyntheticConfig, intrinsicsOf, planCalibrationBracket, planSession } from './plan';
+import { syntheticCameraResponse, syntheticCapabilities, syntheticFrame } from './syntheticSession';
 import type { TrajectoryKind } from './configFromParams';
 import { type Trajectory, eurocTrajectory, parseEurocCsv, proceduralTrajectory } from './trajectory';
 
@@ -32,7 +31,7 @@ export async function sha256Hex(bytes: Uint8Array): Promise<string> {
 
 export class SyntheticSource implements FrameSource {
   readonly kind = 'synthetic';
-  readonly capabilities = SYNTHETIC_CAPABILITIES;
+  readonly capabilities: SourceCapabilities;
   private pass: SyntheticCameraPass;
 
   private constructor(
@@ -43,6 +42,7 @@ export class SyntheticSource implements FrameSource {
     readonly plan: PlannedFrame[],
   ) {
     this.pass = new SyntheticCameraPass(gpu, panorama, config.width, config.height);
+    this.capabilities = syntheticCapabilities(config);
   }
 
   static async create(gpu: GpuContext, config: SyntheticConfig, trajectory: TrajectoryKind, dataRoot = 'data'): Promise<SyntheticSource> {
@@ -67,9 +67,9 @@ export class SyntheticSource implements FrameSource {
   get groundTruthPanorama() {
     return { name: this.config.panoramaName, radianceScale: this.config.radianceScale };
   }
-  get cameraResponse(): CameraResponse {
-    const table = inverseResponseTable(this.config.response);
-    return { kind: 'table', inverse: { r: table, g: table, b: table } };
+  /** The exact f^-1 tables (metadata camera), or null: the phone-like camera tells nothing. */
+  get cameraResponse(): CameraResponse | null {
+    return syntheticCameraResponse(this.config);
   }
   timestampOf(index: number): number {
     return this.plan[index]!.timestampSeconds;
@@ -77,8 +77,18 @@ export class SyntheticSource implements FrameSource {
 
   /** The GPU-rendered RGBA8 pixels of frame i (before encoding), for tests and eval. */
   renderPixels(index: number): Uint8Array {
+    return this.renderPlanned(this.plan[index]!);
+  }
+
+  private renderPlanned(planned: PlannedFrame): Uint8Array {
     const c = this.config;
-    return this.pass.render(this.plan[index]!, { intrinsics: intrinsicsOf(c), response: c.response, radianceScale: c.radianceScale, noise: c.noise, seed: c.seed }).slice();
+    return this.pass.render(planned, { intrinsics: intrinsicsOf(c), response: c.response, radianceScale: c.radianceScale, noise: c.noise, seed: c.seed }).slice();
+  }
+
+  /** The device's calibration bracket (planCalibrationBracket): RGBA8 images, rows top-down, and their exposure times. */
+  calibrationBracket(): { images: Uint8Array[]; seconds: number[]; width: number; height: number } {
+    const bracket = planCalibrationBracket(this.config, this.plan[0]!, this.panorama);
+    return { images: bracket.map((p) => this.renderPlanned(p)), seconds: bracket.map((p) => p.exposureSeconds), width: this.config.width, height: this.config.height };
   }
 
   async frame(index: number): Promise<Frame> {

@@ -1,0 +1,176 @@
+// Exposure and camera response from the pixels, for sources that give neither (a phone in
+// WebXR): the core's RadiometryStore (wasm-core/include/lumicap/radiometry.h) holds a
+// 64x48 box-filtered thumbnail of every kept image with its rotation, and solves
+// relative exposures (gain compensation over the images' overlaps, Brown and Lowe 2007)
+// and, unless the source gives it, a per-channel inverse response (generalised-gamma
+// model on f^-1, Ng et al. 2007). Overlaps only ever give ratios, so the response is
+// known up to an exponent (Grossberg and Nayar 2003): the prior fixes it, sRGB unless a
+// calibration from a bracket (the thesis's method, bracket_calibration.h) is given.
+//
+//   per frame   a thumbnail of the frame, its exposure estimated against the last solve
+//               (ExposureSource 'estimated': the scheduler keeps the most different
+//               exposures per cone);
+//   kept image  its thumbnail into the store;
+//   build       a solve: every stored image's exposure and the response, which the
+//               accumulation then uses (and the object's rendering, through the response).
+// One exposure scale for the whole session: each solve's gauge is matched to the
+// previous solve's on the images both know (the first image may be gone by then).
+import type { LumicapCoreModule, RadiometrySolution, RadiometryStoreHandle, ResponseModelData, ResponseTableData } from '../core/lumicap_core';
+import type { GpuContext } from '../gpu/gpuContext';
+import { BoxDownsamplePass, type Thumbnail } from '../gpu/passes/boxDownsample';
+import type { Pose } from '../common/camera';
+import type { Frame } from '../sources/frame';
+import type { CameraResponse } from '../sources/sessionSchema';
+import type { StoredImage } from './imageStore';
+
+/** Thumbnail width: 64 x 48 for a 320 x 240 kept image (box factor 5). */
+export const THUMBNAIL_WIDTH = 64;
+
+/**
+ * Images kept since the last solve after which a solve is worth its cost outside a build:
+ * often while there are few (new frames need solved neighbours to be estimated against),
+ * then every few images (a solve of 160 images costs ~30-60 ms natively, more in wasm).
+ */
+const solveAfterNewImages = (stored: number) => (stored < 24 ? 2 : 8);
+
+/** A failed estimate falls back to the last good one this recent (auto-exposure moves slowly). */
+const ESTIMATE_HOLD_SECONDS = 1;
+
+export interface RadiometryState {
+  /** Solves so far. */
+  solves: number;
+  lastSolve: RadiometrySolution | null;
+  /** Images the store holds. */
+  images: number;
+  /** Why the last solve or estimate failed, or a note. */
+  message: string;
+}
+
+const poseArray = (p: Pose) => [...p.position, ...p.orientation];
+
+export class PixelRadiometry {
+  private readonly store: RadiometryStoreHandle;
+  private box: BoxDownsamplePass;
+  private readonly solveResponse: boolean;
+  private readonly prior: ResponseModelData;
+  /** Exposure (relative seconds) of every image in the last solve, in the session's scale. */
+  private readonly exposures = new Map<number, number>();
+  /** Added to each solve's log exposures to keep the session's scale. */
+  private gaugeOffset = 0;
+  private addedSinceSolve = 0;
+  private response: ResponseTableData | null = null;
+  private lastEstimate: { seconds: number; at: number } | null = null;
+  readonly state: RadiometryState = { solves: 0, lastSolve: null, images: 0, message: '' };
+
+  constructor(
+    gpu: GpuContext,
+    private readonly core: LumicapCoreModule,
+    known: CameraResponse | null,
+    prior: ResponseModelData | null,
+  ) {
+    this.store = new core.RadiometryStore();
+    this.box = new BoxDownsamplePass(gpu);
+    // A response the source gives is used as is; else it is solved, the prior fixing its scale.
+    const knownModel = known?.kind === 'table' ? core.responseModelFromTable(known.inverse) : null;
+    this.solveResponse = known === null;
+    this.prior = knownModel?.ok ? knownModel.model : (prior ?? core.responseModelSrgb());
+  }
+
+  /** The thumbnail of a texture of w x h (flipped: rows bottom-up), and its intrinsics scale. */
+  thumbnail(texture: WebGLTexture, width: number, height: number, flipped: boolean): Thumbnail {
+    return this.box.run(texture, width, height, Math.max(1, Math.floor(width / THUMBNAIL_WIDTH)), flipped);
+  }
+
+  private static intrinsicsOf(k: Frame['intrinsics'], t: Thumbnail): number[] {
+    return [k.fx / t.factor, k.fy / t.factor, k.cx / t.factor, k.cy / t.factor, t.width, t.height];
+  }
+
+  /** A kept image into the store (from its stored texture, rows top-down). */
+  addKept(image: StoredImage): void {
+    const t = this.thumbnail(image.texture, image.intrinsics.width, image.intrinsics.height, false);
+    const problem = this.store.addImage(image.imageId, poseArray(image.worldFromCamera), PixelRadiometry.intrinsicsOf(image.intrinsics, t), t.rgb, t.width, t.height, 0, image.probe);
+    if (problem) this.state.message = `image ${image.imageId} not used for radiometry: ${problem}`;
+    else this.addedSinceSolve++;
+    this.state.images = this.store.imageCount();
+  }
+
+  remove(imageId: number): void {
+    this.store.removeImage(imageId);
+    this.exposures.delete(imageId);
+    this.state.images = this.store.imageCount();
+  }
+
+  /** A frame's exposure (relative seconds, the session's scale) against the last solve, or null. */
+  estimate(frame: Frame, source: { texture: WebGLTexture; width: number; height: number; flipped: boolean }, group: number): number | null {
+    if (this.state.solves === 0) return null;
+    const t = this.thumbnail(source.texture, source.width, source.height, source.flipped);
+    const e = this.store.estimateExposure(poseArray(frame.worldFromCamera), PixelRadiometry.intrinsicsOf(frame.intrinsics, t), t.rgb, t.width, t.height, group);
+    const now = frame.timestampSeconds;
+    if (e.ok) {
+      this.lastEstimate = { seconds: Math.exp(e.logExposure + this.gaugeOffset), at: now };
+      return this.lastEstimate.seconds;
+    }
+    // No solved image overlaps this view yet: auto-exposure moves slowly, so the last
+    // estimate holds for a moment (else the frame's exposure is unknown).
+    const last = this.lastEstimate;
+    return last && now - last.at >= 0 && now - last.at <= ESTIMATE_HOLD_SECONDS ? last.seconds : null;
+  }
+
+  /** Whether enough was kept since the last solve that one is worth it now. */
+  get solveDue(): boolean {
+    return this.addedSinceSolve >= solveAfterNewImages(this.store.imageCount());
+  }
+
+  /**
+   * Solves every stored image's exposure (and the response); returns false when the solve
+   * failed (the previous estimates stay). The session's scale is kept: the new solve's log
+   * exposures are shifted by the median difference to the previous ones on shared images.
+   */
+  solve(): boolean {
+    this.addedSinceSolve = 0;
+    if (this.store.imageCount() < 2) return false;
+    const r = this.store.solve({ solveResponse: this.solveResponse, prior: this.prior });
+    this.state.lastSolve = r;
+    this.state.message = r.message;
+    if (!r.ok) return false;
+    const shifts: number[] = [];
+    r.ids.forEach((id, k) => {
+      const before = this.exposures.get(id);
+      if (before !== undefined) shifts.push(Math.log(before) - r.logExposures[k]!);
+    });
+    shifts.sort((a, b) => a - b);
+    this.gaugeOffset = shifts.length > 0 ? shifts[Math.floor(shifts.length / 2)]! : 0;
+    this.exposures.clear();
+    r.ids.forEach((id, k) => this.exposures.set(id, Math.exp(r.logExposures[k]! + this.gaugeOffset)));
+    const table = this.core.responseInverseTable(r.response);
+    if (typeof table !== 'string') this.response = table;
+    this.state.solves++;
+    return true;
+  }
+
+  /** The last solve's exposure of an image (relative seconds), if it was in it. */
+  exposureOf(imageId: number): number | undefined {
+    return this.exposures.get(imageId);
+  }
+
+  /** The response in use: the last solve's (or the known one, or the prior before any solve). */
+  get cameraResponse(): CameraResponse | null {
+    return this.response ? { kind: 'table', inverse: this.response } : null;
+  }
+
+  /** Ids and natural-log exposures of the last solve (the scheduler keeps them). */
+  logExposures(): { ids: number[]; logExposures: number[] } {
+    const ids = [...this.exposures.keys()];
+    return { ids, logExposures: ids.map((id) => Math.log(this.exposures.get(id)!)) };
+  }
+
+  /** After a lost context: the thumbnails live in the core and survive; the GPU pass is made again. */
+  restoreGpu(gpu: GpuContext): void {
+    this.box = new BoxDownsamplePass(gpu);
+  }
+
+  dispose(): void {
+    this.store.delete();
+    this.box.dispose();
+  }
+}
