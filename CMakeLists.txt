@@ -67,6 +67,9 @@ if(NOT EMSCRIPTEN)
   target_link_libraries(lumicap_bench_core PRIVATE lumicap_core)
   add_executable(lumicap_bench_ecc tools/native/bench_ecc.cpp)
   target_link_libraries(lumicap_bench_ecc PRIVATE lumicap_core)
+  # The native side of tests/unit/radiometry.test.ts (wasm and native calibrations compared).
+  add_executable(lumicap_calibrate_bracket tools/native/calibrate_bracket.cpp)
+  target_link_libraries(lumicap_calibrate_bracket PRIVATE lumicap_core)
 endif()
 
 # ---- WebAssembly modules ----

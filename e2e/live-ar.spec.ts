@@ -4,6 +4,7 @@
 // code path runs as on a phone: session start, pose per frame, camera copy, core
 // decisions, capture, probe build, hit-test placement, rendering and recording.
 import { type Page, expect, test } from '@playwright/test';
+import type { LumicapPageApi } from '../web/src/app/automation';
 import { compareCubes } from '../web/src/lab/cubeMetrics';
 import { xrTestRuntimeScript } from './helpers/bundleXrRuntime';
 import { decodeFaces } from './helpers/cubeReadback';
@@ -98,6 +99,76 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
   // the replay's core may keep a few different frames of the same cones; a wrong pose,
   // orientation or flip in recording would put different scenery in each texel (> 0.5).
   expect(q.logRmse).toBeLessThan(0.15);
+});
+
+/** The shim's camera (e2e/helpers/xrTestRuntime.ts): lebombo, 320x240, S-curve, radiance x 100. */
+const SHIM = { panorama: 'lebombo_1k.hdr', width: 320, height: 240, radianceScale: 100, response: 'lumicap-s-curve' as const };
+
+/** Enters AR, looks around until a probe is built, then builds it from every kept image and reads it. */
+async function liveProbe(page: Page, query: string): Promise<{ faces: string[]; state: ReturnType<LumicapPageApi['state']> }> {
+  await openWithXr(page, query);
+  await page.waitForFunction(() => (window as unknown as { __xrTest: { ready: boolean } }).__xrTest.ready);
+  await enterAr(page);
+  await page.evaluate(() => (window as unknown as { __xrTest: { startLookAround(): void } }).__xrTest.startLookAround());
+  await page.waitForFunction(() => (window.lumicap!.live()?.builtProbes ?? 0) > 0, null, { timeout: 300000, polling: 500 });
+  return page.evaluate(() => {
+    const l = window.lumicap!;
+    const probe = l.state().capture!.litProbes[0]!;
+    l.buildNow(probe);
+    return { faces: l.probeMap(probe)!, state: l.state() };
+  });
+}
+
+test('live AR with a camera that reports no exposure and no response: the probe from the pixels, with the stored calibration, beats t = 1 and sRGB', async ({ page }) => {
+  test.setTimeout(600000);
+  // The phone's calibration as the app would have stored it after its one bracket: the same
+  // camera, three exposures of a still view, calibrated by the core (Debevec and Malik).
+  await openLab(page);
+  const lab = await page.evaluate(async ({ face, cam }) => {
+    const { gl, gpu, core, blocks: b } = window.lumicapLab!;
+    const pano = b.decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${cam.panorama}`)).arrayBuffer()));
+    const pass = new b.SyntheticCameraPass(gpu, pano, cam.width, cam.height);
+    const k = { fx: 200, fy: 200, cx: cam.width / 2, cy: cam.height / 2, width: cam.width, height: cam.height };
+    const pose = { position: [0, 1.5, 0] as [number, number, number], orientation: [0, 0.38, 0, 0.925] as [number, number, number, number] };
+    const seconds = [1 / 2000, 1 / 500, 1 / 125];
+    const images = seconds.map((t, i) => pass.render({ index: 1e6 + i, timestampSeconds: 0, truePose: pose, reportedPose: pose, exposureSeconds: t, exposureSource: 'requested', iso: 100 }, { intrinsics: k, response: cam.response, radianceScale: cam.radianceScale, noise: true, seed: 7 }).slice());
+    pass.dispose();
+    const cal = core.calibrateFromBracket(images, cam.width, cam.height, 4, seconds);
+    const truthCube = b.createCubeTarget(gl, face, gl.RGBA32F, 'truth');
+    const toCube = new b.EquirectToCubePass(gpu, pano);
+    toCube.run(truthCube, cam.radianceScale);
+    const truth = b.readFaces(gl, truthCube).map(b.floatsToBase64);
+    toCube.dispose();
+    return { ok: cal.ok, message: cal.message, record: { model: cal.model, inverse: cal.inverse, seconds }, truth };
+  }, { face: FACE, cam: SHIM });
+  expect(lab.ok, lab.message).toBe(true);
+  const truth = decodeFaces(lab.truth);
+  // Seed this origin's IndexedDB with it, as the calibration step leaves it (calibrationStore.ts).
+  await page.goto('/?autoplay=0');
+  await page.evaluate(async (record) => {
+    await new Promise<void>((resolve, reject) => {
+      const req = indexedDB.open('lumicap', 1);
+      req.onupgradeneeded = () => req.result.createObjectStore('calibrations', { keyPath: 'key' });
+      req.onerror = () => reject(req.error);
+      req.onsuccess = () => {
+        const tx = req.result.transaction('calibrations', 'readwrite');
+        tx.objectStore('calibrations').put({ ...record, key: `${navigator.userAgent} | environment camera`, version: 1, createdAt: new Date().toISOString() });
+        tx.oncomplete = () => (req.result.close(), resolve());
+        tx.onerror = () => reject(tx.error);
+      };
+    });
+  }, lab.record);
+  const pixels = await liveProbe(page, `face=${FACE}`);
+  expect(pixels.state.calibration.origin).toBe('device'); // used without calibrating again
+  expect(pixels.state.radiometry?.solves ?? 0).toBeGreaterThan(0);
+  const none = await liveProbe(page, `face=${FACE}&radiometry=none`);
+  expect(none.state.radiometry).toBeNull();
+  const qp = compareCubes(decodeFaces(pixels.faces), truth, FACE);
+  const qn = compareCubes(decodeFaces(none.faces), truth, FACE);
+  console.log(`live probe vs the shim's panorama, covered texels: from the pixels (stored calibration) log RMSE ${qp.logRmse.toFixed(3)} over ${qp.coverage.toFixed(3)}; t = 1 and sRGB ${qn.logRmse.toFixed(3)} over ${qn.coverage.toFixed(3)}; ${JSON.stringify(pixels.state.radiometry)}`);
+  expect(qp.coverage).toBeGreaterThan(0.05);
+  // Acceptance: at least 2x better than what live capture did before.
+  expect(qp.logRmse).toBeLessThan(0.5 * qn.logRmse);
 });
 
 test('without WebXR, or where the browser cannot do immersive AR, Enter AR explains why and the demo keeps working', async ({ page }) => {

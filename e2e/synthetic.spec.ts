@@ -81,3 +81,38 @@ test('a synthetic session saves as a valid session file with ground truth', asyn
   expect(reader.manifest.cameraResponse?.kind).toBe('table');
   expect(reader.encodedImage(0).mimeType).toBe('image/png');
 });
+
+test('a phone session (no exposure, no response) carries its calibration bracket: the capture calibrates from it, saved and replayed alike; a bad bracket says why and capture goes on', async ({ page }) => {
+  const { unzipSync, zipSync } = await import('fflate');
+  const { readFileSync } = await import('node:fs');
+  const phone = 'synthetic=lebombo_1k.hdr&seed=5&duration=1&width=160&height=120&encoding=png&autoplay=0&camera=phone';
+  await openSynthetic(page, phone);
+  await page.waitForFunction(() => document.body.dataset.calibration === 'session bracket');
+  await expect(page.locator('#calibration-info')).toContainText('response calibrated from the session bracket (3 exposures, Debevec and Malik');
+
+  const download = page.waitForEvent('download');
+  await page.locator('#save-session').click();
+  const bytes = new Uint8Array(readFileSync(await (await download).path()));
+  const reader = SessionReader.fromBytes(bytes);
+  expect(reader.manifest.cameraResponse).toBeNull();
+  expect(reader.manifest.frames.every((f) => f.exposureSeconds === undefined || f.exposureSeconds === null)).toBe(true);
+  expect(reader.manifest.calibration?.images.map((c) => c.exposureSeconds)).toHaveLength(3);
+
+  // Replayed: the same calibration from the recorded bracket (its PNGs decoded by the browser).
+  await page.goto('/?speed=max&autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await page.locator('#session-file').setInputFiles({ name: 'phone.zip', mimeType: 'application/zip', buffer: Buffer.from(bytes) });
+  await page.waitForFunction(() => document.body.dataset.calibration === 'session bracket');
+  await expect(page.locator('#message')).toBeHidden();
+
+  // The same session with all three bracket exposures equal: the specific refusal, the sRGB prior, and the session still plays.
+  const files = unzipSync(bytes);
+  const manifest = JSON.parse(new TextDecoder().decode(files['manifest.json']!));
+  for (const c of manifest.calibration.images) c.exposureSeconds = 0.01;
+  files['manifest.json'] = new TextEncoder().encode(JSON.stringify(manifest));
+  await page.locator('#session-file').setInputFiles({ name: 'flat-bracket.zip', mimeType: 'application/zip', buffer: Buffer.from(zipSync(files, { level: 0 })) });
+  await page.waitForFunction(() => document.body.dataset.calibration === 'none');
+  await expect(page.locator('#calibration-info')).toHaveText('the calibration bracket was not used: exposure times are all equal: a bracket needs different exposures; the response prior stays sRGB');
+  await page.waitForFunction(() => document.body.dataset.playback === 'ended', null, { timeout: 60000 });
+  await expect(page.locator('#message')).toBeHidden();
+});

@@ -4,12 +4,16 @@
 // access shim IWER lacks: every view gets a `camera`, and XRWebGLBinding.getCameraImage
 // returns a texture (in the app's context) rendered by the synthetic camera from a
 // fetched panorama at the view's current pose (lumicap's own synthetic camera pass,
-// bundled into this script: the app's page has no test hooks). The app's live code
-// runs unchanged.
+// bundled into this script: the app's page has no test hooks). The camera is a phone's:
+// auto-exposure follows the view's mean brightness (the synthetic camera's metering, with
+// its lag) through an S-shaped response, and the page is told neither. The app's live
+// code runs unchanged.
 import { XRDevice, XRView, XRWebGLBinding } from 'iwer';
 import { type Panorama, decodeHdr } from '../../web/src/common/panorama';
 import { GpuContext } from '../../web/src/gpu/gpuContext';
-import type { PlannedFrame } from '../../web/src/sources/synthetic/plan';
+import type { ResponseName } from '../../web/src/common/cameraResponse';
+import { type PlannedFrame, clampExposure, meterLuminance } from '../../web/src/sources/synthetic/plan';
+import { SENSOR } from '../../web/src/sources/synthetic/sensor';
 import { SyntheticCameraPass } from '../../web/src/sources/synthetic/syntheticCamera';
 
 type Vec = [number, number, number];
@@ -20,10 +24,12 @@ interface XrTestControls {
   /** The look-around the device follows: seconds since the session began -> yaw, pitch. */
   startLookAround(): void;
   panorama: string;
-  camera: { width: number; height: number; exposureSeconds: number; radianceScale: number };
+  camera: typeof CAMERA;
+  /** The exposure of the last camera image (seconds): what the page is not told. */
+  lastExposureSeconds: number;
 }
 
-const CAMERA = { width: 320, height: 240, exposureSeconds: 0.25, radianceScale: 1 };
+const CAMERA = { width: 320, height: 240, radianceScale: 100, response: 'lumicap-s-curve' as ResponseName, iso: 100 };
 const params = new URLSearchParams(location.search);
 const mode = params.get('xrtest') ?? 'camera'; // camera | no-camera | deny
 
@@ -85,6 +91,7 @@ const controls: XrTestControls = {
   cameraImages: 0,
   panorama: params.get('xrpano') ?? 'lebombo_1k.hdr',
   camera: CAMERA,
+  lastExposureSeconds: 0,
   startLookAround() {
     const t0 = performance.now();
     const step = () => {
@@ -114,6 +121,7 @@ if (mode === 'camera') {
     },
   });
   let pano: Panorama | null = null;
+  const ae = { seconds: 0, at: null as number | null };
   (async () => {
     pano = decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${controls.panorama}`)).arrayBuffer()));
     controls.ready = true;
@@ -146,8 +154,16 @@ if (mode === 'camera') {
       const pose = { position: [p.x, p.y, p.z] as Vec, orientation: [q.x, q.y, q.z, q.w] as [number, number, number, number] };
       const m = view.projectionMatrix;
       const intrinsics = { fx: (m[0]! * CAMERA.width) / 2, fy: (m[5]! * CAMERA.height) / 2, cx: ((1 - m[8]!) * CAMERA.width) / 2, cy: ((1 + m[9]!) * CAMERA.height) / 2, width: CAMERA.width, height: CAMERA.height };
-      const planned: PlannedFrame = { index: controls.cameraImages, timestampSeconds: 0, truePose: pose, reportedPose: pose, exposureSeconds: CAMERA.exposureSeconds, exposureSource: 'unknown', iso: 100 };
-      const topDown = r.pass.render(planned, { intrinsics, response: 'srgb', radianceScale: CAMERA.radianceScale, noise: false, seed: 1 });
+      // Auto-exposure: towards the metered target with a first-order lag in log time, as
+      // the synthetic sessions' camera (sources/synthetic/plan.ts).
+      const now = performance.now() / 1000;
+      const target = clampExposure(SENSOR.meteringTarget / (CAMERA.radianceScale * Math.max(meterLuminance(pano, pose, intrinsics), 1e-9)));
+      const dt = ae.at === null ? 0 : Math.max(0, now - ae.at);
+      ae.seconds = ae.at === null ? target : Math.exp(Math.log(ae.seconds) + (1 - Math.exp(-dt / SENSOR.autoExposureLagSeconds)) * (Math.log(target) - Math.log(ae.seconds)));
+      ae.at = now;
+      controls.lastExposureSeconds = ae.seconds;
+      const planned: PlannedFrame = { index: controls.cameraImages, timestampSeconds: 0, truePose: pose, reportedPose: pose, exposureSeconds: ae.seconds, exposureSource: 'unknown', iso: CAMERA.iso };
+      const topDown = r.pass.render(planned, { intrinsics, response: CAMERA.response, radianceScale: CAMERA.radianceScale, noise: true, seed: 1 });
       // GL convention for the camera texture: rows bottom-up.
       const rows = new Uint8Array(topDown.length);
       const stride = CAMERA.width * 4;

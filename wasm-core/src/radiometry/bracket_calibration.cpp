@@ -353,7 +353,14 @@ BracketCalibration calibrateImpl(const std::vector<BracketImage>& images, const 
     for (int code = 1; code < 256; ++code) table[static_cast<std::size_t>(code)] = response.at<cv::Vec3f>(code)[c] / std::exp(offsets[static_cast<std::size_t>(c)]);
   }
   if (out.normalisedByClipping) {
-    const ResponseFit fit = ResponseModel::fromTable(out.inverse, o.terms, o.fitLowCode, o.fitHighCode);
+    // Debevec's curve is least sure at the ends (few samples, small weights): a K-term fit
+    // can wiggle past monotonic there, so fewer terms are tried before giving up (each
+    // fewer term is a smoother curve; K = 3 still fits our test curves within 0.06).
+    ResponseFit fit = ResponseModel::fromTable(out.inverse, o.terms, o.fitLowCode, o.fitHighCode);
+    for (int k = o.terms - 1; !fit.ok && k >= 3; --k) {
+      const ResponseFit fewer = ResponseModel::fromTable(out.inverse, k, o.fitLowCode, o.fitHighCode);
+      if (fewer.ok) fit = fewer;
+    }
     if (!fit.ok) return out.message = "fitting the model to the Debevec curve failed: " + fit.message, out;
     out.model = fit.model;
   } else {

@@ -19,9 +19,10 @@ import type { DiffuseSource } from '../render/objectRenderer';
 import { type FloorPlacement, floorAhead } from '../render/placement';
 import type { LightingMode } from '../render/sceneLighting';
 import { type CameraView, type GroundTruthLighting, type SceneState, SceneRenderer } from '../render/sceneRenderer';
-import type { Frame } from '../sources/frame';
+import type { CalibrationBracket, Frame } from '../sources/frame';
 import type { FrameSource, SourceInfo } from '../sources/frameSource';
 import { type PlaybackSpeed, SessionPlayer } from '../sources/sessionPlayer';
+import { type CalibrationOrigin, type CalibrationState, NO_CALIBRATION, calibrateBracket } from './calibration';
 import { FrameClock } from './frameClock';
 import { watchContextLoss } from './gpuLifecycle';
 import { loadGroundTruth } from './groundTruth';
@@ -33,6 +34,8 @@ export interface AppView {
   playing(isPlaying: boolean, ended: boolean): void;
   error(message: string): void;
   lighting?(description: string): void;
+  /** Where the response prior of the capture came from (a bracket calibration, or sRGB). */
+  calibration?(state: CalibrationState): void;
 }
 
 /** What the user chose; changed through the controller's setters. */
@@ -75,6 +78,10 @@ export class AppController {
   private lastLighting = '';
   private gpuLost = false;
   private gpuRestores = 0;
+  /** The response prior of the current capture (for sources without a response). */
+  private calibrationState: CalibrationState = NO_CALIBRATION;
+  /** Counts opens, so a slow calibration of a source the user already left is dropped. */
+  private opening = 0;
   private resumeAfterRestore = false;
   private readonly listeners = new Map<AppEvent, Set<() => void>>();
 
@@ -160,6 +167,10 @@ export class AppController {
   get gpuState(): { lost: boolean; restores: number } {
     return { lost: this.gpuLost, restores: this.gpuRestores };
   }
+  /** Where the current capture's response prior came from, and what happened. */
+  get calibration(): CalibrationState {
+    return this.calibrationState;
+  }
   get hasGroundTruth(): boolean {
     return this.groundTruth !== null;
   }
@@ -215,16 +226,22 @@ export class AppController {
   reopen(speed: PlaybackSpeed): void {
     const source = this.player?.source;
     if (!source) return;
-    this.player!.pause();
-    this.player = null;
-    this.open(source, { speed });
+    void this.open(source, { speed });
   }
 
-  /** Switches to a new recorded or rendered source; the previous one is stopped and released. */
-  open(source: FrameSource, { autoplay = true, speed = 1 as PlaybackSpeed } = {}): void {
+  /**
+   * Switches to a new recorded or rendered source; the previous one is stopped and
+   * released. A source without the camera's response but with a calibration bracket is
+   * calibrated first (its response becomes the self-calibration's prior).
+   */
+  async open(source: FrameSource, { autoplay = true, speed = 1 as PlaybackSpeed } = {}): Promise<void> {
+    const token = ++this.opening;
     this.player?.pause();
     if (this.player && this.player.source !== source) this.player.source.dispose();
-    this.begin(source);
+    this.player = null;
+    const calibration = await this.calibrationOf(source);
+    if (token !== this.opening) return; // another source was opened meanwhile
+    this.begin(source, calibration);
     void this.loadGroundTruthOf(source);
     const player = new SessionPlayer(source, {
       frame: (f) => this.onPlayedFrame(f, source),
@@ -246,21 +263,41 @@ export class AppController {
   }
 
   /**
-   * Live AR: the same capture for the XR camera's frames (relative radiance: WebXR gives
-   * no exposure or response), replacing any replay. Frames come in through processLiveFrame.
+   * Live AR: the same capture for the XR camera's frames (WebXR gives no exposure or
+   * response: both come from the pixels, the phone's stored calibration as the prior),
+   * replacing any replay. Frames come in through processLiveFrame.
    */
-  beginLive(source: SourceInfo): ProbePipeline {
+  beginLive(source: SourceInfo, calibration: CalibrationState = NO_CALIBRATION): ProbePipeline {
+    this.opening++;
     this.player?.pause();
     this.player?.source.dispose();
     this.player = null;
-    return this.begin(source);
+    return this.begin(source, calibration);
+  }
+
+  /** A bracket through the core's calibration (AlignMTB, CalibrateDebevec). */
+  calibrateBracket(bracket: CalibrationBracket, origin: CalibrationOrigin): ReturnType<typeof calibrateBracket> {
+    return calibrateBracket(this.core, bracket, origin);
+  }
+
+  /** The response prior for a source: its own bracket calibrated, when it has no response. */
+  private async calibrationOf(source: FrameSource): Promise<CalibrationState> {
+    if (source.cameraResponse !== null || !source.calibrationBracket) return NO_CALIBRATION;
+    try {
+      const bracket = await source.calibrationBracket();
+      return bracket ? calibrateBracket(this.core, bracket, 'session bracket').state : NO_CALIBRATION;
+    } catch (e) {
+      return { ...NO_CALIBRATION, message: `the session's calibration bracket could not be read: ${(e as Error).message}; the response prior stays sRGB` };
+    }
   }
 
   /** A fresh capture and scene state for a source. */
-  private begin(source: SourceInfo): ProbePipeline {
+  private begin(source: SourceInfo, calibration: CalibrationState): ProbePipeline {
     this.pipeline?.dispose();
     this.source = source;
-    this.pipeline = new ProbePipeline(this.gpu, this.core, this.ibl, source.cameraResponse, this.settings.capture);
+    this.calibrationState = calibration;
+    this.view.calibration?.(calibration);
+    this.pipeline = new ProbePipeline(this.gpu, this.core, this.ibl, source.cameraResponse, { ...this.settings.capture, responsePrior: calibration.model });
     this.scene.setCameraResponse(source.cameraResponse);
     this.scene.lighting.reset();
     if (this.groundTruth) this.ibl.release(this.groundTruth.lighting), (this.groundTruth = null);

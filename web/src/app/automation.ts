@@ -31,6 +31,10 @@ export interface AppSnapshot {
   lighting: string;
   gpu: { lost: boolean; restores: number };
   groundTruth: boolean;
+  /** The response prior of the capture: its origin ('session bracket', 'device' or 'none': sRGB) and what happened. */
+  calibration: { origin: string; message: string };
+  /** Exposures and response from the pixels (sources without them), null otherwise. */
+  radiometry: { solves: number; images: number; responseSolved: boolean; exposureSpanStops: number; message: string } | null;
 }
 
 export interface LumicapPageApi {
@@ -84,6 +88,10 @@ export function automationApi(app: AppController, fixed: { gpu: GpuCapabilities;
         lighting: app.lighting,
         gpu: app.gpuState,
         groundTruth: app.hasGroundTruth,
+        calibration: { origin: app.calibration.origin, message: app.calibration.message },
+        radiometry: capture?.radiometryState
+          ? (({ solves, images, message, lastSolve }) => ({ solves, images, message, responseSolved: lastSolve?.responseSolved ?? false, exposureSpanStops: lastSolve?.exposureSpanStops ?? 0 }))(capture.radiometryState)
+          : null,
       };
     },
     on: (event, listener) => app.on(event, listener),

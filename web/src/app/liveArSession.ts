@@ -9,6 +9,7 @@
 //   light:     WebXR light estimation's SH9 stands in for the static room until a probe is built;
 //   recording: optional, streamed to OPFS (LiveRecorder).
 import type { AppController } from './appController';
+import { type CalibrationState, NO_CALIBRATION } from './calibration';
 import type { FrameDecision } from '../core/captureScheduler';
 import { CameraReadback } from '../gpu/cameraReadback';
 import { multiply } from '../render/cameraMatrices';
@@ -83,8 +84,9 @@ export class LiveArSession {
     spaceType: string,
     private readonly view: LiveView,
     readonly exposureControl: ExposureControl | null,
+    calibration: CalibrationState,
   ) {
-    const pipeline = app.beginLive(LIVE_SOURCE);
+    const pipeline = app.beginLive(LIVE_SOURCE, calibration);
     const gpu = app.gpuContext;
     this.camera = new XrCamera(session, gpu.gl);
     this.reticle = new ReticleRenderer(gpu);
@@ -101,7 +103,7 @@ export class LiveArSession {
    * Requests the session and starts it; throws with a user-facing message on failure.
    * recordTo: a file to record into from the very first frame (else Record starts it later).
    */
-  static async start(app: AppController, overlay: HTMLElement, view: LiveView, exposureControl: ExposureControl | null, recordTo: RecordingFile | null = null): Promise<LiveArSession> {
+  static async start(app: AppController, overlay: HTMLElement, view: LiveView, exposureControl: ExposureControl | null, recordTo: RecordingFile | null = null, calibration: CalibrationState = NO_CALIBRATION): Promise<LiveArSession> {
     const xr = navigator.xr;
     if (!xr) throw new Error('This browser has no WebXR (navigator.xr is missing).');
     let session: XRSession;
@@ -122,7 +124,7 @@ export class LiveArSession {
         space = await session.requestReferenceSpace('local');
         spaceType = 'local';
       }
-      const live = new LiveArSession(app, session, space, spaceType, view, exposureControl);
+      const live = new LiveArSession(app, session, space, spaceType, view, exposureControl, calibration);
       if (recordTo) live.startRecording(recordTo, `live AR: ${navigator.userAgent}`);
       await live.setUp();
       return live;

@@ -5,8 +5,11 @@
 import { probeExposureControl } from '../sources/live/exposureCapability';
 import { opfsRecordingFile } from '../sources/live/liveRecorder';
 import { detectImmersiveAr } from '../sources/live/xrSupport';
+import { captureCameraBracket } from '../sources/live/cameraBracket';
 import { drawProbeMap, lightingText, progressText } from '../ui/liveArOverlay';
 import type { AppController } from './appController';
+import { type CalibrationState, NO_CALIBRATION } from './calibration';
+import { calibrationKey, loadCalibration, saveCalibration } from './calibrationStore';
 import { LiveArSession } from './liveArSession';
 
 const byId = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
@@ -14,7 +17,35 @@ const byId = <T extends HTMLElement>(id: string) => document.getElementById(id) 
 const recordingName = () => `lumicap-live-${new Date().toISOString().replace(/[:.]/g, '-')}.zip`;
 
 /** Wires the AR controls; returns the running session, if any, for the automation API. */
+/** This device's stored calibration, or none (with the reason when the stored one is unusable). */
+async function storedCalibration(): Promise<CalibrationState> {
+  try {
+    const c = await loadCalibration(DEVICE_KEY());
+    return c ? { origin: 'device', model: c.model, message: `response prior: this phone's calibration of ${c.createdAt.slice(0, 10)} (${c.seconds.length} exposures)` } : NO_CALIBRATION;
+  } catch (e) {
+    return { ...NO_CALIBRATION, message: `the stored calibration was not used: ${(e as Error).message}` };
+  }
+}
+
+/** The phone's camera key: its user agent (the environment camera is the one AR uses). */
+const DEVICE_KEY = () => calibrationKey(navigator.userAgent, 'environment camera');
+
 export function setUpLiveAr(app: AppController, afterSession: () => void): () => LiveArSession | null {
+  const calibrationInfo = byId('calibration-info');
+  /** Takes a bracket, calibrates it and stores the result; on failure says why (the prior stays). */
+  const calibrateCamera = async (): Promise<CalibrationState> => {
+    const taken = await captureCameraBracket();
+    if ('error' in taken) return { ...NO_CALIBRATION, message: `camera not calibrated: ${taken.error}; the response prior is sRGB` };
+    const { state, inverse } = app.calibrateBracket(taken.bracket, 'device');
+    if (state.model && inverse) {
+      try {
+        await saveCalibration({ key: DEVICE_KEY(), model: state.model, inverse, createdAt: new Date().toISOString(), seconds: taken.bracket.seconds });
+      } catch (e) {
+        return { ...state, message: `${state.message}; not stored: ${(e as Error).message}` };
+      }
+    }
+    return state;
+  };
   const button = byId<HTMLButtonElement>('enter-ar');
   const message = byId('ar-message');
   const overlay = byId('ar-overlay');
@@ -41,6 +72,14 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): () =>
     say(message, 'starting AR…');
     try {
       const exposure = await probeExposureControl();
+      // The phone's calibration: stored from an earlier session, or taken now (three
+      // exposures of a still view, about a second) where the camera offers manual exposure.
+      let calibration = await storedCalibration();
+      if (calibration.origin === 'none' && exposure.status === 'manual-available') {
+        say(message, 'calibrating the camera (hold still for a second)…');
+        calibration = await calibrateCamera();
+      }
+      say(calibrationInfo, calibration.message);
       // Recording from the start keeps every frame the core keeps (a replay then rebuilds the same maps).
       const recordTo = byId<HTMLInputElement>('ar-record-start').checked ? await opfsRecordingFile(recordingName()) : null;
       if (recordTo) record.textContent = 'Stop recording';
@@ -67,6 +106,7 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): () =>
         },
         exposure,
         recordTo,
+        calibration,
       );
       overlay.hidden = false;
       say(message, '');
@@ -76,6 +116,13 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): () =>
       document.body.dataset.ar = 'failed';
       say(message, `${(e as Error).message} The replay and synthetic demo keep working.`);
     }
+  });
+  byId('calibrate-camera').addEventListener('click', async () => {
+    const b = byId<HTMLButtonElement>('calibrate-camera');
+    b.disabled = true;
+    say(calibrationInfo, 'calibrating the camera (hold still for a second)…');
+    say(calibrationInfo, (await calibrateCamera()).message);
+    b.disabled = false;
   });
   byId('ar-place').addEventListener('click', () => live?.requestPlace());
   byId('ar-exit').addEventListener('click', () => void live?.end());

@@ -111,13 +111,21 @@ async function main(): Promise<void> {
     lighting(description) {
       byId('lighting-info').textContent = description;
     },
+    calibration(state) {
+      byId('calibration-info').textContent = state.message;
+      document.body.dataset.calibration = state.origin;
+    },
   };
   const params = new URLSearchParams(location.search);
   const captureParam = params.get('capture') ?? 'hdr';
   if (!['hdr', 'sdr', 'off'].includes(captureParam)) showError(`URL parameter capture=${captureParam} must be hdr, sdr or off; using hdr`);
   const mode = captureParam === 'sdr' ? 'sdr' : 'hdr';
   const faceSize = Number(params.get('face') ?? 128);
-  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128 }, captureEnabled: captureParam !== 'off' });
+  // Exposure and response of sources that give none (a phone): from the pixels, or t = 1 and sRGB.
+  const radiometryParam = params.get('radiometry') ?? 'pixels';
+  if (radiometryParam !== 'pixels' && radiometryParam !== 'none') showError(`URL parameter radiometry=${radiometryParam} must be pixels or none; using pixels`);
+  const radiometry = radiometryParam === 'none' ? 'none' : 'pixels';
+  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry }, captureEnabled: captureParam !== 'off' });
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',
@@ -158,7 +166,7 @@ async function main(): Promise<void> {
   const openFile = async (file: File) => {
     clearError();
     try {
-      app.open(await ReplaySource.fromFile(file, decodeWithBrowser), { speed: selectedSpeed() });
+      await app.open(await ReplaySource.fromFile(file, decodeWithBrowser), { speed: selectedSpeed() });
     } catch (e) {
       showError((e as Error).message);
     }
@@ -192,7 +200,7 @@ async function main(): Promise<void> {
   const speedParam = params.get('speed');
   if (speedParam === 'max' || speedParam === '2') speedSelect.value = speedParam;
   try {
-    app.open(await sourceFromUrl(location.search, app.gpuContext), { autoplay: params.get('autoplay') !== '0', speed: selectedSpeed() });
+    await app.open(await sourceFromUrl(location.search, app.gpuContext), { autoplay: params.get('autoplay') !== '0', speed: selectedSpeed() });
   } catch (e) {
     showError((e as Error).message);
   }

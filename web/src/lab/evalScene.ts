@@ -510,7 +510,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   let calibration: SceneResult['calibration'] = null;
   if (spec.exposure === 'auto') {
     // The phone's device calibration: a bracket of a still view, as the app takes before AR.
-    const bracket = source.calibrationBracket();
+    const bracket = source.renderCalibrationBracket();
     const cal = core.calibrateFromBracket(bracket.images, bracket.width, bracket.height, 4, bracket.seconds);
     calibration = { ok: cal.ok, message: cal.message, responseLogRmse: cal.ok ? responseLogRmse(cal.inverse, spec.response) : [Number.NaN, Number.NaN, Number.NaN] };
     if (!cal.ok) log(`  ${spec.id}: bracket calibration failed: ${cal.message}`);

@@ -55,6 +55,18 @@ export interface SourceCapabilities {
   knowsResponse: boolean;
 }
 
+/**
+ * A calibration bracket (thesis 3.3.1, 4.2): three or more exposures of one still view,
+ * from which the camera's response is calibrated (Debevec and Malik through the core).
+ */
+export interface CalibrationBracket {
+  /** RGBA8, row 0 at the top, one per exposure. */
+  images: Uint8Array[];
+  seconds: number[];
+  width: number;
+  height: number;
+}
+
 /** Releases what a frame holds (its decoded bitmap). */
 export function releaseFrame(frame: Frame): void {
   frame.image.bitmap?.close();

@@ -4,7 +4,7 @@
 // SessionPlayer adds the clock; live AR pushes its frames as the XR session delivers
 // them (sources/live/xrCamera.ts).
 import type { GpuContext } from '../gpu/gpuContext';
-import type { Frame, SourceCapabilities } from './frame';
+import type { CalibrationBracket, Frame, SourceCapabilities } from './frame';
 import type { CameraResponse } from './sessionSchema';
 
 export interface SourceInfo {
@@ -24,6 +24,8 @@ export interface FrameSource extends SourceInfo {
   timestampOf(index: number): number;
   /** The frame, decoded; the caller releases it (releaseFrame) when done. */
   frame(index: number): Promise<Frame>;
+  /** The camera's calibration bracket, when the source has one (a session's `calibration`, a synthetic camera). */
+  calibrationBracket?(): Promise<CalibrationBracket | null>;
   /** Sources with GPU resources make them again after a lost WebGL context. */
   restoreGpu?(gpu: GpuContext): void;
   dispose(): void;

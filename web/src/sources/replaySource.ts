@@ -1,9 +1,10 @@
 // Replays a recorded session (desktop Chrome, no phone): frames come from the
 // session file, decoded one at a time.
-import type { Frame, SourceCapabilities } from './frame';
+import { pixelsWithBrowser } from './browserImageCodec';
+import type { CalibrationBracket, Frame, SourceCapabilities } from './frame';
 import type { FrameSource } from './frameSource';
 import { SessionError } from './sessionErrors';
-import { type ImageDecoder, SessionReader } from './sessionReader';
+import { type ImageDecoder, SessionReader, sniffImageType } from './sessionReader';
 
 export class ReplaySource implements FrameSource {
   readonly kind = 'replay';
@@ -55,6 +56,26 @@ export class ReplaySource implements FrameSource {
 
   frame(index: number): Promise<Frame> {
     return this.reader.frame(index, this.decode);
+  }
+
+  /** The session's calibration bracket (manifest `calibration`), decoded; null when it has none. */
+  async calibrationBracket(): Promise<CalibrationBracket | null> {
+    const list = this.reader.manifest.calibration?.images ?? [];
+    if (list.length === 0) return null;
+    const decoded = [];
+    for (const c of list) {
+      const bytes = this.reader.entry(c.image)!;
+      const mime = sniffImageType(bytes);
+      if (!mime) throw new SessionError('bad-image', `calibration image '${c.image}' is not a JPEG or PNG file`);
+      try {
+        decoded.push(await pixelsWithBrowser(bytes, mime));
+      } catch (e) {
+        throw new SessionError('bad-image', `calibration image '${c.image}' could not be decoded: ${(e as Error).message || String(e)}`);
+      }
+    }
+    const { width, height } = decoded[0]!;
+    if (decoded.some((d) => d.width !== width || d.height !== height)) throw new SessionError('bad-image', 'the calibration images differ in size');
+    return { images: decoded.map((d) => d.rgba), seconds: list.map((c) => c.exposureSeconds), width, height };
   }
 
   dispose(): void {}

@@ -19,6 +19,15 @@ export function showFrame(dl: HTMLElement, frame: Frame, count: number): void {
   dl.dataset.pose = JSON.stringify(frame.worldFromCamera);
 }
 
+/** How the capture knows exposure and response: from the source, or from the pixels. */
+function radiometryText(engine: CaptureSession): string {
+  const r = engine.radiometryState;
+  if (!r) return engine.options.radiometry === 'none' ? 'unknown: t = 1 (radiometry off)' : 'from the source';
+  const s = r.lastSolve;
+  if (!s) return `from the pixels: ${r.images} images, no solve yet`;
+  return `from the pixels: ${s.ids.length} images, ${s.exposureSpanStops.toFixed(1)} stops, response ${s.responseSolved ? 'solved' : 'prior'}${r.message ? ` (${r.message})` : ''}`;
+}
+
 export function showCapture(dl: HTMLElement, engine: CaptureSession, d: FrameDecision): void {
   if (d.status !== 0) {
     fillDefinitionList(dl, [['frame rejected', d.statusText, 'bad']]);
@@ -36,6 +45,7 @@ export function showCapture(dl: HTMLElement, engine: CaptureSession, d: FrameDec
     ['seen', probe ? `${(100 * probe.seenSolidAngleFraction).toFixed(1)}% of the sphere` : '-'],
     ['builds', probe ? `${probe.buildCount}${probe.needsBuild ? ' (build due)' : ''}` : '-'],
     ['GPU memory', `${(mem.images / 1e6).toFixed(1)} MB images, ${(mem.maps / 1e6).toFixed(1)} MB maps`],
+    ['exposure', radiometryText(engine)],
   ]);
   dl.dataset.builds = String(engine.completedBuilds.length);
 }

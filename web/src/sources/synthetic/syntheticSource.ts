@@ -1,6 +1,6 @@
 // Synthetic frames rendered on the GPU from a real HDR panorama with a simulated
 // phone camera, with ground truth: known poses, exposures and the panorama itself.
-import type { Frame, SourceCapabilities } from '../frame';
+import type { CalibrationBracket, Frame, SourceCapabilities } from '../frame';
 import type { FrameSource } from '../frameSource';
 import { decodeWithBrowser, encodeWithBrowser } from '../browserImageCodec';
 import { type Panorama, decodeHdr } from '../../common/panorama';
@@ -86,9 +86,13 @@ export class SyntheticSource implements FrameSource {
   }
 
   /** The device's calibration bracket (planCalibrationBracket): RGBA8 images, rows top-down, and their exposure times. */
-  calibrationBracket(): { images: Uint8Array[]; seconds: number[]; width: number; height: number } {
+  renderCalibrationBracket(): CalibrationBracket {
     const bracket = planCalibrationBracket(this.config, this.plan[0]!, this.panorama);
     return { images: bracket.map((p) => this.renderPlanned(p)), seconds: bracket.map((p) => p.exposureSeconds), width: this.config.width, height: this.config.height };
+  }
+
+  async calibrationBracket(): Promise<CalibrationBracket | null> {
+    return this.renderCalibrationBracket();
   }
 
   async frame(index: number): Promise<Frame> {
