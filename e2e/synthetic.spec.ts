@@ -88,15 +88,15 @@ test('a phone session (no exposure, no response) carries its calibration bracket
   const phone = 'synthetic=lebombo_1k.hdr&seed=5&duration=1&width=160&height=120&encoding=png&autoplay=0&camera=phone';
   await openSynthetic(page, phone);
   await page.waitForFunction(() => document.body.dataset.calibration === 'session bracket');
-  await expect(page.locator('#calibration-info')).toContainText('response calibrated from the session bracket (3 exposures, Debevec and Malik');
+  await expect(page.locator('#calibration-info')).toContainText('response calibrated from the session bracket (7 exposures, Debevec and Malik');
 
   const download = page.waitForEvent('download');
   await page.locator('#save-session').click();
   const bytes = new Uint8Array(readFileSync(await (await download).path()));
   const reader = SessionReader.fromBytes(bytes);
   expect(reader.manifest.cameraResponse).toBeNull();
-  expect(reader.manifest.frames.every((f) => f.exposureSeconds === undefined || f.exposureSeconds === null)).toBe(true);
-  expect(reader.manifest.calibration?.images.map((c) => c.exposureSeconds)).toHaveLength(3);
+  expect(reader.manifest.frames.every((f) => f.exposure.source === 'unknown')).toBe(true);
+  expect(reader.manifest.calibration?.images.map((c) => c.exposureSeconds)).toHaveLength(7);
 
   // Replayed: the same calibration from the recorded bracket (its PNGs decoded by the browser).
   await page.goto('/?speed=max&autoplay=0');
@@ -105,7 +105,7 @@ test('a phone session (no exposure, no response) carries its calibration bracket
   await page.waitForFunction(() => document.body.dataset.calibration === 'session bracket');
   await expect(page.locator('#message')).toBeHidden();
 
-  // The same session with all three bracket exposures equal: the specific refusal, the sRGB prior, and the session still plays.
+  // The same session with all its bracket exposures equal: the specific refusal, the sRGB prior, and the session still plays.
   const files = unzipSync(bytes);
   const manifest = JSON.parse(new TextDecoder().decode(files['manifest.json']!));
   for (const c of manifest.calibration.images) c.exposureSeconds = 0.01;

@@ -100,15 +100,15 @@ TEST(BracketCalibration, DebevecOnASyntheticBracketMatchesTheTruth) {
                   r.fitRmsLog[1], r.fitRmsLog[2], r.normalisedByClipping, ms, linear[1]);
       EXPECT_TRUE(r.normalisedByClipping);
       EXPECT_EQ(r.model.checkMonotonic(), "");
-      if (curve == TestCurve::Srgb) {
-        // 0.03: the acceptance bound (measured 0.010..0.025 over these seeds).
-        for (double e : abs) EXPECT_LE(e, 0.03);
-      } else {
-        // The shape within 0.06 (Debevec's smoothness and noise); absolute printed only:
-        // these curves put 0.04..0.1 of log f^-1 into codes 250..255, which the bracket
-        // does not show (see the header).
-        for (double e : shape) EXPECT_LE(e, 0.06);
-      }
+      // The thesis's three exposures (the product takes seven, CALIBRATION_BRACKET_EV, and
+      // the eval prints those). 0.03 is the acceptance bound; measured here 0.006..0.021
+      // for sRGB and the S-curve, 0.032 for the per-channel curves' blue (its steepest
+      // end) and 0.034 for the shoulder curve's red (its dark end, codes 16..24, the sRGB
+      // toe divided by k = 4, is 0.06..0.11 low in log: Debevec's smoothness term bends
+      // the curve where its log curves most), so those two are held to 0.035.
+      const double bound = curve == TestCurve::Shoulder || curve == TestCurve::PerChannelS ? 0.035 : 0.03;
+      for (double e : abs) EXPECT_LE(e, bound);
+      for (double e : shape) EXPECT_LE(e, bound);
       for (double e : linear) EXPECT_GT(e, 0.1) << "a wrong curve is far: the test can fail";
     }
   }

@@ -100,9 +100,9 @@ TEST(Scheduler, EstimatedExposureKeepsTheWidestSpanOfDistinctViews) {
   const auto est = ExposureSource::Estimated;
   ASSERT_TRUE(s.onFrame(frameAt(0.0, kHere, coneDir(7), 0, 1.0 / 100, est)).keep);
   // 0.2 s later, 2 stops darker (auto-exposure turning to a window): kept, as a measured
-  // frame would be; 0.14 stops off (within an estimate's noise margin): not kept.
+  // frame would be; 0.07 stops off (within an estimate's noise margin): not kept.
   EXPECT_EQ(s.onFrame(frameAt(0.2, kHere, coneDir(7), 0, 1.0 / 400, est)).slot, 1);
-  EXPECT_FALSE(s.onFrame(frameAt(0.3, kHere, coneDir(7), 0, 1.0 / 110, est)).keep) << "same moment, same exposure within 0.25 stops";
+  EXPECT_FALSE(s.onFrame(frameAt(0.3, kHere, coneDir(7), 0, 1.0 / 105, est)).keep) << "same moment, same exposure within 0.1 stops";
   CaptureScheduler measured;
   measured.onFrame(frameAt(0.0, kHere, coneDir(7), 0, 1.0 / 100, ExposureSource::Metadata));
   EXPECT_TRUE(measured.onFrame(frameAt(0.2, kHere, coneDir(7), 0, 1.0 / 400, ExposureSource::Metadata)).keep);

@@ -14,7 +14,7 @@ function radiometryRows(results: SceneResult[]): string[] {
       if (!a) continue;
       const pct = (x: number) => `${(100 * x).toFixed(1)}%`;
       const cal = r.calibration?.ok ? r.calibration.responseLogRmse.map((x) => f(x)).join(' / ') : r.calibration ? `failed: ${r.calibration.message}` : '-';
-      rows.push(`| ${r.spec.id} | ${m.method} | ${a.images} | ${pct(a.exposureErrorMedian)} | ${pct(a.exposureErrorP90)} | ${a.responseLogRmse.map((x) => f(x)).join(' / ')} | ${a.responseSolved ? 'yes' : `no (${a.message})`} | ${m.method === 'hdr-lumicap-phone' ? cal : '-'} |`);
+      rows.push(`| ${r.spec.id} | ${m.method} | ${a.images} | ${pct(a.exposureErrorMedian)} | ${pct(a.exposureErrorP90)} | ${a.responseLogRmse.map((x) => f(x)).join(' / ')} | ${a.responseSolved ? 'yes' : `no: held as calibrated${a.message ? ` (${a.message})` : ''}`} | ${m.method === 'hdr-lumicap-phone' ? cal : '-'} |`);
     }
   }
   return rows;
@@ -60,7 +60,13 @@ function methodRow(m: MethodResult): string {
 
 const HEADER = '| method | coverage | radiance (covered) | radiance (sphere) | scale | irradiance | specular r0.25 | specular r0.5 | spheres dB | lantern dB | peak |\n|---|---|---|---|---|---|---|---|---|---|---|';
 
-/** Mean of each metric per method over the scenes where the method produced a map. */
+/** Captured methods scored on another probe than lumicap's (their engine built a different nearest one). */
+function otherProbes(r: SceneResult): string {
+  const other = r.methods.filter((m) => m.probe >= 0 && m.probe !== r.evaluatedProbe).map((m) => `${m.method} on probe ${m.probe}`);
+  return other.length ? `; each method is scored on its own nearest built probe: ${other.join(', ')}` : '';
+}
+
+/** Mean of each metric per method over the scenes where the method produced a map (probe -1: a mean has none). */
 export function summarise(results: SceneResult[]): MethodResult[] {
   const byMethod = new Map<string, MethodResult[]>();
   for (const r of results) for (const m of r.methods) byMethod.set(m.method, [...(byMethod.get(m.method) ?? []), m]);
@@ -70,6 +76,7 @@ export function summarise(results: SceneResult[]): MethodResult[] {
   };
   return [...byMethod.entries()].sort(([a], [b]) => METHODS.indexOf(a as MethodResult['method']) - METHODS.indexOf(b as MethodResult['method'])).map(([method, ms]) => ({
     method: method as MethodResult['method'],
+    probe: -1,
     coverage: mean(ms.map((m) => m.coverage)),
     radianceLogRmse: mean(ms.map((m) => m.radianceLogRmse)),
     radianceLogRmseSphere: mean(ms.map((m) => m.radianceLogRmseSphere)),
@@ -134,7 +141,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     '',
     '## Phone camera: mean over the auto-exposure scenes',
     '',
-    'The same frames through every engine: the **-phone** engines get pixels and poses only (no exposure time, no response), as a phone browser gives them; the others get the exposure times and the response (the metadata camera: an upper bound). **sdr-thesis-phone** and **hdr-t1-phone**: t = 1 and sRGB (what live capture did before); **hdr-lumicap-phone-srgb-prior**: exposures and response from the pixels, the response\'s exponent from the sRGB prior (no calibration); **hdr-lumicap-phone**: the same with a device calibration from one bracket of a still view (the thesis\'s method, once per device) as the prior.',
+    'The same frames through every engine: the **-phone** engines get pixels and poses only (no exposure time, no response), as a phone browser gives them; the others get the exposure times and the response (the metadata camera: an upper bound). **sdr-thesis-phone** and **hdr-t1-phone**: t = 1 and sRGB (what live capture did before); **hdr-lumicap-phone-srgb-prior**: exposures and response from the pixels, the response\'s exponent from the sRGB prior (no calibration); **hdr-lumicap-phone**: exposures from the pixels, the response from a device calibration (the thesis\'s method, once per device: seven exposures of a still view, AlignMTB and Debevec and Malik), held as calibrated (CaptureOptions.resolveCalibratedResponse re-solves it).',
     '',
     HEADER,
     ...summarise(results.filter((r) => r.spec.exposure === 'auto')).map(methodRow),
@@ -157,7 +164,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
   ];
   for (const r of results) {
     md.push(`## ${r.spec.id}`, '');
-    md.push(`${r.spec.panorama} (${r.spec.kind}), ${r.spec.trajectory} trajectory, ${r.spec.exposure} exposure, ${r.spec.response} response, seed ${r.spec.seed}: ${r.frames} frames, ${r.keptImages} kept, ${r.probesCreated} probe(s) created, ${r.probesBuilt} built (${r.builds} builds); evaluated probe ${r.evaluatedProbe}. First build at ${f(r.firstBuildSeconds, 1)} s, 80% coverage at ${f(r.coverage80Seconds, 1)} s. Wall time ${r.wallSeconds.toFixed(0)} s.`, '');
+    md.push(`${r.spec.panorama} (${r.spec.kind}), ${r.spec.trajectory} trajectory, ${r.spec.exposure} exposure, ${r.spec.response} response, seed ${r.spec.seed}: ${r.frames} frames, ${r.keptImages} kept, ${r.probesCreated} probe(s) created, ${r.probesBuilt} built (${r.builds} builds); evaluated probe ${r.evaluatedProbe} (lumicap's nearest built probe to the object${otherProbes(r)}). First build at ${f(r.firstBuildSeconds, 1)} s, 80% coverage at ${f(r.coverage80Seconds, 1)} s. Wall time ${r.wallSeconds.toFixed(0)} s.`, '');
     md.push(HEADER, ...r.methods.map(methodRow), '');
     const names = Object.keys(r.images);
     if (names.length) {
@@ -188,7 +195,7 @@ export function printTable(results: SceneResult[], log: (s: string) => void = co
   for (const r of results) {
     for (const m of r.methods) {
       const a = m.radiometry;
-      if (a) log(`${pad(r.spec.id, 44)}${pad(m.method, 30)} exposures median ${(100 * a.exposureErrorMedian).toFixed(1)}% p90 ${(100 * a.exposureErrorP90).toFixed(1)}% over ${a.images}; response log RMSE ${a.responseLogRmse.map((x) => f(x)).join('/')}${a.responseSolved ? '' : ` (not solved: ${a.message})`}`);
+      if (a) log(`${pad(r.spec.id, 44)}${pad(m.method, 30)} exposures median ${(100 * a.exposureErrorMedian).toFixed(1)}% p90 ${(100 * a.exposureErrorP90).toFixed(1)}% over ${a.images}; response log RMSE ${a.responseLogRmse.map((x) => f(x)).join('/')}${a.responseSolved ? '' : ` (response held as calibrated${a.message ? `; ${a.message}` : ''})`}`);
     }
     if (r.calibration) log(`${pad(r.spec.id, 44)}bracket calibration ${r.calibration.ok ? `log RMSE ${r.calibration.responseLogRmse.map((x) => f(x)).join('/')}` : `failed: ${r.calibration.message}`}`);
   }

@@ -14,15 +14,24 @@
 // low-weight samples, the smoothness term and the clipped pixels (OpenCV's hat weight of
 // code 255 is 1, not 0): measured, log D at code 254 was 0.4 too high. Two ways, in order:
 // - from clipping, when the bracket clips enough pixels: the level in D's units at which
-//   pixels turn to 255, predicted from their other frames, is linear 1 (details in the
-//   .cpp). It measures f^-1(254.5/255), which for curves that end steeply is below 1
-//   (an S-curve with a = 1.6: by 0.04 in log) and nothing in the bracket shows more;
+//   pixels turn to 255, predicted from their other frames, is where codes round to 255
+//   (details in the .cpp): f^-1(254.5/255), which for curves that end steeply is below 1
+//   (an S-curve with a = 1.6: by 0.044 in log). The last half code comes from the top
+//   of the curve measured the same way (where codes turn to 240, 245, 250, 253) and a
+//   power-law end log D = L - A (255 - code)^q through those points (the .cpp). Measured
+//   on the eval's first views with seven exposures: f^-1 within 0.003..0.031 log RMSE
+//   per channel where taking the 254.5 level as linear 1 was off by up to 0.07;
 // - else the brief's: the model with a free offset b_c,
 //     log D_c(code) = b_c + log(y) sum_k a_{c,k} y^k,   y = code / 255,
 //   fitted over the codes where the hat weights are reliable (fitLowCode..fitHighCode,
 //   default 10..245), each channel divided by exp(b_c); measured, that extrapolation to
 //   code 255 was off by 0.02 to 0.3 in log on synthetic brackets.
 // The model (g(1) = 0) is then fitted to the normalised table over those codes.
+//
+// Debevec's solve: the paper's hat weight by default (zero at codes 0 and 255), OpenCV's
+// CalibrateDebevec (the thesis's call; 1 there) selectable, and samples whose 5x5 box
+// holds a clipped pixel count as clipped (a mean across a clipped edge is no code the
+// camera gave).
 //
 // No exception leaves this API: failures are a false ok and a specific message.
 #include <array>
@@ -46,6 +55,10 @@ struct PixelShift {
   bool operator!=(const PixelShift& o) const { return !(*this == o); }
 };
 
+// Whose weights Debevec's solve uses: OpenCV's CalibrateDebevec (the thesis's call, codes 0
+// and 255 weighed 1) or the paper's (zero there; the .cpp says why that is the default).
+enum class DebevecWeights { OpenCv, Paper };
+
 struct BracketOptions {
   int mtbMaxBits = 6;         // AlignMTB pyramid depth: searches up to +-(2^bits - 1) pixels
   int mtbExcludeRange = 4;    // AlignMTB: codes this close to the median are left out of the bitmaps
@@ -59,6 +72,7 @@ struct BracketOptions {
   // 5x5-averaged samples, 30 gave 0.010..0.025 log-RMSE per channel where 10 gave
   // 0.012..0.032 and 3 gave 0.028..0.058.
   double debevecLambda = 30.0;
+  DebevecWeights debevecWeights = DebevecWeights::Paper;
   int fitLowCode = 10, fitHighCode = 245;  // codes of the normalising fit
   int terms = kDefaultResponseTerms;       // K of the fitted model
 };

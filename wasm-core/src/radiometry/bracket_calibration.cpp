@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <limits>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/photo.hpp>
@@ -21,6 +23,87 @@ constexpr double kMinUsableFraction = 0.01;  // below this in every frame: all c
 constexpr double kMinGrayStdCodes = 2.0;     // below this in every frame: flat
 constexpr int kMinDistinctCodes = 32;        // codes a calibration needs across the frames
 constexpr double kMinSpanStops = 0.5;
+
+constexpr double kMaxThresholdGapLog = 0.05;
+
+// log D at which codes turn from below m to m or more: the threshold T on predicted log D
+// (records sorted by it) that misclassifies fewest as "code >= m iff predicted >= T";
+// noise symmetric in log D puts it at code m - 0.5. None without 20 records each side,
+// with more than 20% misclassified, or where the records leave a gap (0.05 in log).
+std::optional<double> codeThreshold(const std::vector<std::pair<double, int>>& records, int m) {
+  int above = 0;
+  for (const auto& r : records) above += r.second >= m;
+  const int below = static_cast<int>(records.size()) - above;
+  if (above < 20 || below < 20) return std::nullopt;
+  int errors = below, best = errors;  // T below every record: the ones below m are wrong
+  std::size_t bestAt = 0;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    errors += records[k].second >= m ? 1 : -1;  // T moves above record k
+    if (errors < best) best = errors, bestAt = k + 1;
+  }
+  if (bestAt == 0 || bestAt >= records.size() || best > 0.2 * static_cast<double>(records.size())) return std::nullopt;
+  // The threshold falls in a gap of the data (a scene with no radiances there): unknown.
+  if (records[bestAt].first - records[bestAt - 1].first > kMaxThresholdGapLog) return std::nullopt;
+  return 0.5 * (records[bestAt - 1].first + records[bestAt].first);
+}
+
+// L of log D(u) = L - A u^q, u = 255 - code, least squares through (u, log D) points, q
+// scanned over 0.3..1.5 (A >= 0: the curve rises to the top). None from fewer than 3.
+std::optional<double> fitCurveEnd(const std::vector<std::pair<double, double>>& points) {
+  if (points.size() < 3) return std::nullopt;
+  double bestSse = std::numeric_limits<double>::infinity(), bestL = 0;
+  for (double q = 0.3; q <= 1.5 + 1e-9; q += 0.01) {
+    double s1 = 0, sx = 0, sxx = 0, sy = 0, sxy = 0;
+    for (const auto& [u, v] : points) {
+      const double x = std::pow(u, q);
+      s1 += 1, sx += x, sxx += x * x, sy += v, sxy += x * v;
+    }
+    const double det = s1 * sxx - sx * sx;
+    if (std::abs(det) < 1e-12) continue;
+    const double slope = (s1 * sxy - sx * sy) / det, l = (sy - slope * sx) / s1;
+    if (slope > 0) continue;  // A = -slope must be >= 0
+    double sse = 0;
+    for (const auto& [u, v] : points) sse += std::pow(v - (l + slope * std::pow(u, q)), 2);
+    if (sse < bestSse) bestSse = sse, bestL = l;
+  }
+  if (!std::isfinite(bestSse)) return std::nullopt;
+  return bestL;
+}
+
+// Debevec and Malik's gsolve (1997, appendix A) per channel, with the paper's hat weight
+// w(z) = min(z, 255 - z): zero at 0 and 255, where OpenCV's CalibrateDebevec uses
+// min(z, 255 - z) + 1, so that its clipped samples pin g(255) to every radiance they
+// stand for (a room-and-window bracket, the window clipped in two of three frames, bent
+// the curve by up to 0.9 in log at code 240). Unknowns g(0..255) and log E per sample;
+// rows: w(Z_ij) (g(Z_ij) - log E_i) = w(Z_ij) log t_j, g(128) = 0, and
+// lambda w(z) (g(z-1) - 2 g(z) + g(z+1)) = 0 for z = 1..254; least squares by SVD.
+// Returns exp(g) as 256 x 1 CV_32FC3, as CalibrateDebevec does.
+cv::Mat debevecWithPaperWeights(const std::vector<cv::Mat>& strips, const std::vector<double>& seconds, double lambda) {
+  const int samples = strips[0].cols, frames = static_cast<int>(strips.size());
+  auto w = [](int z) { return static_cast<double>(std::min(z, 255 - z)); };
+  cv::Mat out(256, 1, CV_32FC3);
+  for (int c = 0; c < 3; ++c) {
+    const int rows = samples * frames + 1 + 254, cols = 256 + samples;
+    cv::Mat a = cv::Mat::zeros(rows, cols, CV_64F), b = cv::Mat::zeros(rows, 1, CV_64F), x;
+    int r = 0;
+    for (int i = 0; i < samples; ++i)
+      for (int j = 0; j < frames; ++j, ++r) {
+        const int z = strips[static_cast<std::size_t>(j)].at<cv::Vec3b>(0, i)[c];
+        const double wz = w(z);
+        a.at<double>(r, z) = wz;
+        a.at<double>(r, 256 + i) = -wz;
+        b.at<double>(r) = wz * std::log(seconds[static_cast<std::size_t>(j)]);
+      }
+    a.at<double>(r++, 128) = 1.0;
+    for (int z = 1; z < 255; ++z, ++r) {
+      const double s = lambda * w(z);
+      a.at<double>(r, z - 1) = s, a.at<double>(r, z) = -2.0 * s, a.at<double>(r, z + 1) = s;
+    }
+    cv::solve(a, b, x, cv::DECOMP_SVD);
+    for (int z = 0; z < 256; ++z) out.at<cv::Vec3f>(z)[c] = static_cast<float>(std::exp(x.at<double>(z)));
+  }
+  return out;
+}
 
 std::string checkFrames(const std::vector<BracketImage>& images, std::size_t minCount) {
   if (images.size() < minCount)
@@ -175,6 +258,7 @@ BracketCalibration calibrateImpl(const std::vector<BracketImage>& images, const 
   if (auto e = checkOptions(o); !e.empty()) return out.message = "invalid options: " + e, out;
   if (auto e = checkFrames(images, 3); !e.empty()) return out.message = e, out;
   const std::size_t n = images.size();
+  if (n > 16) return out.message = "a bracket has at most 16 frames (got " + std::to_string(n) + ")", out;
   if (t.size() != n) return out.message = std::to_string(t.size()) + " exposure times for " + std::to_string(n) + " frames", out;
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(t[i]) || !(t[i] > 0.0)) return out.message = "exposure time of frame " + std::to_string(i) + " is not a positive finite number", out;
@@ -235,25 +319,38 @@ BracketCalibration calibrateImpl(const std::vector<BracketImage>& images, const 
   // of codes, from regions of low variance, so that noise and misalignment hurt least).
   // OpenCV only offers a grid or random points, so we pick the pixels and hand
   // CalibrateDebevec a 1 x N strip per frame holding exactly those (its grid over a
-  // 1 x N image with N samples is every pixel). The values are 3x3 box means of the
-  // aligned frames: in those smooth regions that divides the noise by 3 at no cost.
-  // Picked: candidates on a 2-pixel grid away from the border, binned by the reference
-  // frame's gray code into 16 bins, the smoothest (3x3 gray variance) of each bin in
-  // turn until N.
+  // 1 x N image with N samples is every pixel). The values are box means of the
+  // aligned frames (5x5): in those smooth regions that divides the noise by 5 at no cost.
+  // Picked: candidates on a 2-pixel grid away from the border, binned into 16 bins by the
+  // sum over the frames of their 5x5-mean gray code (monotonic in the radiance, so the
+  // bins span the scene's radiances, as Debevec and Malik ask: binning by one frame's
+  // codes left a room-and-window view with no samples between its dark and clipped
+  // parts), the smoothest (5x5 gray variance of the reference frame) of each bin in turn
+  // until N.
   const auto ref = static_cast<std::size_t>(aligned.alignment.reference);
   std::vector<cv::Mat> smooth(n);
   for (std::size_t i = 0; i < n; ++i) cv::blur(aligned.rgb[i], smooth[i], cv::Size(5, 5));
-  cv::Mat gray, mean, mean2, grayF;
+  cv::Mat gray, mean, mean2, grayF, codeSum = cv::Mat::zeros(aligned.rgb[ref].size(), CV_32F);
+  for (std::size_t i = 0; i < n; ++i) {
+    cv::Mat g, gf;
+    cv::cvtColor(smooth[i], g, cv::COLOR_RGB2GRAY);
+    g.convertTo(gf, CV_32F);
+    codeSum += gf;
+  }
   cv::cvtColor(aligned.rgb[ref], gray, cv::COLOR_RGB2GRAY);
   gray.convertTo(grayF, CV_32F);
   cv::blur(grayF, mean, cv::Size(5, 5));
   cv::blur(grayF.mul(grayF), mean2, cv::Size(5, 5));
+  double sumLow = 0, sumHigh = 0;
+  cv::minMaxLoc(codeSum, &sumLow, &sumHigh);
+  const double sumRange = std::max(sumHigh - sumLow, 1.0);
   constexpr int kBins = 16;
   std::vector<std::vector<std::pair<float, cv::Point>>> bins(kBins);
   for (int y = 2; y < gray.rows - 2; y += 2)
     for (int x = 2; x < gray.cols - 2; x += 2) {
       const float m = mean.at<float>(y, x), var = mean2.at<float>(y, x) - m * m;
-      bins[static_cast<std::size_t>(std::clamp(static_cast<int>(m) * kBins / 256, 0, kBins - 1))].push_back({var, cv::Point(x, y)});
+      const int bin = static_cast<int>((codeSum.at<float>(y, x) - sumLow) / sumRange * kBins);
+      bins[static_cast<std::size_t>(std::clamp(bin, 0, kBins - 1))].push_back({var, cv::Point(x, y)});
     }
   for (auto& b : bins) std::sort(b.begin(), b.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
   std::vector<cv::Point> picked;
@@ -263,14 +360,30 @@ BracketCalibration calibrateImpl(const std::vector<BracketImage>& images, const 
       if (rank < b.size() && static_cast<int>(picked.size()) < o.debevecSamples) picked.push_back(b[rank].second), any = true;
     if (!any) break;
   }
+  // A box mean over pixels of which some are clipped (or black) is no code the camera
+  // gave for any radiance: such a channel's sample is 255 (or 0), which the solve then
+  // ignores (zero weight). Means across a window's clipped edge bent the curve by up to
+  // 0.6 in log at codes 200..240 of a room-and-window bracket.
   std::vector<cv::Mat> strips(n);
+  const cv::Mat box = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5));
   for (std::size_t i = 0; i < n; ++i) {
+    cv::Mat highest, lowest;
+    cv::dilate(aligned.rgb[i], highest, box);
+    cv::erode(aligned.rgb[i], lowest, box);
     strips[i].create(1, static_cast<int>(picked.size()), CV_8UC3);
-    for (std::size_t k = 0; k < picked.size(); ++k) strips[i].at<cv::Vec3b>(0, static_cast<int>(k)) = smooth[i].at<cv::Vec3b>(picked[k]);
+    for (std::size_t k = 0; k < picked.size(); ++k) {
+      cv::Vec3b v = smooth[i].at<cv::Vec3b>(picked[k]);
+      const cv::Vec3b hi = highest.at<cv::Vec3b>(picked[k]), lo = lowest.at<cv::Vec3b>(picked[k]);
+      for (int c = 0; c < 3; ++c) v[c] = hi[c] == 255 ? 255 : v[c];
+      strips[i].at<cv::Vec3b>(0, static_cast<int>(k)) = v;
+    }
   }
   cv::Mat times(1, static_cast<int>(n), CV_32F), response;
   for (std::size_t i = 0; i < n; ++i) times.at<float>(static_cast<int>(i)) = static_cast<float>(t[i]);
-  cv::createCalibrateDebevec(static_cast<int>(picked.size()), static_cast<float>(o.debevecLambda), false)->process(strips, response, times);
+  if (o.debevecWeights == DebevecWeights::OpenCv)
+    cv::createCalibrateDebevec(static_cast<int>(picked.size()), static_cast<float>(o.debevecLambda), false)->process(strips, response, times);
+  else
+    response = debevecWithPaperWeights(strips, t, o.debevecLambda);
   if (response.rows != 256 || response.type() != CV_32FC3) return out.message = "CalibrateDebevec returned no 256-entry RGB curve", out;
 
   // Normalisation (header). Per channel, first the least-squares fit over the reliable
@@ -310,42 +423,43 @@ BracketCalibration calibrateImpl(const std::vector<BracketImage>& images, const 
     offsets[static_cast<std::size_t>(c)] = sol.at<double>(o.terms);
     for (int k = 0; k < o.terms; ++k) fitted.a[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] = sol.at<double>(k);
 
-    std::vector<std::pair<double, bool>> records;  // (predicted log D, clipped)
-    int clippedCount = 0;
+    std::vector<std::pair<double, int>> records;  // (predicted log D, code), codes >= 200
     const cv::Mat& first = aligned.rgb[0];
     for (int y = 0; y < first.rows; y += 2)
       for (int x = 0; x < first.cols; x += 2) {
         double sum = 0, sw = 0;
-        for (std::size_t j = 0; j < n; ++j) {
+        std::array<double, 16> term{}, weight{};
+        for (std::size_t j = 0; j < n && j < term.size(); ++j) {
           const int z = aligned.rgb[j].at<cv::Vec3b>(y, x)[c];
           if (z < kUsableLow || z > kUsableHigh) continue;
-          const double w = std::min(z, 255 - z) + 1.0;  // hat weight, as OpenCV's
-          sum += w * (std::log(response.at<cv::Vec3f>(z)[c]) - std::log(t[j])), sw += w;
+          weight[j] = std::min(z, 255 - z) + 1.0;  // hat weight, as OpenCV's
+          term[j] = std::log(response.at<cv::Vec3f>(z)[c]) - std::log(t[j]);
+          sum += weight[j] * term[j], sw += weight[j];
         }
-        if (sw <= 0.0) continue;
-        const double logE = sum / sw;
-        for (std::size_t j = 0; j < n; ++j) {
+        for (std::size_t j = 0; j < n && j < term.size(); ++j) {
           const int z = aligned.rgb[j].at<cv::Vec3b>(y, x)[c];
-          if (z < 200) continue;
-          records.push_back({logE + std::log(t[j]), z == 255});
-          clippedCount += z == 255;
+          // log E from the other frames (leave-one-out: frame j's own code must not predict itself).
+          const double swj = sw - weight[j];
+          if (z < 200 || swj <= 0.0) continue;
+          records.push_back({(sum - weight[j] * term[j]) / swj + std::log(t[j]), z});
         }
       }
-    const int unclippedCount = static_cast<int>(records.size()) - clippedCount;
+    std::sort(records.begin(), records.end());
     bool byClipping = false;
-    if (clippedCount >= 20 && unclippedCount >= 20) {
-      std::sort(records.begin(), records.end());
-      // Rule "clipped iff predicted >= T". T below every record: the unclipped are wrong.
-      int errors = unclippedCount, best = errors;
-      std::size_t bestAt = 0;
-      for (std::size_t k = 0; k < records.size(); ++k) {
-        errors += records[k].second ? 1 : -1;  // T moves above record k
-        if (errors < best) best = errors, bestAt = k + 1;
-      }
-      if (bestAt > 0 && bestAt < records.size() && best <= 0.2 * static_cast<double>(records.size())) {
-        offsets[static_cast<std::size_t>(c)] = 0.5 * (records[bestAt - 1].first + records[bestAt].first);
-        byClipping = true;
-      }
+    if (const auto clip = codeThreshold(records, 255)) {
+      // T_255 is where codes round to 255: code 254.5, not 255 itself. A camera clips at
+      // linear 1 (= code 255), and a curve with a shoulder reaches 254.5 well below that
+      // (the synthetic S-curve 0.044 lower in log, by channel up to 0.077). The last half
+      // code comes from the top of the curve, measured the same way: T_m for codes
+      // m = 240, 245, 250, 253 is log D at m - 0.5, and log D(z) = L - A (255 - z)^q
+      // (the form of a curve ending with a power law, q = 1 for a finite slope) fitted
+      // through them gives L = log D(255). Without enough points: the model fit's slope.
+      std::vector<std::pair<double, double>> top;  // (255 - code, log D)
+      for (int m : {240, 245, 250, 253, 255})
+        if (const auto tm = codeThreshold(records, m)) top.push_back({255.0 - (m - 0.5), *tm});
+      const auto end = fitCurveEnd(top);
+      offsets[static_cast<std::size_t>(c)] = end && *end >= *clip && *end - *clip < 0.3 ? *end : *clip - fitted.logInverse(c, 254.5 / 255.0);
+      byClipping = true;
     }
     out.normalisedByClipping = out.normalisedByClipping && byClipping;
     auto& table = out.inverse[static_cast<std::size_t>(c)];

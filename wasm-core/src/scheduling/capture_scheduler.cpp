@@ -16,7 +16,7 @@ constexpr int kMaxImageSide = 16384;
 constexpr double kSameExposureStops = 0.1;
 // The same for estimated exposures, wider than their noise (about 1-3% median, 0.01-0.04
 // stops, in the radiometry tests) so noise alone never makes two views of one moment.
-constexpr double kSameEstimatedExposureStops = 0.25;
+constexpr double kSameEstimatedExposureStops = 0.1;
 
 bool finite(double v) { return std::isfinite(v); }
 

@@ -31,6 +31,14 @@ export interface CaptureOptions {
   radiometry: 'pixels' | 'none';
   /** The response prior of the self-calibration (its exponent is fixed by it): sRGB when null, else a calibration from a bracket. */
   responsePrior: ResponseModelData | null;
+  /**
+   * With a bracket calibration as the prior: also re-solve the response from the overlaps
+   * (true), or hold the calibrated curve and solve exposures only (false). Measured in
+   * `npm run eval` (four auto scenes): the calibrated curve 0.003..0.033 log RMSE of
+   * f^-1 per channel, re-solved over it 0.013..0.058; a bracket measures the curve
+   * directly, overlaps only through exposure ratios.
+   */
+  resolveCalibratedResponse: boolean;
   scheduler: Partial<SchedulerConfig>;
 }
 
@@ -47,6 +55,7 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   buildImagesPerFrame: 24,
   radiometry: 'pixels',
   responsePrior: null,
+  resolveCalibratedResponse: false,
   scheduler: {},
 };
 

@@ -182,7 +182,7 @@ export class CaptureSession {
     }
     this.frameExposure = 1;
     if (this.options.mode !== 'hdr' || this.options.radiometry !== 'pixels') return null;
-    this.radiometry ??= new PixelRadiometry(this.gpu, this.core, this.response, this.options.responsePrior);
+    this.radiometry ??= new PixelRadiometry(this.gpu, this.core, this.response, this.options.responsePrior, this.options.resolveCalibratedResponse);
     const t = this.radiometry.estimate(frame, this.images.frameTexture(frame), this.lastProbe);
     if (t !== null) this.frameExposure = t;
     return t;

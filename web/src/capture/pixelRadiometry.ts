@@ -67,12 +67,15 @@ export class PixelRadiometry {
     private readonly core: LumicapCoreModule,
     known: CameraResponse | null,
     prior: ResponseModelData | null,
+    resolveCalibrated = false,
   ) {
     this.store = new core.RadiometryStore();
     this.box = new BoxDownsamplePass(gpu);
-    // A response the source gives is used as is; else it is solved, the prior fixing its scale.
+    // A response the source gives is used as is, and so is a calibrated prior (unless
+    // asked to re-solve it: CaptureOptions.resolveCalibratedResponse); else the response is
+    // solved, sRGB as the prior fixing its exponent and scale.
     const knownModel = known?.kind === 'table' ? core.responseModelFromTable(known.inverse) : null;
-    this.solveResponse = known === null;
+    this.solveResponse = known === null && (prior === null || resolveCalibrated);
     this.prior = knownModel?.ok ? knownModel.model : (prior ?? core.responseModelSrgb());
   }
 

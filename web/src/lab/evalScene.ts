@@ -80,6 +80,8 @@ export interface MethodResult {
   specularRelRmse: { r025: number; r050: number };
   renderDb: { spheres: number; lantern: number };
   peakRatio: number;
+  /** The probe scored (the engine's built probe nearest the object: the one that would light it); -1 for fixed maps. */
+  probe: number;
   /** Phone engines with exposures from the pixels: what they recovered. */
   radiometry?: RadiometryAccuracy;
 }
@@ -370,12 +372,14 @@ interface CaptureRun {
 async function captureSession(source: SyntheticSource, engines: Engines, anchor: readonly number[], spec: EvalSceneSpec, log: (s: string) => void): Promise<CaptureRun> {
   const ours = engines['hdr-lumicap'];
   const run: CaptureRun = { kept: 0, timeline: [], firstBuildSeconds: null, coverage80Seconds: null };
+  const keptBy: Record<string, number> = {};
   for (let i = 0; i < source.frameCount; i++) {
     const frame = await source.frame(i);
     const phone = phoneFrame(frame);
     for (const [name, engine] of Object.entries(engines)) {
       const d = isPhone(name) ? engine.onFrame(phone, PHONE_CAPABILITIES) : engine.onFrame(frame, source.capabilities);
       if (engine === ours && d.keep) run.kept++;
+      if (d.keep) keptBy[name] = (keptBy[name] ?? 0) + 1;
     }
     releaseFrame(frame);
     const t = frame.timestampSeconds;
@@ -387,6 +391,7 @@ async function captureSession(source: SyntheticSource, engines: Engines, anchor:
     if (i % 100 === 99) log(`  ${spec.id}: frame ${i + 1}/${source.frameCount}`);
   }
   for (const engine of Object.values(engines)) engine.capture.finishPendingWork();
+  log(`  ${spec.id}: kept and built per engine: ${Object.entries(engines).map(([name, e]) => `${name} ${keptBy[name] ?? 0} kept, probes [${e.capture.builtProbes().map((b) => b.probe).join(' ')}]`).join('; ')}`);
   return run;
 }
 
@@ -394,10 +399,12 @@ interface MethodMap {
   faces: CubeFaces;
   /** The map holds captured data (coverage in alpha); false: a fixed environment. */
   dataCoverage: boolean;
+  /** The probe the map is of (-1: a fixed environment). */
+  probe: number;
 }
 
 /** Every method's radiance map of the evaluated probe (null: the engine built none). */
-function methodMaps(gpu: GpuContext, engines: Engines, probe: number, truth: CubeFaces, n: number, meteredSeconds: number): Record<MethodName, MethodMap | null> {
+function methodMaps(gpu: GpuContext, engines: Engines, anchor: readonly number[], truth: CubeFaces, n: number, meteredSeconds: number): Record<MethodName, MethodMap | null> {
   const gl = gpu.gl;
   const staticCube = createCubeTarget(gl, n, gl.RGBA32F, 'static');
   const pass = new EquirectToCubePass(gpu, neutralPanorama());
@@ -405,14 +412,20 @@ function methodMaps(gpu: GpuContext, engines: Engines, probe: number, truth: Cub
   pass.dispose();
   const staticFaces = readFaces(gl, staticCube);
   disposeTarget(gl, staticCube);
+  // Each engine is scored on the map that would light the object: its own built probe
+  // nearest the object (the same probe for engines that kept the same images).
   const captured = (name: CapturedMethod): MethodMap | null => {
-    const m = engines[name]?.capture.probeMaps(probe);
-    return m?.radiance ? { faces: readFaces(gl, m.radiance), dataCoverage: true } : null;
+    const engine = engines[name];
+    if (!engine) return null;
+    const built = new Set(engine.capture.builtProbes().map((b) => b.probe));
+    const own = engine.nearestProbes(anchor[0]!, anchor[2]!, 64).find((p) => built.has(p.probe))?.probe ?? -1;
+    const m = engine.capture.probeMaps(own);
+    return m?.radiance ? { faces: readFaces(gl, m.radiance), dataCoverage: true, probe: own } : null;
   };
   return {
-    static: { faces: staticFaces, dataCoverage: false },
-    ambient: { faces: constantFaces(n, solidAngleMean(truth, n), 1), dataCoverage: false },
-    'oracle-16-srgb8': { faces: oracleFaces(truth, n, meteredSeconds), dataCoverage: true },
+    static: { faces: staticFaces, dataCoverage: false, probe: -1 },
+    ambient: { faces: constantFaces(n, solidAngleMean(truth, n), 1), dataCoverage: false, probe: -1 },
+    'oracle-16-srgb8': { faces: oracleFaces(truth, n, meteredSeconds), dataCoverage: true, probe: -1 },
     'sdr-thesis': captured('sdr-thesis'),
     'hdr-thesis': captured('hdr-thesis'),
     'hdr-lumicap': captured('hdr-lumicap'),
@@ -473,6 +486,7 @@ function scoreMethod(method: MethodName, m: MethodMap, truth: CubeFaces, referen
   lit.irradiance.forEach((e, k) => e.forEach((v, c) => ((sq += (v - reference.irradiance[k]![c]!) ** 2), (ref += reference.irradiance[k]![c]! ** 2))));
   const result: MethodResult = {
     method,
+    probe: m.probe,
     coverage: m.dataCoverage ? covered.coverage : 0,
     radianceLogRmse: m.dataCoverage && covered.coverage > 0 ? coveredAtScale.logRmse : null,
     radianceLogRmseSphere: sphere.logRmse,
@@ -530,7 +544,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   const truth = truthFaces(gpu, source, n);
   const meteredSeconds = [...source.plan.map((p) => p.exposureSeconds)].sort((a, b) => a - b)[Math.floor(source.plan.length / 2)]!;
   const renderExposure = 0.18 / luminance(...solidAngleMean(truth, n));
-  const maps = methodMaps(gpu, engines, evaluatedProbe, truth, n, meteredSeconds);
+  const maps = methodMaps(gpu, engines, anchor, truth, n, meteredSeconds);
 
   const prefilter = new GgxPrefilterPass(gpu);
   const bench = await ObjectBench.create(gpu, core, settings.renderSize);
@@ -548,7 +562,8 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   for (const method of METHODS) {
     const m = maps[method];
     if (!m) {
-      log(`  ${spec.id}: ${method} built no map for probe ${evaluatedProbe}`);
+      const e = engines[method as CapturedMethod];
+      if (e) log(`  ${spec.id}: ${method} built no probe`);
       continue;
     }
     const { result, lit } = scoreMethod(method, m, truth, reference, n, light);

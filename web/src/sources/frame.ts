@@ -67,6 +67,15 @@ export interface CalibrationBracket {
   height: number;
 }
 
+/**
+ * The bracket's exposures in stops around the metered one: seven, one stop apart. The
+ * thesis's three (EV -2, 0, +2) left a room-and-window view with no radiances between
+ * its dark and clipped codes, and so no top to the curve (st_fagans_interior: 0.31..0.36
+ * log RMSE of f^-1 per channel, 0.008..0.026 with seven; measured with the core's
+ * calibration on the eval's first views).
+ */
+export const CALIBRATION_BRACKET_EV = [-3, -2, -1, 0, 1, 2, 3] as const;
+
 /** Releases what a frame holds (its decoded bitmap). */
 export function releaseFrame(frame: Frame): void {
   frame.image.bitmap?.close();

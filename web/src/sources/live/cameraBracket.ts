@@ -1,10 +1,10 @@
 // The thesis's calibration bracket on a phone (3.3.1, 4.2), taken before the AR session
-// (which then owns the camera): the environment camera through getUserMedia, three frames
-// in manual exposure at EV -2, 0, +2 around what auto-exposure chose, each after the
-// camera settled. Chrome for Android offers exposureMode 'manual' and exposureTime (in
+// (which then owns the camera): the environment camera through getUserMedia, frames in
+// manual exposure at CALIBRATION_BRACKET_EV around what auto-exposure chose, each after
+// the camera settled. Chrome for Android offers exposureMode 'manual' and exposureTime (in
 // units of 100 us, per the Image Capture spec) on most ARCore phones; elsewhere this says
 // why it cannot, and capture uses its prior instead.
-import type { CalibrationBracket } from '../frame';
+import { CALIBRATION_BRACKET_EV, type CalibrationBracket } from '../frame';
 
 type ExposureCaps = MediaTrackCapabilities & { exposureMode?: string[]; exposureTime?: { min: number; max: number; step: number } };
 type ExposureSettings = MediaTrackSettings & { exposureTime?: number; exposureMode?: string };
@@ -28,7 +28,7 @@ async function grabPixels(video: HTMLVideoElement, width: number, height: number
 }
 
 /** Takes the bracket, or says why not (no camera API, no manual exposure, denied...). */
-export async function captureCameraBracket(stops = 2): Promise<CapturedBracket | { error: string }> {
+export async function captureCameraBracket(): Promise<CapturedBracket | { error: string }> {
   if (!navigator.mediaDevices?.getUserMedia) return { error: 'this browser has no camera API (getUserMedia)' };
   let stream: MediaStream | null = null;
   try {
@@ -50,7 +50,7 @@ export async function captureCameraBracket(stops = 2): Promise<CapturedBracket |
     const metered = settings.exposureTime && settings.exposureTime > 0 ? settings.exposureTime : Math.sqrt(range.min * range.max);
     const images: Uint8Array[] = [];
     const seconds: number[] = [];
-    for (const ev of [-stops, 0, stops]) {
+    for (const ev of CALIBRATION_BRACKET_EV) {
       const t = Math.min(range.max, Math.max(range.min, metered * 2 ** ev));
       await track.applyConstraints({ advanced: [{ exposureMode: 'manual', exposureTime: t } as MediaTrackConstraintSet] });
       images.push(await grabPixels(video, width, height));

@@ -5,7 +5,7 @@ import { SplitMix64 } from '../../common/rng';
 import { quatFromAxisAngle, quatMultiply, quatNormalize, quatRotate } from '../../common/quat';
 import type { Intrinsics, Pose } from '../../common/camera';
 import type { Vec3 } from '../../common/vec';
-import type { ExposureSourceKind } from '../frame';
+import { CALIBRATION_BRACKET_EV, type ExposureSourceKind } from '../frame';
 import type { ResponseName } from '../../common/cameraResponse';
 import { type Panorama, luminance, sampleEquirect } from '../../common/panorama';
 import { SENSOR } from './sensor';
@@ -108,7 +108,7 @@ export function meterLuminance(pano: Panorama, pose: Pose, k: Intrinsics): numbe
 export const clampExposure = (t: number) => Math.min(SENSOR.maxExposureSeconds, Math.max(SENSOR.minExposureSeconds, t));
 
 /**
- * The camera's calibration bracket (thesis 3.3.1, 4.2): three exposures, EV -2, 0, +2
+ * The camera's calibration bracket (thesis 3.3.1, 4.2): exposures CALIBRATION_BRACKET_EV
  * around the metered one, of a still view (the first frame's true pose), as a phone takes
  * them in manual exposure before AR. Frame indices 1e6 + k keep their noise apart from
  * the session's frames.
@@ -117,7 +117,7 @@ export function planCalibrationBracket(config: SyntheticConfig, first: PlannedFr
   const k = intrinsicsOf(config);
   const gain = config.radianceScale * (config.iso / 100);
   const metered = clampExposure(SENSOR.meteringTarget / (gain * Math.max(meterLuminance(pano, first.truePose, k), 1e-9)));
-  return [-2, 0, 2].map((ev, i) => ({
+  return CALIBRATION_BRACKET_EV.map((ev, i) => ({
     index: 1_000_000 + i, timestampSeconds: 0, truePose: first.truePose, reportedPose: first.truePose,
     exposureSeconds: clampExposure(metered * 2 ** ev), exposureSource: 'requested', iso: config.iso,
   }));
