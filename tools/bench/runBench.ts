@@ -129,24 +129,25 @@ export async function measurePrefilter(page: Page, o: BenchOptions, size: number
   return { size, oursMs: r.ours.ms, oursIblMs: r.oursIblMs, pmremMs: r.pmrem.ms, speedup: r.pmrem.ms / r.ours.ms, oursOutputSize: r.ours.outputSize, pmremOutputSize: r.pmrem.outputSize, oursError, pmremError, roughness: r.roughness };
 }
 
-/** Records performance.now() of every frame the app shows, from the very first (an init script). */
-const RECORD_FRAME_TIMES = () => {
-  const times: number[] = [];
-  let api: unknown;
-  (window as unknown as { __frameTimes: number[] }).__frameTimes = times;
+/**
+ * Records performance.now() of every frame the app shows, from the very first (an init
+ * script). A string, not a function: tsx (esbuild keepNames) wraps functions in __name()
+ * calls that do not exist in the page.
+ */
+const RECORD_FRAME_TIMES = `(() => {
+  const times = [];
+  let api;
+  window.__frameTimes = times;
   Object.defineProperty(window, 'lumicap', {
     configurable: true,
     get: () => api,
-    set: (value: { on(e: string, f: () => void): void }) => {
-      api = value;
-      value.on('frame', () => times.push(performance.now()));
-    },
+    set: (value) => { api = value; value.on('frame', () => times.push(performance.now())); },
   });
-};
+})();`;
 
 /** The app replays the session as fast as it can, capture off or on; frame times from its 'frame' events. */
 async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr'): Promise<ReplayRow> {
-  await page.addInitScript(RECORD_FRAME_TIMES);
+  await page.addInitScript({ content: RECORD_FRAME_TIMES });
   await page.goto(`/?${o.replayQuery}&speed=max&model=lantern&capture=${capture}`);
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended' || !!document.body.dataset.error, null, { timeout: 600000 });
@@ -155,6 +156,7 @@ async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr'): Prom
     return { error: document.body.dataset.error ?? '', clock: (window as unknown as { __frameTimes: number[] }).__frameTimes, label: s.label };
   });
   if (r.error) throw new Error(`replay failed: ${r.error}`);
+  if (r.clock.length < 2) throw new Error(`replay recorded ${r.clock.length} frame events (the frame-time recorder did not run)`);
   const session = await sessionSpan(page, o.replayQuery);
   const intervals = r.clock.slice(1).map((t, i) => t - r.clock[i]!).sort((a, b) => a - b);
   const wall = (r.clock[r.clock.length - 1]! - r.clock[0]!) / 1000;
