@@ -19,27 +19,33 @@ test('the cube-face mapping is the same in GLSL, TypeScript and the wasm core', 
     for (let f = 0; f < 6; f++) for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) wasm.push(core.cubeFaceDirection(f, (2 * i + 1) / n - 1, (2 * j + 1) / n - 1));
     return { glsl, wasm };
   }, N);
-  let worstGlsl = 0;
-  let worstWasm = 0;
-  let k = 0;
-  for (let f = 0; f < 6; f++) {
-    for (let j = 0; j < N; j++) {
-      for (let i = 0; i < N; i++, k++) {
-        const ts = cubeFaceDirection(f, (2 * i + 1) / N - 1, (2 * j + 1) / N - 1);
-        const g = r.glsl.slice((j * 6 * N + f * N + i) * 4, (j * 6 * N + f * N + i) * 4 + 3);
-        for (let c = 0; c < 3; c++) {
-          worstGlsl = Math.max(worstGlsl, Math.abs(g[c]! - ts[c]!));
-          worstWasm = Math.max(worstWasm, Math.abs(r.wasm[k]![c]! - ts[c]!));
+  // Worst difference of each copy against TypeScript's face (f + shift) % 6: shift 0 is the
+  // test, shift 1 shows the comparison can fail (a neighbouring face is far off).
+  const worst = (shift: number) => {
+    let glsl = 0;
+    let wasm = 0;
+    let k = 0;
+    for (let f = 0; f < 6; f++) {
+      for (let j = 0; j < N; j++) {
+        for (let i = 0; i < N; i++, k++) {
+          const ts = cubeFaceDirection((f + shift) % 6, (2 * i + 1) / N - 1, (2 * j + 1) / N - 1);
+          const g = r.glsl.slice((j * 6 * N + f * N + i) * 4, (j * 6 * N + f * N + i) * 4 + 3);
+          for (let c = 0; c < 3; c++) {
+            glsl = Math.max(glsl, Math.abs(g[c]! - ts[c]!));
+            wasm = Math.max(wasm, Math.abs(r.wasm[k]![c]! - ts[c]!));
+          }
         }
       }
     }
-  }
-  console.log(`cube faces: GLSL vs TS ${worstGlsl.toExponential(2)}, wasm vs TS ${worstWasm.toExponential(2)} over ${6 * N * N} points`);
+    return { glsl, wasm };
+  };
+  const same = worst(0);
+  const shifted = worst(1);
+  console.log(`cube faces: GLSL vs TS ${same.glsl.toExponential(2)}, wasm vs TS ${same.wasm.toExponential(2)} over ${6 * N * N} points; against the next face ${shifted.glsl.toFixed(2)}, ${shifted.wasm.toFixed(2)}`);
   // The C++ and TypeScript tables are exact (+-1, 0 and texel centres in float64); the GPU
   // computes in float32 (texel centres are exact binary fractions for n = 8): 1e-6.
-  expect(worstWasm).toBe(0);
-  expect(worstGlsl).toBeLessThan(1e-6);
-  // The check can fail: a face's neighbour is far off.
-  const other = cubeFaceDirection(1, -0.9375, -0.9375);
-  expect(Math.abs(other[0] - cubeFaceDirection(0, -0.9375, -0.9375)[0])).toBeGreaterThan(1);
+  expect(same.wasm).toBe(0);
+  expect(same.glsl).toBeLessThan(1e-6);
+  expect(shifted.wasm).toBeGreaterThan(1);
+  expect(shifted.glsl).toBeGreaterThan(1);
 });

@@ -133,7 +133,7 @@ test('live AR with a camera that reports no exposure and no response: the probe 
     const seconds = [1 / 2000, 1 / 500, 1 / 125];
     const images = seconds.map((t, i) => pass.render({ index: 1e6 + i, timestampSeconds: 0, truePose: pose, reportedPose: pose, exposureSeconds: t, exposureSource: 'requested', iso: 100 }, { intrinsics: k, response: cam.response, radianceScale: cam.radianceScale, noise: true, seed: 7 }).slice());
     pass.dispose();
-    const cal = core.calibrateFromBracket(images, cam.width, cam.height, 4, seconds);
+    const cal = core.calibrateFromBracket(images, cam.width, cam.height, 4, seconds, 'paper');
     const truthCube = b.createCubeTarget(gl, face, gl.RGBA32F, 'truth');
     const toCube = new b.EquirectToCubePass(gpu, pano);
     toCube.run(truthCube, cam.radianceScale);
@@ -167,8 +167,11 @@ test('live AR with a camera that reports no exposure and no response: the probe 
   const qn = compareCubes(decodeFaces(none.faces), truth, FACE);
   console.log(`live probe vs the shim's panorama, covered texels: from the pixels (stored calibration) log RMSE ${qp.logRmse.toFixed(3)} over ${qp.coverage.toFixed(3)}; t = 1 and sRGB ${qn.logRmse.toFixed(3)} over ${qn.coverage.toFixed(3)}; ${JSON.stringify(pixels.state.radiometry)}`);
   expect(qp.coverage).toBeGreaterThan(0.05);
-  // Acceptance: at least 2x better than what live capture did before.
+  // Acceptance: at least 2x better than what live capture did before; and near the truth
+  // on its own (measured 0.097..0.111; 0.2 leaves room for the shim's frame timing, which
+  // follows the machine's speed).
   expect(qp.logRmse).toBeLessThan(0.5 * qn.logRmse);
+  expect(qp.logRmse).toBeLessThan(0.2);
 });
 
 test('without WebXR, or where the browser cannot do immersive AR, Enter AR explains why and the demo keeps working', async ({ page }) => {

@@ -12,8 +12,7 @@ import { XRDevice, XRView, XRWebGLBinding } from 'iwer';
 import { type Panorama, decodeHdr } from '../../web/src/common/panorama';
 import { GpuContext } from '../../web/src/gpu/gpuContext';
 import type { ResponseName } from '../../web/src/common/cameraResponse';
-import { type PlannedFrame, clampExposure, meterLuminance } from '../../web/src/sources/synthetic/plan';
-import { SENSOR } from '../../web/src/sources/synthetic/sensor';
+import { type PlannedFrame, autoExposureStep, meteredExposure } from '../../web/src/sources/synthetic/plan';
 import { SyntheticCameraPass } from '../../web/src/sources/synthetic/syntheticCamera';
 
 type Vec = [number, number, number];
@@ -157,9 +156,8 @@ if (mode === 'camera') {
       // Auto-exposure: towards the metered target with a first-order lag in log time, as
       // the synthetic sessions' camera (sources/synthetic/plan.ts).
       const now = performance.now() / 1000;
-      const target = clampExposure(SENSOR.meteringTarget / (CAMERA.radianceScale * Math.max(meterLuminance(pano, pose, intrinsics), 1e-9)));
-      const dt = ae.at === null ? 0 : Math.max(0, now - ae.at);
-      ae.seconds = ae.at === null ? target : Math.exp(Math.log(ae.seconds) + (1 - Math.exp(-dt / SENSOR.autoExposureLagSeconds)) * (Math.log(target) - Math.log(ae.seconds)));
+      const target = meteredExposure(pano, pose, intrinsics, CAMERA.radianceScale);
+      ae.seconds = ae.at === null ? target : autoExposureStep(ae.seconds, target, Math.max(0, now - ae.at));
       ae.at = now;
       controls.lastExposureSeconds = ae.seconds;
       const planned: PlannedFrame = { index: controls.cameraImages, timestampSeconds: 0, truePose: pose, reportedPose: pose, exposureSeconds: ae.seconds, exposureSource: 'unknown', iso: CAMERA.iso };

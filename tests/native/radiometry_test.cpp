@@ -121,6 +121,14 @@ void fill(RadiometryStore& store, const std::vector<Shot>& shots, std::int64_t f
 // code (6..249), within 0.005 in log f^-1 there for these curves.
 ResponseModel knownResponse(TestCurve curve) { return ResponseModel::fromTable(testing::trueInverseTable(curve), 8, 6, 249).model; }
 
+// Solve options for exposures only, the camera's true response given.
+RadiometryOptions exposuresOnly(TestCurve curve) {
+  RadiometryOptions o;
+  o.solveResponse = false;
+  o.prior = knownResponse(curve);
+  return o;
+}
+
 double median(const std::vector<double>& v) { return testing::quantile(v, 0.5); }
 double p90(const std::vector<double>& v) { return testing::quantile(v, 0.9); }
 
@@ -198,9 +206,7 @@ TEST(RadiometrySolve, ExposuresWithAKnownResponseResistMisregisteredImagesAndMov
   const Sequence& seq = lookAround(TestCurve::Srgb, 120, /*outliers=*/true);
   RadiometryStore store;
   fill(store, seq.shots);
-  RadiometryOptions o;
-  o.solveResponse = false;
-  o.prior = knownResponse(TestCurve::Srgb);
+  RadiometryOptions o = exposuresOnly(TestCurve::Srgb);
   const RadiometryResult r = store.solve(o);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_FALSE(r.responseSolved);
@@ -460,9 +466,7 @@ TEST(RadiometryEstimate, NewFramesAgainstTheStoreAreWithinThreePercent) {
   const Sequence& seq = lookAround(TestCurve::Shoulder, 120);
   RadiometryStore store;
   fill(store, seq.shots);
-  RadiometryOptions o;
-  o.solveResponse = false;
-  o.prior = knownResponse(TestCurve::Shoulder);
+  RadiometryOptions o = exposuresOnly(TestCurve::Shoulder);
   ASSERT_TRUE(store.solve(o).ok);
   static const testing::RadianceField field(42);
   const testing::Quantiser q(TestCurve::Shoulder);
@@ -569,9 +573,7 @@ TEST(RadiometryStore, DisconnectedGroupsOfViewsGetTheirOwnGauge) {
     p.orientation = s.reportedRotation;
     ASSERT_EQ(store.addImage(static_cast<std::int64_t>(order[k]), p, s.intrinsics, s.rgb.data(), 64, 48, 0.0, k < up.size() ? 1 : 2), "");
   }
-  RadiometryOptions o;
-  o.solveResponse = false;
-  o.prior = knownResponse(TestCurve::Srgb);
+  RadiometryOptions o = exposuresOnly(TestCurve::Srgb);
   const RadiometryResult r = store.solve(o);
   ASSERT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.components, 2);
@@ -594,9 +596,7 @@ TEST(RadiometryStore, RemovingTheFirstImageMovesTheGaugeToTheNext) {
   const Sequence& seq = lookAround(TestCurve::Srgb, 60, false, 3);
   RadiometryStore store;
   fill(store, seq.shots);
-  RadiometryOptions o;
-  o.solveResponse = false;
-  o.prior = knownResponse(TestCurve::Srgb);
+  RadiometryOptions o = exposuresOnly(TestCurve::Srgb);
   const RadiometryResult before = store.solve(o);
   ASSERT_TRUE(before.ok);
   EXPECT_TRUE(store.hasImage(0));

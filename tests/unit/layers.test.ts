@@ -25,10 +25,9 @@ function sourceFiles(dir: string): string[] {
   });
 }
 
-/** Relative imports of a module that resolve inside web/src (static, type-only and dynamic). */
-function importsOf(file: string): string[] {
-  const text = fs.readFileSync(file, 'utf8');
-  const specifiers = [...text.matchAll(/(?:^|\n)\s*(?:import|export)\b[^'"]*?\bfrom\s*'([^']+)'|import\(\s*'([^']+)'\s*\)/g)].map((m) => m[1] ?? m[2]!);
+/** Relative imports of a module's text that resolve inside web/src (static, type-only, side-effect and dynamic). */
+function importsOf(file: string, text: string): string[] {
+  const specifiers = [...text.matchAll(/(?:^|\n)\s*(?:import|export)\b[^'"]*?\bfrom\s*'([^']+)'|(?:^|\n)\s*import\s*'([^']+)'|import\(\s*'([^']+)'\s*\)/g)].map((m) => m[1] ?? m[2] ?? m[3]!);
   return specifiers
     .filter((s) => s.startsWith('.'))
     .map((s) => path.resolve(path.dirname(file), s.replace(/\?raw$/, '')))
@@ -36,11 +35,14 @@ function importsOf(file: string): string[] {
     .map((p) => (fs.existsSync(`${p}.ts`) ? `${p}.ts` : p));
 }
 
-export function upwardImports(): string[] {
+/** Upward imports among web/src's modules, plus `extra` (path -> text: modules checked as if they were there). */
+export function upwardImports(extra: Record<string, string> = {}): string[] {
   const out: string[] = [];
-  for (const file of sourceFiles(SRC)) {
+  const texts = new Map<string, string>(sourceFiles(SRC).map((f) => [f, fs.readFileSync(f, 'utf8')]));
+  for (const [f, text] of Object.entries(extra)) texts.set(f, text);
+  for (const [file, text] of texts) {
     const from = layerOf(file);
-    for (const target of importsOf(file)) {
+    for (const target of importsOf(file, text)) {
       if (target.endsWith('.d.ts') || !target.endsWith('.ts')) continue;
       const to = layerOf(target);
       if (to > from) out.push(`${path.relative(SRC, file)} (${LAYERS[from]}) imports ${path.relative(SRC, target)} (${LAYERS[to]})`);
@@ -55,12 +57,10 @@ describe('layers', () => {
   });
 
   it('the check finds an upward import (it can fail)', () => {
+    // A module that is not on disk (nothing is written into the source tree).
     const probe = path.join(SRC, 'common', '__layer_probe__.ts');
-    fs.writeFileSync(probe, "import type { CaptureSession } from '../capture/captureSession';\nexport type X = CaptureSession;\n");
-    try {
-      expect(upwardImports()).toContain('common/__layer_probe__.ts (common) imports capture/captureSession.ts (capture)');
-    } finally {
-      fs.rmSync(probe);
-    }
+    const found = upwardImports({ [probe]: "import type { CaptureSession } from '../capture/captureSession';\nimport '../render/sceneRenderer';\nexport type X = CaptureSession;\n" });
+    expect(found).toContain('common/__layer_probe__.ts (common) imports capture/captureSession.ts (capture)');
+    expect(found).toContain('common/__layer_probe__.ts (common) imports render/sceneRenderer.ts (render)');
   });
 });

@@ -28,42 +28,46 @@ function bracket() {
 }
 
 describe('bracket calibration', () => {
-  it('wasm equals native OpenCV on the same bracket, within 1% per code over 16..240', async () => {
-    const { module } = await loadNodeCore();
-    const b = bracket();
-    const wasm = module.calibrateFromBracket(b.images, b.width, b.height, 4, b.seconds);
-    expect(wasm.ok, wasm.message).toBe(true);
-    const file = path.join(os.tmpdir(), `lumicap-bracket-${process.pid}.rgba`);
-    fs.writeFileSync(file, Buffer.concat(b.images.map((i) => Buffer.from(i))));
-    const native = JSON.parse(execFileSync(path.join(root, 'build', 'native', 'lumicap_calibrate_bracket'), [file, String(b.width), String(b.height), ...b.seconds.map(String)], { encoding: 'utf8' })) as { ok: boolean; message: string; inverse: number[][]; shifts: number[][] };
-    fs.rmSync(file);
-    expect(native.ok, native.message).toBe(true);
-    expect(wasm.shifts).toEqual(native.shifts);
-    let worst = 0;
-    (['r', 'g', 'b'] as const).forEach((c, k) => {
-      for (let code = 16; code <= 240; code++) worst = Math.max(worst, Math.abs(wasm.inverse[c][code]! / native.inverse[k]![code]! - 1));
+  // Both Debevec solves: the paper's weights (the default) and OpenCV's CalibrateDebevec (the thesis's call).
+  for (const weights of ['paper', 'opencv'] as const) {
+    it(`wasm equals native OpenCV on the same bracket, within 1% per code over 16..240 (Debevec weights: ${weights})`, async () => {
+      const { module } = await loadNodeCore();
+      const b = bracket();
+      const wasm = module.calibrateFromBracket(b.images, b.width, b.height, 4, b.seconds, weights);
+      expect(wasm.ok, wasm.message).toBe(true);
+      const file = path.join(os.tmpdir(), `lumicap-bracket-${process.pid}.rgba`);
+      fs.writeFileSync(file, Buffer.concat(b.images.map((i) => Buffer.from(i))));
+      const args = [...(weights === 'opencv' ? ['--opencv'] : []), file, String(b.width), String(b.height), ...b.seconds.map(String)];
+      const native = JSON.parse(execFileSync(path.join(root, 'build', 'native', 'lumicap_calibrate_bracket'), args, { encoding: 'utf8' })) as { ok: boolean; message: string; inverse: number[][]; shifts: number[][] };
+      fs.rmSync(file);
+      expect(native.ok, native.message).toBe(true);
+      expect(wasm.shifts).toEqual(native.shifts);
+      let worst = 0;
+      (['r', 'g', 'b'] as const).forEach((c, k) => {
+        for (let code = 16; code <= 240; code++) worst = Math.max(worst, Math.abs(wasm.inverse[c][code]! / native.inverse[k]![code]! - 1));
+      });
+      // Close to the truth too: the check can fail (a linear camera is 0.24 off this curve).
+      const truth = inverseResponseTables('lumicap-s-curve');
+      let sq = 0;
+      for (let code = 16; code <= 240; code++) sq += (Math.log(wasm.inverse.g[code]!) - Math.log(truth.g[code]!)) ** 2;
+      const rmse = Math.sqrt(sq / 225);
+      console.log(`bracket calibration (${weights}), wasm vs native: worst relative difference ${worst.toExponential(2)} over codes 16..240, shifts ${JSON.stringify(native.shifts)}; against the true S-curve (G): log RMSE ${rmse.toFixed(4)}`);
+      // 1%: the same OpenCV source, built by two compilers (float rounding and the SVD's order of operations may differ).
+      expect(worst).toBeLessThan(0.01);
+      // 0.08: twice the measured 0.041 on this small 160x120 bracket (few clipped pixels
+      // fix the scale); the eval's 640x480 brackets give 0.003..0.033 (the acceptance figure).
+      expect(rmse).toBeLessThan(0.08);
     });
-    console.log(`bracket calibration, wasm vs native: worst relative difference ${worst.toExponential(2)} over codes 16..240, shifts ${JSON.stringify(native.shifts)}`);
-    // 1%: the same OpenCV source, built by two compilers (float rounding and the SVD's order of operations may differ).
-    expect(worst).toBeLessThan(0.01);
-    // Close to the truth too (the native tests bound it at 0.03-0.06 by curve): the check can fail.
-    const truth = inverseResponseTables('lumicap-s-curve');
-    let sq = 0;
-    for (let code = 16; code <= 240; code++) sq += (Math.log(wasm.inverse.g[code]!) - Math.log(truth.g[code]!)) ** 2;
-    console.log(`  against the true S-curve (G): log RMSE ${Math.sqrt(sq / 225).toFixed(4)}`);
-    expect(Math.sqrt(sq / 225)).toBeLessThan(0.1);
-  });
+  }
 
-  it('refuses a bracket of one exposure with its reason', async () => {
+  it('refuses a bracket of two exposures with its reason', async () => {
     const { module } = await loadNodeCore();
     const b = bracket();
-    const r = module.calibrateFromBracket(b.images.slice(0, 2), b.width, b.height, 4, b.seconds.slice(0, 2));
+    const r = module.calibrateFromBracket(b.images.slice(0, 2), b.width, b.height, 4, b.seconds.slice(0, 2), 'paper');
     expect(r.ok).toBe(false);
-    expect(r.message).toMatch(/3/);
+    expect(r.message).toBe('a bracket needs at least 3 frames (got 2)');
   });
-});
 
-describe('response model through the bindings', () => {
   it('the sRGB model reproduces the sRGB table within its stated fit (0.0064 log RMSE over codes 16..240)', async () => {
     const { module } = await loadNodeCore();
     const table = module.responseInverseTable(module.responseModelSrgb());

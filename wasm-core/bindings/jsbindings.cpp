@@ -430,7 +430,7 @@ class RadiometryBinding {
 };
 
 // The thesis's calibration (3.3.1, 4.2): a bracket of a still view, AlignMTB, CalibrateDebevec.
-val calibrateFromBracketJs(const val& images, int width, int height, int channels, const val& seconds) {
+val calibrateFromBracketJs(const val& images, int width, int height, int channels, const val& seconds, const std::string& debevecWeights) {
   const auto count = images["length"].as<unsigned>();
   std::vector<std::vector<std::uint8_t>> pixels;
   std::vector<lumicap::BracketImage> views;
@@ -445,7 +445,15 @@ val calibrateFromBracketJs(const val& images, int width, int height, int channel
     }
     views.push_back({p.data(), width, height, channels});
   }
-  const auto r = lumicap::calibrateFromBracket(views, emscripten::convertJSArrayToNumberVector<double>(seconds));
+  lumicap::BracketOptions options;
+  if (debevecWeights == "opencv") {
+    options.debevecWeights = lumicap::DebevecWeights::OpenCv;
+  } else if (debevecWeights != "paper") {
+    o.set("ok", false);
+    o.set("message", std::string("debevecWeights must be 'paper' or 'opencv'"));
+    return o;
+  }
+  const auto r = lumicap::calibrateFromBracket(views, emscripten::convertJSArrayToNumberVector<double>(seconds), options);
   o.set("ok", r.ok);
   o.set("message", r.message);
   o.set("inverse", tableJs(r.inverse));

@@ -90,6 +90,7 @@
 // No exception leaves this API: failures are a false ok / a non-empty message.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -137,7 +138,6 @@ struct ResponseFit {
   ResponseModel model;
   std::array<double, 3> rmsLog{};     // per channel, RMS of g_c - log(table) over the fitted codes
   std::array<double, 3> maxAbsLog{};  // per channel, largest |g_c - log(table)| there
-  int codesUsed = 0;                  // fewest fitted codes of a channel
 };
 
 struct RadiometryOptions {
@@ -240,6 +240,10 @@ class RadiometryStore {
   std::unordered_map<std::int64_t, std::size_t> mIndex;  // id -> position in mImages
   RadiometryResult mCurrent;
   RadiometryOptions mCurrentOptions;
+  // The last good solve's response as lookup tables (the .cpp's ModelTables), made once
+  // per solve for estimateExposure, which runs per frame.
+  struct CurrentTables;
+  std::shared_ptr<const CurrentTables> mCurrentTables;
 };
 
 }  // namespace lumicap

@@ -360,21 +360,21 @@ BracketCalibration calibrateImpl(const std::vector<BracketImage>& images, const 
       if (rank < b.size() && static_cast<int>(picked.size()) < o.debevecSamples) picked.push_back(b[rank].second), any = true;
     if (!any) break;
   }
-  // A box mean over pixels of which some are clipped (or black) is no code the camera
-  // gave for any radiance: such a channel's sample is 255 (or 0), which the solve then
-  // ignores (zero weight). Means across a window's clipped edge bent the curve by up to
-  // 0.6 in log at codes 200..240 of a room-and-window bracket.
+  // A box mean over pixels of which some are clipped is no code the camera gave for any
+  // radiance: such a channel's sample is 255, which the solve then ignores (zero weight).
+  // Means across a window's clipped edge bent the curve by up to 0.6 in log at codes
+  // 200..240 of a room-and-window bracket.
   std::vector<cv::Mat> strips(n);
-  const cv::Mat box = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5));
   for (std::size_t i = 0; i < n; ++i) {
-    cv::Mat highest, lowest;
-    cv::dilate(aligned.rgb[i], highest, box);
-    cv::erode(aligned.rgb[i], lowest, box);
     strips[i].create(1, static_cast<int>(picked.size()), CV_8UC3);
     for (std::size_t k = 0; k < picked.size(); ++k) {
       cv::Vec3b v = smooth[i].at<cv::Vec3b>(picked[k]);
-      const cv::Vec3b hi = highest.at<cv::Vec3b>(picked[k]), lo = lowest.at<cv::Vec3b>(picked[k]);
-      for (int c = 0; c < 3; ++c) v[c] = hi[c] == 255 ? 255 : v[c];
+      for (int dy = -2; dy <= 2; ++dy)  // picked points are 2 px inside the border
+        for (int dx = -2; dx <= 2; ++dx) {
+          const cv::Vec3b& p = aligned.rgb[i].at<cv::Vec3b>(picked[k].y + dy, picked[k].x + dx);
+          for (int c = 0; c < 3; ++c)
+            if (p[c] == 255) v[c] = 255;
+        }
       strips[i].at<cv::Vec3b>(0, static_cast<int>(k)) = v;
     }
   }
@@ -401,9 +401,8 @@ BracketCalibration calibrateImpl(const std::vector<BracketImage>& images, const 
   // table. The model is then fitted to it (g(1) = 0, ResponseModel::fromTable). Used
   // when >= 20 pixels-frames fall each side and at most 20% are misclassified; else the
   // extrapolated b_c (result.normalisedByClipping says which).
-  out.model.terms = o.terms;
   out.normalisedByClipping = true;
-  std::array<double, 3> offsets{};
+  std::array<double, 3> offsets{}, extrapolated{};  // in use; the fit's b_c
   ResponseModel fitted;
   fitted.terms = o.terms;
   for (int c = 0; c < 3; ++c) {
@@ -420,7 +419,7 @@ BracketCalibration calibrateImpl(const std::vector<BracketImage>& images, const 
       rhs.at<double>(r) = std::log(d);
     }
     cv::solve(design, rhs, sol, cv::DECOMP_SVD);
-    offsets[static_cast<std::size_t>(c)] = sol.at<double>(o.terms);
+    offsets[static_cast<std::size_t>(c)] = extrapolated[static_cast<std::size_t>(c)] = sol.at<double>(o.terms);
     for (int k = 0; k < o.terms; ++k) fitted.a[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] = sol.at<double>(k);
 
     std::vector<std::pair<double, int>> records;  // (predicted log D, code), codes >= 200
@@ -481,19 +480,9 @@ BracketCalibration calibrateImpl(const std::vector<BracketImage>& images, const 
     // One channel without enough clipping: every channel by extrapolation, so that all
     // three share one convention.
     for (int c = 0; c < 3; ++c) {
-      const int rows = o.fitHighCode - o.fitLowCode + 1;
-      cv::Mat design(rows, o.terms + 1, CV_64F), rhs(rows, 1, CV_64F), sol;
-      for (int r = 0; r < rows; ++r) {
-        const int code = o.fitLowCode + r;
-        const double y = code / 255.0, ly = std::log(y);
-        double p = 1.0;
-        for (int k = 0; k < o.terms; ++k, p *= y) design.at<double>(r, k) = ly * p;
-        design.at<double>(r, o.terms) = 1.0;
-        rhs.at<double>(r) = std::log(response.at<cv::Vec3f>(code)[c]);
-      }
-      cv::solve(design, rhs, sol, cv::DECOMP_SVD);
       auto& table = out.inverse[static_cast<std::size_t>(c)];
-      for (int code = 1; code < 256; ++code) table[static_cast<std::size_t>(code)] = response.at<cv::Vec3f>(code)[c] / std::exp(sol.at<double>(o.terms));
+      for (int code = 1; code < 256; ++code)
+        table[static_cast<std::size_t>(code)] = response.at<cv::Vec3f>(code)[c] / std::exp(extrapolated[static_cast<std::size_t>(c)]);
     }
     out.model = fitted;
   }

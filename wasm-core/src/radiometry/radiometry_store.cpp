@@ -643,7 +643,6 @@ struct JointSolve {
   bool ok = false;
   std::string message;
   ResponseModel response;
-  double eigenRatio = 0;  // smallest / second smallest generalised eigenvalue (small: well determined)
 };
 
 // gamma minimising sum_{c, m = 16..240} (gamma g_c(y_m) - g_prior,c(y_m))^2.
@@ -825,7 +824,6 @@ JointSolve solveShapeTls(const Gauge& g, const std::vector<Pair>& pairs, const s
     const cv::Mat z = vectors.row(nA - 1).t();
     const cv::Mat aVec = Dm * P * z;
     if (!cv::checkRange(aVec)) return out.message = "the response eigenproblem has no finite solution", out;
-    out.eigenRatio = values.at<double>(nA - 1) / std::max(values.at<double>(nA - 2), 1e-300);
     ResponseModel next = prior;
     for (int c = 0; c < 3; ++c)
       for (int k = 0; k < K; ++k) next.a[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] = aVec.at<double>(c * K + k);
@@ -1178,6 +1176,10 @@ std::string validateOptions(const RadiometryOptions& o) {
 
 }  // namespace
 
+struct RadiometryStore::CurrentTables : ModelTables {
+  explicit CurrentTables(ModelTables t) : ModelTables(std::move(t)) {}
+};
+
 // ---- The store ----
 
 std::string RadiometryStore::addImage(std::int64_t id, const Pose& worldFromCamera, const Intrinsics& intrinsics, const std::uint8_t* rgb,
@@ -1385,7 +1387,7 @@ RadiometryResult RadiometryStore::solveImpl(const RadiometryOptions& o) {
   }
 
   // Residuals, counts, per-image results.
-  const ModelTables finalTables(r.response);
+  ModelTables finalTables(r.response);
   double sum2 = 0;
   long count = 0;
   std::vector<int> pairCount(static_cast<std::size_t>(n), 0);
@@ -1420,6 +1422,7 @@ RadiometryResult RadiometryStore::solveImpl(const RadiometryOptions& o) {
   r.ok = true;
   mCurrent = r;
   mCurrentOptions = o;
+  mCurrentTables = std::make_shared<const CurrentTables>(std::move(finalTables));
   return r;
 }
 
@@ -1434,26 +1437,30 @@ ExposureEstimate RadiometryStore::estimateImpl(const Pose& worldFromCamera, cons
   if (!mCurrent.ok) return out.message = mCurrent.message.empty() ? "no solve yet: call solve() first" : "the last solve failed: " + mCurrent.message, out;
   const RadiometryOptions& o = mCurrentOptions;
   const StoredImage frame = prepareImage(-1, worldFromCamera, intrinsics, rgb, width, height, 0.0, group);
-  std::vector<std::pair<double, const ImageExposure*>> near;
-  std::vector<const StoredImage*> stored;
+  struct Near {
+    double angle;
+    const ImageExposure* exposure;
+    const StoredImage* image;
+  };
+  std::vector<Near> near;
   for (const auto& ie : mCurrent.images) {
     const auto it = mIndex.find(ie.id);
     if (it == mIndex.end() || ie.pairs == 0) continue;  // removed since, or never connected
     const StoredImage& s = mImages[it->second];
     if (!mayOverlap(frame, s)) continue;
-    near.push_back({std::acos(std::clamp(glm::dot(frame.axis, s.axis), -1.0, 1.0)), &ie});
+    near.push_back({std::acos(std::clamp(glm::dot(frame.axis, s.axis), -1.0, 1.0)), &ie, &s});
   }
   if (near.empty()) return out.message = "the frame overlaps no solved image", out;
-  std::sort(near.begin(), near.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::sort(near.begin(), near.end(), [](const Near& x, const Near& y) { return x.angle < y.angle; });
   if (near.size() > static_cast<std::size_t>(o.maxPairsPerImage)) near.resize(static_cast<std::size_t>(o.maxPairsPerImage));
 
-  const ModelTables model(mCurrent.response);
+  const ModelTables& model = *mCurrentTables;
   std::vector<Sample> samples;
   std::vector<std::vector<ValueWeight>> byComponent(static_cast<std::size_t>(std::max(mCurrent.components, 1)));
   std::vector<double> componentWeight(byComponent.size(), 0.0);
   std::vector<int> componentImages(byComponent.size(), 0), componentSamples(byComponent.size(), 0);
-  for (const auto& [angle, ie] : near) {
-    const StoredImage& s = mImages[mIndex.at(ie->id)];
+  for (const auto& [angle, ie, image] : near) {
+    const StoredImage& s = *image;
     samples.clear();
     sampleOverlap(frame, s, o.lowCode, o.highCode, o.maxSamplesPerPair, samples);
     if (samples.size() < static_cast<std::size_t>(kMinSamplesPerPair)) continue;

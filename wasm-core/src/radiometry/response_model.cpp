@@ -112,14 +112,12 @@ ResponseFit fitTable(const ResponseTable& inverse, int terms, int loCode, int hi
   fit.model.terms = terms;
   if (!validTerms(terms)) return fit.message = "response model must have 1.." + std::to_string(kMaxResponseTerms) + " terms", fit;
   if (loCode < 1 || hiCode > 254 || loCode > hiCode) return fit.message = "fit codes must satisfy 1 <= lo <= hi <= 254", fit;
-  fit.codesUsed = kCodeCount;
   for (int c = 0; c < 3; ++c) {
     std::vector<int> codes;
     for (int m = loCode; m <= hiCode; ++m) {
       const double v = inverse[static_cast<std::size_t>(c)][static_cast<std::size_t>(m)];
       if (std::isfinite(v) && v > 0.0) codes.push_back(m);
     }
-    fit.codesUsed = std::min(fit.codesUsed, static_cast<int>(codes.size()));
     if (static_cast<int>(codes.size()) < terms + 2)
       return fit.message = std::string("table has too few finite positive codes in channel ") + kChannelNames[c] + " to fit " +
                            std::to_string(terms) + " terms",

@@ -12,11 +12,11 @@ namespace {
 
 constexpr double kUnitQuaternionTolerance = 1e-3;  // float32 poses from WebXR are unit to ~1e-6
 constexpr int kMaxImageSide = 16384;
-// Kept frames whose exposures differ by less than this (in stops) count as the same exposure.
+// Kept frames whose exposures differ by less than this (in stops) count as the same
+// exposure, measured or estimated: 0.1 stop is 2.5x the estimates' 90th-percentile
+// error (1-4%, 0.01-0.04 stops, in the radiometry tests and the eval), so noise alone
+// rarely makes two views of one moment.
 constexpr double kSameExposureStops = 0.1;
-// The same for estimated exposures, wider than their noise (about 1-3% median, 0.01-0.04
-// stops, in the radiometry tests) so noise alone never makes two views of one moment.
-constexpr double kSameEstimatedExposureStops = 0.1;
 
 bool finite(double v) { return std::isfinite(v); }
 

@@ -1,6 +1,6 @@
 // Camera calibrations kept per device in IndexedDB, so a phone is calibrated once (the
 // thesis stores its inverse response on the device, 3.3.1). Key: the device description
-// and the camera's label. Records are versioned: an older version is refused with a
+// and the camera (calibrationKey). Records are versioned: an older version is refused with a
 // message (nothing is migrated yet: there is only version 1).
 import type { ResponseModelData, ResponseTableData } from '../core/lumicap_core';
 
@@ -55,8 +55,4 @@ export async function loadCalibration(key: string): Promise<StoredCalibration | 
 
 export async function saveCalibration(c: Omit<StoredCalibration, 'version'>): Promise<void> {
   await run('readwrite', (s) => s.put({ ...c, version: CALIBRATION_RECORD_VERSION }));
-}
-
-export async function forgetCalibrations(): Promise<void> {
-  await run('readwrite', (s) => s.clear());
 }

@@ -16,7 +16,6 @@ const byId = <T extends HTMLElement>(id: string) => document.getElementById(id) 
 
 const recordingName = () => `lumicap-live-${new Date().toISOString().replace(/[:.]/g, '-')}.zip`;
 
-/** Wires the AR controls; returns the running session, if any, for the automation API. */
 /** This device's stored calibration, or none (with the reason when the stored one is unusable). */
 async function storedCalibration(): Promise<CalibrationState> {
   try {
@@ -27,9 +26,13 @@ async function storedCalibration(): Promise<CalibrationState> {
   }
 }
 
-/** The phone's camera key: its user agent (the environment camera is the one AR uses). */
+/**
+ * The phone's calibration key: its user agent and the environment camera (the one AR
+ * uses; its label is not known before the camera is opened, and AR opens it itself).
+ */
 const DEVICE_KEY = () => calibrationKey(navigator.userAgent, 'environment camera');
 
+/** Wires the AR controls; returns the running session, if any, for the automation API. */
 export function setUpLiveAr(app: AppController, afterSession: () => void): () => LiveArSession | null {
   const calibrationInfo = byId('calibration-info');
   /** Takes a bracket, calibrates it and stores the result; on failure says why (the prior stays). */
@@ -72,11 +75,11 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): () =>
     say(message, 'starting AR…');
     try {
       const exposure = await probeExposureControl();
-      // The phone's calibration: stored from an earlier session, or taken now (three
-      // exposures of a still view, about a second) where the camera offers manual exposure.
+      // The phone's calibration: stored from an earlier session, or taken now (seven
+      // exposures of a still view, about three seconds) where the camera offers manual exposure.
       let calibration = await storedCalibration();
       if (calibration.origin === 'none' && exposure.status === 'manual-available') {
-        say(message, 'calibrating the camera (hold still for a second)…');
+        say(message, 'calibrating the camera (hold still for three seconds)…');
         calibration = await calibrateCamera();
       }
       say(calibrationInfo, calibration.message);
@@ -120,7 +123,7 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): () =>
   byId('calibrate-camera').addEventListener('click', async () => {
     const b = byId<HTMLButtonElement>('calibrate-camera');
     b.disabled = true;
-    say(calibrationInfo, 'calibrating the camera (hold still for a second)…');
+    say(calibrationInfo, 'calibrating the camera (hold still for three seconds)…');
     say(calibrationInfo, (await calibrateCamera()).message);
     b.disabled = false;
   });

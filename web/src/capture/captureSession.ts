@@ -182,7 +182,11 @@ export class CaptureSession {
     }
     this.frameExposure = 1;
     if (this.options.mode !== 'hdr' || this.options.radiometry !== 'pixels') return null;
-    this.radiometry ??= new PixelRadiometry(this.gpu, this.core, this.response, this.options.responsePrior, this.options.resolveCalibratedResponse);
+    if (!this.radiometry) {
+      this.radiometry = new PixelRadiometry(this.gpu, this.core, this.response, this.options.responsePrior, this.options.resolveCalibratedResponse);
+      updateInverseResponseTexture(this.gpu.gl, this.inverseResponse, this.cameraResponse);
+    }
+    if (!this.radiometry.canEstimate) return null;
     const t = this.radiometry.estimate(frame, this.images.frameTexture(frame), this.lastProbe);
     if (t !== null) this.frameExposure = t;
     return t;
@@ -191,8 +195,9 @@ export class CaptureSession {
   /** Exposures and the response from every kept image, into the accumulation's inputs and the core's state. */
   private solveRadiometry(): void {
     const r = this.radiometry!;
+    const response = r.cameraResponse;
     if (!r.solve()) return;
-    updateInverseResponseTexture(this.gpu.gl, this.inverseResponse, r.cameraResponse ?? this.response);
+    if (r.cameraResponse !== response) updateInverseResponseTexture(this.gpu.gl, this.inverseResponse, this.cameraResponse);
     const { ids, logExposures } = r.logExposures();
     for (const id of ids) {
       const img = this.images.get(id);
@@ -238,7 +243,8 @@ export class CaptureSession {
 
   private beginBuild(probe: number): boolean {
     this.buildStarted = performance.now();
-    if (this.radiometry) this.solveRadiometry();
+    // Solved again only if images came or went since the last solve (often the same frame's).
+    if (this.radiometry?.stale) this.solveRadiometry();
     const plan = this.scheduler.buildPlan(probe);
     const images = plan.map((p) => this.images.get(p.imageId)).filter((img): img is StoredImage => img !== undefined);
     if (!this.strategy.mayRebuildFrom(images.length, plan.length) && this.probes.get(probe)?.radiance) {

@@ -15,13 +15,14 @@
 //               accumulation then uses (and the object's rendering, through the response).
 // One exposure scale for the whole session: each solve's gauge is matched to the
 // previous solve's on the images both know (the first image may be gone by then).
-import type { LumicapCoreModule, RadiometrySolution, RadiometryStoreHandle, ResponseModelData, ResponseTableData } from '../core/lumicap_core';
+import type { LumicapCoreModule, RadiometrySolution, RadiometryStoreHandle, ResponseModelData } from '../core/lumicap_core';
 import type { GpuContext } from '../gpu/gpuContext';
 import { BoxDownsamplePass, type Thumbnail } from '../gpu/passes/boxDownsample';
 import type { Pose } from '../common/camera';
 import type { Frame } from '../sources/frame';
 import type { CameraResponse } from '../sources/sessionSchema';
 import type { StoredImage } from './imageStore';
+import { inverseResponseChannels } from './inverseResponseTexture';
 
 /** Thumbnail width: 64 x 48 for a 320 x 240 kept image (box factor 5). */
 export const THUMBNAIL_WIDTH = 64;
@@ -58,7 +59,10 @@ export class PixelRadiometry {
   /** Added to each solve's log exposures to keep the session's scale. */
   private gaugeOffset = 0;
   private addedSinceSolve = 0;
-  private response: ResponseTableData | null = null;
+  /** The response in use (null: sRGB until the first solve); replaced only when solved. */
+  private response: CameraResponse | null = null;
+  /** Images added or removed since the last solve. */
+  private changed = false;
   private lastEstimate: { seconds: number; at: number } | null = null;
   readonly state: RadiometryState = { solves: 0, lastSolve: null, images: 0, message: '' };
 
@@ -71,12 +75,18 @@ export class PixelRadiometry {
   ) {
     this.store = new core.RadiometryStore();
     this.box = new BoxDownsamplePass(gpu);
-    // A response the source gives is used as is, and so is a calibrated prior (unless
-    // asked to re-solve it: CaptureOptions.resolveCalibratedResponse); else the response is
-    // solved, sRGB as the prior fixing its exponent and scale.
-    const knownModel = known?.kind === 'table' ? core.responseModelFromTable(known.inverse) : null;
+    // A response the source gives is used as is (its model fit only weighs the solve), and
+    // so is a calibrated prior (unless asked to re-solve it:
+    // CaptureOptions.resolveCalibratedResponse); else the response is solved, sRGB as the
+    // prior fixing its exponent and scale.
+    const knownModel = known ? core.responseModelFromTable(inverseResponseChannels(known)) : null;
     this.solveResponse = known === null && (prior === null || resolveCalibrated);
     this.prior = knownModel?.ok ? knownModel.model : (prior ?? core.responseModelSrgb());
+    if (known) this.response = known;
+    else if (prior && !this.solveResponse) {
+      const table = core.responseInverseTable(prior);
+      if (typeof table !== 'string') this.response = { kind: 'table', inverse: table };
+    }
   }
 
   /** The thumbnail of a texture of w x h (flipped: rows bottom-up), and its intrinsics scale. */
@@ -92,15 +102,30 @@ export class PixelRadiometry {
   addKept(image: StoredImage): void {
     const t = this.thumbnail(image.texture, image.intrinsics.width, image.intrinsics.height, false);
     const problem = this.store.addImage(image.imageId, poseArray(image.worldFromCamera), PixelRadiometry.intrinsicsOf(image.intrinsics, t), t.rgb, t.width, t.height, 0, image.probe);
-    if (problem) this.state.message = `image ${image.imageId} not used for radiometry: ${problem}`;
-    else this.addedSinceSolve++;
+    if (problem) {
+      this.state.message = `image ${image.imageId} not used for radiometry: ${problem}`;
+    } else {
+      this.addedSinceSolve++;
+      this.changed = true;
+    }
     this.state.images = this.store.imageCount();
   }
 
   remove(imageId: number): void {
     this.store.removeImage(imageId);
     this.exposures.delete(imageId);
+    this.changed = true;
     this.state.images = this.store.imageCount();
+  }
+
+  /** Whether the store changed since the last solve (a new solve would find something new). */
+  get stale(): boolean {
+    return this.changed;
+  }
+
+  /** Whether frames can be estimated yet (after a solve). */
+  get canEstimate(): boolean {
+    return this.state.solves > 0;
   }
 
   /** A frame's exposure (relative seconds, the session's scale) against the last solve, or null. */
@@ -131,6 +156,7 @@ export class PixelRadiometry {
    */
   solve(): boolean {
     this.addedSinceSolve = 0;
+    this.changed = false;
     if (this.store.imageCount() < 2) return false;
     const r = this.store.solve({ solveResponse: this.solveResponse, prior: this.prior });
     this.state.lastSolve = r;
@@ -145,8 +171,10 @@ export class PixelRadiometry {
     this.gaugeOffset = shifts.length > 0 ? shifts[Math.floor(shifts.length / 2)]! : 0;
     this.exposures.clear();
     r.ids.forEach((id, k) => this.exposures.set(id, Math.exp(r.logExposures[k]! + this.gaugeOffset)));
-    const table = this.core.responseInverseTable(r.response);
-    if (typeof table !== 'string') this.response = table;
+    if (this.solveResponse) {
+      const table = this.core.responseInverseTable(r.response);
+      if (typeof table !== 'string') this.response = { kind: 'table', inverse: table };
+    }
     this.state.solves++;
     return true;
   }
@@ -156,9 +184,9 @@ export class PixelRadiometry {
     return this.exposures.get(imageId);
   }
 
-  /** The response in use: the last solve's (or the known one, or the prior before any solve). */
+  /** The response in use: the known one, the held calibration, or the last solve's (null before it: sRGB). */
   get cameraResponse(): CameraResponse | null {
-    return this.response ? { kind: 'table', inverse: this.response } : null;
+    return this.response;
   }
 
   /** Ids and natural-log exposures of the last solve (the scheduler keeps them). */

@@ -271,7 +271,11 @@ export interface LumicapCoreModule {
   responseModelFromTable(table: ResponseTableData): { ok: boolean; message: string; model: ResponseModelData; rmsLog: number[] };
   /** The model's f^-1 table, or why the model is invalid. */
   responseInverseTable(model: ResponseModelData): ResponseTableData | string;
-  /** images: RGB8 or RGBA8 (channels 3 or 4), rows top-down; seconds: their exposure times. */
-  calibrateFromBracket(images: Uint8Array[], width: number, height: number, channels: number, seconds: number[]): BracketCalibrationData;
+  /**
+   * images: RGB8 or RGBA8 (channels 3 or 4), rows top-down; seconds: their exposure times;
+   * debevecWeights: 'paper' (zero at codes 0 and 255, the default) or 'opencv' (OpenCV's
+   * CalibrateDebevec, the thesis's call).
+   */
+  calibrateFromBracket(images: Uint8Array[], width: number, height: number, channels: number, seconds: number[], debevecWeights: 'paper' | 'opencv'): BracketCalibrationData;
   RadiometryStore: new () => RadiometryStoreHandle;
 }

@@ -27,6 +27,7 @@ import type { TrajectoryKind } from '../sources/synthetic/configFromParams';
 import { type ResponseName, inverseResponseTables, srgbEncode } from '../common/cameraResponse';
 import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig } from '../sources/synthetic/plan';
 import { SyntheticSource } from '../sources/synthetic/syntheticSource';
+import { calibrateBracketCurve } from '../app/calibration';
 import { type CapturedMethod, METHODS, type MethodName, PHONE_METHODS } from './evalMethods';
 import { type CubeFaces, compareCubes } from './cubeMetrics';
 import { objectRmsDb } from './imageMetrics';
@@ -525,7 +526,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   if (spec.exposure === 'auto') {
     // The phone's device calibration: a bracket of a still view, as the app takes before AR.
     const bracket = source.renderCalibrationBracket();
-    const cal = core.calibrateFromBracket(bracket.images, bracket.width, bracket.height, 4, bracket.seconds);
+    const cal = calibrateBracketCurve(core, bracket);
     calibration = { ok: cal.ok, message: cal.message, responseLogRmse: cal.ok ? responseLogRmse(cal.inverse, spec.response) : [Number.NaN, Number.NaN, Number.NaN] };
     if (!cal.ok) log(`  ${spec.id}: bracket calibration failed: ${cal.message}`);
     engines['sdr-thesis-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, mode: 'sdr' });

@@ -48,6 +48,8 @@ export class SceneRenderer {
   private readonly backdrop: CameraBackdropPass;
   private readonly previewPass: CubePreviewPass;
   private forwardResponse: WebGLTexture;
+  /** The response forwardResponse was made from (set after every build: usually the same). */
+  private response: CameraResponse | null = null;
 
   constructor(
     private readonly gpu: GpuContext,
@@ -62,6 +64,8 @@ export class SceneRenderer {
 
   /** The rendered object goes through the camera's response, so object and backdrop match. */
   setCameraResponse(response: CameraResponse | null): void {
+    if (response === this.response) return;
+    this.response = response;
     this.gpu.gl.deleteTexture(this.forwardResponse);
     this.forwardResponse = createForwardResponseTexture(this.gpu.gl, response);
   }

@@ -11,8 +11,6 @@ type ExposureSettings = MediaTrackSettings & { exposureTime?: number; exposureMo
 
 export interface CapturedBracket {
   bracket: CalibrationBracket;
-  /** The camera's label (the key a calibration is stored under, with the device). */
-  cameraLabel: string;
 }
 
 /** Milliseconds a new exposure time takes to reach the frames (a few frames at 30 fps). */
@@ -57,7 +55,7 @@ export async function captureCameraBracket(): Promise<CapturedBracket | { error:
       seconds.push(((track.getSettings() as ExposureSettings).exposureTime ?? t) * 1e-4);
     }
     await track.applyConstraints({ advanced: [{ exposureMode: 'continuous' } as MediaTrackConstraintSet] }).catch(() => {});
-    return { bracket: { images, seconds, width, height }, cameraLabel: track.label };
+    return { bracket: { images, seconds, width, height } };
   } catch (e) {
     const err = e as DOMException;
     if (err.name === 'NotAllowedError') return { error: `camera permission denied (${err.message})` };

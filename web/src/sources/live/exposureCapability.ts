@@ -1,7 +1,7 @@
 // Whether the phone's camera offers manual exposure through getUserMedia (Android
 // Chrome's image-capture constraints: exposureMode 'manual', exposureTime in 100 us
 // units). Probed before the AR session (the AR session owns the camera while it runs)
-// and recorded in the session; using it for calibration is later work.
+// and recorded in the session; cameraBracket.ts uses it for the calibration bracket.
 import type { SessionManifest } from '../sessionSchema';
 
 export type ExposureControl = NonNullable<SessionManifest['device']['exposureControl']>;

@@ -105,7 +105,17 @@ export function meterLuminance(pano: Panorama, pose: Pose, k: Intrinsics): numbe
   return sum / 192;
 }
 
-export const clampExposure = (t: number) => Math.min(SENSOR.maxExposureSeconds, Math.max(SENSOR.minExposureSeconds, t));
+const clampExposure = (t: number) => Math.min(SENSOR.maxExposureSeconds, Math.max(SENSOR.minExposureSeconds, t));
+
+/** The exposure (s) the camera meters for a view: its metering target over the view's luminance times the gain. */
+export function meteredExposure(pano: Panorama, pose: Pose, k: Intrinsics, gain: number): number {
+  return clampExposure(SENSOR.meteringTarget / (gain * Math.max(meterLuminance(pano, pose, k), 1e-9)));
+}
+
+/** Auto-exposure: one step of dt seconds towards the target, a first-order lag in log time. */
+export function autoExposureStep(current: number, target: number, dtSeconds: number): number {
+  return Math.exp(Math.log(current) + (1 - Math.exp(-dtSeconds / SENSOR.autoExposureLagSeconds)) * (Math.log(target) - Math.log(current)));
+}
 
 /**
  * The camera's calibration bracket (thesis 3.3.1, 4.2): exposures CALIBRATION_BRACKET_EV
@@ -116,7 +126,7 @@ export const clampExposure = (t: number) => Math.min(SENSOR.maxExposureSeconds, 
 export function planCalibrationBracket(config: SyntheticConfig, first: PlannedFrame, pano: Panorama): PlannedFrame[] {
   const k = intrinsicsOf(config);
   const gain = config.radianceScale * (config.iso / 100);
-  const metered = clampExposure(SENSOR.meteringTarget / (gain * Math.max(meterLuminance(pano, first.truePose, k), 1e-9)));
+  const metered = meteredExposure(pano, first.truePose, k, gain);
   return CALIBRATION_BRACKET_EV.map((ev, i) => ({
     index: 1_000_000 + i, timestampSeconds: 0, truePose: first.truePose, reportedPose: first.truePose,
     exposureSeconds: clampExposure(metered * 2 ** ev), exposureSource: 'requested', iso: config.iso,
@@ -138,9 +148,8 @@ export function planSession(config: SyntheticConfig, trajectory: Trajectory, pan
     const base = trajectory.poseAt(t);
     const truePose: Pose = { position: base.position, orientation: quatNormalize(quatMultiply(base.orientation, roll)) };
     // Auto-exposure follows the metered target with a first-order lag in log time.
-    const target = clampExposure(SENSOR.meteringTarget / (gain * Math.max(meterLuminance(pano, truePose, k), 1e-9)));
-    if (i === 0) metered = target;
-    else metered = Math.exp(Math.log(metered) + (1 - Math.exp(-1 / config.fps / SENSOR.autoExposureLagSeconds)) * (Math.log(target) - Math.log(metered)));
+    const target = meteredExposure(pano, truePose, k, gain);
+    metered = i === 0 ? target : autoExposureStep(metered, target, 1 / config.fps);
     let exposureSeconds: number;
     let exposureSource: ExposureSourceKind;
     if (config.exposure === 'locked') {
