@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <string>
 
 #include "frame_helpers.h"
@@ -135,11 +137,171 @@ TEST(StateCodec, Version1StatesStillDecode) {
   EXPECT_DOUBLE_EQ(cones[7].images[1].exposure.seconds, 1.0 / 400);
   EXPECT_TRUE(s.stats(0).built);
   EXPECT_EQ(s.stats(0).buildCount, 1);
-  // Re-encoded as version 2: same payload and checksum, new version number.
-  const auto v2 = s.serialize();
-  ASSERT_EQ(v2.size(), v1.size());
-  EXPECT_EQ(v2[4], 2);
-  EXPECT_TRUE(std::equal(v1.begin() + 8, v1.end(), v2.begin() + 8));
+  // Decoded as the version-1 scheduler behaved: every kept image within the radius
+  // (distance 0), far frames dropped, a full Unknown cone never refreshed.
+  EXPECT_FALSE(s.params().farFieldFrames);
+  EXPECT_EQ(s.params().refreshSeconds, std::numeric_limits<double>::infinity());
+  for (const auto& cone : cones)
+    for (const auto& img : cone.images) EXPECT_EQ(img.distanceMetres, 0.0);
+  // A first build only at N ready cones (no time rule then), first kept times unknown.
+  EXPECT_EQ(s.params().firstBuildSeconds, std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(s.probe(0).firstKeptSeconds));
+  // Re-encoded as version 3: 17 more parameter bytes (flag, refresh, first-build time),
+  // 8 per probe (first kept time) and 8 per image (distance); it decodes to the same state.
+  const auto v3 = s.serialize();
+  ASSERT_EQ(v3.size(), v1.size() + 17 + 1 * 8 + 5 * 8);
+  EXPECT_EQ(v3[4], 3);
+  CaptureScheduler again;
+  ASSERT_EQ(again.deserialize(v3.data(), v3.size()), "");
+  EXPECT_EQ(again.serialize(), v3);
+  // Version 2 has version 1's layout: the same bytes labelled 2 decode alike.
+  auto v2 = v1;
+  v2[4] = 2;
+  CaptureScheduler fromV2;
+  ASSERT_EQ(fromV2.deserialize(v2.data(), v2.size()), "");
+  EXPECT_EQ(fromV2.serialize(), v3);
+}
+
+// Rewrites the checksum after a deliberate edit of the payload.
+void resign(std::vector<std::uint8_t>& bytes) {
+  const std::uint32_t crc = stateCrc32ForTests(bytes.data() + 16, bytes.size() - 20);
+  std::memcpy(bytes.data() + bytes.size() - 4, &crc, 4);
+}
+
+TEST(StateCodec, FarImageDistancesAndTheNewParametersSurviveARoundTrip) {
+  for (const bool farField : {true, false}) {
+    SchedulerParams p;
+    p.farFieldFrames = farField;
+    p.refreshSeconds = 7.5;
+    p.firstBuildSeconds = 2.5;
+    CaptureScheduler a(p);
+    testing::SplitMix64 rng(23);
+    for (int i = 0; i < 300; ++i) {
+      const glm::dvec3 pos(rng.uniform(-1, 1), 1.5, rng.uniform(-1, 1));  // mostly far from probe 0's centre
+      a.onFrame(frameAt(i * 0.6, pos, coneDirections()[static_cast<std::size_t>(rng.uniform(0, 8))]));
+    }
+    const auto bytes = a.serialize();
+    EXPECT_EQ(bytes[4], 3);
+    CaptureScheduler b;
+    ASSERT_EQ(b.deserialize(bytes.data(), bytes.size()), "");
+    EXPECT_EQ(b.serialize(), bytes);
+    EXPECT_EQ(b.params().farFieldFrames, farField);
+    EXPECT_EQ(b.params().refreshSeconds, 7.5);
+    EXPECT_EQ(b.params().firstBuildSeconds, 2.5);
+    int farImages = 0;
+    for (int q = 0; q < a.probeCount(); ++q) {
+      const double ta = a.probe(q).firstKeptSeconds, tb = b.probe(q).firstKeptSeconds;
+      EXPECT_TRUE(ta == tb || (std::isnan(ta) && std::isnan(tb))) << "probe " << q << ": " << ta << " vs " << tb;
+      const auto pa = a.buildPlan(q), pb = b.buildPlan(q);
+      ASSERT_EQ(pa.size(), pb.size());
+      for (std::size_t i = 0; i < pa.size(); ++i) {
+        EXPECT_EQ(pb[i].image.imageId, pa[i].image.imageId);
+        EXPECT_EQ(pb[i].image.distanceMetres, pa[i].image.distanceMetres);
+        farImages += pa[i].image.distanceMetres > p.grid.captureRadiusMetres;
+      }
+    }
+    if (farField) {
+      EXPECT_GT(farImages, 10);
+    } else {
+      EXPECT_EQ(farImages, 0);
+    }
+    // Both continue identically, far frames and refreshes included (Unknown frames, 0.6 s apart).
+    for (int i = 0; i < 300; ++i) {
+      const glm::dvec3 pos(rng.uniform(-1, 1), 1.5, rng.uniform(-1, 1));
+      const auto f = frameAt(200 + i * 0.6, pos, coneDirections()[static_cast<std::size_t>(rng.uniform(0, 8))]);
+      const auto da = a.onFrame(f), db = b.onFrame(f);
+      ASSERT_EQ(da.keep, db.keep);
+      ASSERT_EQ(da.slot, db.slot);
+      ASSERT_EQ(da.replacedImageId, db.replacedImageId);
+      ASSERT_EQ(da.buildNeeded, db.buildNeeded);
+    }
+    EXPECT_EQ(a.serialize(), b.serialize());
+  }
+}
+
+TEST(StateCodec, TheFirstKeptTimeSurvivesARoundTripAndStillDecidesTheFirstBuild) {
+  // One ready cone since 1.2 s, first image kept at 0.5 s: not due yet when saved at 2 s.
+  CaptureScheduler a;
+  for (double t : {0.5, 1.1, 1.7, 2.0}) a.onFrame(frameAt(t, {0, 1.5, 0}, coneDirections()[4]));
+  // A second probe that kept nothing yet (a frame between cones), and a third whose
+  // images were forgotten before any build: no first kept time (NaN).
+  const glm::dvec3 between = glm::normalize(coneDirections()[4] + coneDirections()[5] + 0.9 * (coneDirections()[1] - coneDirections()[4]));
+  ASSERT_EQ(a.onFrame(frameAt(2.1, {2.1, 1.5, 0}, between)).cone, -1);
+  ASSERT_TRUE(a.onFrame(frameAt(2.2, {0, 1.5, 2.1}, coneDirections()[9])).keep);
+  a.forgetImages(2);
+  ASSERT_EQ(a.probeCount(), 3);
+  ASSERT_TRUE(a.pendingBuilds().empty());
+  ASSERT_EQ(a.probe(0).firstKeptSeconds, 0.5);
+  const auto bytes = a.serialize();
+  CaptureScheduler b;
+  ASSERT_EQ(b.deserialize(bytes.data(), bytes.size()), "");
+  EXPECT_EQ(b.serialize(), bytes);
+  EXPECT_EQ(b.params().firstBuildSeconds, 4.0);
+  EXPECT_EQ(b.probe(0).firstKeptSeconds, 0.5);
+  EXPECT_TRUE(std::isnan(b.probe(1).firstKeptSeconds));
+  EXPECT_TRUE(std::isnan(b.probe(2).firstKeptSeconds));
+  // 4 s after the first kept image, in probe 0: both due, by the time rule (1 ready cone).
+  for (CaptureScheduler* s : {&a, &b}) {
+    EXPECT_FALSE(s->onFrame(frameAt(4.4, {0, 1.5, 0}, coneDirections()[4])).buildNeeded);
+    EXPECT_TRUE(s->onFrame(frameAt(4.5, {0, 1.5, 0}, coneDirections()[4])).buildNeeded);
+    EXPECT_EQ(s->pendingBuilds(), std::vector<int>{0});
+  }
+  EXPECT_EQ(a.serialize(), b.serialize());
+}
+
+TEST(StateCodec, InvalidDistancesOrNewParametersAreRejected) {
+  CaptureScheduler a;
+  a.onFrame(frameAt(2.5, {0, 1.5, 0}, coneDirections()[53]));  // one image, in the last cone
+  const auto good = a.serialize();
+  CaptureScheduler target;
+  // Layout: header 16 bytes, then 52 bytes of the original parameters, the far-field flag
+  // at 68, refreshSeconds at 69 and firstBuildSeconds at 77; 46 bytes of last-frame and
+  // grid header, the probe's 45 bytes up to its last frame time (at 168), its first kept
+  // time at 176; the one image's distance is the payload's last 8 bytes.
+  ASSERT_EQ(good[68], 1);
+  auto f64At = [&](std::size_t at) {
+    double v = 0;
+    std::memcpy(&v, good.data() + at, 8);
+    return v;
+  };
+  ASSERT_EQ(f64At(69), 10.0);
+  ASSERT_EQ(f64At(77), 4.0);
+  ASSERT_EQ(f64At(168), 2.5) << "last frame time";
+  ASSERT_EQ(f64At(176), 2.5) << "first kept time";
+  const std::size_t distanceAt = good.size() - 4 - 8;
+  auto rejects = [&](std::size_t at, const void* value, std::size_t n, const std::string& want) {
+    auto bytes = good;
+    std::memcpy(bytes.data() + at, value, n);
+    resign(bytes);
+    EXPECT_EQ(target.deserialize(bytes.data(), bytes.size()), want);
+  };
+  const std::uint8_t two = 2;
+  rejects(68, &two, 1, "state has invalid parameters: far-field flag must be 0 or 1");
+  const double minusOne = -1.0, nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  rejects(69, &minusOne, 8, "state has invalid parameters: unknown-exposure refresh must be >= 0 seconds (infinity: never)");
+  rejects(77, &minusOne, 8, "state has invalid parameters: first-build time must be >= 0 seconds (infinity: N ready cones only)");
+  rejects(77, &nan, 8, "state has invalid parameters: first-build time must be >= 0 seconds (infinity: N ready cones only)");
+  rejects(176, &inf, 8, "state has an invalid first kept time");
+  const double minusInf = -inf;
+  rejects(176, &minusInf, 8, "state has an invalid first kept time");
+  rejects(distanceAt, &minusOne, 8, "state has an invalid image distance");
+  rejects(distanceAt, &nan, 8, "state has an invalid image distance");
+  rejects(distanceAt, &inf, 8, "state has an invalid image distance");
+  // The edit itself is sound: a plausible distance decodes.
+  auto bytes = good;
+  const double metres = 0.75;
+  std::memcpy(bytes.data() + distanceAt, &metres, 8);
+  resign(bytes);
+  ASSERT_EQ(target.deserialize(bytes.data(), bytes.size()), "");
+  EXPECT_EQ(target.probe(0).cones[53].images[0].distanceMetres, 0.75);
+  // So are an infinite first-build time (the N-only rule) and a NaN first kept time.
+  bytes = good;
+  std::memcpy(bytes.data() + 77, &inf, 8);
+  std::memcpy(bytes.data() + 176, &nan, 8);
+  resign(bytes);
+  ASSERT_EQ(target.deserialize(bytes.data(), bytes.size()), "");
+  EXPECT_EQ(target.params().firstBuildSeconds, inf);
+  EXPECT_TRUE(std::isnan(target.probe(0).firstKeptSeconds));
 }
 
 TEST(StateCodec, EstimatedExposuresSurviveARoundTripAndAreRefusedInAVersion1State) {
@@ -150,7 +312,7 @@ TEST(StateCodec, EstimatedExposuresSurviveARoundTripAndAreRefusedInAVersion1Stat
   ASSERT_TRUE(a.onFrame(g).keep);
   ASSERT_EQ(a.setEstimatedExposures({{f.imageId, -2.25}}), 1);
   const auto bytes = a.serialize();
-  EXPECT_EQ(bytes[4], 2);
+  EXPECT_EQ(bytes[4], 3);
   CaptureScheduler b;
   ASSERT_EQ(b.deserialize(bytes.data(), bytes.size()), "");
   EXPECT_EQ(b.serialize(), bytes);
@@ -159,11 +321,20 @@ TEST(StateCodec, EstimatedExposuresSurviveARoundTripAndAreRefusedInAVersion1Stat
   for (const auto& img : imgs) EXPECT_EQ(img.exposure.source, ExposureSource::Estimated);
   EXPECT_DOUBLE_EQ(imgs[0].exposure.seconds, std::exp(-2.25));
   EXPECT_DOUBLE_EQ(imgs[1].exposure.seconds, std::exp(0.7));
-  // The same bytes labelled version 1 (the checksum covers the payload only): source 3
-  // did not exist then.
-  auto asV1 = bytes;
-  asV1[4] = 1;
-  EXPECT_EQ(b.deserialize(asV1.data(), asV1.size()), "state has an unknown exposure source");
+  // Source 3 did not exist in version 1: the version-1 fixture with image 4's source
+  // (Metadata, at byte 682: 16 header + 143 before the cones + 5 count bytes + 4 images
+  // of 129 bytes, its last byte) turned into 3 is refused as version 1, read as version 2.
+  auto estimatedV1 = fromHex(kVersion1State);
+  ASSERT_EQ(estimatedV1[682], 1);
+  ASSERT_EQ(estimatedV1[682 + 129], 2) << "image 5, Requested";
+  estimatedV1[682] = 3;
+  resign(estimatedV1);
+  EXPECT_EQ(b.deserialize(estimatedV1.data(), estimatedV1.size()), "state has an unknown exposure source");
+  auto estimatedV2 = estimatedV1;
+  estimatedV2[4] = 2;
+  CaptureScheduler c;
+  ASSERT_EQ(c.deserialize(estimatedV2.data(), estimatedV2.size()), "");
+  EXPECT_EQ(c.probe(0).cones[7].images[0].exposure.source, ExposureSource::Estimated);
   auto v0 = bytes;
   v0[4] = 0;
   EXPECT_EQ(b.deserialize(v0.data(), v0.size()), "unsupported state version 0");

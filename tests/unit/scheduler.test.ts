@@ -128,8 +128,68 @@ describe('capture scheduler through the wasm API', () => {
     b.dispose();
   });
 
+  it('keeps a frame outside the capture radius as a far frame, with its distance in the decision and the build plan', async () => {
+    const { module } = await loadNodeCore();
+    const defaults = module.defaultSchedulerConfig();
+    expect(defaults).toMatchObject({ farFieldFrames: true, refreshSeconds: 10 });
+    const s = new CoreScheduler(module);
+    const dirs = module.coneDirections();
+    const cone = (c: number): [number, number, number] => [dirs[3 * c]!, dirs[3 * c + 1]!, dirs[3 * c + 2]!];
+    expect(s.onFrame(frame(0, 1, cone(4)))).toMatchObject({ inRadius: true, distanceMetres: 0, keep: true });
+    // 0.6, 0.8 from probe 0's centre (the first frame): 1 m, outside r = 0.5 m, same cell.
+    const far = s.onFrame(frame(1, 2, cone(4), { position: [0.6, 1.5, 0.8] }));
+    expect(far).toMatchObject({ probe: 0, inRadius: false, cone: 4, keep: true, slot: 1 });
+    expect(far.distanceMetres).toBeCloseTo(1, 14);
+    const plan = s.buildPlan(0);
+    expect(plan.map((p) => p.imageId)).toEqual([1, 2]);
+    expect(plan[0]!.distanceMetres).toBe(0);
+    expect(plan[1]!.distanceMetres).toBeCloseTo(1, 14);
+    s.dispose();
+    // The thesis's strict radius: the same far frame is dropped, its distance still reported.
+    const strict = new CoreScheduler(module, { farFieldFrames: false });
+    expect(strict.config.farFieldFrames).toBe(false);
+    strict.onFrame(frame(0, 1, cone(4)));
+    const dropped = strict.onFrame(frame(1, 2, cone(4), { position: [0.6, 1.5, 0.8] }));
+    expect(dropped).toMatchObject({ inRadius: false, cone: -1, keep: false });
+    expect(dropped.distanceMetres).toBeCloseTo(1, 14);
+    expect(strict.buildPlan(0)).toHaveLength(1);
+    strict.dispose();
+  });
+
+  it('refreshes a full cone of unknown exposures after refreshSeconds, as configured', async () => {
+    const { module } = await loadNodeCore();
+    const s = new CoreScheduler(module, { refreshSeconds: 4 });
+    for (const t of [0, 1, 2]) expect(s.onFrame(frame(t, t + 1, [0, 0, -1])).keep).toBe(true);
+    expect(s.onFrame(frame(3.5, 4, [0, 0, -1])).keep).toBe(false);
+    expect(s.onFrame(frame(4, 5, [0, 0, -1]))).toMatchObject({ keep: true, slot: 0, replacedImageId: 1 });
+    s.dispose();
+  });
+
+  it('makes a first build due by time with one ready cone, before N (firstBuildSeconds)', async () => {
+    const { module } = await loadNodeCore();
+    expect(module.defaultSchedulerConfig()).toMatchObject({ firstBuildReadyCones: 4, firstBuildSeconds: 4 });
+    const s = new CoreScheduler(module);
+    expect(s.config.firstBuildSeconds).toBe(4);
+    [0.5, 1.1, 1.7].forEach((t, i) => expect(s.onFrame(frame(t, i + 1, [0, 0, -1])).buildNeeded).toBe(false));
+    expect(s.probeInfo(0)).toMatchObject({ readyCones: 1, needsBuild: false });
+    expect(s.onFrame(frame(4.4, 44, [0, 0, -1])).buildNeeded).toBe(false);
+    expect(s.onFrame(frame(4.5, 45, [0, 0, -1]))).toMatchObject({ keep: false, buildNeeded: true });
+    expect(s.pendingBuilds()).toEqual([0]);
+    s.dispose();
+    // Infinity: the N rule only.
+    const nOnly = new CoreScheduler(module, { firstBuildSeconds: Number.POSITIVE_INFINITY });
+    [0.5, 1.1, 1.7, 100].forEach((t, i) => expect(nOnly.onFrame(frame(t, i + 1, [0, 0, -1])).buildNeeded).toBe(false));
+    expect(nOnly.pendingBuilds()).toEqual([]);
+    nOnly.dispose();
+  });
+
   it('refuses an invalid configuration with the core\'s reason', async () => {
     const { module } = await loadNodeCore();
     expect(() => new CoreScheduler(module, { captureRadiusMetres: 5 })).toThrow('capture radius must be positive and at most half the grid spacing');
+    expect(() => new CoreScheduler(module, { refreshSeconds: -1 })).toThrow('unknown-exposure refresh must be >= 0 seconds (infinity: never)');
+    expect(() => new CoreScheduler(module, { refreshSeconds: Number.NaN })).toThrow('unknown-exposure refresh must be >= 0 seconds (infinity: never)');
+    new CoreScheduler(module, { refreshSeconds: Number.POSITIVE_INFINITY }).dispose();
+    expect(() => new CoreScheduler(module, { firstBuildSeconds: -1 })).toThrow('first-build time must be >= 0 seconds (infinity: N ready cones only)');
+    expect(() => new CoreScheduler(module, { firstBuildSeconds: Number.NaN })).toThrow('first-build time must be >= 0 seconds (infinity: N ready cones only)');
   });
 });

@@ -60,10 +60,11 @@ const char* const kInputFields[] = {
     "timestampSeconds", "imageId", "px", "py", "pz", "qx", "qy", "qz", "qw", "fx", "fy", "cx", "cy", "width", "height",
     "exposureSeconds", "iso", "exposureSource", "canSetExposure"};
 const char* const kOutputFields[] = {
-    "status", "probe", "probeCreated", "inRadius", "cone", "keep", "slot", "replacedImageId", "coneBecameReady",
-    "buildNeeded", "requestBracket", "bracket0", "bracket1", "bracket2"};
+    "status", "probe", "probeCreated", "inRadius", "distanceMetres", "cone", "keep", "slot", "replacedImageId",
+    "coneBecameReady", "buildNeeded", "requestBracket", "bracket0", "bracket1", "bracket2"};
 constexpr std::size_t kInputSize = sizeof(kInputFields) / sizeof(kInputFields[0]);
 constexpr std::size_t kOutputSize = sizeof(kOutputFields) / sizeof(kOutputFields[0]);
+static_assert(kOutputSize == 15, "SchedulerBinding::onFrame writes o[0..14] in kOutputFields order");
 
 struct SchedulerConfig {
   double spacingMetres, captureRadiusMetres, reachAngleDegrees;
@@ -71,6 +72,9 @@ struct SchedulerConfig {
   double minIntervalSeconds;
   int firstBuildReadyCones, rebuildNewReadyCones;
   double bracketStopsEv;
+  bool farFieldFrames;
+  double refreshSeconds;
+  double firstBuildSeconds;
 };
 
 lumicap::SchedulerParams toParams(const SchedulerConfig& c) {
@@ -83,13 +87,17 @@ lumicap::SchedulerParams toParams(const SchedulerConfig& c) {
   p.firstBuildReadyCones = c.firstBuildReadyCones;
   p.rebuildNewReadyCones = c.rebuildNewReadyCones;
   p.bracketStopsEv = c.bracketStopsEv;
+  p.farFieldFrames = c.farFieldFrames;
+  p.refreshSeconds = c.refreshSeconds;
+  p.firstBuildSeconds = c.firstBuildSeconds;
   return p;
 }
 
 SchedulerConfig defaultSchedulerConfig() {
   const lumicap::SchedulerParams p;
   return {p.grid.spacingMetres, p.grid.captureRadiusMetres, p.reachAngleRadians * 180.0 / M_PI, p.imagesPerCone,
-          p.minIntervalSeconds, p.firstBuildReadyCones, p.rebuildNewReadyCones, p.bracketStopsEv};
+          p.minIntervalSeconds, p.firstBuildReadyCones, p.rebuildNewReadyCones, p.bracketStopsEv, p.farFieldFrames,
+          p.refreshSeconds, p.firstBuildSeconds};
 }
 
 std::string validateSchedulerConfig(const SchedulerConfig& c) { return lumicap::CaptureScheduler::validate(toParams(c)); }
@@ -155,6 +163,7 @@ val keptImageJs(int cone, const lumicap::KeptImage& img) {
   o.set("intrinsics", val::array(std::vector<double>{k.fx, k.fy, k.cx, k.cy, static_cast<double>(k.width), static_cast<double>(k.height)}));
   o.set("exposureSeconds", img.exposure.seconds);
   o.set("exposureSource", static_cast<int>(img.exposure.source));
+  o.set("distanceMetres", img.distanceMetres);
   return o;
 }
 
@@ -184,16 +193,17 @@ class SchedulerBinding {
     o[1] = d.probe;
     o[2] = d.probeCreated;
     o[3] = d.inRadius;
-    o[4] = d.cone;
-    o[5] = d.keep;
-    o[6] = d.slot;
-    o[7] = static_cast<double>(d.replacedImageId);
-    o[8] = d.coneBecameReady;
-    o[9] = d.buildNeeded;
-    o[10] = d.requestBracket;
-    o[11] = d.bracketSeconds[0];
-    o[12] = d.bracketSeconds[1];
-    o[13] = d.bracketSeconds[2];
+    o[4] = d.distanceMetres;
+    o[5] = d.cone;
+    o[6] = d.keep;
+    o[7] = d.slot;
+    o[8] = static_cast<double>(d.replacedImageId);
+    o[9] = d.coneBecameReady;
+    o[10] = d.buildNeeded;
+    o[11] = d.requestBracket;
+    o[12] = d.bracketSeconds[0];
+    o[13] = d.bracketSeconds[1];
+    o[14] = d.bracketSeconds[2];
     return static_cast<int>(d.status);
   }
 
@@ -214,9 +224,13 @@ class SchedulerBinding {
     o.set("built", s.built);
     o.set("needsBuild", s.needsBuild);
     o.set("buildCount", s.buildCount);
-    std::vector<int> ready;
-    for (int c = 0; c < lumicap::kConeCount; ++c) ready.push_back(mScheduler.coneReady(probe, c) ? 1 : 0);
+    std::vector<int> ready, images;
+    for (int c = 0; c < lumicap::kConeCount; ++c) {
+      ready.push_back(mScheduler.coneReady(probe, c) ? 1 : 0);
+      images.push_back(static_cast<int>(mScheduler.probe(probe).cones[static_cast<std::size_t>(c)].images.size()));
+    }
     o.set("readyByCone", val::array(ready));
+    o.set("imagesByCone", val::array(images));
     return o;
   }
 
@@ -554,7 +568,10 @@ EMSCRIPTEN_BINDINGS(lumicap_core) {
       .field("minIntervalSeconds", &SchedulerConfig::minIntervalSeconds)
       .field("firstBuildReadyCones", &SchedulerConfig::firstBuildReadyCones)
       .field("rebuildNewReadyCones", &SchedulerConfig::rebuildNewReadyCones)
-      .field("bracketStopsEv", &SchedulerConfig::bracketStopsEv);
+      .field("bracketStopsEv", &SchedulerConfig::bracketStopsEv)
+      .field("farFieldFrames", &SchedulerConfig::farFieldFrames)
+      .field("refreshSeconds", &SchedulerConfig::refreshSeconds)
+      .field("firstBuildSeconds", &SchedulerConfig::firstBuildSeconds);
   emscripten::function("defaultSchedulerConfig", &defaultSchedulerConfig);
   emscripten::function("validateSchedulerConfig", &validateSchedulerConfig);
   emscripten::function("frameLayout", &frameLayout);

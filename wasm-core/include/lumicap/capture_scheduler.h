@@ -13,9 +13,38 @@
 //   M = 4: a rebuild (accumulate every kept image, extract, prefilter) costs about
 //     the same whatever changed, so batching four new cones caps a probe at about
 //     13 rebuilds over its 54 cones while still refining the map every few seconds.
+// Time rule (SchedulerParams::firstBuildSeconds, 4 s; not in the thesis): a probe that
+// was never built is also due when it has at least one ready cone and at least that long
+// has passed since its first kept image (session time, the frames' timestamps), whichever
+// of N and this comes first. Looking mostly at one placed object fills few distinct
+// cones, so N alone delayed the first light by 30-45 s in the eval; the extraction now
+// fills the unseen sphere (pull-push over a prior and other probes' maps), so a map from
+// one or two cones is already usable within seconds. 4 s: after a second or two of
+// looking around, one cone holds three images 0.5 s apart. It is checked on every frame
+// located in the probe's cell (kept or not, in radius or far, even one the strict radius
+// drops), not only when a cone becomes ready, and only until the first build: rebuilds
+// follow M alone. Infinity: off (the thesis-like rule, N only). Forgetting a never-built
+// probe's images restarts its clock from the next kept image.
 //
-// Slot policy (which Z images a cone keeps; thesis 3.3.4 leaves it open), by the
-// frame's exposure source:
+// Far frames (SchedulerParams::farFieldFrames, the default): a frame outside the
+// capture radius r is not dropped but assigned to its cell's probe (the nearest centre)
+// as a far frame, with its horizontal distance kept: with r = 0.5 m in 2 m cells about
+// 80% of the floor is outside r, so a walk would otherwise feed a probe almost nothing.
+// The accumulation down-weights far images by distance (on the GPU, from the build
+// plan's distanceMetres). Far images count towards a cone being ready, so a first build
+// comes within seconds on a walk that leaves the radius; in-radius frames then replace
+// them. farFieldFrames = false is the thesis's strict radius (3.3.2): far frames dropped.
+//
+// Slot policy (which Z images a cone keeps; thesis 3.3.4 leaves it open). A frame that
+// is not a near-duplicate (by exposure source, below) takes a free slot, far or not.
+// In a full cone, distance comes first:
+// - an in-radius frame replaces the farthest far image, before the exposure rules: an
+//   image taken within r beats any exposure gain from one taken away;
+// - a far frame only replaces a far image at least kFarReplaceMarginMetres (0.25 m)
+//   farther than itself (the farthest such), never an in-radius one, and does not
+//   compete on exposure (the Unknown refresh below aside): nearer is less parallax,
+//   and the margin keeps a walker's wobble from churning the cone.
+// A full cone of in-radius images then follows the frame's exposure source:
 // - Metadata / Requested (measured seconds): while the cone has room, keep every frame
 //   except a near-duplicate (same exposure within 0.1 stop and within the minimum
 //   interval of a measured kept image); when full, replace an Unknown image first, then
@@ -23,12 +52,14 @@
 //   the most (then the smallest gap between neighbours), only if it strictly improves.
 // - Estimated (relative, noisy: radiometry.h): like measured, with a near-duplicate
 //   being a frame within the minimum interval of a kept image that is Unknown or whose
-//   estimate is within 0.25 stop (wider than an estimate's noise): auto-exposure moving
+//   estimate is within 0.1 stop (2.5x an estimate's p90 error): auto-exposure moving
 //   as the view turns brackets naturally, and those frames are kept. It replaces an
 //   Unknown image first, and it competes on span only with the cone's Estimated images
 //   (one gauge), never replacing a measured one.
 // - Unknown: keep frames at least minIntervalSeconds from every kept one while the cone
-//   has room; a full cone keeps what it has.
+//   has room; in a full cone, replace the oldest Unknown image once the frame is at
+//   least refreshSeconds newer (else a revisited probe without exposures would never
+//   change). A far Unknown frame refreshes only a far Unknown image at least as far.
 //
 // Unknown exposure on a phone (WebXR gives none): the caller estimates each frame's
 // exposure against the radiometry store (RadiometryStore::estimateExposure) and passes
@@ -37,6 +68,7 @@
 #include <array>
 #include <bitset>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,7 +88,13 @@ struct SchedulerParams {
   int firstBuildReadyCones = 4;      // N
   int rebuildNewReadyCones = 4;      // M
   double bracketStopsEv = 2.0;       // bracket at EV -s, 0, +s around the metered exposure
+  bool farFieldFrames = true;        // keep frames outside r as far frames (false: thesis 3.3.2, dropped)
+  double refreshSeconds = 10.0;      // unknown exposure, full cone: replace an image this much older; >= 0, infinity = never
+  double firstBuildSeconds = 4.0;    // never built: due with >= 1 ready cone this long after its first kept image; >= 0, infinity = N only
 };
+
+// A far frame replaces a far image of a full cone only when at least this much nearer.
+constexpr double kFarReplaceMarginMetres = 0.25;
 
 // Why a frame was rejected; the state is unchanged for every code but Ok.
 enum class FrameStatus : int {
@@ -76,7 +114,8 @@ struct FrameDecision {
   FrameStatus status = FrameStatus::Ok;
   int probe = -1;              // the probe of the frame's grid cell
   bool probeCreated = false;
-  bool inRadius = false;       // within the capture radius: the frame may be used
+  bool inRadius = false;       // within the capture radius (else a far frame, or dropped if farFieldFrames is off)
+  double distanceMetres = 0;   // horizontal distance to the probe's centre
   int cone = -1;               // cone the view direction falls in, or -1
   bool keep = false;           // store this frame's image for the cone
   int slot = -1;               // slot it goes into, 0 .. Z-1
@@ -93,6 +132,7 @@ struct KeptImage {
   Pose worldFromCamera;
   Intrinsics intrinsics;
   Exposure exposure;
+  double distanceMetres = 0;  // horizontal distance to the probe's centre when kept (> r: a far image)
 };
 
 struct ConeImages {
@@ -112,6 +152,9 @@ struct ProbeState {
   bool needsBuild = false;
   int buildCount = 0;
   double lastFrameSeconds = 0;          // last frame assigned to this probe
+  // Time of the first image kept since the probe was created (or its images forgotten
+  // before any build); NaN until then, or unknown (states of versions 1 and 2).
+  double firstKeptSeconds = std::numeric_limits<double>::quiet_NaN();
   // Derived (not serialised): per-cone texels of the coverage grid seen by its images.
   std::array<CoverageBits, kConeCount> coneCoverage;
 };
@@ -170,8 +213,9 @@ class CaptureScheduler {
   // The probe keeps `built` and its build count, so its map stays usable; its cones
   // refill from new frames, and since no cone counts as ready at the last build any
   // more, a rebuild is due after M (rebuildNewReadyCones) newly ready cones, as after
-  // any build (N if it was never built). A pending build is cancelled (its images are
-  // gone). Out-of-range probe: nothing happens, empty result.
+  // any build (N, or the time rule counted from the next kept image, if it was never
+  // built). A pending build is cancelled (its images are gone). Out-of-range probe:
+  // nothing happens, empty result.
   std::vector<std::int64_t> forgetImages(int probe);
 
   // Versioned, checksummed state (see state_codec.cpp). deserialize returns an empty
@@ -185,7 +229,9 @@ class CaptureScheduler {
 
  private:
   FrameStatus check(const FrameInput& f) const;
-  bool chooseSlot(const ConeImages& cone, const FrameInput& f, int& slot) const;
+  void place(const FrameInput& f, FrameDecision& d);
+  void checkFirstBuildByTime(int probe, double seconds, FrameDecision& d);
+  bool chooseSlot(const ConeImages& cone, const FrameInput& f, double distanceMetres, int& slot) const;
   void recomputeConeCoverage(ProbeState& p, int cone) const;
   void newProbe();
 

@@ -6,10 +6,12 @@
 // - Cell (i, k) holds the points nearest to centre origin + (i d, k d); entering an
 //   empty cell initialises its probe (figure 3.2). A probe's height is the height of
 //   the first frame that entered its cell; vertical movement is otherwise ignored.
-// - A frame is assigned to the probe of its cell only within capture radius r of the
-//   centre, r <= d / 2. Every image of a probe is treated as taken at its centre
+// - The thesis assigns a frame to the probe of its cell only within capture radius r
+//   of the centre, r <= d / 2. Every image of a probe is treated as taken at its centre
 //   (figure 3.4). Trade-off (thesis): a small r means less parallax error from that
 //   assumption (higher fidelity) but fewer usable frames, so maps fill more slowly.
+//   The scheduler by default also keeps frames outside r as far frames of their cell's
+//   probe, with their distance (SchedulerParams::farFieldFrames, capture_scheduler.h).
 // - Sparse: only visited cells exist (hash map), so a 1 km walk costs a few hundred
 //   probes, not a dense array.
 #include <cstdint>
@@ -40,7 +42,7 @@ struct ProbeSite {
 struct GridLookup {
   int probe = -1;         // probe of the frame's cell (created if new); -1 only before anchoring
   bool created = false;   // this call initialised the probe
-  bool inRadius = false;  // horizontal distance to the centre <= r: the frame belongs to it
+  bool inRadius = false;  // horizontal distance to the centre <= r (the thesis's rule for belonging to it)
   double horizontalDistance = 0.0;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 #include <glm/geometric.hpp>
 
@@ -77,6 +78,8 @@ std::string CaptureScheduler::validate(const SchedulerParams& p) {
   if (p.firstBuildReadyCones < 1 || p.firstBuildReadyCones > kConeCount) return "N (first build) must be 1..54 ready cones";
   if (p.rebuildNewReadyCones < 1 || p.rebuildNewReadyCones > kConeCount) return "M (rebuild) must be 1..54 new ready cones";
   if (!(p.bracketStopsEv > 0.0) || p.bracketStopsEv > 8.0) return "bracket stops must be in (0, 8] EV";
+  if (!(p.refreshSeconds >= 0.0)) return "unknown-exposure refresh must be >= 0 seconds (infinity: never)";
+  if (!(p.firstBuildSeconds >= 0.0)) return "first-build time must be >= 0 seconds (infinity: N ready cones only)";
   return {};
 }
 
@@ -101,15 +104,31 @@ FrameStatus CaptureScheduler::check(const FrameInput& f) const {
   return FrameStatus::Ok;
 }
 
-// Slot policy: see the header. Measured (Metadata/Requested) frames follow the original
-// rules exactly; a kept Estimated image only adds "replace it after an Unknown one".
-bool CaptureScheduler::chooseSlot(const ConeImages& cone, const FrameInput& f, int& slot) const {
+// Slot policy: see the header. In-radius frames in a cone of in-radius images follow
+// the exposure rules (measured frames exactly as originally, a kept Estimated image
+// only adding "replace it after an Unknown one"); distance precedes them when full.
+bool CaptureScheduler::chooseSlot(const ConeImages& cone, const FrameInput& f, double distanceMetres, int& slot) const {
   const auto& imgs = cone.images;
   const int count = static_cast<int>(imgs.size());
+  const double radius = mParams.grid.captureRadiusMetres;
+  const bool far = distanceMetres > radius;  // as ProbeGrid::locate's inRadius
+  auto isFar = [&](const KeptImage& k) { return k.distanceMetres > radius; };
   auto tooClose = [&](const KeptImage& k) { return std::abs(f.timestampSeconds - k.timestampSeconds) < mParams.minIntervalSeconds; };
   auto firstUnknown = [&] {
     for (int i = 0; i < count; ++i)
       if (!imgs[static_cast<std::size_t>(i)].exposure.known()) return i;
+    return -1;
+  };
+  // The oldest Unknown image the frame may refresh (far frame: far images at least as
+  // far as it), if the frame is at least refreshSeconds newer; else -1.
+  auto staleUnknown = [&] {
+    int oldest = -1;
+    for (int i = 0; i < count; ++i) {
+      const KeptImage& k = imgs[static_cast<std::size_t>(i)];
+      if (k.exposure.known() || (far && !(isFar(k) && k.distanceMetres >= distanceMetres))) continue;
+      if (oldest < 0 || k.timestampSeconds < imgs[static_cast<std::size_t>(oldest)].timestampSeconds) oldest = i;
+    }
+    if (oldest >= 0 && f.timestampSeconds - imgs[static_cast<std::size_t>(oldest)].timestampSeconds >= mParams.refreshSeconds) return oldest;
     return -1;
   };
   // Among the slots `candidates`, the one whose replacement by `stop` gives the best
@@ -127,23 +146,45 @@ bool CaptureScheduler::chooseSlot(const ConeImages& cone, const FrameInput& f, i
     return bestSlot;
   };
 
-  if (!f.exposure.known()) {
-    for (const auto& k : imgs)
-      if (tooClose(k)) return false;
-    if (count < mParams.imagesPerCone) return slot = count, true;
-    return false;
+  // Near-duplicates, by the frame's exposure source (whatever the distances).
+  const bool known = f.exposure.known();
+  const bool estimated = known && f.exposure.source == ExposureSource::Estimated;
+  const double stop = known ? std::log2(f.exposure.seconds) : 0.0;
+  for (const auto& k : imgs) {
+    if (!tooClose(k)) continue;
+    if (!known) return false;
+    const bool sameStop = k.exposure.known() && std::abs(std::log2(k.exposure.seconds) - stop) < kSameExposureStops;
+    // Estimated: an Unknown image or an estimate within kSameExposureStops (estimates
+    // are noisy). Auto-exposure moving as the view turns brackets naturally, so a frame
+    // close in time with a clearly different exposure is worth keeping, as for measured
+    // exposures. Measured: a measured image at the same exposure.
+    if (estimated ? (!k.exposure.known() || sameStop) : (k.exposure.measured() && sameStop)) return false;
   }
-  const double stop = std::log2(f.exposure.seconds);
+  if (count < mParams.imagesPerCone) return slot = count, true;
 
-  if (f.exposure.source == ExposureSource::Estimated) {
-    // A near-duplicate: close in time to a kept image and not clearly exposed otherwise
-    // (an Unknown image, or an estimate within kSameEstimatedExposureStops: estimates are
-    // noisy). Auto-exposure moving as the view turns brackets naturally, so a frame close in
-    // time with a clearly different exposure is worth keeping, as for measured exposures.
-    for (const auto& k : imgs)
-      if (tooClose(k) && (!k.exposure.known() || std::abs(std::log2(k.exposure.seconds) - stop) < kSameEstimatedExposureStops)) return false;
-    if (count < mParams.imagesPerCone) return slot = count, true;
-    if (const int u = firstUnknown(); u >= 0) return slot = u, true;
+  // Full: distance first. The farthest far image the frame may replace (in radius: any).
+  const double farEnough = far ? distanceMetres + kFarReplaceMarginMetres : radius;
+  int farthest = -1;
+  for (int i = 0; i < count; ++i) {
+    const KeptImage& k = imgs[static_cast<std::size_t>(i)];
+    if (isFar(k) && k.distanceMetres >= farEnough && (farthest < 0 || k.distanceMetres > imgs[static_cast<std::size_t>(farthest)].distanceMetres)) farthest = i;
+  }
+  if (farthest >= 0) return slot = farthest, true;
+  if (far) {
+    if (known) return false;
+    const int u = staleUnknown();
+    if (u < 0) return false;
+    return slot = u, true;
+  }
+
+  // In radius, every image in radius: the exposure rules.
+  if (!known) {
+    const int u = staleUnknown();
+    if (u < 0) return false;
+    return slot = u, true;
+  }
+  if (const int u = firstUnknown(); u >= 0) return slot = u, true;
+  if (estimated) {
     // Compete with the Estimated images only: they share the solve's gauge.
     std::vector<double> stops;
     std::vector<int> candidates;
@@ -155,11 +196,6 @@ bool CaptureScheduler::chooseSlot(const ConeImages& cone, const FrameInput& f, i
     if (best < 0) return false;
     return slot = best, true;
   }
-
-  for (const auto& k : imgs)
-    if (k.exposure.measured() && tooClose(k) && std::abs(std::log2(k.exposure.seconds) - stop) < kSameExposureStops) return false;
-  if (count < mParams.imagesPerCone) return slot = count, true;
-  if (const int u = firstUnknown(); u >= 0) return slot = u, true;
   for (int i = 0; i < count; ++i)
     if (imgs[static_cast<std::size_t>(i)].exposure.source == ExposureSource::Estimated) return slot = i, true;
 
@@ -182,25 +218,48 @@ FrameDecision CaptureScheduler::onFrame(const FrameInput& f) {
   FrameDecision d;
   d.status = check(f);
   if (d.status != FrameStatus::Ok) return d;
+  place(f, d);
+  // After the slot decision, whatever it was: the time rule depends on the clock, not
+  // only on a cone becoming ready.
+  checkFirstBuildByTime(d.probe, f.timestampSeconds, d);
+  return d;
+}
 
+// The time rule for a first build (header): a never-built probe with a ready cone is due
+// once firstBuildSeconds have passed since its first kept image. Allocation-free; the
+// ready-cone scan runs only once the time has passed, until the build is due.
+void CaptureScheduler::checkFirstBuildByTime(int probe, double seconds, FrameDecision& d) {
+  ProbeState& p = mProbes[static_cast<std::size_t>(probe)];
+  if (p.built || p.needsBuild || std::isnan(p.firstKeptSeconds)) return;
+  if (!(seconds - p.firstKeptSeconds >= mParams.firstBuildSeconds)) return;  // infinity: never
+  for (const auto& cone : p.cones)
+    if (static_cast<int>(cone.images.size()) >= mParams.imagesPerCone) {
+      p.needsBuild = d.buildNeeded = true;
+      return;
+    }
+}
+
+// Locates the frame and decides its cone and slot (everything but the time rule).
+void CaptureScheduler::place(const FrameInput& f, FrameDecision& d) {
   const GridLookup where = mGrid.locate(f.worldFromCamera.position);
   if (where.created) newProbe();
   d.probe = where.probe;
   d.probeCreated = where.created;
   d.inRadius = where.inRadius;
+  d.distanceMetres = where.horizontalDistance;
   const int previousProbe = mLastProbe, previousCone = mLastCone;
   mHasLastFrame = true;
   mLastTimestamp = f.timestampSeconds;
   if (f.exposure.known() && f.exposure.source == ExposureSource::Metadata) mLastMeteredSeconds = f.exposure.seconds;
   mLastProbe = d.probe;
   mLastCone = -1;
-  if (!where.inRadius) return d;
+  if (!where.inRadius && !mParams.farFieldFrames) return;  // the thesis's strict radius
 
   ProbeState& probe = mProbes[static_cast<std::size_t>(d.probe)];
   probe.lastFrameSeconds = f.timestampSeconds;
   d.cone = classifyDirection(viewDirection(f.worldFromCamera.orientation), mParams.reachAngleRadians);
   mLastCone = d.cone;
-  if (d.cone < 0) return d;
+  if (d.cone < 0) return;
 
   ConeImages& cone = probe.cones[static_cast<std::size_t>(d.cone)];
   const bool wasReady = static_cast<int>(cone.images.size()) >= mParams.imagesPerCone;
@@ -212,10 +271,10 @@ FrameDecision CaptureScheduler::onFrame(const FrameInput& f) {
   }
 
   int slot = -1;
-  if (!chooseSlot(cone, f, slot)) return d;
+  if (!chooseSlot(cone, f, d.distanceMetres, slot)) return;
   d.keep = true;
   d.slot = slot;
-  const KeptImage kept{f.imageId, f.timestampSeconds, f.worldFromCamera, f.intrinsics, f.exposure};
+  const KeptImage kept{f.imageId, f.timestampSeconds, f.worldFromCamera, f.intrinsics, f.exposure, d.distanceMetres};
   if (slot < static_cast<int>(cone.images.size())) {
     d.replacedImageId = cone.images[static_cast<std::size_t>(slot)].imageId;
     cone.images[static_cast<std::size_t>(slot)] = kept;
@@ -224,6 +283,7 @@ FrameDecision CaptureScheduler::onFrame(const FrameInput& f) {
   }
   recomputeConeCoverage(probe, d.cone);
   probe.changedSinceBuild |= 1ull << d.cone;
+  if (std::isnan(probe.firstKeptSeconds)) probe.firstKeptSeconds = f.timestampSeconds;
 
   d.coneBecameReady = !wasReady && static_cast<int>(cone.images.size()) >= mParams.imagesPerCone;
   if (d.coneBecameReady && !probe.needsBuild) {
@@ -232,7 +292,6 @@ FrameDecision CaptureScheduler::onFrame(const FrameInput& f) {
                                  : popcount64(ready) >= mParams.firstBuildReadyCones;
     if (due) probe.needsBuild = d.buildNeeded = true;
   }
-  return d;
 }
 
 bool CaptureScheduler::coneReady(int probe, int cone) const {
@@ -326,6 +385,9 @@ std::vector<std::int64_t> CaptureScheduler::forgetImages(int probe) {
   }
   p.readyAtLastBuild = 0;
   p.needsBuild = false;
+  // Never built: the time rule counts from the next kept image. Built: it no longer
+  // applies (only M), so the time is kept as it was.
+  if (!p.built) p.firstKeptSeconds = std::numeric_limits<double>::quiet_NaN();
   return ids;
 }
 

@@ -1,21 +1,29 @@
-// Serialised scheduler state, format version 2 (all little-endian):
+// Serialised scheduler state, format version 3 (all little-endian):
 //   "LMCS" | u32 version | u64 payload size | payload | u32 CRC-32 of the payload
 // payload: params, the last-frame memory, the grid (anchor, origin), then per probe:
 //   cell i, k (i32), centre (3 f64), flags, build count, ready/changed masks (u64),
-//   last frame time, and for each of the 54 cones its kept images.
+//   last frame time, first kept time, and for each of the 54 cones its kept images.
 // Derived state (coverage bits) is recomputed on load, not stored.
-// Versions: 1 had exposure sources 0..2; 2 (same layout) adds 3 = Estimated. Version-1
-// states still decode (their bytes are a valid version-2 payload); a version-1 reader
-// refuses version 2 by its number instead of misreading an Estimated image.
+// Versions: 1 had exposure sources 0..2; 2 (same layout) adds 3 = Estimated; 3 adds
+// the params farFieldFrames (u8), refreshSeconds and firstBuildSeconds (f64) after
+// bracketStopsEv, each probe's firstKeptSeconds (f64, NaN: none yet) after its last
+// frame time, and each kept image's distanceMetres (f64) after its exposure source.
+// Versions 1 and 2 still decode, as the scheduler that wrote them behaved: every kept
+// image was within the radius (read as distance 0), far frames dropped (farFieldFrames
+// false), a full cone of Unknown images never refreshed (refreshSeconds infinity), a
+// first build only at N ready cones (firstBuildSeconds infinity; first kept times
+// unknown, NaN). Older readers refuse newer versions by their number instead of
+// misreading them.
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "lumicap/capture_scheduler.h"
 
 namespace lumicap {
 namespace {
 
-constexpr std::uint32_t kStateVersion = 2;
+constexpr std::uint32_t kStateVersion = 3;
 constexpr std::uint32_t kOldestStateVersion = 1;
 constexpr char kMagic[4] = {'L', 'M', 'C', 'S'};
 
@@ -78,6 +86,9 @@ struct StateCodec {
     w.put(static_cast<std::int32_t>(p.firstBuildReadyCones));
     w.put(static_cast<std::int32_t>(p.rebuildNewReadyCones));
     w.put(p.bracketStopsEv);
+    w.put(static_cast<std::uint8_t>(p.farFieldFrames));
+    w.put(p.refreshSeconds);
+    w.put(p.firstBuildSeconds);
     w.put(static_cast<std::uint8_t>(s.mHasLastFrame));
     w.put(s.mLastTimestamp);
     w.put(static_cast<std::int32_t>(s.mLastProbe));
@@ -98,6 +109,7 @@ struct StateCodec {
       w.put(pr.readyAtLastBuild);
       w.put(pr.changedSinceBuild);
       w.put(pr.lastFrameSeconds);
+      w.put(pr.firstKeptSeconds);
       for (const auto& cone : pr.cones) {
         w.put(static_cast<std::uint8_t>(cone.images.size()));
         for (const auto& img : cone.images) {
@@ -113,6 +125,7 @@ struct StateCodec {
           w.put(img.exposure.seconds);
           w.put(img.exposure.iso);
           w.put(static_cast<std::uint8_t>(img.exposure.source));
+          w.put(img.distanceMetres);
         }
       }
     }
@@ -126,6 +139,16 @@ struct StateCodec {
     if (!(r.get(p.grid.spacingMetres) && r.get(p.grid.captureRadiusMetres) && r.get(p.reachAngleRadians) && r.get(z) &&
           r.get(p.minIntervalSeconds) && r.get(n) && r.get(m) && r.get(p.bracketStopsEv)))
       return "state is truncated (parameters)";
+    if (version >= 3) {
+      std::uint8_t far = 0;
+      if (!(r.get(far) && r.get(p.refreshSeconds) && r.get(p.firstBuildSeconds))) return "state is truncated (parameters)";
+      if (far > 1) return "state has invalid parameters: far-field flag must be 0 or 1";
+      p.farFieldFrames = far != 0;
+    } else {
+      p.farFieldFrames = false;
+      p.refreshSeconds = std::numeric_limits<double>::infinity();
+      p.firstBuildSeconds = std::numeric_limits<double>::infinity();
+    }
     p.imagesPerCone = z;
     p.firstBuildReadyCones = n;
     p.rebuildNewReadyCones = m;
@@ -154,6 +177,8 @@ struct StateCodec {
       if (!(r.get(site.cell.i) && r.get(site.cell.k) && r.get(site.centre.y) && r.get(flags) && r.get(builds) &&
             r.get(pr.readyAtLastBuild) && r.get(pr.changedSinceBuild) && r.get(pr.lastFrameSeconds)))
         return "state is truncated (probe)";
+      if (version >= 3 && !r.get(pr.firstKeptSeconds)) return "state is truncated (probe)";
+      if (std::isinf(pr.firstKeptSeconds)) return "state has an invalid first kept time";
       site.centre.x = ox + site.cell.i * p.grid.spacingMetres;
       site.centre.z = oz + site.cell.k * p.grid.spacingMetres;
       pr.built = flags & 1;
@@ -172,8 +197,10 @@ struct StateCodec {
           for (double& x : v) ok = ok && r.get(x);
           ok = ok && r.get(img.intrinsics.fx) && r.get(img.intrinsics.fy) && r.get(img.intrinsics.cx) && r.get(img.intrinsics.cy) &&
                r.get(width) && r.get(height) && r.get(img.exposure.seconds) && r.get(img.exposure.iso) && r.get(source);
+          if (ok && version >= 3) ok = r.get(img.distanceMetres);
           if (!ok) return "state is truncated (image)";
           if (source > maxSource) return "state has an unknown exposure source";
+          if (!(img.distanceMetres >= 0.0) || !std::isfinite(img.distanceMetres)) return "state has an invalid image distance";
           img.worldFromCamera.position = {v[0], v[1], v[2]};
           img.worldFromCamera.orientation = glm::dquat(v[3], v[4], v[5], v[6]);
           img.intrinsics.width = width;

@@ -25,7 +25,10 @@ export interface FrameDecision {
   statusText: string;
   probe: number;
   probeCreated: boolean;
+  /** Within the capture radius; if not, a far frame (or dropped when farFieldFrames is off). */
   inRadius: boolean;
+  /** Horizontal distance to the probe's centre, metres. */
+  distanceMetres: number;
   cone: number;
   keep: boolean;
   slot: number;
@@ -37,7 +40,7 @@ export interface FrameDecision {
 }
 
 const INPUT = ['timestampSeconds', 'imageId', 'px', 'py', 'pz', 'qx', 'qy', 'qz', 'qw', 'fx', 'fy', 'cx', 'cy', 'width', 'height', 'exposureSeconds', 'iso', 'exposureSource', 'canSetExposure'] as const;
-const OUTPUT = ['status', 'probe', 'probeCreated', 'inRadius', 'cone', 'keep', 'slot', 'replacedImageId', 'coneBecameReady', 'buildNeeded', 'requestBracket', 'bracket0', 'bracket1', 'bracket2'] as const;
+const OUTPUT = ['status', 'probe', 'probeCreated', 'inRadius', 'distanceMetres', 'cone', 'keep', 'slot', 'replacedImageId', 'coneBecameReady', 'buildNeeded', 'requestBracket', 'bracket0', 'bracket1', 'bracket2'] as const;
 type InputName = (typeof INPUT)[number];
 type OutputName = (typeof OUTPUT)[number];
 
@@ -61,16 +64,19 @@ export class CoreScheduler {
   private input: Float64Array;
   private output: Float64Array;
   private readonly decision: FrameDecision = {
-    status: 0, statusText: '', probe: -1, probeCreated: false, inRadius: false, cone: -1, keep: false, slot: -1,
+    status: 0, statusText: '', probe: -1, probeCreated: false, inRadius: false, distanceMetres: 0, cone: -1, keep: false, slot: -1,
     replacedImageId: -1, coneBecameReady: false, buildNeeded: false, requestBracket: false, bracketSeconds: [0, 0, 0],
   };
 
   /** The configuration in force (defaults filled in). */
   readonly config: SchedulerConfig;
+  /** The 54 direction cones' unit directions, 54 x 3 (the core's table). */
+  readonly coneDirections: readonly number[];
 
   constructor(private readonly core: LumicapCoreModule, config: Partial<SchedulerConfig> = {}) {
     const full = { ...core.defaultSchedulerConfig(), ...config };
     this.config = full;
+    this.coneDirections = core.coneDirections();
     const problem = core.validateSchedulerConfig(full);
     if (problem) throw new Error(`invalid scheduler configuration: ${problem}`);
     this.exposureSource = core.enumValues().ExposureSource;
@@ -117,6 +123,7 @@ export class CoreScheduler {
     d.probe = o[b.probe]!;
     d.probeCreated = o[b.probeCreated] !== 0;
     d.inRadius = o[b.inRadius] !== 0;
+    d.distanceMetres = o[b.distanceMetres]!;
     d.cone = o[b.cone]!;
     d.keep = o[b.keep] !== 0;
     d.slot = o[b.slot]!;

@@ -57,6 +57,12 @@ export interface SchedulerConfig {
   firstBuildReadyCones: number;
   rebuildNewReadyCones: number;
   bracketStopsEv: number;
+  /** Keep frames outside the capture radius as far frames of their cell's probe (false: the thesis's strict radius, 3.3.2). */
+  farFieldFrames: boolean;
+  /** Unknown exposure, full cone: a frame replaces the oldest Unknown image this many seconds older (>= 0; Infinity: never). */
+  refreshSeconds: number;
+  /** Never-built probe: first build due with at least one ready cone this many seconds after its first kept image, before N ready cones (>= 0; Infinity: N only). */
+  firstBuildSeconds: number;
 }
 
 export interface FrameLayout {
@@ -76,6 +82,8 @@ export interface ProbeInfo {
   needsBuild: boolean;
   buildCount: number;
   readyByCone: number[];
+  /** Images kept per cone (54). */
+  imagesByCone: number[];
 }
 
 export interface PlannedImage {
@@ -89,6 +97,8 @@ export interface PlannedImage {
   intrinsics: [number, number, number, number, number, number];
   exposureSeconds: number;
   exposureSource: number;
+  /** Horizontal distance to the probe's centre when kept, metres (> captureRadiusMetres: a far image). */
+  distanceMetres: number;
 }
 
 export interface ProbeDistance {
