@@ -18,7 +18,7 @@ test('eval smoke: every method and metric, the report, and the same figures on a
   const r = first[0]!;
   expect(r.frames).toBe(SMOKE_SETTINGS.durationSeconds * SMOKE_SETTINGS.fps);
   expect(r.probesBuilt).toBeGreaterThan(0);
-  expect(r.methods.map((m) => m.method)).toEqual(['static', 'ambient', 'oracle-16-srgb8', 'sdr-thesis', 'hdr-thesis', 'hdr-lumicap']);
+  expect(r.methods.map((m) => m.method)).toEqual(['static', 'ambient', 'oracle-16-srgb8', 'sdr-thesis', 'hdr-thesis', 'hdr-lumicap', 'hdr-lumicap/fill-ambient', 'hdr-lumicap/fill-pull-push', 'hdr-lumicap/fill-shared']);
   for (const m of r.methods) {
     for (const v of [m.coverage, m.radianceLogRmseSphere, m.scale, m.irradianceRelRmse, m.specularRelRmse.r025, m.specularRelRmse.r050, m.renderDb.spheres, m.renderDb.lantern, m.peakRatio]) {
       expect(Number.isFinite(v), `${m.method}: ${JSON.stringify(m)}`).toBe(true);
@@ -33,6 +33,12 @@ test('eval smoke: every method and metric, the report, and the same figures on a
   expect(by['oracle-16-srgb8']!.irradianceRelRmse).toBeLessThan(by['static']!.irradianceRelRmse);
   expect(by['oracle-16-srgb8']!.renderDb.spheres).toBeLessThan(by['static']!.renderDb.spheres);
   expect(by['hdr-lumicap']!.radianceLogRmse!).toBeLessThan(by['sdr-thesis']!.radianceLogRmse!);
+  // The fill rows: the same images, so the same own data; other probes' maps only add
+  // data (effective coverage never below the probe's own), and pull-push over the prior
+  // beats one flat colour on the whole sphere.
+  expect(by['hdr-lumicap/fill-shared']!.coverage).toBeGreaterThanOrEqual(by['hdr-lumicap/fill-ambient']!.coverage);
+  expect(by['hdr-lumicap/fill-pull-push']!.coverage).toBe(by['hdr-lumicap/fill-ambient']!.coverage);
+  expect(by['hdr-lumicap/fill-pull-push']!.radianceLogRmseSphere).toBeLessThan(by['hdr-lumicap/fill-ambient']!.radianceLogRmseSphere);
   // The auto-exposure scene also runs the phone engines (no exposure times, no response):
   // with the device's bracket calibration as the prior, the exposures and the S-curve come
   // back from the pixels far better than with the sRGB prior (the exponential ambiguity).

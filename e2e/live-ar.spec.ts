@@ -59,7 +59,11 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
     return { probe, faces, objectPixels, anchor: l.state().anchor, lighting: lightingText, kept: status.kept, readyCones: status.readyCones };
   });
   console.log(`live: probe ${live.probe} built from ${live.kept} kept images (${live.readyCones} ready cones); object at ${live.anchor?.map((v) => v.toFixed(2))}, ${live.objectPixels} object pixels; ${live.lighting}`);
-  expect(live.objectPixels).toBeGreaterThan(50);
+  // The object is drawn (alpha > 0 only where it is: the XR layer is cleared transparent).
+  // How much of it is in view depends on when the first build lets the test place it
+  // (about 4 s into the look-around since the first build no longer waits for 4 ready
+  // cones) and where the look-around has turned since: 50 pixels were seen, 20 is no stray edge.
+  expect(live.objectPixels).toBeGreaterThan(20);
   expect(live.anchor![1]).toBeCloseTo(0, 3); // on the floor the hit test found
   // The recording stopped: the download appears; the file is a valid session.
   await expect(page.locator('#ar-download')).toBeVisible({ timeout: 60000 });

@@ -67,14 +67,16 @@ test('white furnace: a white metallic sphere in a uniform environment renders un
 test('the demo places the Lantern and lights it from the captured probe, or statically on request', async ({ page }) => {
   const errors: string[] = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto('/?speed=max');
+  // The demo once (the page loops it unless told not to).
+  await page.goto('/?speed=max&loop=0');
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended', null, { timeout: 120000 });
   await expect(page.locator('#message')).toBeHidden();
-  // After the first build the object is lit by probe 0 (the cross-fade takes 1 s of session
-  // time, on the app's frame clock: over by the end of the 12 s demo).
+  // After the first build the object is lit by the captured probes nearest to it (the
+  // cross-fade takes 1 s of session time, on the app's frame clock: over by the end of
+  // the 40 s demo; the AR user's walk around the object makes several probes).
   await page.evaluate(() => window.lumicap!.player.seek(110));
-  await expect(page.locator('#lighting-info')).toHaveText(/^probe 0/);
+  await expect(page.locator('#lighting-info')).toHaveText(/^probes? \d+( and \d+ by inverse distance)?$/);
   const anchor = await page.evaluate(() => window.lumicap!.state().anchor);
   expect(anchor![1]).toBe(0); // on the floor
   await page.selectOption('#lighting-mode', 'static');
@@ -84,11 +86,11 @@ test('the demo places the Lantern and lights it from the captured probe, or stat
 });
 
 test('split view: the object under captured light beside the same object under the ground truth', async ({ page }) => {
-  await page.goto('/?speed=max&split=1');
+  await page.goto('/?speed=max&split=1&loop=0');
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended', null, { timeout: 120000 });
   await page.evaluate(() => window.lumicap!.player.seek(110));
-  await expect(page.locator('#lighting-info')).toHaveText(/^left: probe 0; right: ground truth \(st_fagans_interior_1k.hdr\)$/);
+  await expect(page.locator('#lighting-info')).toHaveText(/^left: probes? \d+( and \d+ by inverse distance)?; right: ground truth \(st_fagans_interior_1k.hdr\)$/);
 });
 
 test('two probes in different light: the object between them blends them by inverse distance', async ({ page }) => {

@@ -18,8 +18,11 @@ vec3 faceTexelDirection(int face, float faceSize) {
   return normalize(cubeFaceDirection(face, st.x, st.y));
 }
 
-// Solid angle of the face rectangle [s0, s1] x [t0, t1] (steradians).
-float cornerArea(float x, float y) { return atan(x * y, sqrt(x * x + y * y + 1.0)); }
+// Solid angle of the face rectangle [s0, s1] x [t0, t1] (steradians). One-argument
+// atan (the second argument, sqrt(...), is positive, so it equals atan2): the two-argument
+// form returned values off by +-pi on SwiftShader for corners at multiples of 1/4 (the
+// hole fill's 8-texel pyramid level), which made its weights negative.
+float cornerArea(float x, float y) { return atan(x * y / sqrt(x * x + y * y + 1.0)); }
 float texelSolidAngle(vec2 st0, vec2 st1) {
   return cornerArea(st1.x, st1.y) - cornerArea(st0.x, st1.y) - cornerArea(st1.x, st0.y) + cornerArea(st0.x, st0.y);
 }

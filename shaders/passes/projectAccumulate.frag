@@ -31,6 +31,7 @@ uniform float uExposureSeconds;
 uniform float uFalloffPixels;        // width of the border ramp
 uniform int uFalloffInWeights;       // 1: multiply w by the ramp (ours); 0: thesis listing 4.2
 uniform int uDistrustClipped;        // 1: clipped or black values get almost no weight (ours)
+uniform float uImageWeight;          // far-field weight of the image (1 inside the capture radius)
 
 layout(location = 0) out vec4 outAccumulation;
 layout(location = 1) out vec4 outFalloff;
@@ -43,7 +44,7 @@ void main() {
   vec3 y = texture(uImage, uv / uImageSize).rgb;
   vec2 edge = min(uv, uImageSize - uv);
   float falloff = clamp(min(edge.x, edge.y) / uFalloffPixels, 0.0, 1.0);
-  vec3 w = robertsonWeight(y);
+  vec3 w = robertsonWeight(y) * uImageWeight;
   if (uFalloffInWeights != 0) w *= falloff;
   // A clipped value only says "at least this bright": keep a trace of weight so a
   // texel that is clipped in every image still gets that lower bound.

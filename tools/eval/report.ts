@@ -23,8 +23,11 @@ import type { MachineInfo } from './runEval';
 
 export const METRIC_DEFINITIONS = `
 - **coverage**: solid-angle fraction of the map's texels whose value comes mostly from
-  captured images (coverage alpha >= 0.5) rather than from the ambient fill. Static and
-  ambient maps hold no data (0); the oracle is all data (1).
+  captured data (alpha >= 0.5) rather than from a fill. With the thesis's flat fill
+  (sdr-thesis, hdr-thesis, the /fill-ambient rows) that is the probe's own images; with
+  lumicap's fills it is *effective coverage*: data of any probe of the session (its own
+  images, its previous map, other probes' maps). Static and ambient maps hold no data
+  (0); the oracle is all data (1).
 - **radiance (covered)**: solid-angle-weighted RMSE of log radiance (natural log, mean
   over R, G, B) over covered texels, after the single global scale that minimises it
   (HDR from relative exposures is known up to scale). 0.1 is about 10% per texel.
@@ -51,6 +54,9 @@ export const METRIC_DEFINITIONS = `
 - **response**: RMSE of log f^-1 over codes 16..240 against the synthetic camera's true
   curve, per channel (R / G / B).
 `;
+
+/** An image's file name: the fill rows' '/' becomes '.'. */
+const imageFile = (sceneId: string, name: string) => `${sceneId}-${name.replace(/\//g, '.')}.png`;
 
 const f = (x: number | null | undefined, digits = 3) => (x === null || x === undefined || !Number.isFinite(x) ? '-' : x.toFixed(digits));
 
@@ -124,11 +130,11 @@ ${lines.join('\n')}
 export function writeReport(outDir: string, results: SceneResult[], machine: MachineInfo, command: string): { json: string; markdown: string } {
   fs.mkdirSync(path.join(outDir, 'images'), { recursive: true });
   for (const r of results) {
-    for (const [name, url] of Object.entries(r.images)) fs.writeFileSync(path.join(outDir, 'images', `${r.spec.id}-${name}.png`), Buffer.from(url.slice(url.indexOf(',') + 1), 'base64'));
+    for (const [name, url] of Object.entries(r.images)) fs.writeFileSync(path.join(outDir, 'images', imageFile(r.spec.id, name)), Buffer.from(url.slice(url.indexOf(',') + 1), 'base64'));
   }
   const summary = summarise(results);
   const json = path.join(outDir, 'eval.json');
-  fs.writeFileSync(json, `${JSON.stringify({ command, machine, summary, scenes: results.map(({ images, ...rest }) => ({ ...rest, images: Object.keys(images).map((n) => `images/${rest.spec.id}-${n}.png`) })) }, null, 1)}\n`);
+  fs.writeFileSync(json, `${JSON.stringify({ command, machine, summary, scenes: results.map(({ images, ...rest }) => ({ ...rest, images: Object.keys(images).map((n) => `images/${imageFile(rest.spec.id, n)}`) })) }, null, 1)}\n`);
   fs.writeFileSync(path.join(outDir, 'coverage.svg'), coverageSvg(results));
   const s = results[0]?.settings;
   const md: string[] = [
@@ -137,7 +143,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     `Command: \`${command}\`. Machine: ${machine.cpu} (${machine.cores} cores), ${machine.os}, ${machine.browser}, WebGL on ${machine.glRenderer}, Node ${machine.node}.`,
     s ? `Sessions: synthetic, ${s.durationSeconds} s at ${s.fps} frames/s, ${s.width}x${s.height} JPEG, noise, 3 deg/min yaw drift with jitter and position noise, a response curve per panorama (scene headings); cube face ${s.faceSize}.` : '',
     '',
-    'Methods: **static** (the app\'s neutral fallback room), **ambient** (one colour: the ground truth\'s solid-angle mean), **oracle-16-srgb8** (the truth at 16 texels per face, exposed like the camera, clipped to [0, 1], sRGB8: the best map in WebXR\'s default reflection format), **sdr-thesis** (thesis 4.4), **hdr-thesis** (thesis 4.5 as written), **hdr-lumicap** (the thesis\'s HDR method with our corrections: per-channel weights, clipped values distrusted, border falloff in the weights, coverage gain).',
+    'Methods: **static** (the app\'s neutral fallback room), **ambient** (one colour: the ground truth\'s solid-angle mean), **oracle-16-srgb8** (the truth at 16 texels per face, exposed like the camera, clipped to [0, 1], sRGB8: the best map in WebXR\'s default reflection format), **sdr-thesis** (thesis 4.4), **hdr-thesis** (thesis 4.5 as written), **hdr-lumicap** (the thesis\'s HDR method with our corrections: per-channel weights, clipped values distrusted, border falloff in the weights, coverage gain; frames outside the capture radius kept as far-field images; the whole-sphere fill: previous map, other probes\' maps, pull-push over an up/down prior). The thesis engines use its strict capture radius and flat ambient fill. **/fill-** rows: the same engine\'s probe re-extracted from its kept images with each fill, without its previous map: **ambient** (the thesis\'s flat colour), **pull-push** (over the up/down prior fitted to the data), **shared** (other probes\' maps, then pull-push).',
     '',
     '## Phone camera: mean over the auto-exposure scenes',
     '',
@@ -170,7 +176,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     if (names.length) {
       md.push('| | map | spheres | lantern |', '|---|---|---|---|');
       for (const m of ['truth', ...r.methods.map((x) => x.method)]) {
-        const img = (kind: string) => (names.includes(`${m}-${kind}`) ? `![${m} ${kind}](images/${r.spec.id}-${m}-${kind}.png)` : '');
+        const img = (kind: string) => (names.includes(`${m}-${kind}`) ? `![${m} ${kind}](images/${imageFile(r.spec.id, `${m}-${kind}`)})` : '');
         md.push(`| ${m} | ${img('map')} | ${img('spheres')} | ${img('lantern')} |`);
       }
       md.push('');

@@ -10,12 +10,17 @@ const scenes: Array<Omit<EvalSceneSpec, 'id' | 'exposure'>> = [
   { panorama: 'st_fagans_interior_1k.hdr', kind: 'indoor', trajectory: 'procedural', seed: 12, response: 'lumicap-rgb-s-curves' },
   { panorama: 'kiara_1_dawn_1k.hdr', kind: 'outdoor', trajectory: 'procedural', seed: 13, response: 'lumicap-shoulder' },
   { panorama: 'venice_sunset_1k.hdr', kind: 'outdoor', trajectory: 'euroc', seed: 14, response: 'srgb' },
+  // An AR user walking around the placed object and looking at it, glancing up and around
+  // now and then (trajectory.ts arUserTrajectory): what the product's users do.
+  { panorama: 'st_fagans_interior_1k.hdr', kind: 'indoor', trajectory: 'ar-user', seed: 15, response: 'lumicap-rgb-s-curves' },
+  { panorama: 'kiara_1_dawn_1k.hdr', kind: 'outdoor', trajectory: 'ar-user', seed: 16, response: 'lumicap-shoulder' },
 ];
 
 /**
- * Four panoramas (two indoor, two outdoor), each with bracketed and auto exposure; the
- * auto scenes also feed the same frames, without exposure times or response, to the phone
- * engines (the headline: what a phone browser gives).
+ * Four panoramas (two indoor, two outdoor), each with bracketed and auto exposure, and
+ * an AR user's walk in one indoor and one outdoor panorama; the auto scenes also feed the
+ * same frames, without exposure times or response, to the phone engines (the headline:
+ * what a phone browser gives).
  */
 export const EVAL_SCENES: EvalSceneSpec[] = scenes.flatMap((s) =>
   (['bracketed', 'auto'] as const).map((exposure) => ({ ...s, exposure, id: `${s.panorama.replace(/_1k\.hdr$/, '')}-${s.trajectory}-${exposure}` })),

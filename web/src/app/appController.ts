@@ -16,8 +16,10 @@ import { IblProcessor } from '../ibl/iblProcessor';
 import { ProbePipeline } from '../ibl/probePipeline';
 import { loadGltfAsset } from '../render/gltfAsset';
 import type { DiffuseSource } from '../render/objectRenderer';
+import { cameraFromWorld, clipFromCamera, multiply } from '../render/cameraMatrices';
 import { type FloorPlacement, floorAhead } from '../render/placement';
 import type { LightingMode } from '../render/sceneLighting';
+import { objectProbeHint } from './guidance';
 import { type CameraView, type GroundTruthLighting, type SceneState, SceneRenderer } from '../render/sceneRenderer';
 import type { CalibrationBracket, Frame } from '../sources/frame';
 import type { FrameSource, SourceInfo } from '../sources/frameSource';
@@ -29,9 +31,12 @@ import { loadGroundTruth } from './groundTruth';
 
 export interface AppView {
   frame(frame: Frame, count: number): void;
-  capture(session: CaptureSession, decision: FrameDecision): void;
+  /** hint: where the object's probe lacks data (guidance.ts). */
+  capture(session: CaptureSession, decision: FrameDecision, hint: string): void;
   source(source: FrameSource, player: SessionPlayer): void;
   playing(isPlaying: boolean, ended: boolean): void;
+  /** Playback wrapped around to the first frame (loop on); `loops` counts the wraps. */
+  looped?(loops: number): void;
   error(message: string): void;
   lighting?(description: string): void;
   /** Where the response prior of the capture came from (a bracket calibration, or sRGB). */
@@ -55,6 +60,14 @@ export const DEFAULT_SETTINGS: AppSettings = { capture: {}, captureEnabled: true
 
 export type AppEvent = 'frame' | 'build' | 'gpu-lost' | 'gpu-restored';
 
+/** Debug (tests): the share of a shown frame's view that the placed object covers. */
+export interface ObjectCoverageSample {
+  index: number;
+  timestampSeconds: number;
+  /** 0..1 of the camera image's pixels, from the object's own mask (ObjectRenderer.coverage). */
+  fraction: number;
+}
+
 export class AppController {
   readonly settings: AppSettings;
   // GPU objects: made again after a lost WebGL context.
@@ -74,6 +87,8 @@ export class AppController {
   private readonly previewExposure = new Map<number, number>();
   /** Frames at or before this time were captured already (a seek back shows them only). */
   private lastCapturedSeconds = -Infinity;
+  /** The index of that frame: delivered again (a loop's last frame, a seek to it), it is not captured twice. */
+  private lastCapturedIndex = -1;
   private shown = 0;
   private lastLighting = '';
   private gpuLost = false;
@@ -84,6 +99,8 @@ export class AppController {
   private opening = 0;
   private resumeAfterRestore = false;
   private readonly listeners = new Map<AppEvent, Set<() => void>>();
+  /** Debug: per shown frame, the object's share of the view (null: not recording). */
+  private coverageLog: ObjectCoverageSample[] | null = null;
 
   constructor(
     readonly gl: WebGL2RenderingContext,
@@ -177,6 +194,10 @@ export class AppController {
   get modelLoaded(): boolean {
     return this.scene.objects.loaded;
   }
+  /** Debug: the object's share of each frame shown since recordObjectCoverage(true), or null. */
+  get objectCoverage(): readonly ObjectCoverageSample[] | null {
+    return this.coverageLog;
+  }
   /** The app's frame clock (session seconds shown), which times the cross-fade. */
   get clockSeconds(): number {
     return this.clock.seconds;
@@ -208,9 +229,18 @@ export class AppController {
     this.placement = { anchor, right: this.placement?.right ?? [1, 0, 0] };
     this.placementGiven = true;
   }
+  /**
+   * Debug, for tests (automation's debug.recordObjectCoverage): from now on, count the
+   * pixels the placed object covers in each shown frame (a mask draw and a readback per
+   * frame; off by default). Starting again clears the log.
+   */
+  recordObjectCoverage(on: boolean): void {
+    this.coverageLog = on ? [] : null;
+  }
   /** The platform's light estimate (live AR: WebXR light estimation's SH9). */
   setPlatformSh(coefficients: ArrayLike<number>): void {
     this.scene.lighting.setPlatformSh(coefficients);
+    this.pipeline?.capture.setPlatformEstimate(coefficients);
   }
 
   /** Loads the glTF object to place (errors are the caller's to show). */
@@ -226,15 +256,17 @@ export class AppController {
   reopen(speed: PlaybackSpeed): void {
     const source = this.player?.source;
     if (!source) return;
-    void this.open(source, { speed });
+    void this.open(source, { speed, loop: this.player!.loop });
   }
 
   /**
    * Switches to a new recorded or rendered source; the previous one is stopped and
    * released. A source without the camera's response but with a calibration bracket is
-   * calibrated first (its response becomes the self-calibration's prior).
+   * calibrated first (its response becomes the self-calibration's prior). loop: start
+   * again at the first frame after the last (the bundled demo): frames come round again
+   * with their own timestamps, shown and lit but not captured twice (onPlayedFrame).
    */
-  async open(source: FrameSource, { autoplay = true, speed = 1 as PlaybackSpeed } = {}): Promise<void> {
+  async open(source: FrameSource, { autoplay = true, speed = 1 as PlaybackSpeed, loop = false } = {}): Promise<void> {
     const token = ++this.opening;
     this.player?.pause();
     if (this.player && this.player.source !== source) this.player.source.dispose();
@@ -246,12 +278,14 @@ export class AppController {
     const player = new SessionPlayer(source, {
       frame: (f) => this.onPlayedFrame(f, source),
       ended: () => this.view.playing(false, true),
+      looped: (loops) => this.view.looped?.(loops),
       error: (e) => {
         this.view.error(e.message);
         this.view.playing(false, false);
       },
     });
     player.speed = speed;
+    player.loop = loop;
     this.player = player;
     this.view.source(source, player);
     if (autoplay) {
@@ -304,6 +338,7 @@ export class AppController {
     if (!this.placementGiven) this.placement = null;
     this.previewExposure.clear();
     this.lastCapturedSeconds = -Infinity;
+    this.lastCapturedIndex = -1;
     this.shown = 0;
     this.clock.reset();
     return this.pipeline;
@@ -321,6 +356,7 @@ export class AppController {
   private captureFrame(frame: Frame, source: SourceInfo): FrameDecision {
     const pipeline = this.pipeline!;
     const buildsBefore = pipeline.capture.completedBuilds.length;
+    pipeline.capture.setFocusPoint(this.placement?.anchor ?? null); // the budget keeps the object's probes longest
     const decision = pipeline.onFrame(frame, source.capabilities);
     const builds = pipeline.capture.completedBuilds;
     if (builds.length > buildsBefore) {
@@ -340,11 +376,15 @@ export class AppController {
     if (this.gpuLost) return; // playback is paused; a frame decoded just before the loss is dropped
     // The default placement: on the floor, 1 m ahead of the first frame.
     if (!this.placement) this.placement = floorAhead(frame.worldFromCamera);
-    // After a seek back or a loop, frames already captured are shown but not fed to the
-    // core again (it requires time order); capture resumes past the latest one.
+    // After a seek back or a loop (timestamps start again from the first frame's), frames
+    // already captured are shown but not fed to the core again (it requires time order);
+    // capture resumes past the latest one. The latest one itself, delivered again (a
+    // loop's last frame, or the first after a paused open's seek), is not captured twice.
     let decision: FrameDecision | null = null;
-    if (this.settings.captureEnabled && frame.timestampSeconds >= this.lastCapturedSeconds) {
+    const seen = frame.timestampSeconds < this.lastCapturedSeconds || (frame.timestampSeconds === this.lastCapturedSeconds && frame.index === this.lastCapturedIndex);
+    if (this.settings.captureEnabled && !seen) {
       this.lastCapturedSeconds = frame.timestampSeconds;
+      this.lastCapturedIndex = frame.index;
       decision = this.captureFrame(frame, source);
     }
     const now = this.clock.advance(frame.timestampSeconds);
@@ -352,13 +392,18 @@ export class AppController {
     // Without an exposure time, the capture's estimate for this frame (when it captured it).
     const exposure = measured ? frame.exposure.seconds : decision ? this.pipeline!.capture.frameExposureSeconds : 1;
     const lighting = this.scene.drawFrame(frame, this.sceneState(decision), now, exposure);
+    if (this.coverageLog && this.placement) {
+      const clipFromWorld = multiply(clipFromCamera(frame.intrinsics), cameraFromWorld(frame.worldFromCamera));
+      const fraction = this.scene.objects.coverage(clipFromWorld, this.placement.anchor, frame.intrinsics.width, frame.intrinsics.height);
+      this.coverageLog.push({ index: frame.index, timestampSeconds: frame.timestampSeconds, fraction });
+    }
     if (lighting !== null) {
       this.lastLighting = lighting;
       this.view.lighting?.(lighting);
     }
     this.shown++;
     this.view.frame(frame, source.frameCount);
-    if (decision) this.view.capture(this.pipeline!.capture, decision);
+    if (decision) this.view.capture(this.pipeline!.capture, decision, objectProbeHint(this.pipeline!, this.placement?.anchor ?? null, frame.worldFromCamera.orientation));
     this.emit('frame');
   }
 

@@ -6,14 +6,15 @@ import type { CoreEnums } from '../core/lumicap_core';
 import type { SelfCheckResult } from '../core/selfCheck';
 import type { GpuCapabilities } from '../gpu/capabilities';
 import { CUBE_FACES, readFace } from '../gpu/targets';
-import type { AppController, AppEvent } from './appController';
+import type { AppController, AppEvent, ObjectCoverageSample } from './appController';
 import type { LiveArSession, LiveStatus } from './liveArSession';
 
 export interface AppSnapshot {
   framesShown: number;
   /** The frame clock (session seconds shown), which times the cross-fade to captured light. */
   clockSeconds: number;
-  source: { kind: string; label: string; frameCount: number; position: number; playing: boolean } | null;
+  /** loop: playback starts again after the last frame (the bundled demo); loops: how often it has. */
+  source: { kind: string; label: string; frameCount: number; position: number; playing: boolean; loop: boolean; loops: number } | null;
   capture: {
     mode: 'hdr' | 'sdr';
     /** Builds finished, in order. */
@@ -53,6 +54,13 @@ export interface LumicapPageApi {
   buildNow(probe: number): void;
   /** The running live AR session's status, or null. */
   live(): LiveStatus | null;
+  /** Test instruments, off unless asked for (they cost time per frame). */
+  debug: {
+    /** From now on, count the pixels the placed object covers in each shown frame (on: clears the log). */
+    recordObjectCoverage(on: boolean): void;
+    /** Per shown frame since recording began: its index, time and the object's share of the view (0..1); null when not recording. */
+    objectCoverage(): ObjectCoverageSample[] | null;
+  };
 }
 
 function floatsToBase64(f: Float32Array): string {
@@ -73,7 +81,7 @@ export function automationApi(app: AppController, fixed: { gpu: GpuCapabilities;
       return {
         framesShown: app.framesShown,
         clockSeconds: app.clockSeconds,
-        source: player ? { kind: player.source.kind, label: player.source.label, frameCount: player.source.frameCount, position: player.position, playing: player.isPlaying } : null,
+        source: player ? { kind: player.source.kind, label: player.source.label, frameCount: player.source.frameCount, position: player.position, playing: player.isPlaying, loop: player.loop, loops: player.loops } : null,
         capture: capture
           ? {
               mode: capture.options.mode,
@@ -110,5 +118,9 @@ export function automationApi(app: AppController, fixed: { gpu: GpuCapabilities;
     },
     buildNow: (probe) => app.capture?.capture.buildNow(probe),
     live: () => live()?.latestStatus ?? null,
+    debug: {
+      recordObjectCoverage: (on) => app.recordObjectCoverage(on),
+      objectCoverage: () => (app.objectCoverage ? app.objectCoverage.map((s) => ({ ...s })) : null),
+    },
   };
 }

@@ -14,6 +14,7 @@ import type { FrameDecision } from '../core/captureScheduler';
 import { CameraReadback } from '../gpu/cameraReadback';
 import { multiply } from '../render/cameraMatrices';
 import { floorAhead } from '../render/placement';
+import { objectProbeHint } from './guidance';
 import { ReticleRenderer } from '../render/reticle';
 import type { ExposureControl } from '../sources/live/exposureCapability';
 import { LiveRecorder, type RecorderStats, type RecordingFile } from '../sources/live/liveRecorder';
@@ -43,6 +44,10 @@ export interface LiveStatus {
   placed: boolean;
   hit: boolean;
   lighting: string;
+  /** What fills the directions the capture has not seen. */
+  fill: string;
+  /** Where the object's probe lacks data (guidance.ts). */
+  hint: string;
   recording: RecorderStats | null;
   user: [number, number];
   object: [number, number] | null;
@@ -72,6 +77,8 @@ export class LiveArSession {
   private recorder: LiveRecorder | null = null;
   private status: LiveStatus;
   private lastStatusAt = 0;
+  /** The viewer's last worldFromCamera orientation (x, y, z, w), for the guidance hint. */
+  private viewOrientation: [number, number, number, number] = [0, 0, 0, 1];
   private ended = false;
   private lightProbe: XRLightProbeHandle | null = null;
   private lastPlatformLightAt = -Infinity;
@@ -94,7 +101,7 @@ export class LiveArSession {
     this.unsubscribe = app.on('gpu-restored', this.onGpuRestored);
     this.status = {
       frames: 0, cameraFrames: 0, kept: 0, rejected: 0, lastDecision: null, probe: -1, readyCones: 0, builtProbes: 0, placed: false, hit: false,
-      lighting: 'static neutral environment', recording: null, user: [0, 0], object: null, probes: [], referenceSpace: spaceType,
+      lighting: 'static neutral environment', fill: pipeline.capture.fillDescription, hint: 'place the object first', recording: null, user: [0, 0], object: null, probes: [], referenceSpace: spaceType,
       spacingMetres: pipeline.capture.scheduler.config.spacingMetres,
     };
   }
@@ -261,6 +268,8 @@ export class LiveArSession {
     }
     const p = pose.transform.position;
     this.status.user = [p.x, p.z];
+    const q = pose.transform.orientation;
+    this.viewOrientation = [q.x, q.y, q.z, q.w];
     if (this.status.frames === CAMERA_GRACE_FRAMES && this.status.cameraFrames === 0) {
       this.view.message('Camera access is not available (WebXR raw camera access): lumicap cannot capture the room\'s light. Enable it in chrome://flags ("WebXR Incubations") or use the replay/synthetic demo.');
     }
@@ -346,6 +355,9 @@ export class LiveArSession {
       return { probe: p.probe, x: c?.centre[0] ?? ux, z: c?.centre[2] ?? uz, built: built.has(p.probe) };
     });
     this.status.recording = this.recorder?.stats ?? null;
+    this.status.fill = pipeline.capture.fillDescription;
+    const object = this.status.object;
+    this.status.hint = objectProbeHint(pipeline, object ? [object[0], 0, object[1]] : null, this.viewOrientation);
     this.view.status({ ...this.status });
   }
 }

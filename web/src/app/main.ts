@@ -11,7 +11,7 @@ import { decodeWithBrowser } from '../sources/browserImageCodec';
 import { recordSession } from '../sources/recorder';
 import { ReplaySource } from '../sources/replaySource';
 import { MemorySink } from '../sources/sessionWriter';
-import { sourceFromUrl } from '../sources/sourceFromUrl';
+import { isBundledDemo, sourceFromUrl } from '../sources/sourceFromUrl';
 import { SyntheticSource } from '../sources/synthetic/syntheticSource';
 import { fillDefinitionList } from '../ui/definitionList';
 import { showCapture, showFrame } from '../ui/panels';
@@ -93,8 +93,8 @@ async function main(): Promise<void> {
       showFrame(byId('frame-info'), frame, count);
       seek.value = String(frame.index);
     },
-    capture(session, decision) {
-      showCapture(byId('capture-info'), session, decision);
+    capture(session, decision, hint) {
+      showCapture(byId('capture-info'), session, decision, hint);
     },
     source(source, player) {
       byId('source-label').textContent = `${source.label}: ${source.frameCount} frames`;
@@ -107,6 +107,9 @@ async function main(): Promise<void> {
       play.textContent = isPlaying ? 'Pause' : 'Play';
       if (ended) document.body.dataset.playback = 'ended';
     },
+    looped() {
+      document.body.dataset.playback = 'looped';
+    },
     error: showError,
     lighting(description) {
       byId('lighting-info').textContent = description;
@@ -117,6 +120,11 @@ async function main(): Promise<void> {
     },
   };
   const params = new URLSearchParams(location.search);
+  // The bundled demo loops (the object stays on show, lit by what the first pass captured);
+  // ?loop=1 loops any session, ?loop=0 plays the demo once.
+  const loopParam = params.get('loop');
+  if (loopParam !== null && loopParam !== '0' && loopParam !== '1') showError(`URL parameter loop=${loopParam} must be 0 or 1`);
+  const loopUrlSource = loopParam === '1' || (loopParam !== '0' && isBundledDemo(location.search));
   const captureParam = params.get('capture') ?? 'hdr';
   if (!['hdr', 'sdr', 'off'].includes(captureParam)) showError(`URL parameter capture=${captureParam} must be hdr, sdr or off; using hdr`);
   const mode = captureParam === 'sdr' ? 'sdr' : 'hdr';
@@ -158,7 +166,7 @@ async function main(): Promise<void> {
     if (modeSelect.value !== 'off') app.setCaptureMode(modeSelect.value === 'sdr' ? 'sdr' : 'hdr', selectedSpeed());
   });
   // After live AR, the page returns to the demo (or the session in the URL).
-  const live = setUpLiveAr(app, () => void sourceFromUrl(location.search, app.gpuContext).then((s) => app.open(s, { speed: selectedSpeed() })).catch((e: Error) => showError(e.message)));
+  const live = setUpLiveAr(app, () => void sourceFromUrl(location.search, app.gpuContext).then((s) => app.open(s, { speed: selectedSpeed(), loop: loopUrlSource })).catch((e: Error) => showError(e.message)));
   window.lumicap = automationApi(app, diagnostics, live);
 
   const speedSelect = byId<HTMLSelectElement>('speed');
@@ -200,7 +208,7 @@ async function main(): Promise<void> {
   const speedParam = params.get('speed');
   if (speedParam === 'max' || speedParam === '2') speedSelect.value = speedParam;
   try {
-    await app.open(await sourceFromUrl(location.search, app.gpuContext), { autoplay: params.get('autoplay') !== '0', speed: selectedSpeed() });
+    await app.open(await sourceFromUrl(location.search, app.gpuContext), { autoplay: params.get('autoplay') !== '0', speed: selectedSpeed(), loop: loopUrlSource });
   } catch (e) {
     showError((e as Error).message);
   }

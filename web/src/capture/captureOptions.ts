@@ -2,6 +2,7 @@
 // baseline), sizes, the memory budget, time slicing, and the HDR refinements beyond the
 // thesis (each selectable; THESIS_HDR restores the thesis as written, 4.5.2-4.5.3).
 import type { ResponseModelData, SchedulerConfig } from '../core/lumicap_core';
+import type { FillMethod } from './holeFill';
 
 export type CaptureMode = 'hdr' | 'sdr';
 
@@ -20,6 +21,19 @@ export interface CaptureOptions {
   distrustClipped: boolean;
   /** Coverage (the blend towards ambient) = clamp(gain x summed falloff): 1 is the thesis, ours 4. */
   coverageGain: number;
+  /**
+   * What a probe's map shows where its own images have no data (holeFill.ts): 'shared'
+   * (ours: its previous map, the session's other probes, then pull-push over an up/down
+   * prior), 'pull-push' (the same without other probes), 'ambient' (the thesis's flat
+   * mean colour, 4.5.3).
+   */
+  fill: FillMethod;
+  /**
+   * In live AR with WebXR light estimation: the platform's SH9 radiance, brought to the
+   * capture's scale, is the prior of the holes (true) instead of the up/down fit to the
+   * data (false). Ignored by fill 'ambient'.
+   */
+  platformPrior: boolean;
   /** Images accumulated per frame while a build runs (time slicing: rendering never stalls). */
   buildImagesPerFrame: number;
   /**
@@ -52,6 +66,8 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   perChannelWeights: true,
   distrustClipped: true,
   coverageGain: 4,
+  fill: 'shared',
+  platformPrior: true,
   buildImagesPerFrame: 24,
   radiometry: 'pixels',
   responsePrior: null,
@@ -59,8 +75,14 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   scheduler: {},
 };
 
-/** The thesis's HDR method as written (4.5.2-4.5.3), selectable for comparison. */
-export const THESIS_HDR: Partial<CaptureOptions> = { falloffInWeights: false, perChannelWeights: false, distrustClipped: false, coverageGain: 1 };
+/** The thesis's capture decisions (3.3.2, 3.3.4): frames only within the capture radius, the first build at N ready cones. */
+const THESIS_SCHEDULER: Partial<SchedulerConfig> = { farFieldFrames: false, firstBuildSeconds: Number.POSITIVE_INFINITY };
+
+/** The thesis's HDR method as written (3.3.2, 4.5.2-4.5.3), selectable for comparison: strict capture radius, N ready cones, flat ambient fill. */
+export const THESIS_HDR: Partial<CaptureOptions> = { falloffInWeights: false, perChannelWeights: false, distrustClipped: false, coverageGain: 1, fill: 'ambient', scheduler: THESIS_SCHEDULER };
+
+/** The thesis's SDR baseline as written (4.4): strict capture radius, N ready cones, flat ambient fill. */
+export const THESIS_SDR: Partial<CaptureOptions> = { mode: 'sdr', fill: 'ambient', scheduler: THESIS_SCHEDULER };
 
 export function resolveCaptureOptions(options: Partial<CaptureOptions>): CaptureOptions {
   const o = { ...DEFAULT_CAPTURE, ...options };

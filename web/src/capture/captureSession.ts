@@ -2,7 +2,9 @@
 //   every frame -> the core's scheduler (probe, cone, keep?, replaced?, build due?)
 //               -> the method (CaptureStrategy: HDR stores kept images, SDR projects)
 //               -> one frame's share of the build queue (builds, then their IBL)
-// The probe store holds the maps, their CPU copies and the memory budget.
+// The probe store holds the maps, their CPU copies and the memory budget. A build's
+// extraction fills what the probe has not seen (holeFill.ts) from its previous map and
+// the session's other probes (neighbours()), so a map covers the whole sphere.
 //
 // Memory per probe at face size 128: radiance cube RGBA16F with mips 1.05 MB, its
 // prefiltered specular cube (6 levels) 1.05 MB and SH9 (counted through PostBuildWork),
@@ -11,13 +13,17 @@
 // go only when no images are left to drop.
 import { CoreScheduler, type FrameDecision, type SchedulerFrame } from '../core/captureScheduler';
 import type { LumicapCoreModule } from '../core/lumicap_core';
+import type { OtherData } from '../gpu/passes/extractRadiance';
+import { MAX_SHARED_NEIGHBOURS } from '../gpu/passes/extractRadiance';
 import type { GpuContext } from '../gpu/gpuContext';
 import type { LayeredTarget } from '../gpu/targets';
 import type { Frame, SourceCapabilities } from '../sources/frame';
 import type { CameraResponse } from '../sources/sessionSchema';
 import { BuildQueue, type PostBuildWork } from './buildQueue';
 import { type CaptureOptions, resolveCaptureOptions } from './captureOptions';
+import type { FillMethod } from './holeFill';
 import type { CaptureStrategy } from './captureStrategy';
+import { MAX_SHARE_DISTANCE_METRES, neighbourWeight } from './farField';
 import { HdrCapture } from './hdrCapture';
 import { ImageStore, type StoredImage } from './imageStore';
 import { createInverseResponseTexture, updateInverseResponseTexture } from './inverseResponseTexture';
@@ -66,6 +72,18 @@ export class CaptureSession {
   private lastProbe = 0;
   /** The last frame's exposure for rendering: its own, its estimate, or 1 (relative radiance). */
   private frameExposure = 1;
+  /** WebXR light estimation's SH9 radiance (live AR), the prior of the holes when options.platformPrior. */
+  private platformSh: Float32Array | null = null;
+  /**
+   * Probes whose maps should take other probes' newer data: after a build, the probes that
+   * share its map are refilled (extraction only, their own map as the previous map),
+   * after the core's due builds, inside the same time slicing.
+   */
+  private readonly refills = new Set<number>();
+  private refilling = false;
+  private refillCount = 0;
+  /** Where the object stands (world x, z, metres): the probes nearest it are evicted last. */
+  private focus: readonly [number, number] | null = null;
 
   constructor(
     gpu: GpuContext,
@@ -82,7 +100,10 @@ export class CaptureSession {
     this.createMethod();
     this.queue = new BuildQueue(
       {
-        pendingBuilds: () => this.scheduler.pendingBuilds(),
+        pendingBuilds: () => {
+          const due = this.scheduler.pendingBuilds();
+          return [...due, ...[...this.refills].filter((p) => !due.includes(p))];
+        },
         begin: (probe) => this.beginBuild(probe),
         step: (n) => this.strategy.stepBuild(n),
         finish: () => this.finishBuild(),
@@ -99,20 +120,26 @@ export class CaptureSession {
 
   private createMethod(): void {
     this.inverseResponse = createInverseResponseTexture(this.gpu.gl, this.response);
-    this.strategy = this.options.mode === 'hdr' ? new HdrCapture(this.gpu, this.images, this.inverseResponse, this.options) : new SdrCapture(this.gpu, this.images, this.inverseResponse, this.options);
+    this.strategy =
+      this.options.mode === 'hdr'
+        ? new HdrCapture(this.gpu, this.images, this.inverseResponse, this.options, this.scheduler.config.captureRadiusMetres)
+        : new SdrCapture(this.gpu, this.images, this.inverseResponse, this.options);
   }
 
   /**
    * After a lost WebGL context is restored: every GPU resource is made again, and each
    * built probe's map comes back from its CPU copy (its dependents recomputed). The core's
-   * state is in wasm memory and survives; the kept images were GPU textures and are gone,
-   * so a probe rebuilds only from images kept from now on (a rebuild from fewer images
-   * than the core plans is refused). A build in flight starts over.
+   * state is in wasm memory and survives; the kept images were GPU textures and are gone.
+   * With a hole fill the core forgets them, so the cones refill and a rebuild blends the
+   * restored map in where new images are missing; with the thesis's flat fill a rebuild
+   * from fewer images than the core plans is refused (the built map stays). A build in
+   * flight starts over.
    */
   restoreGpu(gpu: GpuContext): void {
     this.gpu = gpu;
     this.queue.reset();
     this.images = new ImageStore(gpu.gl, this.options.imageMaxWidth);
+    if (this.options.fill !== 'ambient') for (let p = 0; p < this.scheduler.probeCount(); p++) for (const id of this.scheduler.forgetImages(p)) this.radiometry?.remove(id);
     this.createMethod();
     this.radiometry?.restoreGpu(gpu);
     if (this.radiometry) updateInverseResponseTexture(gpu.gl, this.inverseResponse, this.cameraResponse);
@@ -236,6 +263,19 @@ export class CaptureSession {
     this.queue.buildNow(probe);
   }
 
+  /**
+   * What the probe's map would be from its kept images with another fill (the eval's fill
+   * rows, tests): a whole build into `output` (a cube of the face size), without its
+   * previous map, the probe's own map and state untouched. Only between builds.
+   */
+  previewFill(probe: number, fill: FillMethod, output: LayeredTarget): void {
+    if (this.queue.inProgress !== null) throw new Error(`previewFill(${probe}) while probe ${this.queue.inProgress} is being built`);
+    const images = this.scheduler.buildPlan(probe).map((p) => this.images.get(p.imageId)).filter((img): img is StoredImage => img !== undefined);
+    this.strategy.beginBuild(probe, images);
+    this.strategy.stepBuild(Number.MAX_SAFE_INTEGER);
+    this.strategy.extract(probe, output, { previous: null, neighbours: this.neighbours(probe), platformSh: this.priorSh }, fill);
+  }
+
   /** Runs every due build and its IBL to completion now (end of a session, eval). */
   finishPendingWork(): void {
     this.queue.finishPending();
@@ -243,6 +283,16 @@ export class CaptureSession {
 
   private beginBuild(probe: number): boolean {
     this.buildStarted = performance.now();
+    // A refill only when that is all that is due (buildNow and the core's builds build).
+    this.refilling = this.refills.has(probe) && !this.scheduler.probeInfo(probe)?.needsBuild;
+    this.refills.delete(probe);
+    if (this.refilling) {
+      // A refill: no images, the probe's own map as the previous map, the others' newer data.
+      if (!this.probes.get(probe)?.radiance) return false;
+      this.buildImages = 0;
+      this.strategy.beginBuild(probe, []);
+      return true;
+    }
     // Solved again only if images came or went since the last solve (often the same frame's).
     if (this.radiometry?.stale) this.solveRadiometry();
     const plan = this.scheduler.buildPlan(probe);
@@ -259,12 +309,78 @@ export class CaptureSession {
 
   private finishBuild(): { probe: number; radiance: LayeredTarget } {
     const probe = this.queue.inProgress!;
+    const previous = this.probes.get(probe)?.radiance ?? null;
     const radiance = this.probes.radianceTarget(probe, this.clock);
-    this.strategy.extract(probe, radiance);
+    this.strategy.extract(probe, radiance, { previous, neighbours: this.neighbours(probe), platformSh: this.priorSh });
+    if (this.refilling) {
+      this.refillCount++;
+      return { probe, radiance };
+    }
     this.probes.get(probe)!.builds++;
     this.scheduler.markBuilt(probe);
     this.completedBuilds.push({ probe, images: this.buildImages, milliseconds: performance.now() - this.buildStarted });
+    // The probes that share this one's map fill their holes from it again (not from a refill: no ping-pong).
+    if (this.options.fill === 'shared') for (const n of this.sharingProbes(probe)) this.refills.add(n);
     return { probe, radiance };
+  }
+
+  /**
+   * The built maps of the nearest other probes (at most MAX_SHARED_NEIGHBOURS, within
+   * MAX_SHARE_DISTANCE_METRES), weighted 1 / d^2 between probe centres: the directions a
+   * probe lacks, under the distant-light assumption the projection already makes.
+   */
+  neighbours(probe: number): OtherData['neighbours'] {
+    const site = this.scheduler.probeInfo(probe);
+    if (!site) return [];
+    const out: Array<{ map: LayeredTarget; weight: number }> = [];
+    for (const n of this.scheduler.nearestProbes(site.centre[0], site.centre[2], MAX_SHARED_NEIGHBOURS + 8)) {
+      const map = this.probes.get(n.probe)?.radiance;
+      if (n.probe === probe || !map || n.horizontalDistance > MAX_SHARE_DISTANCE_METRES) continue;
+      out.push({ map, weight: neighbourWeight(n.horizontalDistance) });
+      if (out.length === MAX_SHARED_NEIGHBOURS) break;
+    }
+    return out;
+  }
+
+  /**
+   * The platform's light estimate (WebXR SH9 radiance, 27 floats) or null: with
+   * options.platformPrior the next builds take it, at the capture's scale, where no data
+   * is near (holeFill.ts).
+   */
+  setPlatformEstimate(sh: ArrayLike<number> | null): void {
+    if (sh !== null && (sh.length !== 27 || !Array.from(sh).every(Number.isFinite))) throw new Error(`a platform light estimate has 27 finite SH9 coefficients, got ${sh.length}`);
+    this.platformSh = sh ? Float32Array.from(sh) : null;
+  }
+
+  private get priorSh(): Float32Array | null {
+    return this.options.platformPrior ? this.platformSh : null;
+  }
+
+  /** What fills the directions the probe's images did not see, for the overlay. */
+  get fillDescription(): string {
+    if (this.options.fill === 'ambient') return 'holes: flat ambient colour (thesis)';
+    const prior = this.priorSh ? "platform light estimate at the capture's scale" : 'up/down fit to the data';
+    return `holes: ${this.options.fill === 'shared' ? "previous map, other probes' maps, then " : 'previous map, then '}pull-push over ${prior}`;
+  }
+
+  /** Built probes within sharing distance of `probe`, itself excluded. */
+  private sharingProbes(probe: number): number[] {
+    const site = this.scheduler.probeInfo(probe);
+    if (!site) return [];
+    return this.scheduler
+      .nearestProbes(site.centre[0], site.centre[2], 64)
+      .filter((n) => n.probe !== probe && n.horizontalDistance <= MAX_SHARE_DISTANCE_METRES && this.probes.get(n.probe)?.radiance)
+      .map((n) => n.probe);
+  }
+
+  /** Refills finished: a probe's extraction again with newer maps of other probes (no images accumulated). */
+  get refillsDone(): number {
+    return this.refillCount;
+  }
+
+  /** Where the lit object stands (world metres): the memory budget evicts the images and maps of the two probes nearest it last. */
+  setFocusPoint(position: readonly number[] | null): void {
+    this.focus = position ? [position[0]!, position[2]!] : null;
   }
 
   /** The ambient colour of the last build (reads back 6 texels). */
@@ -287,6 +403,10 @@ export class CaptureSession {
         return m.images + m.maps;
       },
       releaseImages: (probe) => {
+        // With a hole fill the core forgets them too, so the probe's cones refill and it
+        // keeps growing (a rebuild blends its previous map in); with the thesis's flat
+        // fill the core keeps them and the built map is never rebuilt from fewer.
+        if (this.options.fill !== 'ambient') for (const id of this.scheduler.forgetImages(probe)) this.radiometry?.remove(id);
         for (const id of this.images.releaseProbe(probe)) this.radiometry?.remove(id);
       },
       dropMap: (probe) => {
@@ -296,6 +416,7 @@ export class CaptureSession {
       },
       keepImages: new Set([this.queue.inProgress].filter((p): p is number => p !== null)),
       keepMap: busy,
+      favour: new Set(this.focus ? this.scheduler.nearestProbes(this.focus[0], this.focus[1], 2).map((p) => p.probe) : []),
     });
   }
 

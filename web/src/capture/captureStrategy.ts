@@ -7,8 +7,10 @@
 //        projected into the probe's SDR target as it comes; a build only extracts.
 import type { FrameDecision } from '../core/captureScheduler';
 import type { LayeredTarget } from '../gpu/targets';
+import type { OtherData } from '../gpu/passes/extractRadiance';
 import type { Frame } from '../sources/frame';
 import type { CaptureMode } from './captureOptions';
+import type { FillMethod } from './holeFill';
 import type { StoredImage } from './imageStore';
 
 export interface CaptureStrategy {
@@ -19,8 +21,8 @@ export interface CaptureStrategy {
   beginBuild(probe: number, images: readonly StoredImage[]): void;
   /** Accumulates up to `imageBudget` more images; true when all are in. */
   stepBuild(imageBudget: number): boolean;
-  /** Writes the build's radiance (and coverage) into `output`. */
-  extract(probe: number, output: LayeredTarget): void;
+  /** Writes the build's radiance (and coverage) into `output`, filling holes per the options (other: what the fill may take). */
+  extract(probe: number, output: LayeredTarget, other: OtherData, fill?: FillMethod): void;
   /** Whether a build from `available` of `planned` images may replace a built map. */
   mayRebuildFrom(available: number, planned: number): boolean;
   /** The ambient colour of the last extraction (reads back 6 texels). */

@@ -1,7 +1,8 @@
 // The HDR method (thesis 4.5.2-4.5.3): a kept frame is stored on the GPU (ImageStore); a
 // build clears the shared accumulation targets, adds the probe's kept images a few per
 // frame (Robertson weights, f^-1, exposure; projectAccumulate), then extracts radiance
-// with ambient fill.
+// with the hole fill (holeFill.ts; the thesis's flat ambient colour as fill 'ambient').
+// Far-field images (kept outside the capture radius) count with farField.ts's weight.
 //
 // Memory per probe at face size 128: up to 162 kept images of 320x240 RGBA8, 49.8 MB.
 // Shared scratch for the build in progress: RGBA32F accumulation 1.57 MB + RGBA32F
@@ -10,9 +11,12 @@ import type { FrameDecision } from '../core/captureScheduler';
 import type { GpuContext } from '../gpu/gpuContext';
 import { ProjectAccumulatePass } from '../gpu/passes/projectAccumulate';
 import { type LayeredTarget, createFaceArray, disposeTarget } from '../gpu/targets';
+import type { OtherData } from '../gpu/passes/extractRadiance';
 import type { Frame } from '../sources/frame';
 import type { CaptureOptions } from './captureOptions';
 import type { CaptureStrategy } from './captureStrategy';
+import { farFieldWeight } from './farField';
+import type { FillMethod } from './holeFill';
 import type { ImageStore, StoredImage } from './imageStore';
 import { RadianceExtractor } from './radianceExtractor';
 
@@ -28,6 +32,7 @@ export class HdrCapture implements CaptureStrategy {
     private readonly store: ImageStore,
     private readonly inverseResponse: WebGLTexture,
     private readonly options: CaptureOptions,
+    private readonly captureRadiusMetres: number,
   ) {
     const gl = gpu.gl;
     const n = options.faceSize;
@@ -36,7 +41,7 @@ export class HdrCapture implements CaptureStrategy {
   }
 
   onDecision(frame: Frame, d: FrameDecision): void {
-    if (d.keep) this.store.store(frame, frame.index, d.probe, d.cone);
+    if (d.keep) this.store.store(frame, frame.index, d.probe, d.cone, d.distanceMetres);
   }
 
   beginBuild(_probe: number, images: readonly StoredImage[]): void {
@@ -50,19 +55,24 @@ export class HdrCapture implements CaptureStrategy {
     for (let n = 0; n < imageBudget && this.next < this.images.length; n++, this.next++) {
       const img = this.images[this.next]!;
       const falloffPixels = Math.max(1, o.falloffFraction * Math.min(img.intrinsics.width, img.intrinsics.height));
-      this.accumulate.accumulate(img, this.inverseResponse, { falloffPixels, falloffInWeights: o.falloffInWeights, distrustClipped: o.distrustClipped });
+      const imageWeight = farFieldWeight(img.distanceMetres, this.captureRadiusMetres);
+      this.accumulate.accumulate(img, this.inverseResponse, { falloffPixels, falloffInWeights: o.falloffInWeights, distrustClipped: o.distrustClipped, imageWeight });
     }
     return this.next >= this.images.length;
   }
 
-  extract(_probe: number, output: LayeredTarget): void {
-    this.extractor.run({ mode: 'hdr', accumulation: this.accumulate.accumulation, falloff: this.accumulate.falloff, perChannel: this.options.perChannelWeights, coverageGain: this.options.coverageGain }, output);
+  extract(_probe: number, output: LayeredTarget, other: OtherData, fill: FillMethod = this.options.fill): void {
+    const inputs = { mode: 'hdr' as const, accumulation: this.accumulate.accumulation, falloff: this.accumulate.falloff, perChannel: this.options.perChannelWeights, coverageGain: this.options.coverageGain };
+    this.extractor.run(inputs, output, fill, other);
     this.images = [];
   }
 
-  /** Rebuilding from fewer images than the core plans would throw away data the built map holds. */
+  /**
+   * Rebuilding from fewer images than the core plans would throw away data the built map
+   * holds, unless the fill takes the previous map where images are missing.
+   */
   mayRebuildFrom(available: number, planned: number): boolean {
-    return available >= planned;
+    return this.options.fill !== 'ambient' || available >= planned;
   }
 
   lastAmbient(): [number, number, number] {

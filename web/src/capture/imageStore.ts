@@ -10,6 +10,8 @@ export interface StoredImage extends ProjectedImage {
   imageId: number;
   probe: number;
   cone: number;
+  /** Horizontal distance from the probe's centre when kept (metres; > capture radius: a far-field image). */
+  distanceMetres: number;
   bytes: number;
 }
 
@@ -47,7 +49,7 @@ export class ImageStore {
   }
 
   /** Uploads the frame's image, downscales it on the GPU and keeps it under its image id. */
-  store(frame: Frame, imageId: number, probe: number, cone: number): StoredImage {
+  store(frame: Frame, imageId: number, probe: number, cone: number, distanceMetres = 0): StoredImage {
     const gl = this.gl;
     const { width, height } = frame.image;
     const scale = Math.min(1, this.maxWidth / width);
@@ -84,6 +86,7 @@ export class ImageStore {
       imageId,
       probe,
       cone,
+      distanceMetres,
       texture,
       worldFromCamera: { position: [...frame.worldFromCamera.position], orientation: [...frame.worldFromCamera.orientation] },
       intrinsics: { fx: k.fx * sx, fy: k.fy * sy, cx: k.cx * sx, cy: k.cy * sy, width: w, height: h },

@@ -100,7 +100,8 @@ export class ProbeStore {
    * Keeps the GPU bytes under `budgetBytes`: the least recently used probes lose their
    * kept images first (their built maps stay); radiance maps (and what depends on them,
    * through `dropMap`) go only when no images are left to drop. The probe in use now and
-   * those with work in flight keep everything.
+   * those with work in flight keep everything; the favoured ones (that light the object)
+   * go last in each round.
    */
   enforceBudget(b: {
     budgetBytes: number;
@@ -109,10 +110,13 @@ export class ProbeStore {
     dropMap: (probe: number) => void;
     keepImages: ReadonlySet<number>;
     keepMap: ReadonlySet<number>;
+    favour?: ReadonlySet<number>;
   }): void {
     if (b.totalBytes() <= b.budgetBytes) return;
-    const byAge = this.all().sort((x, y) => x.lastUsed - y.lastUsed);
-    const current = byAge[byAge.length - 1]?.probe;
+    const byUse = this.all().sort((x, y) => x.lastUsed - y.lastUsed);
+    const current = byUse[byUse.length - 1]?.probe;
+    const favoured = (m: ProbeMaps) => (b.favour?.has(m.probe) ? 1 : 0);
+    const byAge = byUse.sort((x, y) => favoured(x) - favoured(y) || x.lastUsed - y.lastUsed);
     for (const m of byAge) {
       if (b.totalBytes() <= b.budgetBytes) return;
       if (m.probe === current || b.keepImages.has(m.probe)) continue;

@@ -1,23 +1,32 @@
 // The last step of every build, HDR or SDR: the ambient estimate of what was captured
-// (AmbientSumsPass) and the extraction of radiance with ambient fill into the probe's
-// RGBA16F cube (ExtractRadiancePass, thesis 4.5.3).
+// (AmbientSumsPass) and the extraction of radiance into the probe's RGBA16F cube, with
+// the thesis's flat ambient fill (ExtractRadiancePass, thesis 4.5.3) or the hole fill
+// (holeFill.ts: other maps' data, pull-push over an up/down prior).
 import { AmbientSumsPass, type ExtractionInputs } from '../gpu/passes/ambientSums';
-import { ExtractRadiancePass } from '../gpu/passes/extractRadiance';
+import { ExtractRadiancePass, type OtherData } from '../gpu/passes/extractRadiance';
 import type { GpuContext } from '../gpu/gpuContext';
 import type { LayeredTarget } from '../gpu/targets';
+import { type FillMethod, HoleFill } from './holeFill';
 
 export class RadianceExtractor {
   private readonly ambient: AmbientSumsPass;
   private readonly extract: ExtractRadiancePass;
+  private holeFill: HoleFill | null = null;
 
-  constructor(gpu: GpuContext) {
+  constructor(private readonly gpu: GpuContext) {
     this.ambient = new AmbientSumsPass(gpu);
     this.extract = new ExtractRadiancePass(gpu);
   }
 
-  run(inputs: ExtractionInputs, output: LayeredTarget): void {
+  /** other: what the fill may take besides the probe's own data (ignored by 'ambient'). */
+  run(inputs: ExtractionInputs, output: LayeredTarget, fill: FillMethod = 'ambient', other: OtherData = { previous: null, neighbours: [] }): void {
     this.ambient.run(inputs);
-    this.extract.run(inputs, this.ambient.sums, output);
+    if (fill === 'ambient') {
+      this.extract.run(inputs, this.ambient.sums, output);
+      return;
+    }
+    this.holeFill ??= new HoleFill(this.gpu, inputs.accumulation.size);
+    this.holeFill.run(this.extract, inputs, this.ambient.sums, fill === 'shared' ? other : { ...other, neighbours: [] }, output);
   }
 
   /** The ambient colour of the last extraction (reads back 6 texels). */
@@ -25,8 +34,14 @@ export class RadianceExtractor {
     return this.ambient.readAmbient();
   }
 
+  /** The last hole fill's prior (tests), or null before one. */
+  lastPrior(): { alpha: [number, number, number]; beta: [number, number, number] } | null {
+    return this.holeFill?.lastPrior() ?? null;
+  }
+
   dispose(): void {
     this.ambient.dispose();
     this.extract.dispose();
+    this.holeFill?.dispose();
   }
 }

@@ -6,9 +6,11 @@ import type { FrameDecision } from '../core/captureScheduler';
 import type { GpuContext } from '../gpu/gpuContext';
 import { ProjectSdrPass } from '../gpu/passes/projectSdr';
 import { type LayeredTarget, createFaceArray, disposeTarget } from '../gpu/targets';
+import type { OtherData } from '../gpu/passes/extractRadiance';
 import type { Frame } from '../sources/frame';
 import type { CaptureOptions } from './captureOptions';
 import type { CaptureStrategy } from './captureStrategy';
+import type { FillMethod } from './holeFill';
 import type { ImageStore } from './imageStore';
 import { RadianceExtractor } from './radianceExtractor';
 
@@ -51,9 +53,9 @@ export class SdrCapture implements CaptureStrategy {
     return true;
   }
 
-  extract(probe: number, output: LayeredTarget): void {
+  extract(probe: number, output: LayeredTarget, other: OtherData, fill: FillMethod = this.options.fill): void {
     const target = this.targets.get(probe);
-    if (target) this.extractor.run({ mode: 'sdr', accumulation: target, falloff: null, perChannel: true, coverageGain: this.options.coverageGain }, output);
+    if (target) this.extractor.run({ mode: 'sdr', accumulation: target, falloff: null, perChannel: true, coverageGain: this.options.coverageGain }, output, fill, other);
   }
 
   /** Builds only read the SDR target: kept images are not used. */

@@ -6,6 +6,7 @@
 import camera from '../../../shaders/chunks/camera.glsl?raw';
 import cubeFace from '../../../shaders/chunks/cubeFace.glsl?raw';
 import equirect from '../../../shaders/chunks/equirect.glsl?raw';
+import fillPrior from '../../../shaders/chunks/fillPrior.glsl?raw';
 import ggx from '../../../shaders/chunks/ggx.glsl?raw';
 import hash from '../../../shaders/chunks/hash.glsl?raw';
 import quat from '../../../shaders/chunks/quat.glsl?raw';
@@ -15,7 +16,7 @@ import sh9 from '../../../shaders/chunks/sh9.glsl?raw';
 import { SHADER_CONSTANTS, type ShaderDefines } from './shaderConstants';
 
 const CHUNKS: ReadonlyMap<string, string> = new Map(
-  Object.entries({ camera, cubeFace, equirect, ggx, hash, quat, radiometry, response, sh9 }).map(([name, src]) => [`${name}.glsl`, src]),
+  Object.entries({ camera, cubeFace, equirect, fillPrior, ggx, hash, quat, radiometry, response, sh9 }).map(([name, src]) => [`${name}.glsl`, src]),
 );
 
 export function expandIncludes(source: string, depth = 0): string {

@@ -139,3 +139,49 @@ export function createFloatTarget2D(gl: WebGL2RenderingContext, width: number, h
   const framebuffer = framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0), `float target ${width}x${height}`);
   return { texture, framebuffer };
 }
+
+/** A cube with a mip chain and a framebuffer per level and face (the hole fill's push). */
+export interface MipChainTarget {
+  texture: WebGLTexture;
+  /** framebuffers[level][face] */
+  framebuffers: WebGLFramebuffer[][];
+  /** Face size of level 0. */
+  size: number;
+  levels: number;
+  bytes: number;
+}
+
+/**
+ * A cube with `levels` mips, sampled by direction at its base level (linear, seamless,
+ * no mip filtering): a pass picks the level it reads by setting the base level
+ * (useLevels), so it can render the next level of the same texture.
+ */
+export function createCubeMipChain(gl: WebGL2RenderingContext, size: number, levels: number, internalFormat: number, label: string): MipChainTarget {
+  const texture = gl.createTexture()!;
+  withTexture(gl, gl.TEXTURE_CUBE_MAP, gl.TEXTURE_BINDING_CUBE_MAP, texture, () => {
+    gl.texStorage2D(gl.TEXTURE_CUBE_MAP, levels, internalFormat, size, size);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+  });
+  const framebuffers = Array.from({ length: levels }, (_, level) =>
+    Array.from({ length: CUBE_FACES }, (_, face) =>
+      framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, texture, level), `${label} level ${level} face ${face}`),
+    ),
+  );
+  let bytes = 0;
+  for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * CUBE_FACES * bytesPerTexel(gl, internalFormat);
+  return { texture, framebuffers, size, levels, bytes };
+}
+
+/** Sets the levels the texture bound to `target` on the active unit samples: [base, max]. */
+export function useLevels(gl: WebGL2RenderingContext, target: number, base: number, max: number): void {
+  gl.texParameteri(target, gl.TEXTURE_BASE_LEVEL, base);
+  gl.texParameteri(target, gl.TEXTURE_MAX_LEVEL, max);
+}
+
+export function disposeMipChain(gl: WebGL2RenderingContext, t: MipChainTarget): void {
+  for (const level of t.framebuffers) for (const fb of level) gl.deleteFramebuffer(fb);
+  gl.deleteTexture(t.texture);
+}

@@ -4,6 +4,7 @@
 // window.lumicapLab in web/lab.html; the app's bundle does not contain them.
 export { CaptureSession } from '../capture/captureSession';
 export { DEFAULT_CAPTURE, THESIS_HDR } from '../capture/captureOptions';
+export { RadianceExtractor } from '../capture/radianceExtractor';
 export { createForwardResponseTexture } from '../capture/inverseResponseTexture';
 export { decodeHdr } from '../common/panorama';
 export { texelDirection } from '../common/cubeMath';

@@ -5,6 +5,11 @@ export const METHODS = [
   'sdr-thesis', 'hdr-thesis', 'hdr-lumicap',
   // The phone camera: the same frames with pixels and poses only, as WebXR gives them (auto-exposure scenes).
   'sdr-thesis-phone', 'hdr-t1-phone', 'hdr-lumicap-phone-srgb-prior', 'hdr-lumicap-phone',
+  // Fill rows: the same engine's probe re-extracted from its kept images with each hole
+  // fill (capture/holeFill.ts), without the probe's previous map: flat ambient (the
+  // thesis, 4.5.3), pull-push over the up/down prior, other probes' maps + pull-push.
+  'hdr-lumicap/fill-ambient', 'hdr-lumicap/fill-pull-push', 'hdr-lumicap/fill-shared',
+  'hdr-lumicap-phone/fill-ambient', 'hdr-lumicap-phone/fill-pull-push', 'hdr-lumicap-phone/fill-shared',
 ] as const;
 export type MethodName = (typeof METHODS)[number];
 
@@ -16,3 +21,7 @@ export type MethodName = (typeof METHODS)[number];
  */
 export const PHONE_METHODS = ['sdr-thesis-phone', 'hdr-t1-phone', 'hdr-lumicap-phone-srgb-prior', 'hdr-lumicap-phone'] as const;
 export type CapturedMethod = 'sdr-thesis' | 'hdr-thesis' | 'hdr-lumicap' | (typeof PHONE_METHODS)[number];
+
+/** The engines with fill rows, and the fills (capture/holeFill.ts FillMethod). */
+export const FILL_ROW_ENGINES = ['hdr-lumicap', 'hdr-lumicap-phone'] as const;
+export const FILL_ROWS = ['ambient', 'pull-push', 'shared'] as const;

@@ -4,7 +4,7 @@
 // so their core decisions are identical): lumicap's HDR, the thesis's HDR as written
 // (THESIS_HDR) and the thesis's SDR baseline. The metrics are defined in
 // tools/eval/report.mjs (the report states them next to the tables).
-import { THESIS_HDR } from '../capture/captureOptions';
+import { THESIS_HDR, THESIS_SDR } from '../capture/captureOptions';
 import { createForwardResponseTexture } from '../capture/inverseResponseTexture';
 import type { LumicapCoreModule } from '../core/lumicap_core';
 import type { GpuContext } from '../gpu/gpuContext';
@@ -28,7 +28,7 @@ import { type ResponseName, inverseResponseTables, srgbEncode } from '../common/
 import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig } from '../sources/synthetic/plan';
 import { SyntheticSource } from '../sources/synthetic/syntheticSource';
 import { calibrateBracketCurve } from '../app/calibration';
-import { type CapturedMethod, METHODS, type MethodName, PHONE_METHODS } from './evalMethods';
+import { type CapturedMethod, FILL_ROWS, FILL_ROW_ENGINES, METHODS, type MethodName, PHONE_METHODS } from './evalMethods';
 import { type CubeFaces, compareCubes } from './cubeMetrics';
 import { objectRmsDb } from './imageMetrics';
 
@@ -423,7 +423,23 @@ function methodMaps(gpu: GpuContext, engines: Engines, anchor: readonly number[]
     const m = engine.capture.probeMaps(own);
     return m?.radiance ? { faces: readFaces(gl, m.radiance), dataCoverage: true, probe: own } : null;
   };
+  // Fill rows: the same probe re-extracted with each fill from its kept images.
+  const fillRows = {} as Record<MethodName, MethodMap | null>;
+  for (const name of FILL_ROW_ENGINES) {
+    const engine = engines[name];
+    const own = captured(name);
+    for (const fill of FILL_ROWS) {
+      const method = `${name}/fill-${fill}` as MethodName;
+      fillRows[method] = null;
+      if (!engine || !own) continue;
+      const cube = createCubeTarget(gl, n, gl.RGBA16F, `fill row ${fill}`);
+      engine.capture.previewFill(own.probe, fill, cube);
+      fillRows[method] = { faces: readFaces(gl, cube), dataCoverage: true, probe: own.probe };
+      disposeTarget(gl, cube);
+    }
+  }
   return {
+    ...fillRows,
     static: { faces: staticFaces, dataCoverage: false, probe: -1 },
     ambient: { faces: constantFaces(n, solidAngleMean(truth, n), 1), dataCoverage: false, probe: -1 },
     'oracle-16-srgb8': { faces: oracleFaces(truth, n, meteredSeconds), dataCoverage: true, probe: -1 },
@@ -520,7 +536,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   const engines: Engines = {
     'hdr-lumicap': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n }),
     'hdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, ...THESIS_HDR }),
-    'sdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, mode: 'sdr' }),
+    'sdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, ...THESIS_SDR }),
   };
   let calibration: SceneResult['calibration'] = null;
   if (spec.exposure === 'auto') {
@@ -529,7 +545,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
     const cal = calibrateBracketCurve(core, bracket);
     calibration = { ok: cal.ok, message: cal.message, responseLogRmse: cal.ok ? responseLogRmse(cal.inverse, spec.response) : [Number.NaN, Number.NaN, Number.NaN] };
     if (!cal.ok) log(`  ${spec.id}: bracket calibration failed: ${cal.message}`);
-    engines['sdr-thesis-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, mode: 'sdr' });
+    engines['sdr-thesis-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, ...THESIS_SDR });
     engines['hdr-t1-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'none' });
     engines['hdr-lumicap-phone-srgb-prior'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: null });
     engines['hdr-lumicap-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null });

@@ -1,6 +1,7 @@
 // Draws a glTF object with split-sum PBR (shaders/passes/pbrObject.*) over the camera
 // image: meshes and textures uploaded once (images decoded by the browser), then per
-// frame one draw per primitive with the lighting sets chosen by the caller.
+// frame one draw per primitive with the lighting sets chosen by the caller. For tests,
+// coverage() counts the pixels of a view the object covers (a flat mask, read back).
 import frag from '../../../shaders/passes/pbrObject.frag?raw';
 import vert from '../../../shaders/passes/pbrObject.vert?raw';
 import type { GltfAlphaMode, GltfMaterialData, GltfSceneData } from '../core/lumicap_core';
@@ -10,6 +11,19 @@ import type { Program } from '../gpu/program';
 import { ATTRIBUTE } from '../gpu/shaderConstants';
 import type { ProbeLighting } from '../ibl/iblProcessor';
 import { type Mat4, multiply, normalMatrix } from './cameraMatrices';
+import { standingTransform } from './placement';
+
+// The coverage mask: the object's triangles in flat white (no material, both faces).
+const MASK_VERT = `#version 300 es
+layout(location = ATTRIBUTE_POSITION) in vec3 aPosition;
+uniform mat4 uClipFromModel;
+void main() { gl_Position = uClipFromModel * vec4(aPosition, 1.0); }
+`;
+const MASK_FRAG = `#version 300 es
+precision highp float;
+out vec4 outColor;
+void main() { outColor = vec4(1.0); }
+`;
 
 interface GpuPrimitive {
   vao: WebGLVertexArrayObject;
@@ -68,12 +82,15 @@ export class ObjectRenderer {
   private textures = new Map<string, WebGLTexture>(); // `${image}:${srgb}`
   private images: Array<ImageBitmap | null> = [];
   private readonly white: WebGLTexture;
+  private readonly gpu: GpuContext;
+  private mask: { program: Program; framebuffer: WebGLFramebuffer; renderbuffer: WebGLRenderbuffer; width: number; height: number; pixels: Uint8Array } | null = null;
   boundsMin: number[] = [0, 0, 0];
   boundsMax: number[] = [0, 0, 0];
 
   constructor(gpu: GpuContext) {
     const gl = gpu.gl;
     this.gl = gl;
+    this.gpu = gpu;
     const defines = Object.fromEntries(Object.entries(ALPHA_MODE).map(([name, value]) => [`ALPHA_MODE_${name}`, value]));
     this.program = gpu.program('pbrObject', frag, defines, vert);
     // Blending (for BLEND materials) and culling are switched per material inside draw();
@@ -223,6 +240,63 @@ export class ObjectRenderer {
     }
   }
 
+  /**
+   * Debug, for tests: the share (0..1) of a width x height view that the object standing
+   * on `anchor` covers, from its own mask (drawn into a target of its own and read back;
+   * nothing occludes it in a replay, where the camera image is a backdrop). Alpha-masked
+   * texels count as covered. A draw and a synchronous readback per call: the app calls
+   * it only when automation asks (AppController.recordObjectCoverage).
+   */
+  coverage(clipFromWorld: Mat4, anchor: readonly number[], width: number, height: number): number {
+    if (!this.loaded) return 0;
+    const gl = this.gl;
+    if (!this.mask || this.mask.width !== width || this.mask.height !== height) {
+      this.disposeMask();
+      const program = this.gpu.program('objectCoverageMask', MASK_FRAG, {}, MASK_VERT);
+      const renderbuffer = gl.createRenderbuffer()!;
+      const previousRb = gl.getParameter(gl.RENDERBUFFER_BINDING) as WebGLRenderbuffer | null;
+      gl.bindRenderbuffer(gl.RENDERBUFFER, renderbuffer);
+      gl.renderbufferStorage(gl.RENDERBUFFER, gl.RGBA8, width, height);
+      gl.bindRenderbuffer(gl.RENDERBUFFER, previousRb);
+      const framebuffer = gl.createFramebuffer()!;
+      const previousFb = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+      gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+      gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, renderbuffer);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, previousFb);
+      this.mask = { program, framebuffer, renderbuffer, width, height, pixels: new Uint8Array(width * height * 4) };
+    }
+    const m = this.mask;
+    const worldFromObject = standingTransform({ min: this.boundsMin, max: this.boundsMax }, anchor);
+    const clearColor = gl.getParameter(gl.COLOR_CLEAR_VALUE) as Float32Array;
+    withPassState(gl, { blend: null, depthTest: false, cullFace: false, textureUnits: [] }, () => {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, m.framebuffer);
+      gl.viewport(0, 0, width, height);
+      gl.clearColor(0, 0, 0, 0);
+      gl.clear(gl.COLOR_BUFFER_BIT);
+      m.program.use();
+      for (const prim of this.primitives) {
+        gl.uniformMatrix4fv(m.program.uniform('uClipFromModel'), false, multiply(clipFromWorld, multiply(worldFromObject, prim.worldFromModel)));
+        gl.bindVertexArray(prim.vao);
+        gl.drawElements(gl.TRIANGLES, prim.count, gl.UNSIGNED_INT, 0);
+      }
+      const pack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
+      gl.bindBuffer(gl.PIXEL_PACK_BUFFER, null);
+      gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, m.pixels);
+      gl.bindBuffer(gl.PIXEL_PACK_BUFFER, pack);
+    });
+    gl.clearColor(clearColor[0]!, clearColor[1]!, clearColor[2]!, clearColor[3]!);
+    let covered = 0;
+    for (let i = 0; i < m.pixels.length; i += 4) if (m.pixels[i]! > 127) covered++;
+    return covered / (width * height);
+  }
+
+  private disposeMask(): void {
+    if (!this.mask) return;
+    this.gl.deleteFramebuffer(this.mask.framebuffer);
+    this.gl.deleteRenderbuffer(this.mask.renderbuffer);
+    this.mask = null; // the program belongs to the GpuContext's cache
+  }
+
   private disposeModel(): void {
     const gl = this.gl;
     for (const p of this.primitives) {
@@ -238,6 +312,7 @@ export class ObjectRenderer {
 
   dispose(): void {
     this.disposeModel();
+    this.disposeMask();
     this.gl.deleteTexture(this.white);
   }
 }

@@ -2,6 +2,9 @@
 // takes frames ('max', for eval and bench), pauses, seeks, loops. Frames are
 // delivered in order, one at a time: the next is requested only when the consumer's
 // callback has finished, so a slow pipeline slows playback instead of piling up.
+// Looping starts again at frame 0 with the source's own timestamps (they restart): the
+// consumer tells a loop from the `looped` event or `loops` (the app shows the frames
+// again and captures none of them twice, appController.ts).
 import type { Frame } from './frame';
 import { releaseFrame } from './frame';
 import type { FrameSource } from './frameSource';
@@ -11,6 +14,8 @@ export type PlaybackSpeed = number | 'max';
 export interface PlayerEvents {
   frame(frame: Frame): void | Promise<void>;
   ended?(): void;
+  /** Playback wrapped around to frame 0 (loop on); `loops` counts the wraps. */
+  looped?(loops: number): void;
   error?(error: Error): void;
 }
 
@@ -18,6 +23,7 @@ export class SessionPlayer {
   private nextIndex = 0;
   private playing = false;
   private runId = 0;
+  private wraps = 0;
   speed: PlaybackSpeed = 1;
   loop = false;
 
@@ -29,6 +35,10 @@ export class SessionPlayer {
 
   get isPlaying(): boolean {
     return this.playing;
+  }
+  /** How many times playback wrapped around to frame 0 (loop on). */
+  get loops(): number {
+    return this.wraps;
   }
   /** Index of the frame that will be delivered next. */
   get position(): number {
@@ -83,6 +93,8 @@ export class SessionPlayer {
       if (this.nextIndex >= count) {
         if (this.loop && count > 0) {
           this.nextIndex = 0;
+          this.wraps++;
+          this.events.looped?.(this.wraps);
           void this.run(++this.runId);
           return;
         }

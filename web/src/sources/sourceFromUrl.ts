@@ -2,7 +2,7 @@
 //   ?session=<url>                 replay a recorded session
 //   ?synthetic=<panorama.hdr>&...  render a synthetic session on the GPU
 //                                  (seed, duration, exposure, trajectory, response, noise, encoding, roll)
-//   (nothing)                      the bundled demo session
+//   (nothing)                      the bundled demo session (the app loops it)
 import type { GpuContext } from '../gpu/gpuContext';
 import { decodeWithBrowser } from './browserImageCodec';
 import type { FrameSource } from './frameSource';
@@ -11,6 +11,12 @@ import { syntheticConfigFromParams } from './synthetic/configFromParams';
 import { SyntheticSource } from './synthetic/syntheticSource';
 
 export const DEMO_SESSION_URL = 'data/sessions/demo.zip';
+
+/** The URL opens the bundled demo session (neither a session nor a synthetic one named). */
+export function isBundledDemo(search: string): boolean {
+  const p = new URLSearchParams(search);
+  return !p.has('synthetic') && !p.has('session');
+}
 
 export async function sourceFromUrl(search: string, gpu: GpuContext): Promise<FrameSource> {
   const p = new URLSearchParams(search);

@@ -28,7 +28,7 @@ function radiometryText(engine: CaptureSession): string {
   return `from the pixels: ${s.ids.length} images, ${s.exposureSpanStops.toFixed(1)} stops, response ${s.responseSolved ? 'solved' : 'prior'}${r.message ? ` (${r.message})` : ''}`;
 }
 
-export function showCapture(dl: HTMLElement, engine: CaptureSession, d: FrameDecision): void {
+export function showCapture(dl: HTMLElement, engine: CaptureSession, d: FrameDecision, hint: string): void {
   if (d.status !== 0) {
     fillDefinitionList(dl, [['frame rejected', d.statusText, 'bad']]);
     return;
@@ -38,7 +38,7 @@ export function showCapture(dl: HTMLElement, engine: CaptureSession, d: FrameDec
   const mem = engine.memoryBytes();
   fillDefinitionList(dl, [
     ['mode', engine.options.mode === 'hdr' ? 'HDR (thesis 4.5)' : 'SDR baseline (thesis 4.4)'],
-    ['probe', `${d.probe} of ${probeCount}${d.inRadius ? '' : ' (outside capture radius)'}`],
+    ['probe', `${d.probe} of ${probeCount}${d.inRadius ? '' : ` (far field: ${d.distanceMetres.toFixed(2)} m from its centre${engine.scheduler.config.farFieldFrames ? '' : ', dropped: strict radius'})`}`],
     ['cone', d.cone >= 0 ? `${d.cone}${d.keep ? ' (kept)' : ''}` : 'none'],
     ['ready cones', probe ? `${probe.readyCones} / 54` : '-'],
     ['kept images', probe ? String(probe.keptImages) : '-'],
@@ -46,6 +46,8 @@ export function showCapture(dl: HTMLElement, engine: CaptureSession, d: FrameDec
     ['builds', probe ? `${probe.buildCount}${probe.needsBuild ? ' (build due)' : ''}` : '-'],
     ['GPU memory', `${(mem.images / 1e6).toFixed(1)} MB images, ${(mem.maps / 1e6).toFixed(1)} MB maps`],
     ['exposure', radiometryText(engine)],
+    ['unseen', engine.fillDescription],
+    ['hint', hint],
   ]);
   dl.dataset.builds = String(engine.completedBuilds.length);
 }

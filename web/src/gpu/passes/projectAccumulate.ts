@@ -16,6 +16,8 @@ export interface AccumulateOptions {
   falloffInWeights: boolean;
   /** Clipped or black values get almost no weight (ours). */
   distrustClipped: boolean;
+  /** Multiplies the image's Robertson weights: its far-field weight (capture/farField.ts), 1 inside the radius. */
+  imageWeight: number;
 }
 
 export class ProjectAccumulatePass extends FullscreenPass {
@@ -60,6 +62,7 @@ export class ProjectAccumulatePass extends FullscreenPass {
       gl.uniform1f(p.uniform('uFalloffPixels'), options.falloffPixels);
       gl.uniform1i(p.uniform('uFalloffInWeights'), options.falloffInWeights ? 1 : 0);
       gl.uniform1i(p.uniform('uDistrustClipped'), options.distrustClipped ? 1 : 0);
+      gl.uniform1f(p.uniform('uImageWeight'), options.imageWeight);
       this.drawFaces(this.framebuffers, size);
     });
   }

@@ -1,10 +1,10 @@
 // A synthetic session's settings from URL parameters (the page, eval and tests share it):
 //   synthetic=<panorama.hdr> seed duration width height roll exposure response noise
-//   encoding poses=clean|realistic trajectory=procedural|euroc camera=metadata|phone
+//   encoding poses=clean|realistic trajectory=procedural|look-around|ar-user|euroc camera=metadata|phone
 import { RESPONSE_NAMES } from '../../common/cameraResponse';
 import { DEFAULT_SYNTHETIC, type ExposureMode, REALISTIC_POSES, type SyntheticConfig } from './plan';
 
-export type TrajectoryKind = 'procedural' | 'look-around' | 'euroc';
+export type TrajectoryKind = 'procedural' | 'look-around' | 'ar-user' | 'euroc';
 
 function oneOf<T extends string>(value: string | null, allowed: readonly T[], fallback: T, name: string): T {
   if (value === null) return fallback;
@@ -39,6 +39,6 @@ export function syntheticConfigFromParams(p: URLSearchParams): { config: Synthet
     poseError: oneOf(p.get('poses'), ['clean', 'realistic'] as const, 'clean', 'poses') === 'realistic' ? REALISTIC_POSES : DEFAULT_SYNTHETIC.poseError,
   };
   if (config.cameraMetadata === 'none' && config.exposure !== 'auto') throw new Error(`camera=phone has auto exposure only (the page cannot set a phone's exposure in AR): drop exposure=${config.exposure}`);
-  return { config, trajectory: oneOf<TrajectoryKind>(p.get('trajectory'), ['procedural', 'look-around', 'euroc'], 'procedural', 'trajectory') };
+  return { config, trajectory: oneOf<TrajectoryKind>(p.get('trajectory'), ['procedural', 'look-around', 'ar-user', 'euroc'], 'procedural', 'trajectory') };
 }
 

@@ -10,7 +10,7 @@ import { SyntheticCameraPass } from './syntheticCamera';
 import { type PlannedFrame, type SyntheticConfig, intrinsicsOf, planCalibrationBracket, planSession } from './plan';
 import { syntheticCameraResponse, syntheticCapabilities, syntheticFrame } from './syntheticSession';
 import type { TrajectoryKind } from './configFromParams';
-import { type Trajectory, eurocTrajectory, parseEurocCsv, proceduralTrajectory } from './trajectory';
+import { type Trajectory, arUserTrajectory, eurocTrajectory, parseEurocCsv, proceduralTrajectory } from './trajectory';
 
 
 async function fetchBytes(url: string, what: string): Promise<Uint8Array> {
@@ -52,6 +52,8 @@ export class SyntheticSource implements FrameSource {
     if (trajectory === 'euroc') {
       const csv = new TextDecoder().decode(await fetchBytes(`${dataRoot}/trajectories/V102_groundtruth.csv`, 'trajectory'));
       path = eurocTrajectory(parseEurocCsv(csv), config.durationSeconds);
+    } else if (trajectory === 'ar-user') {
+      path = arUserTrajectory(config.seed, config.durationSeconds);
     } else {
       path = proceduralTrajectory(config.seed, config.durationSeconds, { walk: trajectory === 'procedural' });
     }
