@@ -66,7 +66,7 @@ test('bench smoke: every figure measured, both sides decide and align alike, the
   test.setTimeout(300000);
   const r = await runBench(page, SMOKE_BENCH, () => {});
   const p = r.prefilter[0]!;
-  for (const v of [p.oursMs, p.pmremMs, p.oursIblMs, r.replay.on.meanFrameMs, r.replay.off.meanFrameMs, r.rebuild.medianMs, r.core.wasmNsPerFrame, r.core.nativeNsPerFrame, r.ecc.wasmMs, r.ecc.nativeMs]) {
+  for (const v of [p.oursMs, p.pmremMs, p.oursIblMs, r.replay.on.meanFrameMs, r.replay.off.meanFrameMs, r.rebuild.medianMs, r.rebuild.flatFillMedianMs, r.core.wasmNsPerFrame, r.core.nativeNsPerFrame, r.ecc.wasmMs, r.ecc.nativeMs]) {
     expect(Number.isFinite(v) && v > 0).toBe(true);
   }
   // Our prefilter against the brute-force reference at the sampled directions, on the

@@ -71,7 +71,7 @@ export interface ReplayRow {
 export interface BenchResult {
   prefilter: PrefilterRow[];
   replay: { off: ReplayRow; on: ReplayRow; meanRatio: number; medianRatio: number };
-  rebuild: { faceSize: number; images: number; medianMs: number; samplesMs: number[]; ratioToPmrem: number | null };
+  rebuild: { faceSize: number; images: number; fill: string; medianMs: number; samplesMs: number[]; flatFillMedianMs: number; ratioToPmrem: number | null };
   core: { frames: number; wasmNsPerFrame: number; nativeNsPerFrame: number; ratio: number; keptWasm: number; keptNative: number };
   ecc: { size: number; repetitions: number; wasmMs: number; nativeMs: number; ratio: number; warpDifferencePx: number; correlation: number };
   download: { coreWasm: SizePair; coreJs: SizePair; coreTotal: SizePair; opencvJs: (SizePair & { sha256: string }) | null; opencvNote: string; ratioRaw: number | null; ratioGzip: number | null };
@@ -271,7 +271,7 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   const on = await replay(page, o, 'hdr');
   log(`replay, capture on: ${on.meanFrameMs.toFixed(1)} ms/frame`);
   const rb = await rebuild(page, o);
-  log(`rebuild: ${rb.medianMs.toFixed(0)} ms (${rb.images} images, face ${rb.faceSize})`);
+  log(`rebuild: ${rb.medianMs.toFixed(0)} ms (${rb.images} images, face ${rb.faceSize}, fill ${rb.fill}); flat ambient fill ${rb.flatFillMedianMs.toFixed(0)} ms`);
   const pmremAtSize = prefilter.find((p) => p.size === rb.faceSize);
   const core = coreBench(o.coreFrames);
   log(`core per-frame: wasm ${core.wasmNsPerFrame.toFixed(0)} ns, native ${core.nativeNsPerFrame.toFixed(0)} ns`);

@@ -41,8 +41,16 @@ export function timeRebuild(gl: WebGL2RenderingContext, pipeline: ProbePipeline,
     finishWithReadback(gl, l.specular, l.levels - 1);
     return performance.now() - t0;
   };
-  once();
-  const samplesMs = Array.from({ length: repetitions }, once);
-  const sorted = [...samplesMs].sort((a, b) => a - b);
-  return { faceSize: engine.options.faceSize, images: best.images, medianMs: sorted[Math.floor(sorted.length / 2)]!, samplesMs };
+  const median = () => {
+    once();
+    const samples = Array.from({ length: repetitions }, once);
+    return { samples, median: [...samples].sort((a, b) => a - b)[Math.floor(samples.length / 2)]! };
+  };
+  const withFill = median();
+  // The same rebuild with the thesis's flat fill: what the hole fill costs.
+  const fill = engine.options.fill;
+  engine.options.fill = 'ambient';
+  const flat = median();
+  engine.options.fill = fill;
+  return { faceSize: engine.options.faceSize, images: best.images, fill, medianMs: withFill.median, samplesMs: withFill.samples, flatFillMedianMs: flat.median };
 }
