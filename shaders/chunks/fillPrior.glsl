@@ -6,6 +6,8 @@
 //     the capture's scale per channel: P_c(d) = k_c max(SH_c(d), floor), k_c fitted on
 //     the data layer (weighted ratio of sums).
 // uPrior: 2 x 1, texel 0 = alpha (kind 0) or k (kind 1), texel 1 = beta (kind 0).
+#include "sh9.glsl"
+
 uniform sampler2D uPrior;
 uniform int uPriorKind;
 uniform vec3 uPlatformSh[9];  // radiance SH9, coefficient k's RGB at [k] (WebXR's order)
@@ -13,13 +15,11 @@ uniform vec3 uPlatformSh[9];  // radiance SH9, coefficient k's RGB at [k] (WebXR
 // The platform's SH radiance at a direction, kept above 5% of its mean (band-2 SH of a
 // bright window rings negative elsewhere).
 vec3 platformRadiance(vec3 dir) {
-  vec3 d = normalize(dir);
-  vec3 l = uPlatformSh[0] * 0.282094791773878
-         + 0.488602511902920 * (uPlatformSh[1] * d.y + uPlatformSh[2] * d.z + uPlatformSh[3] * d.x)
-         + 1.092548430592079 * (uPlatformSh[4] * d.x * d.y + uPlatformSh[5] * d.y * d.z + uPlatformSh[7] * d.x * d.z)
-         + 0.315391565252520 * uPlatformSh[6] * (3.0 * d.z * d.z - 1.0)
-         + 0.546274215296040 * uPlatformSh[8] * (d.x * d.x - d.y * d.y);
-  return max(l, 0.05 * max(uPlatformSh[0] * 0.282094791773878, vec3(0.0)));
+  float y[9];
+  sh9Basis(normalize(dir), y);
+  vec3 l = vec3(0.0);
+  for (int k = 0; k < 9; k++) l += uPlatformSh[k] * y[k];
+  return max(l, 0.05 * max(uPlatformSh[0] * y[0], vec3(0.0)));
 }
 
 vec3 priorRadiance(vec3 dir) {

@@ -320,7 +320,7 @@ export class CaptureSession {
     this.scheduler.markBuilt(probe);
     this.completedBuilds.push({ probe, images: this.buildImages, milliseconds: performance.now() - this.buildStarted });
     // The probes that share this one's map fill their holes from it again (not from a refill: no ping-pong).
-    if (this.options.fill === 'shared') for (const n of this.sharingProbes(probe)) this.refills.add(n);
+    if (this.options.fill === 'shared') for (const n of this.sharingProbes(probe)) this.refills.add(n.probe);
     return { probe, radiance };
   }
 
@@ -330,16 +330,9 @@ export class CaptureSession {
    * probe lacks, under the distant-light assumption the projection already makes.
    */
   neighbours(probe: number): OtherData['neighbours'] {
-    const site = this.scheduler.probeInfo(probe);
-    if (!site) return [];
-    const out: Array<{ map: LayeredTarget; weight: number }> = [];
-    for (const n of this.scheduler.nearestProbes(site.centre[0], site.centre[2], MAX_SHARED_NEIGHBOURS + 8)) {
-      const map = this.probes.get(n.probe)?.radiance;
-      if (n.probe === probe || !map || n.horizontalDistance > MAX_SHARE_DISTANCE_METRES) continue;
-      out.push({ map, weight: neighbourWeight(n.horizontalDistance) });
-      if (out.length === MAX_SHARED_NEIGHBOURS) break;
-    }
-    return out;
+    return this.sharingProbes(probe)
+      .slice(0, MAX_SHARED_NEIGHBOURS)
+      .map((n) => ({ map: n.map, weight: neighbourWeight(n.distanceMetres) }));
   }
 
   /**
@@ -363,14 +356,16 @@ export class CaptureSession {
     return `holes: ${this.options.fill === 'shared' ? "previous map, other probes' maps, then " : 'previous map, then '}pull-push over ${prior}`;
   }
 
-  /** Built probes within sharing distance of `probe`, itself excluded. */
-  private sharingProbes(probe: number): number[] {
+  /** Built probes within sharing distance of `probe`, nearest first, itself excluded. */
+  private sharingProbes(probe: number): Array<{ probe: number; map: LayeredTarget; distanceMetres: number }> {
     const site = this.scheduler.probeInfo(probe);
     if (!site) return [];
-    return this.scheduler
-      .nearestProbes(site.centre[0], site.centre[2], 64)
-      .filter((n) => n.probe !== probe && n.horizontalDistance <= MAX_SHARE_DISTANCE_METRES && this.probes.get(n.probe)?.radiance)
-      .map((n) => n.probe);
+    const out: Array<{ probe: number; map: LayeredTarget; distanceMetres: number }> = [];
+    for (const n of this.scheduler.nearestProbes(site.centre[0], site.centre[2], 64)) {
+      const map = this.probes.get(n.probe)?.radiance;
+      if (n.probe !== probe && map && n.horizontalDistance <= MAX_SHARE_DISTANCE_METRES) out.push({ probe: n.probe, map, distanceMetres: n.horizontalDistance });
+    }
+    return out;
   }
 
   /** Refills finished: a probe's extraction again with newer maps of other probes (no images accumulated). */

@@ -185,3 +185,14 @@ export function disposeMipChain(gl: WebGL2RenderingContext, t: MipChainTarget): 
   for (const level of t.framebuffers) for (const fb of level) gl.deleteFramebuffer(fb);
   gl.deleteTexture(t.texture);
 }
+
+/** An RGBA8-or-other renderbuffer of width x height and a framebuffer drawing into it (bindings left as found). */
+export function createRenderbufferTarget(gl: WebGL2RenderingContext, width: number, height: number, internalFormat: number): { renderbuffer: WebGLRenderbuffer; framebuffer: WebGLFramebuffer } {
+  const renderbuffer = gl.createRenderbuffer()!;
+  const previousRb = gl.getParameter(gl.RENDERBUFFER_BINDING) as WebGLRenderbuffer | null;
+  gl.bindRenderbuffer(gl.RENDERBUFFER, renderbuffer);
+  gl.renderbufferStorage(gl.RENDERBUFFER, internalFormat, width, height);
+  gl.bindRenderbuffer(gl.RENDERBUFFER, previousRb);
+  const framebuffer = framebufferFor(gl, () => gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, renderbuffer), `renderbuffer ${width}x${height}`);
+  return { renderbuffer, framebuffer };
+}

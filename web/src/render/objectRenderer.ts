@@ -9,6 +9,7 @@ import type { GpuContext } from '../gpu/gpuContext';
 import { type PassState, withPassState } from '../gpu/passState';
 import type { Program } from '../gpu/program';
 import { ATTRIBUTE } from '../gpu/shaderConstants';
+import { createRenderbufferTarget } from '../gpu/targets';
 import type { ProbeLighting } from '../ibl/iblProcessor';
 import { type Mat4, multiply, normalMatrix } from './cameraMatrices';
 import { standingTransform } from './placement';
@@ -253,16 +254,7 @@ export class ObjectRenderer {
     if (!this.mask || this.mask.width !== width || this.mask.height !== height) {
       this.disposeMask();
       const program = this.gpu.program('objectCoverageMask', MASK_FRAG, {}, MASK_VERT);
-      const renderbuffer = gl.createRenderbuffer()!;
-      const previousRb = gl.getParameter(gl.RENDERBUFFER_BINDING) as WebGLRenderbuffer | null;
-      gl.bindRenderbuffer(gl.RENDERBUFFER, renderbuffer);
-      gl.renderbufferStorage(gl.RENDERBUFFER, gl.RGBA8, width, height);
-      gl.bindRenderbuffer(gl.RENDERBUFFER, previousRb);
-      const framebuffer = gl.createFramebuffer()!;
-      const previousFb = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-      gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
-      gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, renderbuffer);
-      gl.bindFramebuffer(gl.FRAMEBUFFER, previousFb);
+      const { renderbuffer, framebuffer } = createRenderbufferTarget(gl, width, height, gl.RGBA8);
       this.mask = { program, framebuffer, renderbuffer, width, height, pixels: new Uint8Array(width * height * 4) };
     }
     const m = this.mask;

@@ -4,6 +4,7 @@
 import frag from '../../../../shaders/passes/boxDownsample.frag?raw';
 import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
+import { createRenderbufferTarget } from '../targets';
 
 export interface Thumbnail {
   /** RGB8, 3 bytes per pixel, row 0 at the top. */
@@ -45,16 +46,7 @@ export class BoxDownsamplePass extends FullscreenPass {
     if (this.target && this.target.width === w && this.target.height === h) return this.target;
     const gl = this.gl;
     this.disposeTarget();
-    const renderbuffer = gl.createRenderbuffer()!;
-    const previousRb = gl.getParameter(gl.RENDERBUFFER_BINDING) as WebGLRenderbuffer | null;
-    gl.bindRenderbuffer(gl.RENDERBUFFER, renderbuffer);
-    gl.renderbufferStorage(gl.RENDERBUFFER, gl.RGBA8, w, h);
-    gl.bindRenderbuffer(gl.RENDERBUFFER, previousRb);
-    const framebuffer = gl.createFramebuffer()!;
-    const previous = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
-    gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, renderbuffer);
-    gl.bindFramebuffer(gl.FRAMEBUFFER, previous);
+    const { renderbuffer, framebuffer } = createRenderbufferTarget(gl, w, h, gl.RGBA8);
     this.target = { renderbuffer, framebuffer, width: w, height: h };
     return this.target;
   }
