@@ -11,8 +11,12 @@ test('context loss during capture: rendering resumes and the built probe is stil
   await page.evaluate(() => window.lumicap!.player.setLoop(true));
   // A built map whose CPU copy is kept (what a lost context can bring back).
   await page.waitForFunction(() => (window.lumicap!.state().capture?.savedProbes ?? 0) > 0, null, { timeout: 240000, polling: 200 });
+  // Paused from here to the restore: with a hole fill a later build or refill may rewrite
+  // the map (the restored map is a previous map like any other), so the comparison is of
+  // the map lost against the map restored, with no frame in between.
   const before = await page.evaluate(() => {
     const l = window.lumicap!;
+    l.player.pause();
     const probe = l.state().capture!.litProbes[0]!;
     return { probe, faces: l.probeMap(probe)!, frames: l.state().framesShown };
   });
@@ -27,7 +31,11 @@ test('context loss during capture: rendering resumes and the built probe is stil
   await expect(page.locator('#message')).toContainText('GPU context was lost');
   await page.evaluate(() => (window as unknown as { loseExt: WEBGL_lose_context }).loseExt.restoreContext());
   await page.waitForFunction(() => window.lumicap!.state().gpu.restores === 1, null, { timeout: 60000 });
-  const framesAtRestore = await page.evaluate(() => window.lumicap!.state().framesShown);
+  const restored = await page.evaluate((probe) => window.lumicap!.probeMap(probe)!, before.probe);
+  const framesAtRestore = await page.evaluate(() => {
+    window.lumicap!.player.play();
+    return window.lumicap!.state().framesShown;
+  });
   // Rendering resumes: more frames shown, the object lit by the same probe.
   await page.waitForFunction((n) => window.lumicap!.state().framesShown > n + 5, framesAtRestore, { timeout: 60000 });
   await page.waitForFunction(() => /probe/.test(document.getElementById('lighting-info')!.textContent ?? ''), null, { timeout: 30000 });
@@ -54,7 +62,7 @@ test('context loss during capture: rendering resumes and the built probe is stil
   // The restored map is the map built before the loss, texel for texel (its CPU copy holds
   // the half-float values exactly).
   const a = decodeFaces(before.faces);
-  const b = decodeFaces(after.faces);
+  const b = decodeFaces(restored);
   let worst = 0;
   for (let f = 0; f < 6; f++) for (let k = 0; k < a[f]!.length; k++) worst = Math.max(worst, Math.abs(a[f]![k]! - b[f]![k]!));
   expect(worst).toBe(0);
