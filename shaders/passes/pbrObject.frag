@@ -96,7 +96,7 @@ void main() {
   vec3 f0 = mix(vec3(0.04), base.rgb, metallic);
   vec3 diffuseColour = base.rgb * (1.0 - metallic);
   vec2 ab = texture(uBrdfLut, vec2(NoV, perceptualRoughness)).rg;
-  float lod = perceptualRoughness * (uSpecularLevels - 1.0);
+  float lod = specularLod(perceptualRoughness, uSpecularLevels);
   vec3 specA = textureLod(uSpecularA, r, lod).rgb * uRadianceScale.x;
   vec3 specB = textureLod(uSpecularB, r, lod).rgb * uRadianceScale.y;
   vec3 irrA = (uDiffuseFromCube != 0 ? PI * texture(uIrradianceA, n).rgb : irradiance(uSh9A, n)) * uRadianceScale.x;

@@ -1,4 +1,4 @@
-// npm run bench [-- --smoke] [--out DIR]
+// npm run bench [-- --smoke] [--out DIR] [--only prefilter] [--scenes a.hdr,b.hdr] [--sizes 128,256] [--mip-chain generate-mipmap|box|tent]
 // Speed, side by side in one run (tools/bench/runBench.ts says what each figure is):
 // prints a table and writes bench.json and bench.md (default build/reports/bench).
 // `npm run bench` builds first.
@@ -8,12 +8,17 @@ import { parseArgs } from 'node:util';
 import { openLab } from '../lib/chromium.mjs';
 import { serveStatic } from '../lib/static-server.mjs';
 import { machineInfo } from '../eval/runEval';
-import { benchLines, writeBenchReport } from './report';
-import { FULL_BENCH, SMOKE_BENCH, runBench } from './runBench';
+import { benchLines, prefilterErrorTable, prefilterLines, writeBenchReport } from './report';
+import { FULL_BENCH, SMOKE_BENCH, comparePrefilters, runBench } from './runBench';
 
 const root = path.resolve(import.meta.dirname, '..', '..');
-const { values } = parseArgs({ options: { smoke: { type: 'boolean', default: false }, out: { type: 'string' } } });
-const options = values.smoke ? SMOKE_BENCH : FULL_BENCH;
+const { values } = parseArgs({ options: { smoke: { type: 'boolean', default: false }, out: { type: 'string' }, only: { type: 'string' }, 'mip-chain': { type: 'string' }, scenes: { type: 'string' }, sizes: { type: 'string' } } });
+if (values.only !== undefined && values.only !== 'prefilter') throw new Error(`--only: the one part that runs alone is 'prefilter', not '${values.only}'`);
+const options = { ...(values.smoke ? SMOKE_BENCH : FULL_BENCH) };
+// Overrides for working on the prefilter (the report states the options it ran with).
+if (values['mip-chain']) options.mipChain = values['mip-chain'] as typeof options.mipChain;
+if (values.scenes) options.prefilterScenes = values.scenes.split(',');
+if (values.sizes) options.prefilterSizes = values.sizes.split(',').map(Number);
 const outDir = path.resolve(values.out ?? path.join(root, 'build', 'reports', values.smoke ? 'bench-smoke' : 'bench'));
 const webRoot = path.join(root, 'build', 'web');
 if (!fs.existsSync(path.join(webRoot, 'index.html'))) throw new Error('build/web is missing: run npm run build (npm run bench does it first)');
@@ -24,6 +29,20 @@ const { browser, page, errors } = await openLab(server.url);
 try {
   const machine = await machineInfo(page);
   console.log(`bench: ${machine.cpu} (${machine.cores} cores), ${machine.browser}, ${machine.glRenderer}`);
+  if (values.only === 'prefilter') {
+    // Just the prefilter comparison, printed (no report written): the quick loop while
+    // working on the IBL.
+    const rows = await comparePrefilters(page, options, (s) => console.log(`  ${s}`));
+    for (const line of [...prefilterLines(rows), '', ...prefilterErrorTable(rows)]) console.log(line);
+  } else {
+    await fullBench(page, machine);
+  }
+} finally {
+  await browser.close();
+  await server.close();
+}
+
+async function fullBench(page: Awaited<ReturnType<typeof openLab>>['page'], machine: Awaited<ReturnType<typeof machineInfo>>): Promise<void> {
   // The page's own relative URLs resolve against the static server.
   const result = await runBench(page, options, (s) => console.log(`  ${s}`));
   for (const line of benchLines(result)) console.log(line);
@@ -31,7 +50,4 @@ try {
   const { markdown } = writeBenchReport(outDir, result, options, machine, command);
   if (errors.length) console.log(`page errors: ${errors.join('; ')}`);
   console.log(`bench: wrote ${path.relative(root, markdown)} in ${((Date.now() - started) / 1000).toFixed(0)} s`);
-} finally {
-  await browser.close();
-  await server.close();
 }

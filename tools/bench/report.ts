@@ -2,20 +2,38 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import type { MachineInfo } from '../eval/runEval';
-import type { BenchOptions, BenchResult } from './runBench';
+import type { BenchOptions, BenchResult, PrefilterRow } from './runBench';
 
 const mb = (bytes: number) => `${(bytes / 1e6).toFixed(2)} MB`;
 const pct = (x: number) => `${(100 * x).toFixed(2)}%`;
 
+const scene = (file: string) => file.replace(/_1k\.hdr$/, '');
+const worst = (v: number[]) => Math.max(...v);
+const mean = (v: number[]) => v.reduce((x, y) => x + y, 0) / v.length;
+
+/** The headline rows of the prefilter comparison: time and error summary per scene and size. */
+export function prefilterLines(rows: PrefilterRow[]): string[] {
+  const lines: string[] = [];
+  for (const p of rows) {
+    lines.push(`| prefilter, ${scene(p.scene)}, ${p.size}px cube (median) | ${p.oursMs.toFixed(1)} ms (output ${p.oursOutputSize}px; error mean ${pct(mean(p.oursError))}, max ${pct(worst(p.oursError))}) | three.js PMREM ${p.pmremMs.toFixed(1)} ms (output ${p.pmremOutputSize}px; error mean ${pct(mean(p.pmremError))}, max ${pct(worst(p.pmremError))}) | ours ${p.speedup.toFixed(2)}x faster; error mean ${(mean(p.oursError) / mean(p.pmremError)).toFixed(2)}x, max ${(worst(p.oursError) / worst(p.pmremError)).toFixed(2)}x PMREM's |`);
+    lines.push(`| all IBL after a build, ${scene(p.scene)}, ${p.size}px (mips, SH9, irradiance cube, prefilter) | ${p.oursIblMs.toFixed(1)} ms | PMREM ${p.pmremMs.toFixed(1)} ms | ${(p.pmremMs / p.oursIblMs).toFixed(2)}x |`);
+  }
+  return lines;
+}
+
+/** Error per roughness, both methods, every scene and size. */
+export function prefilterErrorTable(rows: PrefilterRow[]): string[] {
+  return [
+    '| scene | size | roughness | ours | three.js PMREM |',
+    '|---|---|---|---|---|',
+    ...rows.flatMap((p) => p.roughness.map((rough, k) => `| ${scene(p.scene)} | ${p.size} | ${rough.toFixed(2)} | ${pct(p.oursError[k]!)} | ${pct(p.pmremError[k]!)} |`)),
+  ];
+}
+
 export function benchLines(r: BenchResult): string[] {
   const lines: string[] = [];
   lines.push('| measurement | lumicap | baseline | ratio (headline) |', '|---|---|---|---|');
-  for (const p of r.prefilter) {
-    const worst = (v: number[]) => Math.max(...v);
-    const mean = (v: number[]) => v.reduce((x, y) => x + y, 0) / v.length;
-    lines.push(`| prefilter ${p.size}px cube (median) | ${p.oursMs.toFixed(1)} ms (output ${p.oursOutputSize}px; error mean ${pct(mean(p.oursError))}, max ${pct(worst(p.oursError))}) | three.js PMREM ${p.pmremMs.toFixed(1)} ms (output ${p.pmremOutputSize}px; error mean ${pct(mean(p.pmremError))}, max ${pct(worst(p.pmremError))}) | ours ${p.speedup.toFixed(2)}x faster |`);
-    lines.push(`| all IBL after a build, ${p.size}px (mips, SH9, irradiance cube, prefilter) | ${p.oursIblMs.toFixed(1)} ms | PMREM ${p.pmremMs.toFixed(1)} ms | ${(p.pmremMs / p.oursIblMs).toFixed(2)}x |`);
-  }
+  lines.push(...prefilterLines(r.prefilter));
   const { on, off } = r.replay;
   lines.push(`| replay frame time, capture on vs off (mean) | ${on.meanFrameMs.toFixed(2)} ms | ${off.meanFrameMs.toFixed(2)} ms | ${r.replay.meanRatio.toFixed(2)}x |`);
   lines.push(`| replay frame time, capture on vs off (median) | ${on.medianFrameMs.toFixed(2)} ms | ${off.medianFrameMs.toFixed(2)} ms | ${r.replay.medianRatio.toFixed(2)}x |`);
@@ -43,11 +61,9 @@ export function writeBenchReport(outDir: string, r: BenchResult, options: BenchO
     '',
     '## Prefilter quality at known speed',
     '',
-    `Relative RMSE (RGB) against a brute-force GGX convolution of the same half-float cube (every source texel weighted by the lobe, n = v = r), at ${6 * options.grid * options.grid} directions (${options.grid}x${options.grid} per face). Both read as shading reads them: ours at LOD r (levels - 1), which is one of its levels at 0.2, 0.4, .. and between two levels at the odd tenths; PMREM at three.js's roughnessToMip LOD, as its materials do. Panorama ${options.panorama}.`,
+    `Relative RMSE (RGB) against a brute-force GGX convolution of the same half-float cube (every source texel weighted by the lobe, n = v = r), at ${6 * options.grid * options.grid} directions (${options.grid}x${options.grid} per face). Both read as shading reads them: ours at web/src/common/specularLod.ts's LOD (between two of its levels at most roughnesses); PMREM at three.js's roughnessToMip LOD, as its materials do. Panoramas: ${options.prefilterScenes.join(', ')}.`,
     '',
-    '| size | roughness | ours | three.js PMREM |',
-    '|---|---|---|---|',
-    ...r.prefilter.flatMap((p) => p.roughness.map((rough, k) => `| ${p.size} | ${rough.toFixed(1)} | ${pct(p.oursError[k]!)} | ${pct(p.pmremError[k]!)} |`)),
+    ...prefilterErrorTable(r.prefilter),
     '',
     '## How each figure is taken',
     '',

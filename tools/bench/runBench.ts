@@ -18,7 +18,8 @@ const root = path.resolve(import.meta.dirname, '..', '..');
 const cacheRoot = process.env['LUMICAP_CACHE'] || path.join(os.homedir(), '.cache', 'lumicap');
 
 export interface BenchOptions {
-  panorama: string;
+  /** Panoramas the prefilters are compared on (each at every size). */
+  prefilterScenes: string[];
   prefilterSizes: number[];
   repetitions: number;
   /** Directions per face side at which prefilter quality is measured. */
@@ -29,20 +30,25 @@ export interface BenchOptions {
   eccRepetitions: number;
   /** Fetch @techstark/opencv-js@4.5.2 for the size comparison (network on first use). */
   download: boolean;
+  /** The radiance cube's mip chain for ours (`--mip-chain`; default the app's, DEFAULT_MIP_CHAIN). */
+  mipChain?: 'generate-mipmap' | 'box' | 'tent';
 }
 
+// kiara: dawn sky, no sun; rooitou_park: a clear-sky sun; studio_small_03: softboxes. A
+// 16 x 16 grid per face (1536 directions) so a sun's highlight is hit by some of them.
 export const FULL_BENCH: BenchOptions = {
-  panorama: 'kiara_1_dawn_1k.hdr', prefilterSizes: [128, 256], repetitions: 5, grid: 8,
+  prefilterScenes: ['kiara_1_dawn_1k.hdr', 'rooitou_park_1k.hdr', 'studio_small_03_1k.hdr'], prefilterSizes: [128, 256], repetitions: 5, grid: 16,
   replayQuery: 'session=data/sessions/demo.zip', coreFrames: 200000, eccRepetitions: 20, download: true,
 };
 
 export const SMOKE_BENCH: BenchOptions = {
-  panorama: 'kiara_1_dawn_1k.hdr', prefilterSizes: [64], repetitions: 1, grid: 4,
+  prefilterScenes: ['kiara_1_dawn_1k.hdr'], prefilterSizes: [64], repetitions: 1, grid: 4,
   replayQuery: 'synthetic=kiara_1_dawn_1k.hdr&seed=3&duration=6&width=160&height=120&exposure=bracketed&encoding=png&trajectory=look-around&face=32',
   coreFrames: 2000, eccRepetitions: 2, download: false,
 };
 
 export interface PrefilterRow {
+  scene: string;
   size: number;
   oursMs: number;
   oursIblMs: number;
@@ -100,13 +106,13 @@ function gridError(samples: Float32Array, reference: Float32Array[], grid: numbe
   return Math.sqrt(sq / ref);
 }
 
-export async function measurePrefilter(page: Page, o: BenchOptions, size: number, log: (s: string) => void): Promise<PrefilterRow> {
+export async function measurePrefilter(page: Page, o: BenchOptions, scene: string, size: number, log: (s: string) => void): Promise<PrefilterRow> {
   const r = await page.evaluate(
-    async ({ panorama, size, repetitions, grid }) => {
+    async ({ panorama, size, repetitions, grid, mipChain }) => {
       const { gpu, blocks: lab } = window.lumicapLab!;
       const m = await lab.loadPrefilterBench();
       const pano = lab.decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${panorama}`)).arrayBuffer()));
-      const b = m.benchPrefilter(gpu, pano, size, repetitions, grid);
+      const b = m.benchPrefilter(gpu, pano, size, repetitions, grid, mipChain ?? undefined);
       const enc = lab.floatsToBase64;
       return {
         roughness: m.BENCH_ROUGHNESS, source: b.sourceFaces.map(enc),
@@ -114,7 +120,7 @@ export async function measurePrefilter(page: Page, o: BenchOptions, size: number
         pmrem: { ms: b.pmrem.medianMs, samples: b.pmrem.samples.map(enc), outputSize: b.pmrem.outputSize },
       };
     },
-    { panorama: o.panorama, size, repetitions: o.repetitions, grid: o.grid },
+    { panorama: scene, size, repetitions: o.repetitions, grid: o.grid, mipChain: o.mipChain ?? null },
   );
   const source = r.source.map(decode);
   const oursError: number[] = [];
@@ -125,8 +131,9 @@ export async function measurePrefilter(page: Page, o: BenchOptions, size: number
     oursError.push(gridError(decode(r.ours.samples[k]!), reference, o.grid));
     pmremError.push(gridError(decode(r.pmrem.samples[k]!), reference, o.grid));
   });
-  log(`prefilter ${size}: ours ${r.ours.ms.toFixed(1)} ms, PMREM ${r.pmrem.ms.toFixed(1)} ms`);
-  return { size, oursMs: r.ours.ms, oursIblMs: r.oursIblMs, pmremMs: r.pmrem.ms, speedup: r.pmrem.ms / r.ours.ms, oursOutputSize: r.ours.outputSize, pmremOutputSize: r.pmrem.outputSize, oursError, pmremError, roughness: r.roughness };
+  const pct = (v: number[]) => v.map((x) => (100 * x).toFixed(1)).join(' ');
+  log(`prefilter ${scene} ${size}: ours ${r.ours.ms.toFixed(1)} ms, PMREM ${r.pmrem.ms.toFixed(1)} ms; error % ours [${pct(oursError)}], PMREM [${pct(pmremError)}]`);
+  return { scene, size, oursMs: r.ours.ms, oursIblMs: r.oursIblMs, pmremMs: r.pmrem.ms, speedup: r.pmrem.ms / r.ours.ms, oursOutputSize: r.ours.outputSize, pmremOutputSize: r.pmrem.outputSize, oursError, pmremError, roughness: r.roughness };
 }
 
 /**
@@ -262,10 +269,17 @@ export function downloadSizes(fetchOpenCv: boolean): BenchResult['download'] {
   return { coreWasm, coreJs, coreTotal, opencvJs, opencvNote, ratioRaw: opencvJs ? opencvJs.raw / coreTotal.raw : null, ratioGzip: opencvJs ? opencvJs.gzip / coreTotal.gzip : null };
 }
 
+/** Ours against three.js PMREM on every scene and size (also `npm run bench -- --only prefilter`). */
+export async function comparePrefilters(page: Page, o: BenchOptions, log: (s: string) => void): Promise<PrefilterRow[]> {
+  await openLabPage(page);
+  const rows: PrefilterRow[] = [];
+  for (const scene of o.prefilterScenes) for (const size of o.prefilterSizes) rows.push(await measurePrefilter(page, o, scene, size, log));
+  return rows;
+}
+
 export async function runBench(page: Page, o: BenchOptions, log: (s: string) => void = console.log): Promise<BenchResult> {
   await openLabPage(page);
-  const prefilter: PrefilterRow[] = [];
-  for (const size of o.prefilterSizes) prefilter.push(await measurePrefilter(page, o, size, log));
+  const prefilter = await comparePrefilters(page, o, log);
   const off = await replay(page, o, 'off');
   log(`replay, capture off: ${off.meanFrameMs.toFixed(1)} ms/frame`);
   const on = await replay(page, o, 'hdr');

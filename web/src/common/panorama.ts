@@ -63,6 +63,19 @@ export function sampleEquirect(p: Panorama, dx: number, dy: number, dz: number, 
   }
 }
 
+/**
+ * The panorama's mean radiance over the sphere (RGB): every pixel weighted by its exact
+ * solid angle, (2 pi / W) (cos(theta_top) - cos(theta_bottom)) with theta from the zenith.
+ */
+export function panoramaMeanRadiance(p: Panorama): [number, number, number] {
+  const sum = [0, 0, 0];
+  for (let y = 0; y < p.height; y++) {
+    const omega = ((2 * Math.PI) / p.width) * (Math.cos((Math.PI * y) / p.height) - Math.cos((Math.PI * (y + 1)) / p.height));
+    for (let x = 0; x < p.width; x++) for (let c = 0; c < 3; c++) sum[c] = sum[c]! + p.rgba[(y * p.width + x) * 4 + c]! * omega;
+  }
+  return [sum[0]! / (4 * Math.PI), sum[1]! / (4 * Math.PI), sum[2]! / (4 * Math.PI)];
+}
+
 export function luminance(r: number, g: number, b: number): number {
   return 0.2126 * r + 0.7152 * g + 0.0722 * b;
 }

@@ -7,10 +7,11 @@ import { type BrdfLut, BrdfLutPass } from '../gpu/passes/brdfLut';
 import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
 import { IrradianceConvolvePass } from '../gpu/passes/irradianceConvolve';
 import { ShProjectPass, type ShTarget } from '../gpu/passes/shProject';
+import { CubeDownsamplePass, type DownsampleKernel } from '../gpu/passes/cubeDownsample';
 import { type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips } from '../gpu/targets';
 
 export interface ProbeLighting {
-  /** Prefiltered specular cube: mip l at perceptual roughness l / (levels - 1). */
+  /** Prefiltered specular cube: mip l at perceptual roughness levelRoughness(l, levels) (common/specularLod.ts). */
   specular: WebGLTexture;
   levels: number;
   size: number;
@@ -44,6 +45,14 @@ export interface IblJob {
   next: number;
 }
 
+/**
+ * How the radiance cube's mip chain is made: 'generate-mipmap' (the driver's equal-weight
+ * box, the thesis's and the first versions'), or by solid angle (CubeDownsamplePass).
+ */
+export type MipChain = 'generate-mipmap' | DownsampleKernel;
+
+export const DEFAULT_MIP_CHAIN: MipChain = 'box';
+
 /** One per GPU context: every probe, the static room, the platform estimate and the ground truth share it. */
 export class IblProcessor {
   private readonly gl: WebGL2RenderingContext;
@@ -51,10 +60,15 @@ export class IblProcessor {
   private readonly sh: ShProjectPass;
   private readonly lutPass: BrdfLutPass;
   private readonly irradiancePass: IrradianceConvolvePass;
+  private readonly downsample: CubeDownsamplePass;
   private lutTexture: BrdfLut | null = null;
 
-  constructor(gpu: GpuContext) {
+  constructor(
+    gpu: GpuContext,
+    readonly mipChain: MipChain = DEFAULT_MIP_CHAIN,
+  ) {
     this.gl = gpu.gl;
+    this.downsample = new CubeDownsamplePass(gpu);
     this.prefilter = new GgxPrefilterPass(gpu);
     this.sh = new ShProjectPass(gpu);
     this.lutPass = new BrdfLutPass(gpu);
@@ -84,7 +98,7 @@ export class IblProcessor {
    */
   start(radiance: LayeredTarget, previous: ProbeLighting | null): IblJob {
     const gl = this.gl;
-    generateCubeMips(gl, radiance.texture);
+    this.makeMips(radiance);
     const size = radiance.size;
     const levels = Math.min(SPECULAR_LEVELS, Math.log2(size) + 1);
     let lighting = previous;
@@ -100,6 +114,12 @@ export class IblProcessor {
     this.sh.run(radiance, Math.max(0, Math.log2(size) - 4), lighting.sh9);
     this.irradiancePass.run(radiance, lighting.irradiance);
     return { radiance, lighting, next: 0 };
+  }
+
+  /** The radiance cube's mip chain (every level; the cube has log2(size) + 1). */
+  makeMips(radiance: LayeredTarget): void {
+    if (this.mipChain === 'generate-mipmap') generateCubeMips(this.gl, radiance.texture);
+    else this.downsample.run(radiance.texture, radiance.size, Math.log2(radiance.size) + 1, this.mipChain);
   }
 
   /** Runs one unit of the job; true when the job is complete. */
@@ -129,6 +149,7 @@ export class IblProcessor {
     this.sh.dispose();
     this.lutPass.dispose();
     this.irradiancePass.dispose();
+    this.downsample.dispose();
     if (this.lutTexture) {
       this.gl.deleteTexture(this.lutTexture.texture);
       this.gl.deleteFramebuffer(this.lutTexture.framebuffer);

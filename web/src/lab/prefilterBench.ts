@@ -17,13 +17,14 @@ import type { GpuContext } from '../gpu/gpuContext';
 import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
 import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
 import { shaderBody } from '../gpu/shaderSource';
-import { createCubeTarget, createFloatTarget2D, disposeTarget, generateCubeMips, readFace } from '../gpu/targets';
-import { IblProcessor, SPECULAR_LEVELS, createSpecularCube } from '../ibl/iblProcessor';
+import { createCubeTarget, createFloatTarget2D, disposeTarget, readFace } from '../gpu/targets';
+import { specularLod } from '../common/specularLod';
+import { DEFAULT_MIP_CHAIN, IblProcessor, type MipChain, SPECULAR_LEVELS, createSpecularCube } from '../ibl/iblProcessor';
 import { finishWithReadback } from './benchPage';
 
-// Our levels sit at 0, 0.2, .., 1 (face >= 32); the odd tenths read between two levels, as
-// shading at those roughnesses does (PMREM is read between its levels at most of them too).
-export const BENCH_ROUGHNESS = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0];
+// The roughnesses at which both prefilters are read, as shading reads them (ours at
+// specularLod, between two of its levels at most of them; PMREM at three's roughnessToMip).
+export const BENCH_ROUGHNESS = [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0];
 
 // The direction of pixel (x, y) of a (6 grid) x grid target: face x / grid, texel
 // (x mod grid, y), from the injected face table (shaders/chunks/cubeFace.glsl).
@@ -110,7 +111,7 @@ class GridSamplePass extends FullscreenPass {
   }
 }
 
-export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number, repetitions: number, grid: number): PrefilterBenchResult {
+export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number, repetitions: number, grid: number, mipChain: MipChain = DEFAULT_MIP_CHAIN): PrefilterBenchResult {
   const gl = gpu.gl;
   // The source: a half-float cube from the panorama, as a probe's radiance map is.
   const radiance = createCubeTarget(gl, size, gl.RGBA16F, 'bench radiance', Math.log2(size) + 1);
@@ -124,13 +125,13 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   const specular = createSpecularCube(gl, size, levels);
   const prefilter = new GgxPrefilterPass(gpu);
   const finishOurs = (texture: WebGLTexture) => finishWithReadback(gl, texture, levels - 1);
+  const ibl = new IblProcessor(gpu, mipChain);
   const ours = timeRuns(repetitions, () => {
-    generateCubeMips(gl, radiance.texture);
+    ibl.makeMips(radiance);
     prefilter.run(radiance, specular, size, levels);
     finishOurs(specular);
   });
   // All of our IBL after a build (mips, SH9, irradiance cube, prefilter), for reference.
-  const ibl = new IblProcessor(gpu);
   let lighting = ibl.process(radiance, null);
   const oursIbl = timeRuns(repetitions, () => {
     lighting = ibl.process(radiance, lighting);
@@ -138,10 +139,10 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   });
   ibl.release(lighting);
   ibl.dispose();
-  // Sample ours at the grid directions, at each level (level l = roughness l / (levels - 1)).
+  // Sample ours at the grid directions, at the LOD shading reads each roughness at.
   const sampler = new GridSamplePass(gpu);
   const target = createFloatTarget2D(gl, 6 * grid, grid);
-  const oursSamples = BENCH_ROUGHNESS.map((r) => sampler.sample(specular, grid, r * (levels - 1), target));
+  const oursSamples = BENCH_ROUGHNESS.map((r) => sampler.sample(specular, grid, specularLod(r, levels), target));
   sampler.dispose();
   gl.deleteTexture(target.texture);
   gl.deleteFramebuffer(target.framebuffer);

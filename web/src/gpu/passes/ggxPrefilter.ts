@@ -3,15 +3,12 @@
 // mip of the output, one face of one level at a time (the unit a rebuild spreads over
 // frames).
 import frag from '../../../../shaders/passes/ggxPrefilter.frag?raw';
+import { levelRoughness } from '../../common/specularLod';
 import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
 import { CUBE_FACES, type LayeredTarget } from '../targets';
 import { ggxSampleTable } from './ggxSamples';
 
-/** Perceptual roughness of specular mip level l of `levels`: linear from 0 (mirror) to 1. */
-export function levelRoughness(level: number, levels: number): number {
-  return levels > 1 ? level / (levels - 1) : 0;
-}
 
 /**
  * GGX samples per texel for a level of perceptual roughness r. The cost of a level is

@@ -13,17 +13,23 @@ function ggxD(noh: number, alpha: number): number {
 }
 
 export function prefilterReference(faces: Float32Array[], size: number, outSize: number, alpha: number): Float32Array[] {
+  // Flattened source: direction, colour and solid angle of every texel (typed arrays: the
+  // bench runs this over 256-px cubes at 1536 directions per roughness).
   const omega = faceSolidAngles(size);
-  const dirs: Array<[number, number, number]> = [];
-  const colours: number[] = [];
-  const weights: number[] = [];
+  const count = 6 * size * size;
+  const dirs = new Float64Array(3 * count);
+  const colours = new Float64Array(3 * count);
+  const weights = new Float64Array(count);
+  let t = 0;
   for (let f = 0; f < 6; f++) {
     for (let j = 0; j < size; j++) {
-      for (let i = 0; i < size; i++) {
-        dirs.push(texelDirection(f, i, j, size));
+      for (let i = 0; i < size; i++, t++) {
+        dirs.set(texelDirection(f, i, j, size), 3 * t);
         const k = (j * size + i) * 4;
-        colours.push(faces[f]![k]!, faces[f]![k + 1]!, faces[f]![k + 2]!);
-        weights.push(omega[j * size + i]!);
+        colours[3 * t] = faces[f]![k]!;
+        colours[3 * t + 1] = faces[f]![k + 1]!;
+        colours[3 * t + 2] = faces[f]![k + 2]!;
+        weights[t] = omega[j * size + i]!;
       }
     }
   }
@@ -32,19 +38,19 @@ export function prefilterReference(faces: Float32Array[], size: number, outSize:
     const face = new Float32Array(outSize * outSize * 4);
     for (let j = 0; j < outSize; j++) {
       for (let i = 0; i < outSize; i++) {
-        const n = texelDirection(f, i, j, outSize);
+        const [nx, ny, nz] = texelDirection(f, i, j, outSize);
         let r = 0;
         let g = 0;
         let b = 0;
         let wsum = 0;
-        for (let t = 0; t < dirs.length; t++) {
-          const l = dirs[t]!;
-          const nol = n[0] * l[0] + n[1] * l[1] + n[2] * l[2];
+        for (let t = 0; t < count; t++) {
+          const lx = dirs[3 * t]!;
+          const ly = dirs[3 * t + 1]!;
+          const lz = dirs[3 * t + 2]!;
+          const nol = nx * lx + ny * ly + nz * lz;
           if (nol <= 0) continue;
-          const hx = n[0] + l[0];
-          const hy = n[1] + l[1];
-          const hz = n[2] + l[2];
-          const noh = (n[0] * hx + n[1] * hy + n[2] * hz) / Math.hypot(hx, hy, hz);
+          // n.h with h = (n + l) / |n + l|: n.(n + l) = 1 + n.l and |n + l|^2 = 2 + 2 n.l.
+          const noh = (1 + nol) / Math.sqrt(2 + 2 * nol);
           const w = ggxD(noh, alpha) * nol * weights[t]!;
           r += colours[3 * t]! * w;
           g += colours[3 * t + 1]! * w;
