@@ -1,42 +1,45 @@
 #version 300 es
-// Diffuse irradiance as a small cube map, the thesis's own alternative to SH (3.3.5:
-// "the same GGX filtering method also to generate an irradiance map"): E(n) / pi, the
-// cosine-weighted mean of the radiance over the hemisphere around n, by cosine-
-// distributed importance sampling with filtered importance sampling's LOD selection
-// (pdf = cos / pi). No band limit, so bright windows and suns keep their shape.
+// Diffuse irradiance as a small cube map, the thesis's own alternative to SH (3.3.5): E(n)
+// / pi, the cosine-weighted mean of the radiance over the hemisphere around n,
+//   E(n) / pi = sum_l L(l) max(n.l, 0) dOmega / sum_l max(n.l, 0) dOmega,
+// summed over every texel of a small mip of the radiance (uIntegrateSize texels a face,
+// 16: 1536 texels). Exact at that resolution: the solid-angle mip chain keeps a sun's
+// energy there, and the cosine lobe is smooth enough that moving it by half a 16-px texel
+// changes little. (Cosine importance sampling with 1024 samples over the chain, as before,
+// erred by 13% on rooitou_park's sun, a few samples hitting or missing it.)
 precision highp float;
 precision highp int;
 
 #include "cubeFace.glsl"
-#include "ggx.glsl"
 
 uniform samplerCube uSource;  // radiance with a full mip chain
-uniform float uSourceSize;
 uniform int uFace;
 uniform float uFaceSize;
-uniform int uSampleCount;
+uniform int uIntegrateSize;
+uniform float uIntegrateLod;  // the mip with uIntegrateSize texels a face
 
 out vec4 outColor;
 
 void main() {
   vec3 N = faceTexelDirection(uFace, uFaceSize);
-  vec3 up = abs(N.z) < 0.999 ? vec3(0.0, 0.0, 1.0) : vec3(1.0, 0.0, 0.0);
-  vec3 tx = normalize(cross(up, N));
-  vec3 ty = cross(N, tx);
-  float omegaP = 4.0 * PI / (6.0 * uSourceSize * uSourceSize);
   vec3 sum = vec3(0.0);
-  uint count = uint(uSampleCount);
-  for (uint i = 0u; i < count; i++) {
-    vec2 xi = hammersley(i, count);
-    float phi = 2.0 * PI * xi.x;
-    float cosTheta = sqrt(1.0 - xi.y);
-    float sinTheta = sqrt(xi.y);
-    vec3 L = tx * (sinTheta * cos(phi)) + ty * (sinTheta * sin(phi)) + N * cosTheta;
-    float pdf = cosTheta / PI;
-    float omegaS = 1.0 / (float(count) * pdf + 1e-6);
-    float lod = clamp(0.5 * log2(omegaS / omegaP) + 1.0, 0.0, max(log2(uSourceSize) - 2.0, 0.0));
-    sum += textureLod(uSource, L, lod).rgb;
+  float weight = 0.0;
+  float n = float(uIntegrateSize);
+  for (int face = 0; face < 6; face++) {
+    for (int j = 0; j < uIntegrateSize; j++) {
+      for (int i = 0; i < uIntegrateSize; i++) {
+        vec2 st = (vec2(float(i), float(j)) + 0.5) * (2.0 / n) - 1.0;
+        vec3 d = cubeFaceDirection(face, st.x, st.y);
+        float len2 = dot(d, d);
+        vec3 L = d * inversesqrt(len2);
+        float NoL = dot(N, L);
+        if (NoL <= 0.0) continue;
+        // Differential texel solid angle (2/n)^2 / |d|^3 (see ggxPrefilter.frag).
+        float w = NoL * (4.0 / (n * n)) / (len2 * sqrt(len2));
+        sum += textureLod(uSource, L, uIntegrateLod).rgb * w;
+        weight += w;
+      }
+    }
   }
-  // Cosine-weighted mean = E(n) / pi (the estimator's cos / pdf is pi).
-  outColor = vec4(sum / float(count), 1.0);
+  outColor = vec4(sum / max(weight, 1e-12), 1.0);
 }

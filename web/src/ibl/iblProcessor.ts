@@ -110,8 +110,10 @@ export class IblProcessor {
       const irradiance = createCubeTarget(gl, IRRADIANCE_SIZE, gl.RGBA16F, 'irradiance');
       lighting = { specular, levels, size, sh9: this.sh.createTarget(), irradiance, bytes };
     }
-    // SH9 from the 16-texel (or smaller) mip: irradiance is low-frequency.
-    this.sh.run(radiance, Math.max(0, Math.log2(size) - 4), lighting.sh9);
+    // SH9 from the 64-texel (or smaller) mip: a sun moved to the centre of a 16-px texel
+    // (up to 2.8 degrees) shifted rooitou_park's band-2 coefficients by 7% of the DC term,
+    // 1.6% at 32 px (e2e/ibl.spec.ts); 54 outputs, so the larger mip costs little.
+    this.sh.run(radiance, Math.max(0, Math.log2(size) - 6), lighting.sh9);
     this.irradiancePass.run(radiance, lighting.irradiance);
     return { radiance, lighting, next: 0 };
   }

@@ -6,7 +6,7 @@ export { CaptureSession } from '../capture/captureSession';
 export { DEFAULT_CAPTURE, THESIS_HDR } from '../capture/captureOptions';
 export { RadianceExtractor } from '../capture/radianceExtractor';
 export { createForwardResponseTexture } from '../capture/inverseResponseTexture';
-export { decodeHdr } from '../common/panorama';
+export { decodeHdr, panoramaMeanRadiance } from '../common/panorama';
 export { texelDirection } from '../common/cubeMath';
 export { CameraReadback } from '../gpu/cameraReadback';
 export { GpuContext } from '../gpu/gpuContext';
@@ -50,3 +50,5 @@ export async function replaySourceFromBytes(bytes: Uint8Array) {
 export { captureSource, syntheticSourceFromQuery } from './sessions';
 export { sourceFromUrl } from '../sources/sourceFromUrl';
 export { CubeFaceProbePass } from './cubeFaceProbe';
+export { sampleCubeGrid } from './gridSample';
+export { SPECULAR_LEVELS } from '../ibl/iblProcessor';

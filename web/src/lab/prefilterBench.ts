@@ -12,7 +12,6 @@ import {
   PlaneGeometry, RGBAFormat, Scene, ShaderMaterial, WebGLRenderTarget, WebGLRenderer, type WebGLCubeRenderTarget,
 } from 'three';
 import type { Panorama } from '../common/panorama';
-import { FullscreenPass } from '../gpu/fullscreenPass';
 import type { GpuContext } from '../gpu/gpuContext';
 import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
 import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
@@ -21,30 +20,11 @@ import { createCubeTarget, createFloatTarget2D, disposeTarget, readFace } from '
 import { specularLod } from '../common/specularLod';
 import { DEFAULT_MIP_CHAIN, IblProcessor, type MipChain, SPECULAR_LEVELS, createSpecularCube } from '../ibl/iblProcessor';
 import { finishWithReadback } from './benchPage';
+import { GRID_DIRECTION, GridSamplePass } from './gridSample';
 
 // The roughnesses at which both prefilters are read, as shading reads them (ours at
 // specularLod, between two of its levels at most of them; PMREM at three's roughnessToMip).
 export const BENCH_ROUGHNESS = [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0];
-
-// The direction of pixel (x, y) of a (6 grid) x grid target: face x / grid, texel
-// (x mod grid, y), from the injected face table (shaders/chunks/cubeFace.glsl).
-const GRID_DIRECTION = `
-#include "cubeFace.glsl"
-vec3 gridDirection(vec2 fragCoord, float grid) {
-  int face = int(floor(fragCoord.x / grid));
-  float s = 2.0 * mod(fragCoord.x, grid) / grid - 1.0;
-  float t = 2.0 * fragCoord.y / grid - 1.0;
-  return normalize(cubeFaceDirection(face, s, t));
-}`;
-
-const OURS_SAMPLE_FRAG = `#version 300 es
-precision highp float;
-uniform highp samplerCube uSpecular;
-uniform float uGrid;
-uniform float uLevel;
-out vec4 outColour;
-${GRID_DIRECTION}
-void main() { outColour = vec4(textureLod(uSpecular, gridDirection(gl_FragCoord.xy, uGrid), uLevel).rgb, 1.0); }`;
 
 // three compiles ShaderMaterial as GLSL ES 3.00 with gl_FragColor mapped to its output
 // (our defines and includes expanded first: shaderBody).
@@ -89,26 +69,6 @@ function timeRuns(repetitions: number, run: () => void): PrefilterTiming {
     samplesMs.push(performance.now() - t0);
   }
   return { medianMs: median(samplesMs), samplesMs };
-}
-
-/** Reads a prefiltered cube at the grid's directions at one LOD, as shading reads it (trilinear). */
-class GridSamplePass extends FullscreenPass {
-  constructor(gpu: GpuContext) {
-    super(gpu, 'prefilterBenchSample', OURS_SAMPLE_FRAG, { blend: null, textureUnits: [0] });
-  }
-
-  sample(specular: WebGLTexture, grid: number, lod: number, target: { framebuffer: WebGLFramebuffer }): Float32Array {
-    const gl = this.gl;
-    const out = new Float32Array(6 * grid * grid * 4);
-    this.withState((p) => {
-      this.bindTexture(0, gl.TEXTURE_CUBE_MAP, specular, 'uSpecular');
-      gl.uniform1f(p.uniform('uGrid'), grid);
-      gl.uniform1f(p.uniform('uLevel'), lod);
-      this.drawInto(target.framebuffer, [0, 0, 6 * grid, grid]);
-      gl.readPixels(0, 0, 6 * grid, grid, gl.RGBA, gl.FLOAT, out);
-    });
-    return out;
-  }
 }
 
 export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number, repetitions: number, grid: number, mipChain: MipChain = DEFAULT_MIP_CHAIN): PrefilterBenchResult {

@@ -1,6 +1,6 @@
-// GPU pass: diffuse irradiance / pi as a small cube map by cosine importance sampling
-// over the radiance's mip chain (shaders/passes/irradianceConvolve.frag): the thesis's
-// alternative to SH for diffuse light (3.3.5).
+// GPU pass: diffuse irradiance / pi as a small cube map, summed over every texel of the
+// radiance's 16-px mip (shaders/passes/irradianceConvolve.frag): the thesis's alternative
+// to SH for diffuse light (3.3.5).
 import frag from '../../../../shaders/passes/irradianceConvolve.frag?raw';
 import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
@@ -11,14 +11,18 @@ export class IrradianceConvolvePass extends FullscreenPass {
     super(gpu, 'irradianceConvolve', frag, { blend: null, textureUnits: [0] });
   }
 
-  /** source: radiance cube with its mip chain; output: a size x size cube target. */
-  run(source: LayeredTarget, output: LayeredTarget, sampleCount = 1024): void {
+  /**
+   * source: radiance cube with its mip chain; output: a size x size cube target. The sum
+   * runs over the source's 16-texel mip (or level 0 if smaller): 1536 texels per output.
+   */
+  run(source: LayeredTarget, output: LayeredTarget): void {
     const gl = this.gl;
+    const integrateSize = Math.min(32, source.size);
     this.withState((p) => {
       this.bindTexture(0, gl.TEXTURE_CUBE_MAP, source.texture, 'uSource');
-      gl.uniform1f(p.uniform('uSourceSize'), source.size);
+      gl.uniform1i(p.uniform('uIntegrateSize'), integrateSize);
+      gl.uniform1f(p.uniform('uIntegrateLod'), Math.log2(source.size / integrateSize));
       gl.uniform1f(p.uniform('uFaceSize'), output.size);
-      gl.uniform1i(p.uniform('uSampleCount'), sampleCount);
       this.drawFaces(output.framebuffers, output.size);
     });
   }
