@@ -41,7 +41,7 @@ async function gpuIbl(page: import('@playwright/test').Page, panorama: string | 
       toCube.run(boxed);
       lab.generateCubeMips(gl, boxed.texture);
       const generateMipmapChain = readLevels(boxed.texture);
-      const specular = lab.sampleCubeGrid(gpu, lighting.specular, grid, roughness.map((r) => lab.specularLod(r, lighting.levels))).map(enc);
+      const specular = lab.sampleSpecularGrid(gpu, lighting, grid, roughness).map(enc);
       const coefficients = ibl.readSh9(lighting);
       const irradianceFaces = [0, 1, 2, 3, 4, 5].map((f) => enc(lab.readFace(gl, lighting.irradiance, f)));
       const lut = new lab.BrdfLutPass(gpu).create(128, 1024);

@@ -8,14 +8,6 @@ float ggxD(float NoH, float alpha) {
   return a2 / (PI * d * d);
 }
 
-// The mip level of the prefiltered specular cube at which perceptual roughness r is read:
-// levels spaced uniformly in r (2 - r) (web/src/common/specularLod.ts, the one definition;
-// e2e/constants.spec.ts checks this copy against it).
-float specularLod(float perceptualRoughness, float levels) {
-  float r = clamp(perceptualRoughness, 0.0, 1.0);
-  return (levels - 1.0) * r * (2.0 - r);
-}
-
 // Hammersley point i of n (radical inverse in base 2).
 vec2 hammersley(uint i, uint n) {
   uint b = (i << 16u) | (i >> 16u);

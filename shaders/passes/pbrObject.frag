@@ -11,6 +11,7 @@ precision highp int;
 
 #include "ggx.glsl"
 #include "sh9.glsl"
+#include "specularRead.glsl"
 
 in vec3 vWorldPosition;
 in vec3 vNormal;
@@ -36,6 +37,8 @@ uniform sampler2D uEmissiveTexture;   // sRGB
 
 uniform samplerCube uSpecularA;
 uniform samplerCube uSpecularB;
+uniform samplerCube uMirrorA;  // the radiance cubes: roughness 0 (specularRead.glsl)
+uniform samplerCube uMirrorB;
 uniform sampler2D uSh9A;  // 9 x 6 per-face rows, solid-angle sums in alpha
 uniform sampler2D uSh9B;
 uniform samplerCube uIrradianceA;  // irradiance / pi cubes (uDiffuseFromCube = 1)
@@ -96,9 +99,8 @@ void main() {
   vec3 f0 = mix(vec3(0.04), base.rgb, metallic);
   vec3 diffuseColour = base.rgb * (1.0 - metallic);
   vec2 ab = texture(uBrdfLut, vec2(NoV, perceptualRoughness)).rg;
-  float lod = specularLod(perceptualRoughness, uSpecularLevels);
-  vec3 specA = textureLod(uSpecularA, r, lod).rgb * uRadianceScale.x;
-  vec3 specB = textureLod(uSpecularB, r, lod).rgb * uRadianceScale.y;
+  vec3 specA = readSpecular(uMirrorA, uSpecularA, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.x;
+  vec3 specB = readSpecular(uMirrorB, uSpecularB, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.y;
   vec3 irrA = (uDiffuseFromCube != 0 ? PI * texture(uIrradianceA, n).rgb : irradiance(uSh9A, n)) * uRadianceScale.x;
   vec3 irrB = (uDiffuseFromCube != 0 ? PI * texture(uIrradianceB, n).rgb : irradiance(uSh9B, n)) * uRadianceScale.y;
   vec3 prefiltered = mix(specA, specB, uMixB);

@@ -334,7 +334,7 @@ export class AppController {
     this.pipeline = new ProbePipeline(this.gpu, this.core, this.ibl, source.cameraResponse, { ...this.settings.capture, responsePrior: calibration.model });
     this.scene.setCameraResponse(source.cameraResponse);
     this.scene.lighting.reset();
-    if (this.groundTruth) this.ibl.release(this.groundTruth.lighting), (this.groundTruth = null);
+    if (this.groundTruth) this.groundTruth.release(), (this.groundTruth = null);
     if (!this.placementGiven) this.placement = null;
     this.previewExposure.clear();
     this.lastCapturedSeconds = -Infinity;
@@ -347,7 +347,7 @@ export class AppController {
   private async loadGroundTruthOf(source: SourceInfo): Promise<void> {
     const gt = await loadGroundTruth(this.gpu, this.ibl, source);
     if (this.source === source) this.groundTruth = gt;
-    else if (gt) this.ibl.release(gt.lighting);
+    else gt?.release();
   }
 
   // ---- per frame ----

@@ -21,9 +21,9 @@ export async function loadGroundTruth(gpu: GpuContext, ibl: IblProcessor, source
     const pass = new EquirectToCubePass(gpu, pano);
     pass.run(cube);
     pass.dispose();
+    // The cube stays: it is the lighting's mirror (releaseGroundTruth frees both).
     const lighting = ibl.process(cube, null);
-    disposeTarget(gl, cube);
-    return { lighting, scale: gt.radianceScale, name: gt.name };
+    return { lighting, scale: gt.radianceScale, name: gt.name, release: () => (ibl.release(lighting), disposeTarget(gl, cube)) };
   } catch {
     return null;
   }

@@ -13,10 +13,11 @@ import quat from '../../../shaders/chunks/quat.glsl?raw';
 import radiometry from '../../../shaders/chunks/radiometry.glsl?raw';
 import response from '../../../shaders/chunks/response.glsl?raw';
 import sh9 from '../../../shaders/chunks/sh9.glsl?raw';
+import specularRead from '../../../shaders/chunks/specularRead.glsl?raw';
 import { SHADER_CONSTANTS, type ShaderDefines } from './shaderConstants';
 
 const CHUNKS: ReadonlyMap<string, string> = new Map(
-  Object.entries({ camera, cubeFace, equirect, fillPrior, ggx, hash, quat, radiometry, response, sh9 }).map(([name, src]) => [`${name}.glsl`, src]),
+  Object.entries({ camera, cubeFace, equirect, fillPrior, ggx, hash, quat, radiometry, response, sh9, specularRead }).map(([name, src]) => [`${name}.glsl`, src]),
 );
 
 export function expandIncludes(source: string, depth = 0): string {

@@ -11,6 +11,11 @@ import { CubeDownsamplePass, type DownsampleKernel } from '../gpu/passes/cubeDow
 import { type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips } from '../gpu/targets';
 
 export interface ProbeLighting {
+  /**
+   * The mirror (roughness 0): the radiance cube the lighting was made from, not owned here
+   * (whoever made the lighting keeps it alive as long as the lighting).
+   */
+  mirror: WebGLTexture;
   /** Prefiltered specular cube: mip l at perceptual roughness levelRoughness(l, levels) (common/specularLod.ts). */
   specular: WebGLTexture;
   levels: number;
@@ -108,8 +113,9 @@ export class IblProcessor {
       let bytes = 9 * 6 * 16 + IRRADIANCE_SIZE * IRRADIANCE_SIZE * 6 * 8;
       for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * 6 * 8;
       const irradiance = createCubeTarget(gl, IRRADIANCE_SIZE, gl.RGBA16F, 'irradiance');
-      lighting = { specular, levels, size, sh9: this.sh.createTarget(), irradiance, bytes };
+      lighting = { mirror: radiance.texture, specular, levels, size, sh9: this.sh.createTarget(), irradiance, bytes };
     }
+    lighting.mirror = radiance.texture;
     // SH9 from the 64-texel (or smaller) mip: a sun moved to the centre of a 16-px texel
     // (up to 2.8 degrees) shifted rooitou_park's band-2 coefficients by 7% of the DC term,
     // 1.6% at 32 px (e2e/ibl.spec.ts); 54 outputs, so the larger mip costs little.

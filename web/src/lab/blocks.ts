@@ -50,5 +50,5 @@ export async function replaySourceFromBytes(bytes: Uint8Array) {
 export { captureSource, syntheticSourceFromQuery } from './sessions';
 export { sourceFromUrl } from '../sources/sourceFromUrl';
 export { CubeFaceProbePass } from './cubeFaceProbe';
-export { sampleCubeGrid } from './gridSample';
+export { sampleSpecularGrid } from './gridSample';
 export { SPECULAR_LEVELS } from '../ibl/iblProcessor';

@@ -1,6 +1,6 @@
 // Reading a cube map at a fixed set of directions, as shading reads it: a stratified grid
 // x grid per face (face texel centres of a grid-texel face), laid out (6 grid) x grid,
-// sampled trilinearly at a chosen LOD. The bench and the IBL tests compare these samples
+// sampled as shading reads them. The bench and the IBL tests compare these samples
 // with brute-force references at the same directions (texelDirection(f, i, j, grid)).
 import { FullscreenPass } from '../gpu/fullscreenPass';
 import type { GpuContext } from '../gpu/gpuContext';
@@ -17,28 +17,40 @@ vec3 gridDirection(vec2 fragCoord, float grid) {
   return normalize(cubeFaceDirection(face, s, t));
 }`;
 
-const OURS_SAMPLE_FRAG = `#version 300 es
+const SPECULAR_SAMPLE_FRAG = `#version 300 es
 precision highp float;
+#include "specularRead.glsl"
+uniform highp samplerCube uMirror;
 uniform highp samplerCube uSpecular;
+uniform float uLevels;
 uniform float uGrid;
-uniform float uLevel;
+uniform float uRoughness;
 out vec4 outColour;
 ${GRID_DIRECTION}
-void main() { outColour = vec4(textureLod(uSpecular, gridDirection(gl_FragCoord.xy, uGrid), uLevel).rgb, 1.0); }`;
+void main() { outColour = vec4(readSpecular(uMirror, uSpecular, uLevels, gridDirection(gl_FragCoord.xy, uGrid), uRoughness), 1.0); }`;
 
-/** Reads a prefiltered cube at the grid's directions at one LOD, as shading reads it (trilinear). */
+/** What shading reads specular light from (a ProbeLighting has these). */
+export interface SpecularSource {
+  mirror: WebGLTexture;
+  specular: WebGLTexture;
+  levels: number;
+}
+
+/** Reads prefiltered specular light at the grid's directions at one roughness, as shading reads it (specularRead.glsl). */
 export class GridSamplePass extends FullscreenPass {
   constructor(gpu: GpuContext) {
-    super(gpu, 'prefilterBenchSample', OURS_SAMPLE_FRAG, { blend: null, textureUnits: [0] });
+    super(gpu, 'specularGridSample', SPECULAR_SAMPLE_FRAG, { blend: null, textureUnits: [0, 1] });
   }
 
-  sample(specular: WebGLTexture, grid: number, lod: number, target: { framebuffer: WebGLFramebuffer }): Float32Array {
+  sample(source: SpecularSource, grid: number, roughness: number, target: { framebuffer: WebGLFramebuffer }): Float32Array {
     const gl = this.gl;
     const out = new Float32Array(6 * grid * grid * 4);
     this.withState((p) => {
-      this.bindTexture(0, gl.TEXTURE_CUBE_MAP, specular, 'uSpecular');
+      this.bindTexture(0, gl.TEXTURE_CUBE_MAP, source.mirror, 'uMirror');
+      this.bindTexture(1, gl.TEXTURE_CUBE_MAP, source.specular, 'uSpecular');
+      gl.uniform1f(p.uniform('uLevels'), source.levels);
       gl.uniform1f(p.uniform('uGrid'), grid);
-      gl.uniform1f(p.uniform('uLevel'), lod);
+      gl.uniform1f(p.uniform('uRoughness'), roughness);
       this.drawInto(target.framebuffer, [0, 0, 6 * grid, grid]);
       gl.readPixels(0, 0, 6 * grid, grid, gl.RGBA, gl.FLOAT, out);
     });
@@ -46,13 +58,12 @@ export class GridSamplePass extends FullscreenPass {
   }
 }
 
-
-/** The cube read at the grid's directions at each LOD (one float RGBA (6 grid) x grid image per LOD). */
-export function sampleCubeGrid(gpu: GpuContext, cube: WebGLTexture, grid: number, lods: readonly number[]): Float32Array[] {
+/** Specular light read at the grid's directions at each roughness (one float RGBA (6 grid) x grid image each). */
+export function sampleSpecularGrid(gpu: GpuContext, source: SpecularSource, grid: number, roughness: readonly number[]): Float32Array[] {
   const gl = gpu.gl;
   const pass = new GridSamplePass(gpu);
   const target = createFloatTarget2D(gl, 6 * grid, grid);
-  const out = lods.map((lod) => pass.sample(cube, grid, lod, target));
+  const out = roughness.map((r) => pass.sample(source, grid, r, target));
   pass.dispose();
   gl.deleteTexture(target.texture);
   gl.deleteFramebuffer(target.framebuffer);

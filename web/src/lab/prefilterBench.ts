@@ -16,11 +16,10 @@ import type { GpuContext } from '../gpu/gpuContext';
 import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
 import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
 import { shaderBody } from '../gpu/shaderSource';
-import { createCubeTarget, createFloatTarget2D, disposeTarget, readFace } from '../gpu/targets';
-import { specularLod } from '../common/specularLod';
+import { createCubeTarget, disposeTarget, readFace } from '../gpu/targets';
 import { DEFAULT_MIP_CHAIN, IblProcessor, type MipChain, SPECULAR_LEVELS, createSpecularCube } from '../ibl/iblProcessor';
 import { finishWithReadback } from './benchPage';
-import { GRID_DIRECTION, GridSamplePass } from './gridSample';
+import { GRID_DIRECTION, sampleSpecularGrid } from './gridSample';
 
 // The roughnesses at which both prefilters are read, as shading reads them (ours at
 // specularLod, between two of its levels at most of them; PMREM at three's roughnessToMip).
@@ -99,13 +98,8 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   });
   ibl.release(lighting);
   ibl.dispose();
-  // Sample ours at the grid directions, at the LOD shading reads each roughness at.
-  const sampler = new GridSamplePass(gpu);
-  const target = createFloatTarget2D(gl, 6 * grid, grid);
-  const oursSamples = BENCH_ROUGHNESS.map((r) => sampler.sample(specular, grid, specularLod(r, levels), target));
-  sampler.dispose();
-  gl.deleteTexture(target.texture);
-  gl.deleteFramebuffer(target.framebuffer);
+  // Sample ours at the grid directions, as shading reads each roughness.
+  const oursSamples = sampleSpecularGrid(gpu, { mirror: radiance.texture, specular, levels }, grid, BENCH_ROUGHNESS);
   prefilter.dispose();
   gl.deleteTexture(specular);
   disposeTarget(gl, radiance);

@@ -65,7 +65,7 @@ export interface DrawParams {
 const ALPHA_MODE: Record<GltfAlphaMode, number> = { OPAQUE: 0, MASK: 1, BLEND: 2 };
 
 /** Texture units: 0-4 material textures, 5-12 lighting (two sets) and lookups. */
-const TEXTURE_UNITS = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12] as const;
+const TEXTURE_UNITS = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14] as const;
 
 const DEFAULT_MATERIAL: GltfMaterialData = {
   name: 'default', baseColorFactor: [1, 1, 1, 1], baseColorTexture: { image: -1, texCoord: 0 }, metallicFactor: 1, roughnessFactor: 1,
@@ -205,6 +205,8 @@ export class ObjectRenderer {
     bindTex(10, 'uForwardResponse', gl.TEXTURE_2D, d.forwardResponse);
     bindTex(11, 'uIrradianceA', gl.TEXTURE_CUBE_MAP, d.a.lighting.irradiance.texture);
     bindTex(12, 'uIrradianceB', gl.TEXTURE_CUBE_MAP, d.b.lighting.irradiance.texture);
+    bindTex(13, 'uMirrorA', gl.TEXTURE_CUBE_MAP, d.a.lighting.mirror);
+    bindTex(14, 'uMirrorB', gl.TEXTURE_CUBE_MAP, d.b.lighting.mirror);
     gl.uniform1i(p.uniform('uDiffuseFromCube'), (d.diffuse ?? 'irradiance-cube') === 'irradiance-cube' ? 1 : 0);
     gl.uniform2f(p.uniform('uRadianceScale'), d.a.scale, d.b.scale);
     gl.uniform1f(p.uniform('uSpecularLevels'), d.a.lighting.levels);

@@ -21,6 +21,8 @@ export interface GroundTruthLighting {
   /** Captured radiance is in units of radiance x radianceScale (x ISO/100, 1 here). */
   scale: number;
   name: string;
+  /** Frees the lighting and the radiance cube it reads as its mirror. */
+  release(): void;
 }
 
 /** Everything a frame is drawn from. */

@@ -62,10 +62,9 @@ export class GgxPrefilterPass extends FullscreenPass {
       gl.bindFramebuffer(gl.FRAMEBUFFER, this.framebuffer);
       const size = Math.max(1, outputSize >> level);
       const r = levelRoughness(level, levels);
-      // Level 0 is the radiance itself: a near-zero lobe reads exactly the texel.
-      const alpha = Math.max(r * r, 1e-4);
-      const integrate = level === 0 || sampleCount !== undefined ? 0 : prefilterIntegrationSize(r, source.size);
-      const table = this.sampleTable(alpha, level === 0 || integrate > 0 ? 1 : sampleCount ?? prefilterSampleCount(r), source.size, lodBias);
+      const alpha = r * r;
+      const integrate = sampleCount !== undefined ? 0 : prefilterIntegrationSize(r, source.size);
+      const table = this.sampleTable(alpha, integrate > 0 ? 1 : sampleCount ?? prefilterSampleCount(r), source.size, lodBias);
       this.bindTexture(1, gl.TEXTURE_2D, table.texture, 'uSamples');
       gl.uniform1i(p.uniform('uSampleCount'), table.count);
       gl.uniform1i(p.uniform('uIntegrateSize'), integrate);
