@@ -20,11 +20,54 @@
  */
 export function specularLod(r: number, levels: number): number {
   const c = Math.min(Math.max(r, 0), 1);
-  return levels * c * (2 - c) - 1;
+  const k = Math.min(Math.floor(levels * c * (2 - c)), levels - 1);
+  const v0 = lobeSpread(nodeRoughness(k, levels));
+  const v1 = lobeSpread(nodeRoughness(k + 1, levels));
+  return k + (lobeSpread(c) - v0) / (v1 - v0) - 1;
+}
+
+/** Roughness of node k of levels + 1 (node 0: the mirror; node k: specular mip k - 1). */
+function nodeRoughness(k: number, levels: number): number {
+  return 1 - Math.sqrt(1 - Math.min(k / levels, 1));
+}
+
+/**
+ * Between two nodes, shading mixes their lobes; the mix whose angular spread (second
+ * moment) matches the lobe wanted is the weight. The spread of the GGX lobe with n = v,
+ * weighted by n.l, E[theta_l^2], against perceptual roughness: LOBE_SPREAD_TABLE[i] at r = i / 64
+ * (computed once here, injected into the shaders as a constant: shaderConstants.ts).
+ * Weights linear in m = r (2 - r) read r = 0.05 as 58% of a lobe twice as wide (5.5%
+ * error on kiara, 71% on rooitou's sun); linear in alpha they fit the sharp end but
+ * not the rough (7% at r = 0.8).
+ */
+export const LOBE_SPREAD_SAMPLES = 65;
+
+function lobeSecondMoment(alpha: number): number {
+  const a2 = Math.max(alpha * alpha, 1e-12);
+  let num = 0;
+  let den = 0;
+  const n = 4096;
+  for (let i = 0; i < n; i++) {
+    const theta = ((i + 0.5) / n) * (Math.PI / 2); // angle of l from n; h halfway
+    const c = Math.cos(theta / 2);
+    const d = c * c * (a2 - 1) + 1;
+    const w = (a2 / (Math.PI * d * d)) * Math.cos(theta) * Math.sin(theta);
+    num += theta * theta * w;
+    den += w;
+  }
+  return num / den;
+}
+
+export const LOBE_SPREAD_TABLE: readonly number[] = Array.from({ length: LOBE_SPREAD_SAMPLES }, (_, i) => (i === 0 ? 0 : lobeSecondMoment((i / (LOBE_SPREAD_SAMPLES - 1)) ** 2)));
+
+/** The lobe's spread at perceptual roughness r, linear between the table's samples. */
+export function lobeSpread(r: number): number {
+  const x = Math.min(Math.max(r, 0), 1) * (LOBE_SPREAD_SAMPLES - 1);
+  const i = Math.min(Math.floor(x), LOBE_SPREAD_SAMPLES - 2);
+  return LOBE_SPREAD_TABLE[i]! + (x - i) * (LOBE_SPREAD_TABLE[i + 1]! - LOBE_SPREAD_TABLE[i]!);
 }
 
 /** Perceptual roughness that mip `level` of a `levels`-mip specular cube is prefiltered at (the inverse of specularLod). */
 export function levelRoughness(level: number, levels: number): number {
-  const m = Math.min(Math.max((level + 1) / levels, 0), 1);
-  return 1 - Math.sqrt(1 - m);
+  return nodeRoughness(Math.min(Math.max(level + 1, 0), levels), levels);
 }

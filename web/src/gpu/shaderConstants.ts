@@ -2,6 +2,7 @@
 // shader as #defines by the program loader (shaderSource.ts). A program can add its
 // own (for example the core's enum values: the object renderer passes AlphaMode).
 import { CUBE_FACE_AXES } from '../common/cubeFaces';
+import { LOBE_SPREAD_SAMPLES, LOBE_SPREAD_TABLE } from '../common/specularLod';
 
 /** Vertex attribute locations of the object renderer (pbrObject.vert uses the defines). */
 export const ATTRIBUTE = { position: 0, normal: 1, tangent: 2, texcoord: 3 } as const;
@@ -19,4 +20,6 @@ export const SHADER_CONSTANTS: ShaderDefines = {
   ATTRIBUTE_NORMAL: ATTRIBUTE.normal,
   ATTRIBUTE_TANGENT: ATTRIBUTE.tangent,
   ATTRIBUTE_TEXCOORD: ATTRIBUTE.texcoord,
+  LOBE_SPREAD_SAMPLES,
+  LOBE_SPREAD_TABLE: `float[${LOBE_SPREAD_SAMPLES}](${LOBE_SPREAD_TABLE.map((v) => v.toExponential(8)).join(', ')})`,
 };
