@@ -31,6 +31,16 @@ export const IRRADIANCE_SIZE = 16;
 
 export const SPECULAR_LEVELS = 6;
 
+/**
+ * The specular cube's face size for a radiance cube of `radianceSize`: the same up to 128,
+ * 128 beyond. Its mip 0 holds the first blurred lobe (r = 0.087, about 1.2 texels wide at
+ * 128 px); the mirror reads the radiance at its own size. At 256 px a 256-px specular cube
+ * cost 1.4 s on SwiftShader (1.1x PMREM's time) for no gain in accuracy (npm run bench).
+ */
+export function specularCubeSize(radianceSize: number): number {
+  return Math.min(radianceSize, 128);
+}
+
 /** The prefiltered specular cube: RGBA16F, `levels` mips, trilinear (shading reads between levels). */
 export function createSpecularCube(gl: WebGL2RenderingContext, size: number, levels: number): WebGLTexture {
   const specular = gl.createTexture()!;
@@ -104,7 +114,7 @@ export class IblProcessor {
   start(radiance: LayeredTarget, previous: ProbeLighting | null): IblJob {
     const gl = this.gl;
     this.makeMips(radiance);
-    const size = radiance.size;
+    const size = specularCubeSize(radiance.size);
     const levels = Math.min(SPECULAR_LEVELS, Math.log2(size) + 1);
     let lighting = previous;
     if (!lighting || lighting.size !== size) {

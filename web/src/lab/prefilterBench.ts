@@ -17,7 +17,7 @@ import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
 import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
 import { shaderBody } from '../gpu/shaderSource';
 import { createCubeTarget, disposeTarget, readFace } from '../gpu/targets';
-import { DEFAULT_MIP_CHAIN, IblProcessor, type MipChain, SPECULAR_LEVELS, createSpecularCube } from '../ibl/iblProcessor';
+import { DEFAULT_MIP_CHAIN, IblProcessor, type MipChain, SPECULAR_LEVELS, createSpecularCube, specularCubeSize } from '../ibl/iblProcessor';
 import { finishWithReadback } from './benchPage';
 import { GRID_DIRECTION, sampleSpecularGrid } from './gridSample';
 
@@ -80,14 +80,15 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   const sourceFaces = [0, 1, 2, 3, 4, 5].map((f) => readFace(gl, radiance, f));
 
   // Ours: the mip chain plus every prefilter level, as after a build.
-  const levels = Math.min(SPECULAR_LEVELS, Math.log2(size) + 1);
-  const specular = createSpecularCube(gl, size, levels);
+  const outputSize = specularCubeSize(size);
+  const levels = Math.min(SPECULAR_LEVELS, Math.log2(outputSize) + 1);
+  const specular = createSpecularCube(gl, outputSize, levels);
   const prefilter = new GgxPrefilterPass(gpu);
   const finishOurs = (texture: WebGLTexture) => finishWithReadback(gl, texture, levels - 1);
   const ibl = new IblProcessor(gpu, mipChain);
   const ours = timeRuns(repetitions, () => {
     ibl.makeMips(radiance);
-    prefilter.run(radiance, specular, size, levels);
+    prefilter.run(radiance, specular, outputSize, levels);
     finishOurs(specular);
   });
   // All of our IBL after a build (mips, SH9, irradiance cube, prefilter), for reference.
@@ -158,7 +159,7 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   renderer.forceContextLoss();
   return {
     size, sourceFaces, grid,
-    ours: { ...ours, samples: oursSamples, outputSize: size },
+    ours: { ...ours, samples: oursSamples, outputSize },
     oursIbl,
     pmrem: { ...pmrem, samples: pmremSamples, outputSize: pmremSize },
   };
