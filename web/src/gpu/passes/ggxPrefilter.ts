@@ -19,7 +19,7 @@ import { ggxSampleTable } from './ggxSamples';
  * 0.8-2.2% per roughness in 519 ms; this schedule 1.0-2.2% in 181 ms.
  */
 export function prefilterSampleCount(r: number): number {
-  return r < 0.15 ? 64 : r < 0.3 ? 128 : r < 0.5 ? 256 : 512;
+  return r < 0.15 ? 48 : r < 0.3 ? 96 : r < 0.5 ? 256 : 512;
 }
 
 /**
@@ -32,7 +32,7 @@ export function prefilterSampleCount(r: number): number {
  * integrating r = 0.4 too helped the softboxes but not the sun, at twice the cost.
  */
 export function prefilterIntegrationSize(r: number, sourceSize: number): number {
-  return r >= 0.5 && sourceSize >= 16 ? 16 : 0;
+  return r >= 0.4 && sourceSize >= 16 ? 16 : 0;
 }
 
 export class GgxPrefilterPass extends FullscreenPass {
