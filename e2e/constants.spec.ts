@@ -4,6 +4,7 @@
 // the shaders as defines (a mismatch would not compile or would draw nothing).
 import { expect, test } from '@playwright/test';
 import { cubeFaceDirection } from '../web/src/common/cubeMath';
+import { levelRoughness, specularLod } from '../web/src/common/specularLod';
 import { openLab } from './helpers/lab';
 
 const N = 8;
@@ -48,4 +49,33 @@ test('the cube-face mapping is the same in GLSL, TypeScript and the wasm core', 
   expect(same.glsl).toBeLessThan(1e-6);
   expect(shifted.wasm).toBeGreaterThan(1);
   expect(shifted.glsl).toBeGreaterThan(1);
+});
+
+test('the roughness-to-LOD mapping is the same in GLSL and TypeScript', async ({ page }) => {
+  await openLab(page);
+  const count = 101;
+  const levels = 6;
+  const gpu = await page.evaluate(({ count, levels }) => {
+    const { gpu, blocks: lab } = window.lumicapLab!;
+    const pass = new lab.SpecularLodProbePass(gpu);
+    const out = Array.from(pass.run(count, levels));
+    pass.dispose();
+    return out;
+  }, { count, levels });
+  let worst = 0;
+  let worstShifted = 0;
+  for (let i = 0; i < count; i++) {
+    const r = gpu[4 * i + 1]!;
+    worst = Math.max(worst, Math.abs(gpu[4 * i]! - specularLod(r, levels)));
+    // A different level count shows the comparison can fail.
+    worstShifted = Math.max(worstShifted, Math.abs(gpu[4 * i]! - specularLod(r, levels + 1)));
+  }
+  console.log(`specularLod: GLSL vs TS worst ${worst.toExponential(2)} over ${count} roughnesses; against levels + 1: ${worstShifted.toFixed(2)}`);
+  // float32 on the GPU against float64, and the spread table's linear interpolation in both: 1e-4 of a level.
+  expect(worst).toBeLessThan(1e-4);
+  expect(worstShifted).toBeGreaterThan(0.1);
+  // The mapping's ends and its inverse: r = 0 reads the mirror (-1), r = 1 the last mip, each level's roughness its own mip.
+  expect(specularLod(0, levels)).toBe(-1);
+  expect(Math.abs(specularLod(1, levels) - (levels - 1))).toBeLessThan(1e-12);
+  for (let l = 0; l < levels; l++) expect(Math.abs(specularLod(levelRoughness(l, levels), levels) - l)).toBeLessThan(1e-9);
 });

@@ -1,5 +1,7 @@
 #version 300 es
-// Specular prefilter for split-sum IBL (Karis 2013), one mip level of the output cube:
+// Specular prefilter for split-sum IBL (Karis 2013), one mip level of the output cube (mip
+// l holds roughness levelRoughness(l), web/src/common/specularLod.ts; the mirror is the
+// radiance cube itself):
 // with n = v = r, the radiance convolved with the GGX lobe of the level's roughness,
 // weighted by n.l:
 //   P(n) = sum_k L(l_k) (n.l_k) / sum_k (n.l_k),   h_k ~ GGX(alpha), l_k = reflect(-n, h_k)

@@ -38,7 +38,9 @@ export const METRIC_DEFINITIONS = `
 - **irradiance**: relative RMSE (RGB, sqrt(sum of squared errors / sum of squared truth))
   of SH9 irradiance over 1000 Fibonacci-sphere normals against the ground truth's SH9.
 - **specular r0.25 / r0.5**: relative RMSE (solid-angle weighted, RGB) of the GGX-
-  prefiltered map at roughness 0.25 / 0.5 against the prefiltered ground truth.
+  prefiltered light at roughness 0.25 / 0.5, read as shading reads it (between two stored
+  levels: web/src/common/specularLod.ts) on faces of n/2 and n/4 texels, against the
+  prefiltered ground truth read the same way.
 - **spheres dB / lantern dB**: four spheres (smooth and rough metal, smooth and rough
   white dielectric) and the Khronos Lantern rendered under the method's lighting vs the
   ground truth's (same renderer, exposure putting the truth's mean at 18% grey, sRGB

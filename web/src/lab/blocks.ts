@@ -49,6 +49,6 @@ export async function replaySourceFromBytes(bytes: Uint8Array) {
 }
 export { captureSource, syntheticSourceFromQuery } from './sessions';
 export { sourceFromUrl } from '../sources/sourceFromUrl';
-export { CubeFaceProbePass } from './cubeFaceProbe';
+export { CubeFaceProbePass, SpecularLodProbePass } from './cubeFaceProbe';
 export { sampleSpecularGrid } from './gridSample';
 export { SPECULAR_LEVELS } from '../ibl/iblProcessor';

@@ -36,3 +36,36 @@ export class CubeFaceProbePass extends FullscreenPass {
     return out;
   }
 }
+
+const SPECULAR_LOD_FRAG = `#version 300 es
+precision highp float;
+#include "specularRead.glsl"
+uniform float uLevels;
+uniform float uCount;
+out vec4 outLod;
+void main() {
+  float r = floor(gl_FragCoord.x) / (uCount - 1.0);
+  outLod = vec4(specularLod(r, uLevels), r, 0.0, 1.0);
+}`;
+
+/** The shaders' roughness-to-LOD mapping (specularRead.glsl) at r = i / (count - 1): [lod, r] pairs. */
+export class SpecularLodProbePass extends FullscreenPass {
+  constructor(gpu: GpuContext) {
+    super(gpu, 'specularLodProbe', SPECULAR_LOD_FRAG, { blend: null, textureUnits: [] });
+  }
+
+  run(count: number, levels: number): Float32Array {
+    const gl = this.gl;
+    const target = createFloatTarget2D(gl, count, 1);
+    const out = new Float32Array(count * 4);
+    this.withState((p) => {
+      gl.uniform1f(p.uniform('uLevels'), levels);
+      gl.uniform1f(p.uniform('uCount'), count);
+      this.drawInto(target.framebuffer, [0, 0, count, 1]);
+      gl.readPixels(0, 0, count, 1, gl.RGBA, gl.FLOAT, out);
+    });
+    gl.deleteTexture(target.texture);
+    gl.deleteFramebuffer(target.framebuffer);
+    return out;
+  }
+}

@@ -9,8 +9,8 @@ import { createForwardResponseTexture } from '../capture/inverseResponseTexture'
 import type { LumicapCoreModule } from '../core/lumicap_core';
 import type { GpuContext } from '../gpu/gpuContext';
 import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
-import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
-import { type LayeredTarget, createCubeTarget, disposeTarget, readCubeLevel, readFaces, uploadCubeFaces } from '../gpu/targets';
+import { sampleSpecularGrid } from './gridSample';
+import { type LayeredTarget, createCubeTarget, disposeTarget, readFaces, uploadCubeFaces } from '../gpu/targets';
 import { directionToTexel, faceSolidAngles } from '../common/cubeMath';
 import type { Pose } from '../common/camera';
 import { IblProcessor, type ProbeLighting } from '../ibl/iblProcessor';
@@ -460,27 +460,30 @@ interface Lit {
 }
 
 /**
- * What a map gives the object: SH9 irradiance over the dense normals, the prefiltered
- * cube at roughness 0.25 and 0.5 (5 levels: 0, 0.25, 0.5, 0.75, 1) and the renders.
+ * What a map gives the object: SH9 irradiance over the dense normals, the specular light
+ * at roughness 0.25 and 0.5 as shading reads it (faces of n / 2 and n / 4 texels) and the
+ * renders.
  */
-function lightMap(gpu: GpuContext, ibl: IblProcessor, prefilter: GgxPrefilterPass, bench: ObjectBench, faces: CubeFaces, n: number, scale: number, renderExposure: number): Lit {
+function lightMap(gpu: GpuContext, ibl: IblProcessor, bench: ObjectBench, faces: CubeFaces, n: number, scale: number, renderExposure: number): Lit {
   const gl = gpu.gl;
   const cube = uploadCube(gl, faces, n, scale);
   const lighting = ibl.process(cube, null);
   const sh = ibl.readSh9(lighting);
   const irradiance = NORMALS.map((nn) => sh9Irradiance(sh, nn));
-  const spec = gl.createTexture()!;
-  const previous = gl.getParameter(gl.TEXTURE_BINDING_CUBE_MAP) as WebGLTexture | null;
-  gl.bindTexture(gl.TEXTURE_CUBE_MAP, spec);
-  gl.texStorage2D(gl.TEXTURE_CUBE_MAP, 5, gl.RGBA32F, n, n);
-  gl.bindTexture(gl.TEXTURE_CUBE_MAP, previous);
-  prefilter.run(cube, spec, n, 5);
-  const levels = [1, 2].map((l) => [0, 1, 2, 3, 4, 5].map((f) => readCubeLevel(gl, spec, f, l, n >> l)));
-  gl.deleteTexture(spec);
+  const levels = ([[0.25, n >> 1], [0.5, n >> 2]] as const).map(([r, g]) => gridToFaces(sampleSpecularGrid(gpu, lighting, g, [r])[0]!, g));
   const rendered = bench.render(lighting, ibl.brdfLut, renderExposure);
   ibl.release(lighting);
   disposeTarget(gl, cube);
   return { irradiance, levels, rendered };
+}
+
+/** A (6 grid) x grid sample image (lab/gridSample.ts) as six grid-texel faces. */
+function gridToFaces(samples: Float32Array, grid: number): CubeFaces {
+  return Array.from({ length: 6 }, (_, f) => {
+    const face = new Float32Array(grid * grid * 4);
+    for (let j = 0; j < grid; j++) face.set(samples.subarray((j * 6 * grid + f * grid) * 4, (j * 6 * grid + f * grid + grid) * 4), j * grid * 4);
+    return face;
+  });
 }
 
 /** One method's figures against the truth (the metrics are defined in tools/eval/report.ts). */
@@ -563,9 +566,8 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   const renderExposure = 0.18 / luminance(...solidAngleMean(truth, n));
   const maps = methodMaps(gpu, engines, anchor, truth, n, meteredSeconds);
 
-  const prefilter = new GgxPrefilterPass(gpu);
   const bench = await ObjectBench.create(gpu, core, settings.renderSize);
-  const light = (faces: CubeFaces, scale: number) => lightMap(gpu, ibl, prefilter, bench, faces, n, scale, renderExposure);
+  const light = (faces: CubeFaces, scale: number) => lightMap(gpu, ibl, bench, faces, n, scale, renderExposure);
   const reference = light(truth, 1);
   const images: Record<string, string> = {};
   const thumbnails = (name: string, faces: CubeFaces, scale: number, lit: Lit) => {
@@ -598,7 +600,6 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
     wallSeconds: (performance.now() - started) / 1000,
   };
   bench.dispose();
-  prefilter.dispose();
   for (const engine of Object.values(engines)) engine.dispose();
   ibl.dispose();
   source.dispose();

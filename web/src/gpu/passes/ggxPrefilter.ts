@@ -12,11 +12,12 @@ import { ggxSampleTable } from './ggxSamples';
 
 /**
  * GGX samples per texel for a level of perceptual roughness r. The cost of a level is
- * its texels times its samples, and the sharp levels are the big ones; with filtered
- * importance sampling a narrow lobe reads a sharp, low-variance mip and needs few samples,
- * while the wide lobes hit the LOD cap (16-texel level) and need more. Measured against
- * brute force (npm run bench, kiara, 128 px cube, SwiftShader): 512 everywhere gave
- * 0.8-2.2% per roughness in 519 ms; this schedule 1.0-2.2% in 181 ms.
+ * its texels times its samples, and the sharp levels are the big ones (mip 0, r = 0.087,
+ * is the cube's full size); with filtered importance sampling a narrow lobe reads a
+ * sharp, low-variance mip and needs few samples. Measured with `npm run bench -- --only
+ * prefilter` (three scenes, 128 and 256 px, SwiftShader): 64 / 128 samples for the levels
+ * below r = 0.15 / 0.3 took 350 ms for error means 0.65-0.79x PMREM's; 48 / 96 take
+ * 320-365 ms for 0.38-0.76x (32 / 64: 200 ms, but 1.02x on kiara).
  */
 export function prefilterSampleCount(r: number): number {
   return r < 0.15 ? 48 : r < 0.3 ? 96 : r < 0.5 ? 256 : 512;
@@ -27,9 +28,10 @@ export function prefilterSampleCount(r: number): number {
  * wide lobes a few hundred samples miss or hit a tiny bright source at random: on
  * studio_small_03 (softboxes) and rooitou_park (sun), 128 px cubes, sampling erred by
  * 5-41% at roughness 0.6-1 against the brute-force convolution (the bench's comparison).
- * Integrating over the 16-texel mip (1536 texels) gives 0.6-6.8% there (0.1-1.7% on
- * lebombo) for 20% more time; the 8-texel mip was too coarse for a sun (15-19%), and
- * integrating r = 0.4 too helped the softboxes but not the sun, at twice the cost.
+ * Integrating over the 16-texel mip (1536 texels, exact at that resolution: the mip chain
+ * keeps the energy) fixes that; the 8-texel mip was too coarse for a sun (15-19%).
+ * From r = 0.4 (the 16-px level, r = 0.42) rather than 0.5, the softboxes' error mean fell
+ * from 0.79x to 0.73x PMREM's for 15% more time.
  */
 export function prefilterIntegrationSize(r: number, sourceSize: number): number {
   return r >= 0.4 && sourceSize >= 16 ? 16 : 0;
