@@ -17,6 +17,7 @@ test('context loss during capture: rendering resumes and the built probe is stil
   const before = await page.evaluate(() => {
     const l = window.lumicap!;
     l.player.pause();
+    l.flushCpuCopies(); // copies are asynchronous: the one of the map shown may be in flight
     const probe = l.state().capture!.litProbes[0]!;
     return { probe, faces: l.probeMap(probe)!, frames: l.state().framesShown };
   });

@@ -81,6 +81,7 @@ test('bench smoke: every figure measured, both sides decide and align alike, the
   for (const r of [0.2, 0.4]) expect(p.pmremError[at(r)]!, `PMREM at roughness ${r}`).toBeLessThan(0.1);
   expect(r.replay.on.frames).toBe(60);
   expect(r.replay.off.frames).toBe(60);
+  expect(r.replay.onSyncReadback.frames).toBe(60);
   expect(r.rebuild.images).toBeGreaterThan(0);
   expect(r.core.keptWasm).toBe(r.core.keptNative); // the same C++ decides the same
   expect(r.ecc.warpDifferencePx).toBeLessThan(0.01);

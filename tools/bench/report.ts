@@ -37,6 +37,8 @@ export function benchLines(r: BenchResult): string[] {
   const { on, off } = r.replay;
   lines.push(`| replay frame time, capture on vs off (mean) | ${on.meanFrameMs.toFixed(2)} ms | ${off.meanFrameMs.toFixed(2)} ms | ${r.replay.meanRatio.toFixed(2)}x |`);
   lines.push(`| replay frame time, capture on vs off (median) | ${on.medianFrameMs.toFixed(2)} ms | ${off.medianFrameMs.toFixed(2)} ms | ${r.replay.medianRatio.toFixed(2)}x |`);
+  const sync = r.replay.onSyncReadback;
+  lines.push(`| replay longest frame, capture on: asynchronous vs synchronous map copies | ${on.longestFrameMs.toFixed(1)} ms (p99 ${on.p99FrameMs.toFixed(1)}) | ${sync.longestFrameMs.toFixed(1)} ms (p99 ${sync.p99FrameMs.toFixed(1)}) | ${(on.longestFrameMs / sync.longestFrameMs).toFixed(2)}x |`);
   lines.push(`| replay throughput, unthrottled (session s per wall s) | ${on.throughput.toFixed(2)} (capture on) | ${off.throughput.toFixed(2)} (capture off) | ${(on.throughput / off.throughput).toFixed(2)}x |`);
   lines.push(`| full probe rebuild (${r.rebuild.images} images, face ${r.rebuild.faceSize}: accumulate, extract, mips, SH9, irradiance, prefilter) | ${r.rebuild.medianMs.toFixed(0)} ms | PMREM ${r.prefilter.find((p) => p.size === r.rebuild.faceSize)?.pmremMs.toFixed(0) ?? '-'} ms | ${r.rebuild.ratioToPmrem === null ? '-' : `${r.rebuild.ratioToPmrem.toFixed(2)}x PMREM's time`} |`);
   lines.push(`| the same rebuild, hole fill '${r.rebuild.fill}' vs the thesis's flat ambient fill | ${r.rebuild.medianMs.toFixed(0)} ms | ${r.rebuild.flatFillMedianMs.toFixed(0)} ms | ${(r.rebuild.medianMs / r.rebuild.flatFillMedianMs).toFixed(2)}x |`);
@@ -67,7 +69,8 @@ export function writeBenchReport(outDir: string, r: BenchResult, options: BenchO
     '',
     '## How each figure is taken',
     '',
-    '- Prefilter: the same page, each method in its own WebGL2 context; median of the runs after one warm-up; every run ends with gl.finish() and a one-texel readback of the last level. Ours = generateMipmap + 6 levels x 6 faces of filtered importance sampling (512 samples). PMREM = `PMREMGenerator.fromCubemap` of a float CubeTexture holding the same values (its output is at least 256 px: three\'s minimum).',
+    '- Prefilter: the same page, each method in its own WebGL2 context; median of the runs after one warm-up; every run ends with gl.finish() and a one-texel readback of the last level. Ours = the solid-angle mip chain + 6 specular levels x 6 faces (filtered importance sampling for r < 0.4, integration over the 16-px mip above; a 128-px specular cube at most, the mirror read from the radiance cube). PMREM = `PMREMGenerator.fromCubemap` of a float CubeTexture holding the same values (its output is at least 256 px: three\'s minimum). The source cube of both is made from the panorama by area integration.',
+    '- Longest frame: the capture-on replay twice, built maps copied to the CPU asynchronously (the app) and with synchronous readPixels (`readback=sync`, the first version).',
     '- Replay: the app playing the session at `speed=max` with the Lantern drawn, `capture=off` vs `capture=hdr`; frame times from the app\'s per-frame clock (includes decoding, drawing and, with capture on, core decisions, image storage and builds spread over frames). The player yields with setTimeout(0) between frames in both runs.',
     '- Rebuild: after the capture-on replay, `buildNow` of the probe with the most kept images (everything a rebuild does, in one go), gl.finish() and a readback; median.',
     '- Core and ECC: Node (wasm through the real bindings) and the same C++ built natively (CMake Release), same inputs.',

@@ -65,6 +65,11 @@ export interface PrefilterRow {
 
 export interface ReplayRow {
   capture: 'off' | 'hdr';
+  /** How built maps were copied to the CPU (capture on): 'async' (the app's) or 'sync' (the first version). */
+  readback: 'async' | 'sync';
+  /** The longest frame of the replay and the 99th percentile (builds, IBL steps and copies land on some frames). */
+  longestFrameMs: number;
+  p99FrameMs: number;
   frames: number;
   sessionSeconds: number;
   wallSeconds: number;
@@ -76,7 +81,7 @@ export interface ReplayRow {
 
 export interface BenchResult {
   prefilter: PrefilterRow[];
-  replay: { off: ReplayRow; on: ReplayRow; meanRatio: number; medianRatio: number };
+  replay: { off: ReplayRow; on: ReplayRow; onSyncReadback: ReplayRow; meanRatio: number; medianRatio: number };
   rebuild: { faceSize: number; images: number; fill: string; medianMs: number; samplesMs: number[]; flatFillMedianMs: number; ratioToPmrem: number | null };
   core: { frames: number; wasmNsPerFrame: number; nativeNsPerFrame: number; ratio: number; keptWasm: number; keptNative: number };
   ecc: { size: number; repetitions: number; wasmMs: number; nativeMs: number; ratio: number; warpDifferencePx: number; correlation: number };
@@ -153,9 +158,9 @@ const RECORD_FRAME_TIMES = `(() => {
 })();`;
 
 /** The app replays the session as fast as it can, capture off or on; frame times from its 'frame' events. */
-async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr'): Promise<ReplayRow> {
+async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', readback: 'async' | 'sync' = 'async'): Promise<ReplayRow> {
   await page.addInitScript({ content: RECORD_FRAME_TIMES });
-  await page.goto(`/?${o.replayQuery}&speed=max&model=lantern&capture=${capture}`);
+  await page.goto(`/?${o.replayQuery}&speed=max&model=lantern&capture=${capture}&readback=${readback}`);
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended' || !!document.body.dataset.error, null, { timeout: 600000 });
   const r = await page.evaluate(() => {
@@ -167,7 +172,7 @@ async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr'): Prom
   const session = await sessionSpan(page, o.replayQuery);
   const intervals = r.clock.slice(1).map((t, i) => t - r.clock[i]!).sort((a, b) => a - b);
   const wall = (r.clock[r.clock.length - 1]! - r.clock[0]!) / 1000;
-  return { capture, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
+  return { capture, readback, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
 }
 
 /** First to last frame time of the session in `query` (in the lab). */
@@ -283,7 +288,9 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   const off = await replay(page, o, 'off');
   log(`replay, capture off: ${off.meanFrameMs.toFixed(1)} ms/frame`);
   const on = await replay(page, o, 'hdr');
-  log(`replay, capture on: ${on.meanFrameMs.toFixed(1)} ms/frame`);
+  log(`replay, capture on: ${on.meanFrameMs.toFixed(1)} ms/frame, longest ${on.longestFrameMs.toFixed(0)} ms`);
+  const onSyncReadback = await replay(page, o, 'hdr', 'sync');
+  log(`replay, capture on, synchronous map copies: longest frame ${onSyncReadback.longestFrameMs.toFixed(0)} ms`);
   const rb = await rebuild(page, o);
   log(`rebuild: ${rb.medianMs.toFixed(0)} ms (${rb.images} images, face ${rb.faceSize}, fill ${rb.fill}); flat ambient fill ${rb.flatFillMedianMs.toFixed(0)} ms`);
   const pmremAtSize = prefilter.find((p) => p.size === rb.faceSize);
@@ -294,7 +301,7 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   const download = downloadSizes(o.download);
   return {
     prefilter,
-    replay: { off, on, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
+    replay: { off, on, onSyncReadback, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
     rebuild: { ...rb, ratioToPmrem: pmremAtSize ? rb.medianMs / pmremAtSize.pmremMs : null },
     core, ecc, download,
   };

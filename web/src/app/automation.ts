@@ -23,6 +23,8 @@ export interface AppSnapshot {
     litProbes: number[];
     /** Probes whose radiance map could come back after a lost context. */
     savedProbes: number;
+    /** CPU copies of built maps still on their way from the GPU (collected on later frames). */
+    pendingCopies: number;
     probeCount: number;
     keptImages: number;
   } | null;
@@ -52,6 +54,8 @@ export interface LumicapPageApi {
   probeMap(probe: number): string[] | null;
   /** Builds a probe now from every image kept so far, its IBL included. */
   buildNow(probe: number): void;
+  /** Waits for the CPU copies of built maps in flight (before losing a context on purpose). */
+  flushCpuCopies(): void;
   /** The running live AR session's status, or null. */
   live(): LiveStatus | null;
   /** Test instruments, off unless asked for (they cost time per frame). */
@@ -88,6 +92,7 @@ export function automationApi(app: AppController, fixed: { gpu: GpuCapabilities;
               builds: capture.completedBuilds.map((b) => ({ probe: b.probe, images: b.images })),
               litProbes: pipeline!.litProbes(),
               savedProbes: capture.savedProbeCount,
+              pendingCopies: capture.pendingCpuCopies,
               probeCount: capture.scheduler.probeCount(),
               keptImages: capture.imageCount,
             }
@@ -117,6 +122,7 @@ export function automationApi(app: AppController, fixed: { gpu: GpuCapabilities;
       return Array.from({ length: CUBE_FACES }, (_, f) => floatsToBase64(readFace(app.gl, radiance, f)));
     },
     buildNow: (probe) => app.capture?.capture.buildNow(probe),
+    flushCpuCopies: () => app.capture?.capture.flushCpuCopies(),
     live: () => live()?.latestStatus ?? null,
     debug: {
       recordObjectCoverage: (on) => app.recordObjectCoverage(on),

@@ -133,7 +133,11 @@ async function main(): Promise<void> {
   const radiometryParam = params.get('radiometry') ?? 'pixels';
   if (radiometryParam !== 'pixels' && radiometryParam !== 'none') showError(`URL parameter radiometry=${radiometryParam} must be pixels or none; using pixels`);
   const radiometry = radiometryParam === 'none' ? 'none' : 'pixels';
-  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry }, captureEnabled: captureParam !== 'off' });
+  // How built maps are copied to the CPU: async (default) or sync (the bench's comparison).
+  const readbackParam = params.get('readback') ?? 'async';
+  if (readbackParam !== 'async' && readbackParam !== 'sync') showError(`URL parameter readback=${readbackParam} must be async or sync; using async`);
+  const cpuCopyReadback = readbackParam === 'sync' ? 'sync' : 'async';
+  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, cpuCopyReadback }, captureEnabled: captureParam !== 'off' });
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',

@@ -3,6 +3,7 @@
 // thesis (each selectable; THESIS_HDR restores the thesis as written, 4.5.2-4.5.3).
 import type { ResponseModelData, SchedulerConfig } from '../core/lumicap_core';
 import type { FillMethod } from './holeFill';
+import type { CpuCopyReadback } from './probeStore';
 
 export type CaptureMode = 'hdr' | 'sdr';
 
@@ -53,6 +54,12 @@ export interface CaptureOptions {
    * directly, overlaps only through exposure ratios.
    */
   resolveCalibratedResponse: boolean;
+  /**
+   * How each built map's CPU copy (for a lost context) is read back: 'async' (a pixel
+   * buffer and a fence, collected on a later frame; ours) or 'sync' (six readPixels on the
+   * frame the build's IBL completes; the first version). `npm run bench` compares the two.
+   */
+  cpuCopyReadback: CpuCopyReadback;
   scheduler: Partial<SchedulerConfig>;
 }
 
@@ -72,6 +79,7 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   radiometry: 'pixels',
   responsePrior: null,
   resolveCalibratedResponse: false,
+  cpuCopyReadback: 'async',
   scheduler: {},
 };
 

@@ -97,6 +97,7 @@ export class CaptureSession {
     this.scheduler = new CoreScheduler(core, this.options.scheduler);
     this.images = new ImageStore(gpu.gl, this.options.imageMaxWidth);
     this.probes = new ProbeStore(gpu.gl, this.options.faceSize);
+    this.probes.readback = this.options.cpuCopyReadback;
     this.createMethod();
     this.queue = new BuildQueue(
       {
@@ -169,6 +170,7 @@ export class CaptureSession {
   /** One frame through the core and the GPU capture; also advances the build queue. */
   onFrame(frame: Frame, capabilities: SourceCapabilities): FrameDecision {
     this.clock++;
+    this.probes.poll();
     const s = this.schedulerFrame;
     s.timestampSeconds = frame.timestampSeconds;
     s.imageId = frame.index;
@@ -261,6 +263,7 @@ export class CaptureSession {
   /** Builds a probe completely, now, its IBL included (tests, eval, the debug view). */
   buildNow(probe: number): void {
     this.queue.buildNow(probe);
+    this.probes.flushCpuCopies();
   }
 
   /**
@@ -279,6 +282,17 @@ export class CaptureSession {
   /** Runs every due build and its IBL to completion now (end of a session, eval). */
   finishPendingWork(): void {
     this.queue.finishPending();
+    this.probes.flushCpuCopies();
+  }
+
+  /** Waits for the CPU copies in flight (tests, before a deliberate context loss). */
+  flushCpuCopies(): void {
+    this.probes.flushCpuCopies();
+  }
+
+  /** CPU copies still on their way from the GPU (collected by onFrame). */
+  get pendingCpuCopies(): number {
+    return this.probes.pendingCopyCount;
   }
 
   private beginBuild(probe: number): boolean {

@@ -1,7 +1,10 @@
 // The probes' radiance maps and what keeps them: one RGBA16F cube per built probe
 // (radiance RGB, coverage A, full mip chain for the prefilter), least-recently-used
 // order for the memory budget, and CPU copies of built maps (read back after each
-// build's dependent work completes) so a lost WebGL context loses no probe.
+// build's dependent work completes) so a lost WebGL context loses no probe. The copy is
+// asynchronous: readPixels into a pixel buffer and a fence, collected by poll() on a
+// later frame once the GPU has written it (six synchronous readPixels, 1.5 MB at face
+// 128, stalled the frame that completed a build).
 import { type LayeredTarget, createCubeTarget, disposeTarget, readFaces, uploadCubeFaces } from '../gpu/targets';
 
 export interface ProbeMaps {
@@ -13,12 +16,23 @@ export interface ProbeMaps {
   lastUsed: number;
 }
 
+/** How a built map reaches the CPU: 'async' (pixel buffer + fence, ours), 'sync' (readPixels on the frame, the first version). */
+export type CpuCopyReadback = 'async' | 'sync';
+
+interface PendingCopy {
+  buffer: WebGLBuffer;
+  fence: WebGLSync;
+}
+
 export class ProbeStore {
   private readonly maps = new Map<number, ProbeMaps>();
   /** CPU copies of the built radiance maps, for restoreGpu(). */
   private readonly saved = new Map<number, Float32Array[]>();
+  /** Copies on their way from the GPU (a newer request for a probe replaces its older one). */
+  private readonly pending = new Map<number, PendingCopy>();
   /** Keep CPU copies of built maps so a lost WebGL context loses no probe (1.5 MB per probe at face 128). */
   keepCpuCopies = true;
+  readback: CpuCopyReadback = 'async';
 
   constructor(
     private gl: WebGL2RenderingContext,
@@ -64,7 +78,68 @@ export class ProbeStore {
   saveCpuCopy(probe: number): void {
     const m = this.maps.get(probe);
     if (!this.keepCpuCopies || !m?.radiance || this.gl.isContextLost()) return;
-    this.saved.set(probe, readFaces(this.gl, m.radiance));
+    if (this.readback === 'sync') {
+      this.saved.set(probe, readFaces(this.gl, m.radiance));
+      return;
+    }
+    const gl = this.gl;
+    this.cancelCopy(probe);
+    const t = m.radiance;
+    const faceBytes = t.size * t.size * 16;
+    const buffer = gl.createBuffer()!;
+    const previousRead = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+    const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
+    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, buffer);
+    gl.bufferData(gl.PIXEL_PACK_BUFFER, 6 * faceBytes, gl.STREAM_READ);
+    for (let f = 0; f < 6; f++) {
+      gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.framebuffers[f]!);
+      gl.readPixels(0, 0, t.size, t.size, gl.RGBA, gl.FLOAT, f * faceBytes);
+    }
+    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previousRead);
+    const fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0)!;
+    gl.flush(); // so the fence can signal without waiting for the next frame's commands
+    this.pending.set(probe, { buffer, fence });
+  }
+
+  /** Collects the copies the GPU has finished (once per frame; never waits). */
+  poll(): void {
+    const gl = this.gl;
+    for (const [probe, p] of this.pending) {
+      if (gl.getSyncParameter(p.fence, gl.SYNC_STATUS) !== gl.SIGNALED) continue;
+      this.collect(probe, p);
+    }
+  }
+
+  /** Waits for every copy in flight (tests and the eval, before they lose a context on purpose). */
+  flushCpuCopies(): void {
+    for (const [probe, p] of this.pending) this.collect(probe, p);
+  }
+
+  get pendingCopyCount(): number {
+    return this.pending.size;
+  }
+
+  private collect(probe: number, p: PendingCopy): void {
+    const gl = this.gl;
+    const m = this.maps.get(probe);
+    const size = m?.radiance?.size ?? this.faceSize;
+    const data = new Float32Array(6 * size * size * 4);
+    const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
+    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, p.buffer);
+    gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, 0, data);
+    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
+    this.cancelCopy(probe);
+    if (!m?.radiance) return; // dropped meanwhile
+    this.saved.set(probe, Array.from({ length: 6 }, (_, f) => data.subarray(f * size * size * 4, (f + 1) * size * size * 4)));
+  }
+
+  private cancelCopy(probe: number): void {
+    const p = this.pending.get(probe);
+    if (!p) return;
+    this.gl.deleteSync(p.fence);
+    this.gl.deleteBuffer(p.buffer);
+    this.pending.delete(probe);
   }
 
   get savedProbeCount(): number {
@@ -75,6 +150,7 @@ export class ProbeStore {
   dropMap(probe: number): void {
     const m = this.maps.get(probe);
     if (m?.radiance) disposeTarget(this.gl, m.radiance), (m.radiance = null);
+    this.cancelCopy(probe);
     this.saved.delete(probe);
   }
 
@@ -84,6 +160,7 @@ export class ProbeStore {
    */
   restoreGpu(gl: WebGL2RenderingContext): number[] {
     this.gl = gl;
+    this.pending.clear(); // their buffers and fences died with the old context
     const restored: number[] = [];
     for (const m of this.maps.values()) {
       m.radiance = null;
@@ -130,6 +207,7 @@ export class ProbeStore {
   }
 
   dispose(): void {
+    for (const probe of [...this.pending.keys()]) this.cancelCopy(probe);
     for (const m of this.maps.values()) if (m.radiance) disposeTarget(this.gl, m.radiance);
     this.maps.clear();
     this.saved.clear();
