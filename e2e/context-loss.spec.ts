@@ -69,3 +69,41 @@ test('context loss during capture: rendering resumes and the built probe is stil
   expect(worst).toBe(0);
   expect(after.lighting).toContain(`probe ${before.probe}`);
 });
+
+test('the asynchronous CPU copy of a map is the map, texel for texel, and waits for the GPU', async ({ page }) => {
+  const { openLab } = await import('./helpers/lab');
+  await openLab(page);
+  const r = await page.evaluate(async () => {
+    const { gl, gpu, blocks: lab } = window.lumicapLab!;
+    const pano = lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/kiara_1_dawn_1k.hdr')).arrayBuffer()));
+    const store = new lab.ProbeStore(gl, 32);
+    const radiance = store.radianceTarget(7, 0);
+    const toCube = new lab.EquirectToCubePass(gpu, pano);
+    toCube.run(radiance);
+    const original = lab.readFaces(gl, radiance);
+    store.saveCpuCopy(7);
+    const pendingAfterRequest = store.pendingCopyCount;
+    // Poll on later frames until the fence signals (never waiting on the GPU).
+    let frames = 0;
+    while (store.pendingCopyCount > 0 && frames < 600) {
+      await new Promise((done) => requestAnimationFrame(done));
+      store.poll();
+      frames++;
+    }
+    // The map changes after the copy was taken: the copy keeps the state at request time.
+    toCube.run(radiance, 2);
+    const restoredProbes = store.restoreGpu(gl); // the same context: made again from the copy
+    lab.disposeTarget(gl, radiance); // (after a real loss the old cube died with the context)
+    const restored = lab.readFaces(gl, store.get(7)!.radiance!);
+    let worst = 0;
+    for (let f = 0; f < 6; f++) for (let k = 0; k < original[f]!.length; k++) worst = Math.max(worst, Math.abs(restored[f]![k]! - original[f]![k]!));
+    toCube.dispose();
+    store.dispose();
+    return { pendingAfterRequest, frames, restoredProbes, worst };
+  });
+  console.log(`async copy: collected after ${r.frames} frame(s); worst difference ${r.worst}`);
+  expect(r.pendingAfterRequest).toBe(1);
+  expect(r.frames).toBeLessThan(600);
+  expect(r.restoredProbes).toEqual([7]);
+  expect(r.worst).toBe(0);
+});

@@ -3,6 +3,7 @@
 // frames, ground-truth cubes, synthetic sessions). lab/main.ts publishes them on
 // window.lumicapLab in web/lab.html; the app's bundle does not contain them.
 export { CaptureSession } from '../capture/captureSession';
+export { ProbeStore } from '../capture/probeStore';
 export { DEFAULT_CAPTURE, THESIS_HDR } from '../capture/captureOptions';
 export { RadianceExtractor } from '../capture/radianceExtractor';
 export { createForwardResponseTexture } from '../capture/inverseResponseTexture';
