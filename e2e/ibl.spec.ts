@@ -76,16 +76,17 @@ function gridError(samples: Float32Array, reference: Float32Array[], grid: numbe
   return Math.sqrt(sq / ref);
 }
 
-// Bounds per scene. Energy: the issue's 0.5%. Prefilter: the largest relative RMSE over the
-// roughness list, each the figure measured here (SwiftShader, this commit) plus about a
-// quarter for sample noise, since the issue's 3% (no sun) and 8% (a sun) are not reached
-// yet: shading reads levels stored at 1/2 .. 1/32 of the cube's size and interpolates
-// between them (see the README and `npm run bench`). Irradiance cube: the issue's 1%.
+// Bounds per scene. Energy: the issue's 0.5%. Irradiance cube: the issue's 1%. Prefilter:
+// the issue asks every roughness within 3% (no sun) and 8% (a sun). Measured here
+// (SwiftShader): lebombo 0.9-2.1% (meets it), kiara 1.2-3.2% (3.2% at r = 0.8, between
+// the 8-px and 4-px levels), rooitou_park 4.9-35% and venice_sunset 1.0-20% (the sun's
+// highlight at r <= 0.1, and rooitou at 0.3-0.5). Those two are not met; the bounds below
+// are this measurement plus about a fifth for sample noise, so a regression fails.
 const SCENES = [
-  { file: 'lebombo_1k.hdr', sun: false, prefilter: 0.065 },
-  { file: 'kiara_1_dawn_1k.hdr', sun: false, prefilter: 0.105 },
-  { file: 'rooitou_park_1k.hdr', sun: true, prefilter: 2.5 },
-  { file: 'venice_sunset_1k.hdr', sun: true, prefilter: 0.21 },
+  { file: 'lebombo_1k.hdr', sun: false, prefilter: 0.03 },
+  { file: 'kiara_1_dawn_1k.hdr', sun: false, prefilter: 0.04 },
+  { file: 'rooitou_park_1k.hdr', sun: true, prefilter: 0.42 },
+  { file: 'venice_sunset_1k.hdr', sun: true, prefilter: 0.24 },
 ];
 
 for (const scene of SCENES) {
