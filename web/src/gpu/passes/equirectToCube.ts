@@ -28,9 +28,14 @@ export class EquirectToCubePass extends FullscreenPass {
     this.panorama = createPanoramaTexture(this.gl, pano);
   }
 
-  /** Renders into every face of target (a cube or face array), radiance x scale. */
-  run(target: LayeredTarget, scale = 1): void {
-    const subsamples = equirectSubsamples(this.pano.width, target.size);
+  /**
+   * Renders into every face of target (a cube or face array), radiance x scale. 'area':
+   * each texel the panorama's mean over it (the ground truth, the IBL's input); 'point':
+   * the panorama at the texel's centre, which is what the capture's projection measures
+   * (it reads each camera image at texel centres), for tests of the accumulation itself.
+   */
+  run(target: LayeredTarget, scale = 1, sampling: 'area' | 'point' = 'area'): void {
+    const subsamples = sampling === 'area' ? equirectSubsamples(this.pano.width, target.size) : 1;
     const gl = this.gl;
     this.withState((p) => {
       this.bindTexture(0, gl.TEXTURE_2D, this.panorama, 'uPanorama');
