@@ -70,6 +70,8 @@ export interface ReplayRow {
   /** The longest frame of the replay and the 99th percentile (builds, IBL steps and copies land on some frames). */
   longestFrameMs: number;
   p99FrameMs: number;
+  /** The longest one frame spent copying built maps to the CPU (ms; 0 with capture off). */
+  longestCopyMs: number;
   frames: number;
   sessionSeconds: number;
   wallSeconds: number;
@@ -165,14 +167,14 @@ async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', readb
   await page.waitForFunction(() => document.body.dataset.playback === 'ended' || !!document.body.dataset.error, null, { timeout: 600000 });
   const r = await page.evaluate(() => {
     const s = window.lumicap!.state().source!;
-    return { error: document.body.dataset.error ?? '', clock: (window as unknown as { __frameTimes: number[] }).__frameTimes, label: s.label };
+    return { error: document.body.dataset.error ?? '', longestCopyMs: window.lumicap!.state().capture?.longestCopyMs ?? 0, clock: (window as unknown as { __frameTimes: number[] }).__frameTimes, label: s.label };
   });
   if (r.error) throw new Error(`replay failed: ${r.error}`);
   if (r.clock.length < 2) throw new Error(`replay recorded ${r.clock.length} frame events (the frame-time recorder did not run)`);
   const session = await sessionSpan(page, o.replayQuery);
   const intervals = r.clock.slice(1).map((t, i) => t - r.clock[i]!).sort((a, b) => a - b);
   const wall = (r.clock[r.clock.length - 1]! - r.clock[0]!) / 1000;
-  return { capture, readback, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
+  return { capture, readback, longestCopyMs: r.longestCopyMs, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
 }
 
 /** First to last frame time of the session in `query` (in the lab). */
@@ -290,7 +292,7 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   const on = await replay(page, o, 'hdr');
   log(`replay, capture on: ${on.meanFrameMs.toFixed(1)} ms/frame, longest ${on.longestFrameMs.toFixed(0)} ms`);
   const onSyncReadback = await replay(page, o, 'hdr', 'sync');
-  log(`replay, capture on, synchronous map copies: longest frame ${onSyncReadback.longestFrameMs.toFixed(0)} ms`);
+  log(`replay, capture on, synchronous map copies: longest frame ${onSyncReadback.longestFrameMs.toFixed(0)} ms; map copies at most ${onSyncReadback.longestCopyMs.toFixed(1)} ms of a frame (async: ${on.longestCopyMs.toFixed(1)} ms)`);
   const rb = await rebuild(page, o);
   log(`rebuild: ${rb.medianMs.toFixed(0)} ms (${rb.images} images, face ${rb.faceSize}, fill ${rb.fill}); flat ambient fill ${rb.flatFillMedianMs.toFixed(0)} ms`);
   const pmremAtSize = prefilter.find((p) => p.size === rb.faceSize);

@@ -25,6 +25,8 @@ export interface AppSnapshot {
     savedProbes: number;
     /** CPU copies of built maps still on their way from the GPU (collected on later frames). */
     pendingCopies: number;
+    /** The longest one frame spent copying maps to the CPU (ms). */
+    longestCopyMs: number;
     probeCount: number;
     keptImages: number;
   } | null;
@@ -93,6 +95,7 @@ export function automationApi(app: AppController, fixed: { gpu: GpuCapabilities;
               litProbes: pipeline!.litProbes(),
               savedProbes: capture.savedProbeCount,
               pendingCopies: capture.pendingCpuCopies,
+              longestCopyMs: capture.longestCpuCopyMs,
               probeCount: capture.scheduler.probeCount(),
               keptImages: capture.imageCount,
             }

@@ -290,6 +290,11 @@ export class CaptureSession {
     this.probes.flushCpuCopies();
   }
 
+  /** The longest one frame spent on map copies so far (ms; the bench's sync vs async comparison). */
+  get longestCpuCopyMs(): number {
+    return this.probes.longestCopyMs;
+  }
+
   /** CPU copies still on their way from the GPU (collected by onFrame). */
   get pendingCpuCopies(): number {
     return this.probes.pendingCopyCount;

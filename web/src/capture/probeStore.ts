@@ -22,6 +22,9 @@ export type CpuCopyReadback = 'async' | 'sync';
 interface PendingCopy {
   buffer: WebGLBuffer;
   fence: WebGLSync;
+  /** The copy as it arrives, one face per frame; faces read so far. */
+  data: Float32Array | null;
+  faces: number;
 }
 
 export class ProbeStore {
@@ -33,6 +36,8 @@ export class ProbeStore {
   /** Keep CPU copies of built maps so a lost WebGL context loses no probe (1.5 MB per probe at face 128). */
   keepCpuCopies = true;
   readback: CpuCopyReadback = 'async';
+  /** The longest a copy request or collection took on one frame (ms, wall clock): what the bench compares. */
+  longestCopyMs = 0;
 
   constructor(
     private gl: WebGL2RenderingContext,
@@ -78,8 +83,10 @@ export class ProbeStore {
   saveCpuCopy(probe: number): void {
     const m = this.maps.get(probe);
     if (!this.keepCpuCopies || !m?.radiance || this.gl.isContextLost()) return;
+    const started = performance.now();
     if (this.readback === 'sync') {
       this.saved.set(probe, readFaces(this.gl, m.radiance));
+      this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
       return;
     }
     const gl = this.gl;
@@ -99,39 +106,51 @@ export class ProbeStore {
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previousRead);
     const fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0)!;
     gl.flush(); // so the fence can signal without waiting for the next frame's commands
-    this.pending.set(probe, { buffer, fence });
+    this.pending.set(probe, { buffer, fence, data: null, faces: 0 });
+    this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
   }
 
-  /** Collects the copies the GPU has finished (once per frame; never waits). */
+  /**
+   * Collects the copies the GPU has finished, one face of one copy per frame (never
+   * waits: a whole 1.5 MB copy in one getBufferSubData took as long on one frame as the
+   * synchronous readPixels on SwiftShader, where the transfer, not a GPU wait, is the cost).
+   */
   poll(): void {
     const gl = this.gl;
     for (const [probe, p] of this.pending) {
-      if (gl.getSyncParameter(p.fence, gl.SYNC_STATUS) !== gl.SIGNALED) continue;
-      this.collect(probe, p);
+      if (p.data === null && gl.getSyncParameter(p.fence, gl.SYNC_STATUS) !== gl.SIGNALED) continue;
+      this.readFace(probe, p);
+      return;
     }
   }
 
   /** Waits for every copy in flight (tests and the eval, before they lose a context on purpose). */
   flushCpuCopies(): void {
-    for (const [probe, p] of this.pending) this.collect(probe, p);
+    for (const [probe, p] of [...this.pending]) while (this.pending.has(probe)) this.readFace(probe, p);
   }
 
   get pendingCopyCount(): number {
     return this.pending.size;
   }
 
-  private collect(probe: number, p: PendingCopy): void {
+  private readFace(probe: number, p: PendingCopy): void {
     const gl = this.gl;
+    const started = performance.now();
     const m = this.maps.get(probe);
     const size = m?.radiance?.size ?? this.faceSize;
-    const data = new Float32Array(6 * size * size * 4);
+    const faceFloats = size * size * 4;
+    p.data ??= new Float32Array(6 * faceFloats);
     const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
     gl.bindBuffer(gl.PIXEL_PACK_BUFFER, p.buffer);
-    gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, 0, data);
+    gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, p.faces * faceFloats * 4, p.data, p.faces * faceFloats, faceFloats);
     gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
+    p.faces++;
+    this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
+    if (p.faces < 6) return;
+    const data = p.data;
     this.cancelCopy(probe);
     if (!m?.radiance) return; // dropped meanwhile
-    this.saved.set(probe, Array.from({ length: 6 }, (_, f) => data.subarray(f * size * size * 4, (f + 1) * size * size * 4)));
+    this.saved.set(probe, Array.from({ length: 6 }, (_, f) => data.subarray(f * faceFloats, (f + 1) * faceFloats)));
   }
 
   private cancelCopy(probe: number): void {
