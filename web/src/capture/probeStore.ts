@@ -36,7 +36,10 @@ export class ProbeStore {
   /** Keep CPU copies of built maps so a lost WebGL context loses no probe (1.5 MB per probe at face 128). */
   keepCpuCopies = true;
   readback: CpuCopyReadback = 'async';
-  /** The longest a copy request or collection took on one frame (ms, wall clock): what the bench compares. */
+  /**
+   * The longest a copy request or collection took on one frame (ms, wall clock; not the
+   * deliberate waits of flushCpuCopies): what the bench compares.
+   */
   longestCopyMs = 0;
 
   constructor(
@@ -126,14 +129,15 @@ export class ProbeStore {
 
   /** Waits for every copy in flight (tests and the eval, before they lose a context on purpose). */
   flushCpuCopies(): void {
-    for (const [probe, p] of [...this.pending]) while (this.pending.has(probe)) this.readFace(probe, p);
+    // A deliberate wait, not a frame's work: not counted in longestCopyMs.
+    for (const [probe, p] of [...this.pending]) while (this.pending.has(probe)) this.readFace(probe, p, false);
   }
 
   get pendingCopyCount(): number {
     return this.pending.size;
   }
 
-  private readFace(probe: number, p: PendingCopy): void {
+  private readFace(probe: number, p: PendingCopy, onFrame = true): void {
     const gl = this.gl;
     const started = performance.now();
     const m = this.maps.get(probe);
@@ -145,7 +149,7 @@ export class ProbeStore {
     gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, p.faces * faceFloats * 4, p.data, p.faces * faceFloats, faceFloats);
     gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
     p.faces++;
-    this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
+    if (onFrame) this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
     if (p.faces < 6) return;
     const data = p.data;
     this.cancelCopy(probe);
