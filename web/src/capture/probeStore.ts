@@ -22,9 +22,21 @@ export type CpuCopyReadback = 'async' | 'sync';
 interface PendingCopy {
   buffer: WebGLBuffer;
   fence: WebGLSync;
+  /** The pixel type read into the buffer: the attachment's own (HALF_FLOAT for RGBA16F) when the implementation offers it. */
+  type: number;
   /** The copy as it arrives, one face per frame; faces read so far. */
   data: Float32Array | null;
   faces: number;
+}
+
+/** IEEE 754 binary16 to a number (exact: every half is a float). */
+function halfToFloat(h: number): number {
+  const sign = h & 0x8000 ? -1 : 1;
+  const exponent = (h >> 10) & 0x1f;
+  const mantissa = h & 0x3ff;
+  if (exponent === 0) return sign * mantissa * 2 ** -24;
+  if (exponent === 31) return mantissa ? Number.NaN : sign * Number.POSITIVE_INFINITY;
+  return sign * (1 + mantissa / 1024) * 2 ** (exponent - 15);
 }
 
 export class ProbeStore {
@@ -36,6 +48,7 @@ export class ProbeStore {
   /** Keep CPU copies of built maps so a lost WebGL context loses no probe (1.5 MB per probe at face 128). */
   keepCpuCopies = true;
   readback: CpuCopyReadback = 'async';
+  private readType: number | null = null;
   /**
    * The longest a copy request or collection took on one frame (ms, wall clock; not the
    * deliberate waits of flushCpuCopies): what the bench compares.
@@ -95,21 +108,28 @@ export class ProbeStore {
     const gl = this.gl;
     this.cancelCopy(probe);
     const t = m.radiance;
-    const faceBytes = t.size * t.size * 16;
-    const buffer = gl.createBuffer()!;
     const previousRead = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.framebuffers[0]!);
+    // Read in the attachment's own type where offered (half the bytes, and no half-to-
+    // float conversion for the driver to do before the copy can complete).
+    // Asked once per context (a synchronous query).
+    this.readType ??= gl.getParameter(gl.IMPLEMENTATION_COLOR_READ_FORMAT) === gl.RGBA && gl.getParameter(gl.IMPLEMENTATION_COLOR_READ_TYPE) === gl.HALF_FLOAT ? gl.HALF_FLOAT : gl.FLOAT;
+    const type = this.readType;
+    const half = type === gl.HALF_FLOAT;
+    const faceBytes = t.size * t.size * 4 * (half ? 2 : 4);
+    const buffer = gl.createBuffer()!;
     gl.bindBuffer(gl.PIXEL_PACK_BUFFER, buffer);
     gl.bufferData(gl.PIXEL_PACK_BUFFER, 6 * faceBytes, gl.STREAM_READ);
     for (let f = 0; f < 6; f++) {
       gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.framebuffers[f]!);
-      gl.readPixels(0, 0, t.size, t.size, gl.RGBA, gl.FLOAT, f * faceBytes);
+      gl.readPixels(0, 0, t.size, t.size, gl.RGBA, type, f * faceBytes);
     }
     gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previousRead);
     const fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0)!;
     gl.flush(); // so the fence can signal without waiting for the next frame's commands
-    this.pending.set(probe, { buffer, fence, data: null, faces: 0 });
+    this.pending.set(probe, { buffer, fence, type, data: null, faces: 0 });
     this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
   }
 
@@ -146,7 +166,14 @@ export class ProbeStore {
     p.data ??= new Float32Array(6 * faceFloats);
     const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
     gl.bindBuffer(gl.PIXEL_PACK_BUFFER, p.buffer);
-    gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, p.faces * faceFloats * 4, p.data, p.faces * faceFloats, faceFloats);
+    if (p.type === gl.HALF_FLOAT) {
+      const halves = new Uint16Array(faceFloats);
+      gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, p.faces * faceFloats * 2, halves);
+      const out = p.data.subarray(p.faces * faceFloats, (p.faces + 1) * faceFloats);
+      for (let k = 0; k < faceFloats; k++) out[k] = halfToFloat(halves[k]!);
+    } else {
+      gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, p.faces * faceFloats * 4, p.data, p.faces * faceFloats, faceFloats);
+    }
     gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
     p.faces++;
     if (onFrame) this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
@@ -184,6 +211,7 @@ export class ProbeStore {
   restoreGpu(gl: WebGL2RenderingContext): number[] {
     this.gl = gl;
     this.pending.clear(); // their buffers and fences died with the old context
+    this.readType = null;
     const restored: number[] = [];
     for (const m of this.maps.values()) {
       m.radiance = null;
