@@ -77,6 +77,7 @@ test('the asynchronous CPU copy of a map is the map, texel for texel, and waits 
     const { gl, gpu, blocks: lab } = window.lumicapLab!;
     const pano = lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/kiara_1_dawn_1k.hdr')).arrayBuffer()));
     const store = new lab.ProbeStore(gl, 32);
+    store.readback = 'async';
     const radiance = store.radianceTarget(7, 0);
     const toCube = new lab.EquirectToCubePass(gpu, pano);
     toCube.run(radiance);

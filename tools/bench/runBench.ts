@@ -65,7 +65,7 @@ export interface PrefilterRow {
 
 export interface ReplayRow {
   capture: 'off' | 'hdr';
-  /** How built maps were copied to the CPU (capture on): 'async' (the app's) or 'sync' (the first version). */
+  /** How built maps were copied to the CPU (capture on): 'async' or 'sync' (the app's default). */
   readback: 'async' | 'sync';
   /** The longest frame of the replay and the 99th percentile (builds, IBL steps and copies land on some frames). */
   longestFrameMs: number;

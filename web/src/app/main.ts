@@ -133,10 +133,10 @@ async function main(): Promise<void> {
   const radiometryParam = params.get('radiometry') ?? 'pixels';
   if (radiometryParam !== 'pixels' && radiometryParam !== 'none') showError(`URL parameter radiometry=${radiometryParam} must be pixels or none; using pixels`);
   const radiometry = radiometryParam === 'none' ? 'none' : 'pixels';
-  // How built maps are copied to the CPU: async (default) or sync (the bench's comparison).
-  const readbackParam = params.get('readback') ?? 'async';
-  if (readbackParam !== 'async' && readbackParam !== 'sync') showError(`URL parameter readback=${readbackParam} must be async or sync; using async`);
-  const cpuCopyReadback = readbackParam === 'sync' ? 'sync' : 'async';
+  // How built maps are copied to the CPU: sync (default) or async (the bench's comparison).
+  const readbackParam = params.get('readback') ?? 'sync';
+  if (readbackParam !== 'async' && readbackParam !== 'sync') showError(`URL parameter readback=${readbackParam} must be async or sync; using sync`);
+  const cpuCopyReadback = readbackParam === 'async' ? 'async' : 'sync';
   const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, cpuCopyReadback }, captureEnabled: captureParam !== 'off' });
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',

@@ -55,9 +55,11 @@ export interface CaptureOptions {
    */
   resolveCalibratedResponse: boolean;
   /**
-   * How each built map's CPU copy (for a lost context) is read back: 'async' (a pixel
-   * buffer and a fence, collected on a later frame; ours) or 'sync' (six readPixels on the
-   * frame the build's IBL completes; the first version). `npm run bench` compares the two.
+   * How each built map's CPU copy (for a lost context) is read back: 'sync' (six
+   * readPixels on the frame the build's IBL completes; the default) or 'async' (a pixel
+   * buffer and a fence, collected one face per frame). `npm run bench` compares the two
+   * in one run: on SwiftShader the synchronous copy took at most 17.6 ms of a frame, the
+   * asynchronous one up to 378 ms on one frame, so it is not the default yet.
    */
   cpuCopyReadback: CpuCopyReadback;
   scheduler: Partial<SchedulerConfig>;
@@ -79,7 +81,7 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   radiometry: 'pixels',
   responsePrior: null,
   resolveCalibratedResponse: false,
-  cpuCopyReadback: 'async',
+  cpuCopyReadback: 'sync',
   scheduler: {},
 };
 

@@ -1,10 +1,11 @@
 // The probes' radiance maps and what keeps them: one RGBA16F cube per built probe
 // (radiance RGB, coverage A, full mip chain for the prefilter), least-recently-used
 // order for the memory budget, and CPU copies of built maps (read back after each
-// build's dependent work completes) so a lost WebGL context loses no probe. The copy is
-// asynchronous: readPixels into a pixel buffer and a fence, collected by poll() on a
-// later frame once the GPU has written it (six synchronous readPixels, 1.5 MB at face
-// 128, stalled the frame that completed a build).
+// build's dependent work completes) so a lost WebGL context loses no probe. Two ways:
+// 'sync', six readPixels on the frame a build's IBL completes (the default: at most 18 ms
+// of a frame in the bench's replay), and 'async', readPixels into a pixel buffer and a
+// fence, collected one face per frame by poll() (selectable: on SwiftShader one of its
+// frames still spent up to 378 ms in the copy's calls, not yet explained).
 import { type LayeredTarget, createCubeTarget, disposeTarget, readFaces, uploadCubeFaces } from '../gpu/targets';
 
 export interface ProbeMaps {
@@ -47,7 +48,7 @@ export class ProbeStore {
   private readonly pending = new Map<number, PendingCopy>();
   /** Keep CPU copies of built maps so a lost WebGL context loses no probe (1.5 MB per probe at face 128). */
   keepCpuCopies = true;
-  readback: CpuCopyReadback = 'async';
+  readback: CpuCopyReadback = 'sync';
   private readType: number | null = null;
   /**
    * The longest a copy request or collection took on one frame (ms, wall clock; not the
