@@ -3,9 +3,9 @@
 // / pi, the cosine-weighted mean of the radiance over the hemisphere around n,
 //   E(n) / pi = sum_l L(l) max(n.l, 0) dOmega / sum_l max(n.l, 0) dOmega,
 // summed over every texel of a small mip of the radiance (uIntegrateSize texels a face,
-// 16: 1536 texels). Exact at that resolution: the solid-angle mip chain keeps a sun's
-// energy there, and the cosine lobe is smooth enough that moving it by half a 16-px texel
-// changes little. (Cosine importance sampling with 1024 samples over the chain, as before,
+// 32: 6144 texels). Exact at that resolution: the solid-angle mip chain keeps a sun's
+// energy there, and the cosine lobe is smooth enough that moving a sun by half a 32-px
+// texel changes little (the 16-px mip erred 3% on rooitou_park, the 32-px 0.7%). (Cosine importance sampling with 1024 samples over the chain, as before,
 // erred by 13% on rooitou_park's sun, a few samples hitting or missing it.)
 precision highp float;
 precision highp int;

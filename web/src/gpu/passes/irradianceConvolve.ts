@@ -1,5 +1,5 @@
 // GPU pass: diffuse irradiance / pi as a small cube map, summed over every texel of the
-// radiance's 16-px mip (shaders/passes/irradianceConvolve.frag): the thesis's alternative
+// radiance's 32-px mip (shaders/passes/irradianceConvolve.frag): the thesis's alternative
 // to SH for diffuse light (3.3.5).
 import frag from '../../../../shaders/passes/irradianceConvolve.frag?raw';
 import { FullscreenPass } from '../fullscreenPass';
@@ -13,7 +13,7 @@ export class IrradianceConvolvePass extends FullscreenPass {
 
   /**
    * source: radiance cube with its mip chain; output: a size x size cube target. The sum
-   * runs over the source's 16-texel mip (or level 0 if smaller): 1536 texels per output.
+   * runs over the source's 32-texel mip (or level 0 if smaller): 6144 texels per output.
    */
   run(source: LayeredTarget, output: LayeredTarget): void {
     const gl = this.gl;
