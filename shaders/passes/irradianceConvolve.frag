@@ -5,8 +5,9 @@
 // summed over every texel of a small mip of the radiance (uIntegrateSize texels a face,
 // 32: 6144 texels). Exact at that resolution: the solid-angle mip chain keeps a sun's
 // energy there, and the cosine lobe is smooth enough that moving a sun by half a 32-px
-// texel changes little (the 16-px mip erred 3% on rooitou_park, the 32-px 0.7%). (Cosine importance sampling with 1024 samples over the chain, as before,
-// erred by 13% on rooitou_park's sun, a few samples hitting or missing it.)
+// texel changes little (the 16-px mip erred 3% on rooitou_park, the 32-px 0.7%; cosine
+// importance sampling with 1024 samples over the chain, as before, erred by 13% there,
+// a few samples hitting or missing the sun).
 precision highp float;
 precision highp int;
 
