@@ -29,6 +29,58 @@ foreach(src IN LISTS LUMICAP_HEADER_SOURCES)
   file(COPY "${src}" DESTINATION "${LUMICAP_STAGED_INCLUDE}")
 endforeach()
 
+# ---- Fuzz build (clang, parsers only, no OpenCV): npm run fuzz, and briefly in npm test ----
+# libFuzzer targets for every parser in the core (glTF JSON, .glb, scheduler state),
+# and the parsers' GoogleTests, all under AddressSanitizer and UBSan.
+option(LUMICAP_FUZZ "Parsers only, built with clang: libFuzzer targets and their tests under ASan and UBSan" OFF)
+if(LUMICAP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LUMICAP_FUZZ needs clang (libFuzzer): use the 'fuzz' preset")
+  endif()
+  set(LUMICAP_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
+  add_library(lumicap_parsers STATIC
+    wasm-core/src/gltf/gltf_loader.cpp
+    wasm-core/src/gltf/gltf_json_guard.cpp
+    wasm-core/src/scheduling/capture_scheduler.cpp
+    wasm-core/src/scheduling/state_codec.cpp
+    wasm-core/src/grid/cube_faces.cpp
+    wasm-core/src/grid/direction_cones.cpp
+    wasm-core/src/grid/probe_grid.cpp)
+  target_include_directories(lumicap_parsers PUBLIC wasm-core/include)
+  target_include_directories(lumicap_parsers SYSTEM PUBLIC "${LUMICAP_STAGED_INCLUDE}")
+  target_compile_options(lumicap_parsers PUBLIC ${LUMICAP_SAN} -fsanitize=fuzzer-no-link)
+  target_link_options(lumicap_parsers PUBLIC -fsanitize=address,undefined)
+  foreach(target gltf_json gltf_glb state_codec)
+    add_executable(lumicap_fuzz_${target} tests/fuzz/fuzz_${target}.cpp)
+    target_link_libraries(lumicap_fuzz_${target} PRIVATE lumicap_parsers)
+    target_link_options(lumicap_fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+  add_executable(lumicap_fuzz_seeds tests/fuzz/make_seeds.cpp)
+  target_link_libraries(lumicap_fuzz_seeds PRIVATE lumicap_parsers)
+  find_package(GTest REQUIRED)
+  add_executable(lumicap_parser_tests tests/native/gltf_test.cpp tests/native/gltf_hostile_test.cpp tests/native/state_codec_test.cpp)
+  target_link_libraries(lumicap_parser_tests PRIVATE lumicap_parsers GTest::gtest GTest::gtest_main)
+  if(DEFINED ENV{LUMICAP_CACHE})
+    target_compile_definitions(lumicap_parser_tests PRIVATE LUMICAP_ASSETS_DIR="$ENV{LUMICAP_CACHE}/assets")
+  else()
+    target_compile_definitions(lumicap_parser_tests PRIVATE LUMICAP_ASSETS_DIR="$ENV{HOME}/.cache/lumicap/assets")
+  endif()
+  enable_testing()
+  include(GoogleTest)
+  gtest_discover_tests(lumicap_parser_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "asan.")
+  # Each fuzz target briefly (a fixed number of runs over its seed corpus): a smoke run
+  # for correctness; npm run fuzz runs them for real.
+  # libFuzzer adds what it finds to its first corpus directory: a scratch one in the
+  # build tree, so the committed seeds stay as they are.
+  foreach(target gltf_json gltf_glb state_codec)
+    file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/ctest-corpus/${target}")
+    add_test(NAME fuzz.${target} COMMAND lumicap_fuzz_${target} -runs=20000 -seed=1 -max_len=4096
+             -dict=${CMAKE_SOURCE_DIR}/tests/fuzz/${target}.dict
+             "${CMAKE_BINARY_DIR}/ctest-corpus/${target}" "${CMAKE_SOURCE_DIR}/tests/fuzz/corpus/${target}")
+  endforeach()
+  return()
+endif()
+
 # ---- OpenCV: Debian's package natively, our cached wasm build under emscripten ----
 if(EMSCRIPTEN)
   if(NOT OpenCV_DIR)

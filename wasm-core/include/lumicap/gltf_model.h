@@ -70,9 +70,16 @@ struct GltfScene {
 // Files a .gltf refers to (buffers, images), by their URI as written in the JSON.
 using GltfExternalFiles = std::map<std::string, std::vector<std::uint8_t>>;
 
+// Error messages are capped: untrusted names and parser messages are clipped to fit.
+constexpr std::size_t kMaxGltfErrorChars = 400;
+
+// What a phone browser can hold: 2M vertices are 96 MB of attributes (position,
+// normal, tangent, UV) and 6M indices 24 MB, on the GPU and again while loading in the
+// wasm heap, which never shrinks. Every mesh instance is a GPU copy.
 struct GltfLimits {
-  std::size_t maxVertices = 20'000'000;
-  std::size_t maxIndices = 60'000'000;
+  std::size_t maxVertices = 2'000'000;
+  std::size_t maxIndices = 6'000'000;
+  std::size_t maxMeshInstances = 4096;
 };
 
 // Loads a .glb (binary) or .gltf (JSON, with its external files).

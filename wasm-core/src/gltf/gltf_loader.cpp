@@ -2,6 +2,9 @@
 // tinygltf parses and resolves buffers; images are not decoded (no stb_image): their
 // bytes pass through for the browser's decoder. We add the validation tinygltf leaves
 // to the caller: buffer-view and accessor bounds, index ranges, count limits.
+// Bounds are summed in 64 bits (size_t is 32 bits in wasm, where 32-bit sums wrapped),
+// counts are checked against the model's budget before anything is allocated, and the
+// JSON is checked before tinygltf sees it (gltf_json_guard.h).
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
@@ -19,6 +22,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "gltf_json_guard.h"
 #include "lumicap/gltf_model.h"
 
 namespace lumicap {
@@ -30,8 +34,8 @@ struct LoadError {
 
 [[noreturn]] void fail(const std::string& message) { throw LoadError{message}; }
 
-// More elements than any accessor of a model we could draw: refused before allocating.
-constexpr std::size_t kMaxAccessorCount = 100'000'000;
+using gltf_guard::clip;
+constexpr std::size_t kMaxNameChars = 80;  // an untrusted name or URI in a message
 
 // ---- tinygltf callbacks: files from the caller's map, images kept encoded ----
 bool fileExists(const std::string& path, void* user) { return static_cast<const GltfExternalFiles*>(user)->count(path) > 0; }
@@ -40,7 +44,7 @@ bool readFile(std::vector<unsigned char>* out, std::string* err, const std::stri
   const auto& files = *static_cast<const GltfExternalFiles*>(user);
   const auto it = files.find(path);
   if (it == files.end()) {
-    if (err) *err += "external file '" + path + "' was not provided";
+    if (err) *err += "external file '" + clip(path, kMaxNameChars) + "' was not provided";
     return false;
   }
   out->assign(it->second.begin(), it->second.end());
@@ -59,27 +63,46 @@ std::string sniffMime(const std::vector<std::uint8_t>& b, const std::string& dec
   return declared;
 }
 
-// Reads accessor `index` as floats (components per element `want`), checking bounds.
-std::vector<float> readFloats(const tinygltf::Model& m, int index, int want, const char* what) {
+// The bytes an accessor reads, [begin, end) within its buffer, summed in 64 bits.
+struct ByteRange {
+  std::uint64_t begin = 0, end = 0;
+};
+
+// Checks view and accessor bounds (64-bit sums: no wrap for values below 2^32, which
+// gltf_guard ensures) and returns the start of the accessor's data.
+const unsigned char* checkedData(const tinygltf::Model& m, const tinygltf::Accessor& a, std::uint64_t element, std::uint64_t stride, const std::string& what) {
+  const auto& view = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+  if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size())) fail(what + " buffer view refers to a missing buffer");
+  const auto& buffer = m.buffers[static_cast<std::size_t>(view.buffer)];
+  const std::uint64_t viewEnd = static_cast<std::uint64_t>(view.byteOffset) + view.byteLength;
+  if (viewEnd > buffer.data.size()) fail(what + " buffer view runs past the end of its buffer (" + std::to_string(viewEnd) + " > " + std::to_string(buffer.data.size()) + " bytes)");
+  if (stride < element) fail(what + " buffer view's byteStride " + std::to_string(stride) + " is smaller than an element (" + std::to_string(element) + " bytes)");
+  if (a.count > 0) {
+    const std::uint64_t last = static_cast<std::uint64_t>(a.byteOffset) + (static_cast<std::uint64_t>(a.count) - 1) * stride + element;
+    if (last > view.byteLength) fail(what + " reads past the end of its buffer view");
+  }
+  return buffer.data.data() + view.byteOffset + a.byteOffset;
+}
+
+// Reads accessor `index` as floats (components per element `want`), checking bounds;
+// `maxCount` elements at most (the model's remaining budget), checked before allocating.
+std::vector<float> readFloats(const tinygltf::Model& m, int index, int want, const char* what, std::size_t maxCount, const char* budgetName) {
   if (index < 0 || index >= static_cast<int>(m.accessors.size())) fail(std::string(what) + " accessor " + std::to_string(index) + " does not exist");
   const auto& a = m.accessors[static_cast<std::size_t>(index)];
   const int comps = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
   if (comps != want) fail(std::string(what) + " accessor " + std::to_string(index) + " has " + std::to_string(comps) + " components, expected " + std::to_string(want));
   const int compSize = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
   if (compSize <= 0) fail(std::string(what) + " accessor " + std::to_string(index) + " has an unknown component type");
+  const std::string name = std::string(what) + " accessor " + std::to_string(index);
   // Hostile counts are refused before anything is allocated.
-  if (a.count > kMaxAccessorCount) fail(std::string(what) + " accessor " + std::to_string(index) + " declares an implausible count (" + std::to_string(a.count) + ")");
+  if (a.count > maxCount) fail(name + " has " + std::to_string(a.count) + " elements: more than the " + std::to_string(maxCount) + " " + budgetName);
   if (a.bufferView < 0) return std::vector<float>(a.count * static_cast<std::size_t>(want), 0.0f);  // zero-initialised
-  if (a.bufferView >= static_cast<int>(m.bufferViews.size())) fail(std::string(what) + " accessor " + std::to_string(index) + " refers to a missing buffer view");
+  if (a.bufferView >= static_cast<int>(m.bufferViews.size())) fail(name + " refers to a missing buffer view");
+  const std::uint64_t element = static_cast<std::uint64_t>(comps) * static_cast<std::uint64_t>(compSize);
   const auto& view = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
-  if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size())) fail(std::string(what) + " buffer view refers to a missing buffer");
-  const auto& buffer = m.buffers[static_cast<std::size_t>(view.buffer)];
-  if (view.byteOffset + view.byteLength > buffer.data.size()) fail(std::string(what) + " buffer view runs past the end of its buffer (" + std::to_string(view.byteOffset + view.byteLength) + " > " + std::to_string(buffer.data.size()) + " bytes)");
-  const std::size_t element = static_cast<std::size_t>(comps * compSize);
-  const std::size_t stride = view.byteStride ? view.byteStride : element;
-  if (a.count > 0 && a.byteOffset + (a.count - 1) * stride + element > view.byteLength) fail(std::string(what) + " accessor " + std::to_string(index) + " reads past the end of its buffer view");
+  const std::uint64_t stride = view.byteStride ? view.byteStride : element;
+  const unsigned char* base = checkedData(m, a, element, stride, name);
   std::vector<float> out(a.count * static_cast<std::size_t>(want), 0.0f);
-  const unsigned char* base = buffer.data.data() + view.byteOffset + a.byteOffset;
   for (std::size_t i = 0; i < a.count; ++i) {
     const unsigned char* e = base + i * stride;
     for (int c = 0; c < want; ++c) {
@@ -91,31 +114,27 @@ std::vector<float> readFloats(const tinygltf::Model& m, int index, int want, con
         case TINYGLTF_COMPONENT_TYPE_BYTE: v = a.normalized ? std::max(*reinterpret_cast<const signed char*>(p) / 127.0f, -1.0f) : *reinterpret_cast<const signed char*>(p); break;
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t u; std::memcpy(&u, p, 2); v = a.normalized ? u / 65535.0f : u; break; }
         case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t s; std::memcpy(&s, p, 2); v = a.normalized ? std::max(s / 32767.0f, -1.0f) : s; break; }
-        default: fail(std::string(what) + " accessor " + std::to_string(index) + " has a component type not allowed for attributes");
+        default: fail(name + " has a component type not allowed for attributes");
       }
-      if (!std::isfinite(v)) fail(std::string(what) + " accessor " + std::to_string(index) + " holds a non-finite value");
+      if (!std::isfinite(v)) fail(name + " holds a non-finite value");
       out[i * static_cast<std::size_t>(want) + static_cast<std::size_t>(c)] = v;
     }
   }
   return out;
 }
 
-std::vector<std::uint32_t> readIndices(const tinygltf::Model& m, int index, std::size_t vertexCount) {
+std::vector<std::uint32_t> readIndices(const tinygltf::Model& m, int index, std::size_t vertexCount, std::size_t maxCount) {
   if (index < 0 || index >= static_cast<int>(m.accessors.size())) fail("index accessor " + std::to_string(index) + " does not exist");
   const auto& a = m.accessors[static_cast<std::size_t>(index)];
   if (a.type != TINYGLTF_TYPE_SCALAR) fail("index accessor " + std::to_string(index) + " is not scalar");
-  if (a.count > kMaxAccessorCount) fail("index accessor " + std::to_string(index) + " declares an implausible count (" + std::to_string(a.count) + ")");
+  if (a.count > maxCount) fail("index accessor " + std::to_string(index) + " has " + std::to_string(a.count) + " elements: more than the " + std::to_string(maxCount) + " indices the model has left of its budget");
   const int size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
   if (size == 0) fail("index accessor " + std::to_string(index) + " must be unsigned byte, short or int");
   if (a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size())) fail("index accessor " + std::to_string(index) + " has no valid buffer view");
   const auto& view = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
-  if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size())) fail("index buffer view refers to a missing buffer");
-  const auto& buffer = m.buffers[static_cast<std::size_t>(view.buffer)];
-  if (view.byteOffset + view.byteLength > buffer.data.size()) fail("index buffer view runs past the end of its buffer");
-  const std::size_t stride = view.byteStride ? view.byteStride : static_cast<std::size_t>(size);
-  if (a.count > 0 && a.byteOffset + (a.count - 1) * stride + static_cast<std::size_t>(size) > view.byteLength) fail("index accessor " + std::to_string(index) + " reads past the end of its buffer view");
+  const std::uint64_t stride = view.byteStride ? view.byteStride : static_cast<std::uint64_t>(size);
+  const unsigned char* base = checkedData(m, a, static_cast<std::uint64_t>(size), stride, "index accessor " + std::to_string(index));
   std::vector<std::uint32_t> out(a.count);
-  const unsigned char* base = buffer.data.data() + view.byteOffset + a.byteOffset;
   for (std::size_t i = 0; i < a.count; ++i) {
     const unsigned char* p = base + i * stride;
     std::uint32_t v = 0;
@@ -215,7 +234,14 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
   GltfScene scene;
   try {
     if (bytes == nullptr || size == 0) fail("the file is empty");
-    if (size > 0x7fffffffu) fail("the file is larger than 2 GB");
+    if (size > gltf_guard::kMaxByteQuantity) fail("the file is larger than 2 GB");
+    if (binary) {
+      const auto chunk = gltf_guard::glbJsonChunk(bytes, size);
+      if (!chunk.error.empty()) fail(chunk.error);
+      if (auto e = gltf_guard::checkJson(chunk.text, chunk.size); !e.empty()) fail(e);
+    } else if (auto e = gltf_guard::checkJson(reinterpret_cast<const char*>(bytes), size); !e.empty()) {
+      fail(e);
+    }
     tinygltf::TinyGLTF loader;
     tinygltf::FsCallbacks fs{&fileExists, &expandPath, &readFile, &writeFile, const_cast<GltfExternalFiles*>(&external)};
     loader.SetFsCallbacks(fs);
@@ -224,17 +250,17 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
     std::string err, warn;
     const bool ok = binary ? loader.LoadBinaryFromMemory(&m, &err, &warn, bytes, static_cast<unsigned>(size), "")
                            : loader.LoadASCIIFromString(&m, &err, &warn, reinterpret_cast<const char*>(bytes), static_cast<unsigned>(size), "");
-    if (!warn.empty()) scene.warnings.push_back(warn);
-    if (!ok) fail("not a valid glTF 2.0 " + std::string(binary ? "binary (.glb)" : "file (.gltf)") + ": " + (err.empty() ? "parse failed" : err));
+    if (!warn.empty()) scene.warnings.push_back(clip(warn, kMaxGltfErrorChars));
+    if (!ok) fail("not a valid glTF 2.0 " + std::string(binary ? "binary (.glb)" : "file (.gltf)") + ": " + (err.empty() ? "parse failed" : clip(err, 240)));
 
     for (const auto& img : m.images) {
       GltfImage out;
-      out.name = img.name.empty() ? img.uri : img.name;
+      out.name = clip(img.name.empty() ? img.uri : img.name, kMaxNameChars);
       if (!img.image.empty()) {
         out.bytes.assign(img.image.begin(), img.image.end());
       } else if (!img.uri.empty()) {
         const auto it = external.find(img.uri);
-        if (it == external.end()) fail("image '" + img.uri + "' was not provided");
+        if (it == external.end()) fail("image '" + clip(img.uri, kMaxNameChars) + "' was not provided");
         out.bytes = it->second;
       }
       out.mimeType = sniffMime(out.bytes, img.mimeType);
@@ -273,7 +299,8 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
     } else {
       for (int n = 0; n < static_cast<int>(m.nodes.size()); ++n) stack.emplace_back(n, glm::mat4(1.0f));
     }
-    std::size_t visits = 0;
+    std::size_t visits = 0, instances = 0;
+    bool sparseWarned = false;
     while (!stack.empty()) {
       auto [nodeIndex, parent] = stack.back();
       stack.pop_back();
@@ -284,6 +311,8 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
       for (int c : node.children) stack.emplace_back(c, world);
       if (node.mesh < 0) continue;
       if (node.mesh >= static_cast<int>(m.meshes.size())) fail("node " + std::to_string(nodeIndex) + " refers to missing mesh " + std::to_string(node.mesh));
+      // Each instance is a copy on the GPU: node reuse multiplied one mesh 262,144 times.
+      if (++instances > limits.maxMeshInstances) fail("the scene draws more than " + std::to_string(limits.maxMeshInstances) + " mesh instances (nodes reused as children of several parents multiply them)");
       for (const auto& prim : m.meshes[static_cast<std::size_t>(node.mesh)].primitives) {
         if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
           scene.warnings.push_back("skipped a primitive with mode " + std::to_string(prim.mode) + " (only triangles are drawn)");
@@ -292,20 +321,28 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
         const auto pos = prim.attributes.find("POSITION");
         if (pos == prim.attributes.end()) fail("a primitive of mesh " + std::to_string(node.mesh) + " has no POSITION");
         GltfPrimitive p;
-        p.positions = readFloats(m, pos->second, 3, "POSITION");
+        const std::string budget = "vertices a model may have (" + std::to_string(vertices) + " used by earlier primitives)";
+        p.positions = readFloats(m, pos->second, 3, "POSITION", limits.maxVertices - vertices, budget.c_str());
         const std::size_t n = p.positions.size() / 3;
         vertices += n;
-        if (vertices > limits.maxVertices) fail("the model has more than " + std::to_string(limits.maxVertices) + " vertices");
-        if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) p.normals = readFloats(m, it->second, 3, "NORMAL");
-        if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) p.texcoords = readFloats(m, it->second, 2, "TEXCOORD_0");
-        if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) p.tangents = readFloats(m, it->second, 4, "TANGENT");
-        for (const auto* attr : {&p.normals, &p.texcoords, &p.tangents}) {
-          const std::size_t per = attr == &p.texcoords ? 2 : attr == &p.tangents ? 4 : 3;
-          if (!attr->empty() && attr->size() != n * per) fail("an attribute's count differs from POSITION's " + std::to_string(n));
+        for (const auto& [attribute, accessor] : prim.attributes) {
+          const bool read = attribute == "NORMAL" || attribute == "TEXCOORD_0" || attribute == "TANGENT";
+          if (!read || accessor < 0 || accessor >= static_cast<int>(m.accessors.size())) continue;  // unread, or readFloats says why
+          const auto count = m.accessors[static_cast<std::size_t>(accessor)].count;
+          if (count != n) fail(attribute + " accessor " + std::to_string(accessor) + " has " + std::to_string(count) + " elements, POSITION has " + std::to_string(n));
+        }
+        if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) p.normals = readFloats(m, it->second, 3, "NORMAL", n, "POSITION elements");
+        if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) p.texcoords = readFloats(m, it->second, 2, "TEXCOORD_0", n, "POSITION elements");
+        if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) p.tangents = readFloats(m, it->second, 4, "TANGENT", n, "POSITION elements");
+        for (const auto& [attribute, accessor] : prim.attributes) {
+          if (sparseWarned || accessor < 0 || accessor >= static_cast<int>(m.accessors.size()) || !m.accessors[static_cast<std::size_t>(accessor)].sparse.isSparse) continue;
+          scene.warnings.push_back("sparse accessor substitutions are not applied: " + attribute + " is drawn with its base values");
+          sparseWarned = true;
         }
         if (prim.indices >= 0) {
-          p.indices = readIndices(m, prim.indices, n);
+          p.indices = readIndices(m, prim.indices, n, limits.maxIndices - indexTotal);
         } else {
+          if (n > limits.maxIndices - indexTotal) fail("the model has more than " + std::to_string(limits.maxIndices) + " indices");
           p.indices.resize(n);
           for (std::size_t i = 0; i < n; ++i) p.indices[i] = static_cast<std::uint32_t>(i);
         }
@@ -331,10 +368,10 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
     scene.boundsMax = {hi.x, hi.y, hi.z};
   } catch (const LoadError& e) {
     scene = GltfScene{};
-    scene.error = e.message;
+    scene.error = clip(e.message, kMaxGltfErrorChars);
   } catch (const std::exception& e) {
     scene = GltfScene{};
-    scene.error = std::string("glTF loading failed: ") + e.what();
+    scene.error = clip(std::string("glTF loading failed: ") + e.what(), kMaxGltfErrorChars);
   }
   return scene;
 }
