@@ -28,6 +28,14 @@ export async function buildNative() {
   });
 }
 
+// The parsers with clang under libFuzzer, ASan and UBSan (npm run fuzz; their tests
+// and a short fuzz run are part of npm test).
+export async function buildFuzz() {
+  await step('build parsers under ASan and libFuzzer (clang)', () => {
+    cmakePreset('fuzz', process.env);
+  });
+}
+
 export async function buildWasm() {
   await step('build wasm core and tests', () => {
     const env = { ...emEnv, LUMICAP_OPENCV_WASM_DIR: opencvWasmDir() };
@@ -62,6 +70,7 @@ export async function buildWeb() {
 
 export async function buildAll() {
   await buildNative();
+  await buildFuzz();
   await buildWasm();
   await buildWeb();
 }

@@ -22,6 +22,8 @@ export const DEBIAN_PACKAGES = [
   'libopencv-dev', // OpenCV 4.6.0 for the native tests
   'libgtest-dev', // GoogleTest (native and, from its source, wasm)
   'googletest',
+  'clang-14', // libFuzzer with ASan and UBSan for the parsers (npm run fuzz)
+  'libclang-rt-14-dev', // clang's sanitizer and libFuzzer runtimes
   'cmake',
   'ninja-build',
   'dpkg-dev', // dpkg-source, to unpack Debian source packages

@@ -1,6 +1,7 @@
 #!/usr/bin/env node
 // npm test: set up if needed, build what is stale, then run the three layers:
-//   1. native C++ tests (ctest, native and the same tests in wasm under Node)
+//   1. native C++ tests (ctest: native, the parsers' under ASan with a short fuzz run
+//      of each, and the same tests in wasm under Node)
 //   2. TypeScript unit tests (vitest)
 //   3. end-to-end tests in headless Debian Chromium on SwiftShader (Playwright)
 // Every layer runs even if an earlier one fails; the exit code is non-zero on any
@@ -47,6 +48,8 @@ async function main() {
   const layers = [];
   const native = runLayer('native C++ (ctest)', 'ctest', ['--preset', 'native']);
   layers.push({ name: 'native C++', ...native, counts: ctestCounts(native.output) });
+  const fuzz = runLayer('parsers under ASan and UBSan, each fuzz target briefly (ctest)', 'ctest', ['--preset', 'fuzz']);
+  layers.push({ name: 'parsers (ASan)', ...fuzz, counts: ctestCounts(fuzz.output) });
   const wasm = runLayer('C++ tests built to wasm, under Node (ctest)', 'ctest', ['--preset', 'wasm'], emEnv);
   layers.push({ name: 'wasm C++', ...wasm, counts: ctestCounts(wasm.output) });
 
