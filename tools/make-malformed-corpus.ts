@@ -5,6 +5,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { zipSync } from 'fflate';
 import jpeg from 'jpeg-js';
+import { type RawEntry, rawZip } from './lib/rawZip';
 
 const out = path.resolve(import.meta.dirname, '..', 'tests', 'fixtures', 'malformed');
 const W = 8;
@@ -50,6 +51,28 @@ function edit(f: (m: Manifest) => void): Manifest {
 }
 
 const valid = session(validManifest());
+const enc = (s: string) => new TextEncoder().encode(s);
+
+// Hostile zips (issue #19), written byte by byte: what a zip tool would never make.
+const MIB = 2 ** 20;
+function hostile(manifest: Manifest, images: RawEntry[], extra: RawEntry[] = []): Uint8Array {
+  return rawZip([{ name: 'manifest.json', data: enc(JSON.stringify(manifest)) }, ...images, ...extra]);
+}
+// Overlapping entries: n central records named in the manifest, all pointing at one
+// 8 KB local entry, each declaring `declared` bytes.
+function overlapping(n: number, declared: number): Uint8Array {
+  const m = validManifest(n);
+  const body = new Uint8Array(8192).fill(7);
+  body.set(tinyJpeg(90));
+  return hostile(m, m.frames.map((f, i) => (i === 0 ? { name: f['image'] as string, data: body, declaredSize: declared } : { name: f['image'] as string, data: body, declaredSize: declared, sharesLocalOf: 1 })));
+}
+function withImages(m: Manifest): RawEntry[] {
+  return m.frames.map((f, i) => ({ name: f['image'] as string, data: tinyJpeg(40 + 60 * i) }));
+}
+const twoManifests = (() => {
+  const m = validManifest();
+  return rawZip([{ name: 'manifest.json', data: enc(JSON.stringify({ ...m, createdBy: 'second' })) }, ...withImages(m), { name: 'manifest.json', data: enc(JSON.stringify(m)) }]);
+})();
 const cases: Array<{ name: string; bytes: Uint8Array; code: string; message: string }> = [
   { name: 'not-a-zip', bytes: new TextEncoder().encode('this is a text file, not a zip'), code: 'not-zip', message: 'this file is not a zip archive' },
   { name: 'truncated-zip', bytes: valid.slice(0, valid.length - 40), code: 'truncated-zip', message: 'the zip is truncated or corrupted' },
@@ -67,6 +90,12 @@ const cases: Array<{ name: string; bytes: Uint8Array; code: string; message: str
   { name: 'negative-exposure', bytes: session(edit((m) => ((m.frames[1]!['exposure'] as Record<string, number>)['seconds'] = -0.01))), code: 'bad-exposure', message: 'frame 1 exposure (-0.01 s, ISO 100) is negative or not finite' },
   { name: '50000-frames-3-present', bytes: session(validManifest(50000)), code: 'frame-count-mismatch', message: 'the manifest lists 50000 frames but only 3 of their images are in the zip' },
   { name: 'not-a-lumicap-manifest', bytes: session('{"format": "something-else", "version": 1}'), code: 'not-a-session', message: 'manifest.json is not a lumicap session' },
+  { name: 'overlapping-entries-1gib-each', bytes: overlapping(6, 1024 * MIB), code: 'zip-limits', message: "zip entry 'frames/000000.jpg' declares 1024 MB, more than the 32 MB an entry may hold" },
+  { name: 'records-sharing-one-entry', bytes: overlapping(20, 30 * MIB), code: 'zip-limits', message: 'the manifest and the images it names would inflate to more than 512 MB' },
+  { name: 'duplicate-manifest', bytes: twoManifests, code: 'duplicate-entry', message: "the zip holds two entries named 'manifest.json'" },
+  { name: 'timestamp-gap', bytes: session(edit((m) => (m.frames[2]!['t'] = 1e6))), code: 'timestamp-gap', message: 'frame 2 comes 999999.9 s after frame 1' },
+  { name: 'panorama-path', bytes: session(edit((m) => (m['groundTruth'] = { panorama: { name: '../../x.hdr', sha256: '0'.repeat(64) }, radianceScale: 1, response: 'srgb', poses: m.frames.map(() => ({ position: [0, 1.5, 0], orientation: [0, 0, 0, 1] })), exposureSeconds: [0.01, 0.01, 0.01] }))), code: 'schema', message: 'manifest.json does not match the session schema at groundTruth.panorama.name' },
+  { name: 'format-50mb', bytes: session(`{"format": "${'x'.repeat(50 * MIB)}", "version": 1}`), code: 'not-a-session', message: 'manifest.json is not a lumicap session (format is "xxxx' },
 ];
 
 // Decodes in the browser only: a JPEG whose header is fine but whose body is garbage.
@@ -76,5 +105,14 @@ fs.mkdirSync(out, { recursive: true });
 for (const c of cases) fs.writeFileSync(path.join(out, `${c.name}.zip`), c.bytes);
 fs.writeFileSync(path.join(out, 'jpeg-body-corrupt.zip'), session(validManifest(), { 'frames/000001.jpg': brokenBody.slice(0, 160) }));
 fs.writeFileSync(path.join(out, 'valid.zip'), valid);
+// Reads, but its images (12000 pixels wide, by its intrinsics) exceed any phone's and
+// SwiftShader's texture limit (8192): refused when opened, before the current source stops.
+fs.writeFileSync(path.join(out, 'images-beyond-gpu-limit.zip'), session(edit((m) => Object.assign(m['intrinsics'] as Record<string, number>, { width: 12000, cx: 6000 }))));
+// Valid, but its image names are CP437 without the UTF-8 flag (old zip tools): read as CP437.
+{
+  const m = edit((mm) => mm.frames.forEach((f, i) => (f['image'] = `frames/caf\u00e9-${i}.jpg`)));
+  const cp437 = (name: string) => new Uint8Array([...name].map((c) => (c === '\u00e9' ? 0x82 : c.charCodeAt(0))));
+  fs.writeFileSync(path.join(out, 'valid-cp437-names.zip'), hostile(m, m.frames.map((f, i) => ({ name: cp437(f['image'] as string), utf8Flag: false, data: tinyJpeg(40 + 60 * i) }))));
+}
 fs.writeFileSync(path.join(out, 'expected.json'), `${JSON.stringify(cases.map(({ name, code, message }) => ({ file: `${name}.zip`, code, message })), null, 2)}\n`);
 console.log(`wrote ${cases.length} malformed sessions, a decode-time one and a valid one to ${out}`);

@@ -1,5 +1,8 @@
 // Every way a session file can be bad, each with a code the tests assert on and a
 // message a person can act on. Nothing here throws anything but SessionError.
+// Messages are capped (untrustedText.ts): they may quote the file.
+import { MAX_MESSAGE_CHARS, clipText } from '../common/untrustedText';
+
 export type SessionErrorCode =
   | 'not-zip'
   | 'truncated-zip'
@@ -17,7 +20,12 @@ export type SessionErrorCode =
   | 'missing-image'
   | 'frame-count-mismatch'
   | 'bad-image'
-  | 'fetch-failed';
+  | 'fetch-failed'
+  | 'zip-limits'
+  | 'duplicate-entry'
+  | 'timestamp-gap'
+  | 'image-too-large'
+  | 'off-origin';
 
 export class SessionError extends Error {
   override name = 'SessionError';
@@ -25,6 +33,6 @@ export class SessionError extends Error {
     readonly code: SessionErrorCode,
     message: string,
   ) {
-    super(message);
+    super(clipText(message, MAX_MESSAGE_CHARS));
   }
 }

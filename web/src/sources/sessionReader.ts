@@ -3,14 +3,70 @@
 // keeps the images encoded; a frame is decoded only when asked for, so a 2-minute
 // 640x480 session holds ~50 MB of JPEG bytes, not 1.4 GB of pixels.
 // fflate does the zip work: small, fast, well kept, and the same code in the
-// browser and in Node.
-import { unzipSync } from 'fflate';
+// browser and in Node. Only manifest.json and the images it names are inflated, in
+// two passes, and only within caps on declared sizes and entry count checked before
+// anything is inflated: a 1 MB zip of overlapping entries must not become 6 GB.
+import { type UnzipFileInfo, unzipSync } from 'fflate';
 import type { Intrinsics, Pose } from '../common/camera';
+import { clipText, describeValue } from '../common/untrustedText';
 import type { Exposure, Frame, FrameGroundTruth, FrameImage } from './frame';
 import { SessionError } from './sessionErrors';
 import { type FrameEntry, MAX_FRAMES, MAX_IMAGE_SIDE, SESSION_FORMAT, SESSION_VERSION, type SessionManifest, manifestSchema } from './sessionSchema';
 
 const UNIT_QUATERNION_TOLERANCE = 1e-3;
+
+// Caps for a phone browser. A 2-minute 640x480 session is about 50 MB of JPEG and a
+// 1 MB manifest; MAX_FRAMES (200,000) entries of about 300 bytes fit the manifest cap.
+export const ZIP_LIMITS = {
+  maxEntries: MAX_FRAMES + 1000,
+  maxManifestBytes: 96 * 2 ** 20,
+  maxImageBytes: 32 * 2 ** 20,
+  maxInflatedBytes: 512 * 2 ** 20,
+} as const;
+// A longer pause between frames is not a recording: replay would wait for it.
+export const MAX_FRAME_GAP_SECONDS = 60;
+
+const MIB = 2 ** 20;
+const fmtMib = (bytes: number) => `${(bytes / MIB).toFixed(bytes < 10 * MIB ? 1 : 0)} MB`;
+
+// IBM code page 437, bytes 0x80-0xFF: the ZIP specification's encoding for names
+// whose entry lacks the UTF-8 flag (general purpose bit 11). fflate would read them
+// as Latin-1.
+const CP437_HIGH = 'ÇüéâäàåçêëèïîìÄÅÉæÆôöòûùÿÖÜ¢£¥₧ƒáíóúñÑªº¿⌐¬½¼¡«»░▒▓│┤╡╢╖╕╣║╗╝╜╛┐└┴┬├─┼╞╟╚╔╩╦╠═╬╧╨╤╥╙╘╒╓╫╪┘┌█▄▌▐▀αßΓπΣσµτΦΘΩδ∞φε∩≡±≥≤⌠⌡÷≈°∙·√ⁿ²■\u00a0';
+export function decodeCp437(bytes: Uint8Array): string {
+  let out = '';
+  for (const b of bytes) out += b < 0x80 ? String.fromCharCode(b) : CP437_HIGH[b - 0x80]!;
+  return out;
+}
+
+const quoteName = (name: string) => `'${clipText(name, 80)}'`;
+
+/** Inflates the entries `want` accepts; refuses duplicates, too many entries and sizes over the caps. */
+function inflate(bytes: Uint8Array, want: (f: UnzipFileInfo) => boolean): Record<string, Uint8Array> {
+  const names = new Set<string>();
+  let total = 0;
+  try {
+    return unzipSync(bytes, {
+      filenameDecoder: decodeCp437,
+      filter: (f) => {
+        if (names.size >= ZIP_LIMITS.maxEntries) throw new SessionError('zip-limits', `the zip has more than ${ZIP_LIMITS.maxEntries} entries`);
+        if (names.has(f.name)) throw new SessionError('duplicate-entry', `the zip holds two entries named ${quoteName(f.name)}: which one is meant is ambiguous`);
+        names.add(f.name);
+        if (!want(f)) return false;
+        // Stored entries copy `size` bytes; deflated ones inflate into `originalSize`.
+        const declared = Math.max(f.size, f.originalSize);
+        const cap = f.name === 'manifest.json' ? ZIP_LIMITS.maxManifestBytes : ZIP_LIMITS.maxImageBytes;
+        if (declared > cap) throw new SessionError('zip-limits', `zip entry ${quoteName(f.name)} declares ${fmtMib(declared)}, more than the ${fmtMib(cap)} an entry may hold`);
+        total += declared;
+        if (total > ZIP_LIMITS.maxInflatedBytes) throw new SessionError('zip-limits', `the manifest and the images it names would inflate to more than ${fmtMib(ZIP_LIMITS.maxInflatedBytes)}, the most a session may hold in a browser`);
+        return true;
+      },
+    });
+  } catch (e) {
+    if (e instanceof SessionError) throw e;
+    throw new SessionError('truncated-zip', `the zip is truncated or corrupted (${clipText((e as Error).message, 120)}): was the download or copy complete?`);
+  }
+}
 
 export type ImageMimeType = 'image/jpeg' | 'image/png';
 
@@ -53,10 +109,10 @@ function parseManifest(files: Record<string, Uint8Array>): SessionManifest {
   }
   const obj = (json ?? {}) as Record<string, unknown>;
   if (obj['format'] !== SESSION_FORMAT) {
-    throw new SessionError('not-a-session', `manifest.json is not a lumicap session (format is ${JSON.stringify(obj['format'])}, expected "${SESSION_FORMAT}")`);
+    throw new SessionError('not-a-session', `manifest.json is not a lumicap session (format is ${describeValue(obj['format'])}, expected "${SESSION_FORMAT}")`);
   }
   if (obj['version'] !== SESSION_VERSION) {
-    throw new SessionError('unknown-version', `session format version ${JSON.stringify(obj['version'])} is not supported (this build reads version ${SESSION_VERSION})`);
+    throw new SessionError('unknown-version', `session format version ${describeValue(obj['version'])} is not supported (this build reads version ${SESSION_VERSION})`);
   }
   const frames = obj['frames'];
   if (Array.isArray(frames) && frames.length > MAX_FRAMES) {
@@ -65,8 +121,8 @@ function parseManifest(files: Record<string, Uint8Array>): SessionManifest {
   const parsed = manifestSchema.safeParse(json);
   if (!parsed.success) {
     const issue = parsed.error.issues[0]!;
-    const at = issue.path.length ? issue.path.map((p) => (typeof p === 'number' ? `[${p}]` : `.${String(p)}`)).join('').replace(/^\./, '') : '(top level)';
-    throw new SessionError('schema', `manifest.json does not match the session schema at ${at}: ${issue.message}`);
+    const at = issue.path.length ? issue.path.map((p) => (typeof p === 'number' ? `[${p}]` : `.${clipText(String(p), 40)}`)).join('').replace(/^\./, '') : '(top level)';
+    throw new SessionError('schema', `manifest.json does not match the session schema at ${clipText(at, 120)}: ${clipText(issue.message, 160)}`);
   }
   return parsed.data;
 }
@@ -79,6 +135,9 @@ function checkSemantics(m: SessionManifest, files: Record<string, Uint8Array>): 
     if (!Number.isFinite(f.t)) throw new SessionError('timestamps-out-of-order', `frame ${i} timestamp is not a finite number`);
     if (f.t < previous) {
       throw new SessionError('timestamps-out-of-order', `frame ${i} timestamp ${f.t} s is earlier than frame ${i - 1}'s ${previous} s: frames must be in time order`);
+    }
+    if (i > 0 && f.t - previous > MAX_FRAME_GAP_SECONDS) {
+      throw new SessionError('timestamp-gap', `frame ${i} comes ${f.t - previous} s after frame ${i - 1}: more than the ${MAX_FRAME_GAP_SECONDS} s pause a recording may have (replay would wait for it)`);
     }
     previous = f.t;
     checkPose(f.position, f.orientation, `frame ${i}`);
@@ -122,13 +181,11 @@ export class SessionReader {
     if (bytes.length < 4 || bytes[0] !== 0x50 || bytes[1] !== 0x4b) {
       throw new SessionError('not-zip', 'this file is not a zip archive: a lumicap session is a .zip with manifest.json and images');
     }
-    let files: Record<string, Uint8Array>;
-    try {
-      files = unzipSync(bytes);
-    } catch (e) {
-      throw new SessionError('truncated-zip', `the zip is truncated or corrupted (${(e as Error).message}): was the download or copy complete?`);
-    }
-    const manifest = parseManifest(files);
+    // Pass 1: the listing (duplicates, entry count) and manifest.json alone.
+    const manifest = parseManifest(inflate(bytes, (f) => f.name === 'manifest.json'));
+    // Pass 2: the images the manifest names, nothing else.
+    const named = new Set([...manifest.frames.map((f) => f.image), ...(manifest.calibration?.images ?? []).map((c) => c.image)]);
+    const files = inflate(bytes, (f) => named.has(f.name));
     checkSemantics(manifest, files);
     return new SessionReader(manifest, files);
   }
