@@ -72,6 +72,9 @@ test('every malformed session shows its specific message and the app stays usabl
   // A body-corrupt JPEG passes the checks up front and fails when its frame is decoded.
   await page.locator('#session-file').setInputFiles(path.join(corpus, 'jpeg-body-corrupt.zip'));
   await expect(page.locator('#message')).toHaveText(/^frame 1 image 'frames\/000001.jpg' could not be decoded/);
+  // Images larger than the GPU's texture limit: refused when opened, with both sizes.
+  await page.locator('#session-file').setInputFiles(path.join(corpus, 'images-beyond-gpu-limit.zip'));
+  await expect(page.locator('#message')).toHaveText(/^the session's images are up to 12000 pixels wide or high; this GPU's textures hold at most \d+/);
   // Still usable: a good session plays.
   await page.locator('#session-file').setInputFiles(path.join(corpus, 'valid.zip'));
   await page.waitForFunction(() => document.body.dataset.playback === 'ended');

@@ -7,7 +7,7 @@ import { externalUris, loadGltfAsset } from '../../web/src/render/gltfAsset';
 import { loadNodeCore } from './nodeCore';
 
 const models = path.join(process.env['LUMICAP_CACHE'] ?? path.join(os.homedir(), '.cache', 'lumicap'), 'assets', 'models');
-const fromDisk = async (url: string) => new Uint8Array(fs.readFileSync(url));
+const fromDisk = async (url: string) => new Uint8Array(fs.readFileSync(new URL(url)));
 
 describe('glTF loading through the wasm core', () => {
   it('loads Lantern (.gltf + .bin + PNGs) with its counts and material', async () => {

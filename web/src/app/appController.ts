@@ -23,6 +23,7 @@ import { objectProbeHint } from './guidance';
 import { type CameraView, type GroundTruthLighting, type SceneState, SceneRenderer } from '../render/sceneRenderer';
 import type { CalibrationBracket, Frame } from '../sources/frame';
 import type { FrameSource, SourceInfo } from '../sources/frameSource';
+import { SessionError } from '../sources/sessionErrors';
 import { type PlaybackSpeed, SessionPlayer } from '../sources/sessionPlayer';
 import { type CalibrationOrigin, type CalibrationState, NO_CALIBRATION, calibrateBracket } from './calibration';
 import { FrameClock } from './frameClock';
@@ -267,6 +268,12 @@ export class AppController {
    * with their own timestamps, shown and lit but not captured twice (onPlayedFrame).
    */
   async open(source: FrameSource, { autoplay = true, speed = 1 as PlaybackSpeed, loop = false } = {}): Promise<void> {
+    // Refused before anything is stopped: the current source keeps playing.
+    const maxSide = Number(this.gl.getParameter(this.gl.MAX_TEXTURE_SIZE));
+    if (source.largestImageSide > maxSide) {
+      source.dispose();
+      throw new SessionError('image-too-large', `the session's images are up to ${source.largestImageSide} pixels wide or high; this GPU's textures hold at most ${maxSide}`);
+    }
     const token = ++this.opening;
     this.player?.pause();
     if (this.player && this.player.source !== source) this.player.source.dispose();
@@ -345,7 +352,13 @@ export class AppController {
   }
 
   private async loadGroundTruthOf(source: SourceInfo): Promise<void> {
-    const gt = await loadGroundTruth(this.gpu, this.ibl, source);
+    let gt: GroundTruthLighting | null;
+    try {
+      gt = await loadGroundTruth(this.gpu, this.ibl, source);
+    } catch (e) {
+      if (this.source === source) this.view.error(`No split view: ${(e as Error).message}`);
+      return;
+    }
     if (this.source === source) this.groundTruth = gt;
     else gt?.release();
   }

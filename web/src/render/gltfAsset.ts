@@ -1,6 +1,10 @@
 // Fetches a glTF 2.0 model (.gltf with the files its JSON names, or .glb) and parses it
 // in the wasm core (tinygltf). Images come back encoded; the renderer decodes them with
 // the browser's codecs.
+// Every URL is resolved against the page and fetched only from its origin (the model's
+// own URL and each external URI a .gltf names: sameOrigin.ts).
+import { OriginError, sameOriginUrl } from '../common/sameOrigin';
+import { clipText } from '../common/untrustedText';
 import type { GltfSceneData, LumicapCoreModule } from '../core/lumicap_core';
 
 export class GltfError extends Error {
@@ -14,9 +18,9 @@ export const fetchBytes: Fetcher = async (url) => {
   try {
     r = await fetch(url);
   } catch (e) {
-    throw new GltfError(`could not fetch ${url}: ${(e as Error).message}`);
+    throw new GltfError(`could not fetch ${clipText(url, 120)}: ${(e as Error).message}`);
   }
-  if (!r.ok) throw new GltfError(`could not fetch ${url}: HTTP ${r.status}`);
+  if (!r.ok) throw new GltfError(`could not fetch ${clipText(url, 120)}: HTTP ${r.status}`);
   return new Uint8Array(await r.arrayBuffer());
 };
 
@@ -27,8 +31,23 @@ export function externalUris(json: unknown): string[] {
   return [...new Set(uris)];
 }
 
-export async function loadGltfAsset(core: LumicapCoreModule, url: string, fetcher: Fetcher = fetchBytes): Promise<GltfSceneData> {
-  const main = await fetcher(url);
+function resolve(uri: string, base: string, what: string): string {
+  try {
+    return sameOriginUrl(uri, base).href;
+  } catch (e) {
+    if (e instanceof OriginError) throw new GltfError(`${what} ${e.message}`);
+    throw e;
+  }
+}
+
+/**
+ * `pageUrl` is the page's address (the origin everything must come from); under Node,
+ * where there is no page, a file: URL (file paths then resolve as on disk).
+ */
+export async function loadGltfAsset(core: LumicapCoreModule, url: string, fetcher: Fetcher = fetchBytes, pageUrl: string = globalThis.location?.href ?? 'file:///'): Promise<GltfSceneData> {
+  const name = clipText(url, 120);
+  const mainUrl = resolve(url, pageUrl, 'model');
+  const main = await fetcher(mainUrl);
   const binary = main.length >= 4 && main[0] === 0x67 && main[1] === 0x6c && main[2] === 0x54 && main[3] === 0x46; // "glTF"
   const names: string[] = [];
   const files: Uint8Array[] = [];
@@ -37,15 +56,14 @@ export async function loadGltfAsset(core: LumicapCoreModule, url: string, fetche
     try {
       json = JSON.parse(new TextDecoder().decode(main));
     } catch (e) {
-      throw new GltfError(`${url} is neither a .glb nor valid glTF JSON: ${(e as Error).message}`);
+      throw new GltfError(`${name} is neither a .glb nor valid glTF JSON: ${clipText((e as Error).message, 160)}`);
     }
-    const base = url.slice(0, url.lastIndexOf('/') + 1);
     for (const uri of externalUris(json)) {
       names.push(uri);
-      files.push(await fetcher(base + uri));
+      files.push(await fetcher(resolve(uri, mainUrl, 'the model refers to')));
     }
   }
   const scene = core.loadGltf(main, binary, names, files);
-  if (scene.error) throw new GltfError(`${url}: ${scene.error}`);
+  if (scene.error) throw new GltfError(`${name}: ${scene.error}`);
   return scene;
 }

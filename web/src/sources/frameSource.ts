@@ -22,6 +22,8 @@ export interface FrameSource extends SourceInfo {
   readonly kind: 'replay' | 'synthetic';
   readonly frameCount: number;
   timestampOf(index: number): number;
+  /** The largest image width or height any frame has (pixels): it must fit the GPU's texture limit. */
+  readonly largestImageSide: number;
   /** The frame, decoded; the caller releases it (releaseFrame) when done. */
   frame(index: number): Promise<Frame>;
   /** The camera's calibration bracket, when the source has one (a session's `calibration`, a synthetic camera). */

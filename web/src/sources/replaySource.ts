@@ -41,6 +41,13 @@ export class ReplaySource implements FrameSource {
     return this.reader.frameCount;
   }
 
+  get largestImageSide(): number {
+    const m = this.reader.manifest;
+    let side = Math.max(m.intrinsics.width, m.intrinsics.height);
+    for (const f of m.frames) if (f.intrinsics) side = Math.max(side, f.intrinsics.width, f.intrinsics.height);
+    return side;
+  }
+
   get cameraResponse() {
     return this.reader.manifest.cameraResponse;
   }

@@ -12,6 +12,8 @@ export const SESSION_VERSION = 1;
 /** Sessions larger than this are refused before any image is touched. */
 export const MAX_FRAMES = 200_000;
 export const MAX_IMAGE_SIDE = 16384;
+/** A ground-truth panorama is named by its file name in data/hdri/, never a path. */
+export const PANORAMA_NAME_PATTERN = /^[\w-][\w.-]*\.hdr$/;
 
 const finite = z.number().refine(Number.isFinite, 'must be a finite number');
 // Pose components accept any JSON number here (1e999 parses to Infinity) so that the
@@ -57,7 +59,7 @@ export const frameEntrySchema = z.object({
 });
 
 export const groundTruthSchema = z.object({
-  panorama: z.object({ name: z.string(), sha256: z.string().regex(/^[0-9a-f]{64}$/) }),
+  panorama: z.object({ name: z.string().max(128).regex(PANORAMA_NAME_PATTERN, 'must be the file name of a fetched panorama (letters, digits, . _ -, ending .hdr)'), sha256: z.string().regex(/^[0-9a-f]{64}$/) }),
   /** Radiance units -> linear sensor exposure: sensor = radiance * seconds * radianceScale. */
   radianceScale: finite,
   response: z.enum(RESPONSE_NAMES),

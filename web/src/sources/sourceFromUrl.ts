@@ -1,12 +1,14 @@
 // Which source the page opens, from its URL:
-//   ?session=<url>                 replay a recorded session
+//   ?session=<url>                 replay a recorded session (same origin only)
 //   ?synthetic=<panorama.hdr>&...  render a synthetic session on the GPU
 //                                  (seed, duration, exposure, trajectory, response, noise, encoding, roll)
 //   (nothing)                      the bundled demo session (the app loops it)
+import { sameOriginUrl } from '../common/sameOrigin';
 import type { GpuContext } from '../gpu/gpuContext';
 import { decodeWithBrowser } from './browserImageCodec';
 import type { FrameSource } from './frameSource';
 import { ReplaySource } from './replaySource';
+import { SessionError } from './sessionErrors';
 import { syntheticConfigFromParams } from './synthetic/configFromParams';
 import { SyntheticSource } from './synthetic/syntheticSource';
 
@@ -18,11 +20,19 @@ export function isBundledDemo(search: string): boolean {
   return !p.has('synthetic') && !p.has('session');
 }
 
-export async function sourceFromUrl(search: string, gpu: GpuContext): Promise<FrameSource> {
+export async function sourceFromUrl(search: string, gpu: GpuContext, pageUrl: string = location.href): Promise<FrameSource> {
   const p = new URLSearchParams(search);
   if (p.has('synthetic')) {
     const { config, trajectory } = syntheticConfigFromParams(p);
     return SyntheticSource.create(gpu, config, trajectory);
   }
-  return ReplaySource.fromUrl(p.get('session') ?? DEMO_SESSION_URL, decodeWithBrowser);
+  // A session link may only point at this page's origin (a file the user picks is read directly).
+  const raw = p.get('session') ?? DEMO_SESSION_URL;
+  let url: string;
+  try {
+    url = sameOriginUrl(raw, pageUrl).href;
+  } catch (e) {
+    throw new SessionError('off-origin', `session=${(e as Error).message}`);
+  }
+  return ReplaySource.fromUrl(url, decodeWithBrowser);
 }

@@ -2,6 +2,8 @@
 //   synthetic=<panorama.hdr> seed duration width height roll exposure response noise
 //   encoding poses=clean|realistic trajectory=procedural|look-around|ar-user|euroc camera=metadata|phone
 import { RESPONSE_NAMES } from '../../common/cameraResponse';
+import { clipText } from '../../common/untrustedText';
+import { PANORAMA_NAME_PATTERN } from '../sessionSchema';
 import { DEFAULT_SYNTHETIC, type ExposureMode, REALISTIC_POSES, type SyntheticConfig } from './plan';
 
 export type TrajectoryKind = 'procedural' | 'look-around' | 'ar-user' | 'euroc';
@@ -21,7 +23,7 @@ function number(value: string | null, fallback: number, name: string, lo: number
 
 export function syntheticConfigFromParams(p: URLSearchParams): { config: SyntheticConfig; trajectory: TrajectoryKind } {
   const name = p.get('synthetic')!;
-  if (!/^[\w.-]+\.hdr$/.test(name)) throw new Error(`synthetic=${name} must name a fetched panorama, e.g. lebombo_1k.hdr`);
+  if (!PANORAMA_NAME_PATTERN.test(name)) throw new Error(`synthetic=${clipText(name, 80)} must name a fetched panorama, e.g. lebombo_1k.hdr`);
   const phone = oneOf(p.get('camera'), ['metadata', 'phone'] as const, 'metadata', 'camera') === 'phone';
   const config: SyntheticConfig = {
     ...DEFAULT_SYNTHETIC,

@@ -66,6 +66,9 @@ export class SyntheticSource implements FrameSource {
   get frameCount(): number {
     return this.plan.length;
   }
+  get largestImageSide(): number {
+    return Math.max(this.config.width, this.config.height);
+  }
   get groundTruthPanorama() {
     return { name: this.config.panoramaName, radianceScale: this.config.radianceScale };
   }
