@@ -133,7 +133,9 @@ if(EMSCRIPTEN)
     -sALLOW_MEMORY_GROWTH=1
     -sINITIAL_MEMORY=33554432
     -sFILESYSTEM=0
-    -sDISABLE_EXCEPTION_CATCHING=0)
+    -sDISABLE_EXCEPTION_CATCHING=0
+    # No functions made from strings (embind): the app runs under a CSP without unsafe-eval.
+    -sDYNAMIC_EXECUTION=0)
   set(LUMICAP_WASM_OPT $<IF:$<CONFIG:Debug>,-O0 -g -sASSERTIONS=2,-Os>)
 
   # Browser module: an ES module loaded by web/src/core/coreModule.ts.

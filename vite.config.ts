@@ -1,14 +1,24 @@
 import basicSsl from '@vitejs/plugin-basic-ssl';
-import { defineConfig } from 'vite';
+import { type Plugin, defineConfig } from 'vite';
+import { CONTENT_SECURITY_POLICY } from './web/src/app/contentSecurityPolicy';
 
 // LUMICAP_HTTPS=1 (set by `npm start -- --host`) serves over HTTPS with a self-signed
 // certificate: WebXR needs a secure context on a phone.
 const https = process.env.LUMICAP_HTTPS === '1';
 
+// The production build's pages carry the Content-Security-Policy as a meta tag, so it
+// travels with the files to any static host. The dev server (npm start) has none: its
+// module reloading needs inline scripts.
+const cspMeta: Plugin = {
+  name: 'lumicap-csp',
+  apply: 'build',
+  transformIndexHtml: () => [{ tag: 'meta', attrs: { 'http-equiv': 'Content-Security-Policy', content: CONTENT_SECURITY_POLICY }, injectTo: 'head-prepend' }],
+};
+
 export default defineConfig({
   root: 'web',
   publicDir: 'public',
-  plugins: https ? [basicSsl()] : [],
+  plugins: [cspMeta, ...(https ? [basicSsl()] : [])],
   build: {
     outDir: '../build/web',
     emptyOutDir: true,

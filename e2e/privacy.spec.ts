@@ -3,6 +3,7 @@
 // page's own origin; links that name another origin are refused with a message, and
 // nothing is fetched from there.
 import { type Page, type Request, expect, test } from '@playwright/test';
+import { CONTENT_SECURITY_POLICY } from '../web/src/app/contentSecurityPolicy';
 import { xrTestRuntimeScript } from './helpers/bundleXrRuntime';
 
 /** Every request of the page's context, and those that leave its origin. */
@@ -14,11 +15,53 @@ function recordRequests(page: Page): { all: string[]; offOrigin: () => string[] 
   return { all, offOrigin: () => all.filter((u) => !local(u)) };
 }
 
-test('replay, synthetic and live AR make no request off the page origin', async ({ page }) => {
+/** Content-Security-Policy violations the page reports (none is expected). */
+// Kept across navigations: each report comes out through the console.
+function recordCspViolations(page: Page): Promise<string[]> {
+  const found: string[] = [];
+  page.on('console', (m) => m.text().startsWith('csp-violation ') && found.push(`${page.url()}: ${m.text().slice(14)}`));
+  return page
+    .addInitScript(() => document.addEventListener('securitypolicyviolation', (e) => console.warn(`csp-violation ${e.violatedDirective} ${e.blockedURI} at ${e.sourceFile}:${e.lineNumber}`)))
+    .then(() => found);
+}
+
+test('the production pages carry the Content-Security-Policy, without unsafe-eval, and it is enforced', async ({ page }) => {
+  for (const html of ['/', '/lab.html']) {
+    const text = await (await page.request.get(html)).text();
+    const meta = text.match(/<meta http-equiv="Content-Security-Policy" content="([^"]+)"/);
+    expect(meta?.[1]?.replaceAll('&#39;', "'"), html).toBe(CONTENT_SECURITY_POLICY);
+  }
+  expect(CONTENT_SECURITY_POLICY).not.toContain("'unsafe-eval'"); // 'wasm-unsafe-eval' compiles WebAssembly only
+  expect(CONTENT_SECURITY_POLICY).toContain("default-src 'self'");
+  await page.goto('/?autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  // Enforced, by the browser itself: an inline script, a string timer (eval) and an
+  // off-origin fetch are blocked. (Code run by the test through DevTools is exempt from
+  // the page's CSP, so the probes are made to run as the page's own.)
+  const blocked = await page.evaluate(async () => {
+    const w = window as unknown as { __inline?: number; __timer?: number };
+    const s = document.createElement('script');
+    s.textContent = 'window.__inline = 1';
+    document.head.append(s);
+    (setTimeout as unknown as (code: string, ms: number) => void)('window.__timer = 1', 0);
+    await new Promise((r) => setTimeout(r, 100));
+    let fetchResult = 'fetch ran';
+    try {
+      await fetch('https://example.invalid/x');
+    } catch (e) {
+      fetchResult = (e as Error).name;
+    }
+    return [w.__inline === 1 ? 'inline ran' : 'inline blocked', w.__timer === 1 ? 'timer ran' : 'timer blocked', fetchResult];
+  });
+  expect(blocked).toEqual(['inline blocked', 'timer blocked', 'TypeError']);
+});
+
+test('replay, synthetic and live AR make no request off the page origin and break no CSP rule', async ({ page }) => {
   test.setTimeout(300000);
   const requests = recordRequests(page);
-  // Replay: the bundled demo, played to the end at full speed.
-  await page.goto('/?speed=max');
+  const violations = await recordCspViolations(page);
+  // Replay: the bundled demo session (by URL: it does not loop), played to the end at full speed.
+  await page.goto('/?session=data/sessions/demo.zip&speed=max');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended', null, { timeout: 120000 });
   // Synthetic: a short rendered session.
   await page.goto('/?synthetic=lebombo_1k.hdr&duration=2&width=160&height=120&face=32&speed=max');
@@ -39,6 +82,7 @@ test('replay, synthetic and live AR make no request off the page origin', async 
   console.log(`privacy: ${requests.all.length} requests, ${requests.offOrigin().length} off the origin`);
   expect(requests.all.length).toBeGreaterThan(10); // the recorder saw the app's own fetches
   expect(requests.offOrigin()).toEqual([]);
+  expect(violations).toEqual([]);
 });
 
 for (const [param, value, message] of [

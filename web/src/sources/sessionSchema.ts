@@ -7,6 +7,11 @@
 import { z } from 'zod';
 import { RESPONSE_NAMES } from '../common/cameraResponse';
 
+// zod compiles faster validators with new Function when it may; the app's CSP has no
+// 'unsafe-eval' (contentSecurityPolicy.ts), so it is told not to try (its probe would
+// be reported as a violation).
+z.config({ jitless: true });
+
 export const SESSION_FORMAT = 'lumicap-session';
 export const SESSION_VERSION = 1;
 /** Sessions larger than this are refused before any image is touched. */
