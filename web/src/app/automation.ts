@@ -6,6 +6,7 @@ import type { CoreEnums } from '../core/lumicap_core';
 import type { SelfCheckResult } from '../core/selfCheck';
 import type { GpuCapabilities } from '../gpu/capabilities';
 import { CUBE_FACES, readFace } from '../gpu/targets';
+import { sourceFromUrl } from '../sources/sourceFromUrl';
 import type { AppController, AppEvent, ObjectCoverageSample } from './appController';
 import type { LiveArSession, LiveStatus } from './liveArSession';
 
@@ -42,6 +43,16 @@ export interface AppSnapshot {
   radiometry: { solves: number; images: number; responseSolved: boolean; exposureSpanStops: number; message: string } | null;
 }
 
+export interface MemorySnapshot {
+  /** The wasm core's heap (bytes; it grows and never shrinks). */
+  wasmHeapBytes: number;
+  /** GPU bytes of kept images and of built maps (with what depends on them), by the capture's budget accounting. */
+  captureBytes: { images: number; maps: number } | null;
+  budgetBytes: number | null;
+  /** How often the budget took a probe's images, and a map. */
+  evictions: { images: number; maps: number } | null;
+}
+
 export interface LumicapPageApi {
   readonly version: 1;
   readonly gpu: GpuCapabilities;
@@ -60,6 +71,10 @@ export interface LumicapPageApi {
   flushCpuCopies(): void;
   /** The running live AR session's status, or null. */
   live(): LiveStatus | null;
+  /** Opens the source a page URL's query names (?synthetic=... or ?session=...), as loading the page with it would. */
+  open(search: string, options?: { speed?: 'max' | number; loop?: boolean }): Promise<void>;
+  /** Memory by the app's own accounting (the soak samples it). */
+  memory(): MemorySnapshot;
   /** Test instruments, off unless asked for (they cost time per frame). */
   debug: {
     /** From now on, count the pixels the placed object covers in each shown frame (on: clears the log). */
@@ -76,10 +91,15 @@ function floatsToBase64(f: Float32Array): string {
   return btoa(s);
 }
 
-export function automationApi(app: AppController, fixed: { gpu: GpuCapabilities; selfCheck: SelfCheckResult; runSelfCheck(size: number, seed: number): SelfCheckResult; enums: CoreEnums }, live: () => LiveArSession | null): LumicapPageApi {
+export function automationApi(
+  app: AppController,
+  fixed: { gpu: GpuCapabilities; selfCheck: SelfCheckResult; runSelfCheck(size: number, seed: number): SelfCheckResult; enums: CoreEnums; wasmHeapBytes: () => number },
+  live: () => LiveArSession | null,
+): LumicapPageApi {
+  const { wasmHeapBytes, ...facts } = fixed;
   return {
     version: 1,
-    ...fixed,
+    ...facts,
     state(): AppSnapshot {
       const player = app.currentPlayer;
       const pipeline = app.capture;
@@ -127,6 +147,16 @@ export function automationApi(app: AppController, fixed: { gpu: GpuCapabilities;
     buildNow: (probe) => app.capture?.capture.buildNow(probe),
     flushCpuCopies: () => app.capture?.capture.flushCpuCopies(),
     live: () => live()?.latestStatus ?? null,
+    open: async (search, options = {}) => app.open(await sourceFromUrl(search, app.gpuContext), { speed: options.speed ?? 1, loop: options.loop ?? false }),
+    memory: () => {
+      const capture = app.capture?.capture;
+      return {
+        wasmHeapBytes: wasmHeapBytes(),
+        captureBytes: capture ? capture.memoryBytes() : null,
+        budgetBytes: capture ? capture.options.memoryBudgetBytes : null,
+        evictions: capture ? { ...capture.evictionCounts } : null,
+      };
+    },
     debug: {
       recordObjectCoverage: (on) => app.recordObjectCoverage(on),
       objectCoverage: () => (app.objectCoverage ? app.objectCoverage.map((s) => ({ ...s })) : null),

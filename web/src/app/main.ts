@@ -141,7 +141,12 @@ async function main(): Promise<void> {
   const sourcesParam = params.get('sources') ?? 'estimate';
   if (sourcesParam !== 'estimate' && sourcesParam !== 'off') showError(`URL parameter sources=${sourcesParam} must be estimate or off; using estimate`);
   const clippedSources = sourcesParam === 'off' ? 'off' : 'estimate';
-  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, cpuCopyReadback, clippedSources }, captureEnabled: captureParam !== 'off' });
+  // GPU memory for kept images and maps (MB): least recently used probes give theirs up first.
+  const budgetParam = params.get('budget');
+  const budgetMb = budgetParam === null ? NaN : Number(budgetParam);
+  if (budgetParam !== null && !(budgetMb >= 8 && budgetMb <= 4096)) showError(`URL parameter budget=${budgetParam} must be a number of MB in 8..4096; using the default`);
+  const memoryBudget = budgetMb >= 8 && budgetMb <= 4096 ? { memoryBudgetBytes: budgetMb * 2 ** 20 } : {};
+  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, cpuCopyReadback, clippedSources, ...memoryBudget }, captureEnabled: captureParam !== 'off' });
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',
@@ -175,7 +180,7 @@ async function main(): Promise<void> {
   });
   // After live AR, the page returns to the demo (or the session in the URL).
   const live = setUpLiveAr(app, () => void sourceFromUrl(location.search, app.gpuContext).then((s) => app.open(s, { speed: selectedSpeed(), loop: loopUrlSource })).catch((e: Error) => showError(e.message)));
-  window.lumicap = automationApi(app, diagnostics, live);
+  window.lumicap = automationApi(app, { ...diagnostics, wasmHeapBytes: () => core.module.HEAPU8.length }, live);
 
   const speedSelect = byId<HTMLSelectElement>('speed');
   const selectedSpeed = () => (speedSelect.value === 'max' ? 'max' : Number(speedSelect.value)) as 'max' | number;

@@ -435,6 +435,7 @@ export class CaptureSession {
         return m.images + m.maps;
       },
       releaseImages: (probe) => {
+        this.evictionCounts.images++;
         // With a hole fill the core forgets them too, so the probe's cones refill and it
         // keeps growing (a rebuild blends its previous map in); with the thesis's flat
         // fill the core keeps them and the built map is never rebuilt from fewer.
@@ -442,6 +443,7 @@ export class CaptureSession {
         for (const id of this.images.releaseProbe(probe)) this.radiometry?.remove(id);
       },
       dropMap: (probe) => {
+        this.evictionCounts.maps++;
         this.strategy.dropProbe(probe);
         this.probes.dropMap(probe);
         this.dependents?.dropped(probe);
@@ -451,6 +453,9 @@ export class CaptureSession {
       favour: new Set(this.focus ? this.scheduler.nearestProbes(this.focus[0], this.focus[1], 2).map((p) => p.probe) : []),
     });
   }
+
+  /** How often the memory budget took a probe's images, and its map (the soak checks both happen). */
+  readonly evictionCounts = { images: 0, maps: 0 };
 
   /** Kept images on the GPU: the UI and tests. */
   get imageCount(): number {

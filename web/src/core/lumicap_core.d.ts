@@ -24,6 +24,8 @@ export interface EccResult {
 }
 
 export interface LumicapCoreModule {
+  /** The wasm heap (grows, never shrinks): its length is the heap's size in bytes. */
+  readonly HEAPU8: Uint8Array;
   buildInfo(): BuildInfo;
   /** Grey images in [0, 1], row-major width*height floats each. */
   /** Clipped light sources of a cube map (wasm-core/include/lumicap/clipped_sources.h). */

@@ -29,7 +29,7 @@ export function syntheticConfigFromParams(p: URLSearchParams): { config: Synthet
     ...DEFAULT_SYNTHETIC,
     panoramaName: name,
     seed: number(p.get('seed'), DEFAULT_SYNTHETIC.seed, 'seed', 0, 2 ** 31),
-    durationSeconds: number(p.get('duration'), DEFAULT_SYNTHETIC.durationSeconds, 'duration', 0.1, 600),
+    durationSeconds: number(p.get('duration'), DEFAULT_SYNTHETIC.durationSeconds, 'duration', 0.1, 3600), // up to an hour: the soak
     width: number(p.get('width'), DEFAULT_SYNTHETIC.width, 'width', 16, 4096),
     height: number(p.get('height'), DEFAULT_SYNTHETIC.height, 'height', 16, 4096),
     rollDegrees: number(p.get('roll'), 0, 'roll', -180, 180),
