@@ -108,3 +108,41 @@ test('the asynchronous CPU copy of a map is the map, texel for texel, and waits 
   expect(r.restoredProbes).toEqual([7]);
   expect(r.worst).toBe(0);
 });
+
+// Lost in the middle of a probe's work: while its map is accumulated over several
+// frames, and while its IBL (prefilter, irradiance) is processed. The page keeps
+// running; after the restore, builds complete again and the object is lit by a probe.
+for (const phase of ['building', 'processingIbl'] as const) {
+  test(`context loss while a probe is ${phase === 'building' ? 'being built' : 'in IBL processing'}: capture goes on after the restore`, async ({ page }) => {
+    test.setTimeout(300000);
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto('/?session=data/sessions/demo.zip&speed=max&face=64');
+    await page.waitForFunction(() => document.body.dataset.ready === 'true');
+    await page.evaluate(() => window.lumicap!.player.setLoop(true));
+    // Lost in the same turn as the work is seen in progress (checked every animation frame).
+    await page.waitForFunction(
+      (phase) => {
+        const c = window.lumicap!.state().capture;
+        if (c === null || c[phase] === null) return false;
+        const ext = (document.getElementById('view') as HTMLCanvasElement).getContext('webgl2')!.getExtension('WEBGL_lose_context')!;
+        (window as unknown as { loseExt: WEBGL_lose_context; lostDuring: number }).loseExt = ext;
+        (window as unknown as { lostDuring: number }).lostDuring = c[phase]!;
+        ext.loseContext();
+        return true;
+      },
+      phase,
+      { timeout: 240000, polling: 'raf' },
+    );
+    await page.waitForFunction(() => window.lumicap!.state().gpu.lost);
+    await expect(page.locator('#message')).toContainText('GPU context was lost');
+    const buildsAtLoss = await page.evaluate(() => window.lumicap!.state().capture!.builds.length);
+    await page.evaluate(() => (window as unknown as { loseExt: WEBGL_lose_context }).loseExt.restoreContext());
+    await page.waitForFunction(() => window.lumicap!.state().gpu.restores === 1, null, { timeout: 60000 });
+    // Builds complete again on the restored context, and the object is lit by a probe.
+    await page.waitForFunction((n) => window.lumicap!.state().capture!.builds.length > n, buildsAtLoss, { timeout: 240000, polling: 500 });
+    await page.waitForFunction(() => /probe/.test(document.getElementById('lighting-info')!.textContent ?? ''), null, { timeout: 60000 });
+    await expect(page.locator('#message')).toBeHidden();
+    expect(errors).toEqual([]);
+  });
+}

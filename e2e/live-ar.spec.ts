@@ -6,6 +6,7 @@
 import { type Page, expect, test } from '@playwright/test';
 import type { LumicapPageApi } from '../web/src/app/automation';
 import { compareCubes } from '../web/src/lab/cubeMetrics';
+import { SessionReader } from '../web/src/sources/sessionReader';
 import { xrTestRuntimeScript } from './helpers/bundleXrRuntime';
 import { decodeFaces } from './helpers/cubeReadback';
 import { openLab } from './helpers/lab';
@@ -176,6 +177,49 @@ test('live AR with a camera that reports no exposure and no response: the probe 
   // follows the machine's speed).
   expect(qp.logRmse).toBeLessThan(0.5 * qn.logRmse);
   expect(qp.logRmse).toBeLessThan(0.2);
+});
+
+test('the page hidden and shown again during AR: capture and recording pause, resume, and nothing is lost', async ({ page }) => {
+  test.setTimeout(300000);
+  await openWithXr(page, `face=${FACE}`);
+  await page.waitForFunction(() => (window as unknown as { __xrTest: { ready: boolean } }).__xrTest.ready);
+  await page.check('#ar-record-start');
+  await enterAr(page);
+  await page.evaluate(() => (window as unknown as { __xrTest: { startLookAround(): void } }).__xrTest.startLookAround());
+  await page.waitForFunction(() => (window.lumicap!.live()?.kept ?? 0) >= 3, null, { timeout: 120000, polling: 500 });
+  type Device = { updateVisibilityState(s: string): void };
+  await page.evaluate(() => (window as unknown as { __xrTest: { device: Device } }).__xrTest.device.updateVisibilityState('hidden'));
+  await page.waitForFunction(() => window.lumicap!.live()?.paused === true, null, { timeout: 30000 });
+  await expect(page.locator('#ar-overlay-message')).toContainText('Paused while hidden');
+  // XR frames go on (IWER keeps producing them); nothing is captured or recorded (after
+  // the JPEGs already on their way to the recorder are written).
+  const atPause = await page.evaluate(() => window.lumicap!.live()!);
+  await page.waitForFunction((n) => window.lumicap!.live()!.frames > n + 10 && window.lumicap!.live()!.recording!.encoding === 0, atPause.frames, { timeout: 60000 });
+  const hidden = await page.evaluate(() => window.lumicap!.live()!);
+  expect(hidden.cameraFrames).toBe(atPause.cameraFrames);
+  await page.waitForFunction((n) => window.lumicap!.live()!.frames > n + 30, hidden.frames, { timeout: 60000 });
+  const stillHidden = await page.evaluate(() => window.lumicap!.live()!);
+  expect(stillHidden.cameraFrames).toBe(hidden.cameraFrames);
+  expect(stillHidden.kept).toBe(hidden.kept);
+  expect(stillHidden.recording!.frames).toBe(hidden.recording!.frames);
+  await page.evaluate(() => (window as unknown as { __xrTest: { device: Device } }).__xrTest.device.updateVisibilityState('visible'));
+  await page.waitForFunction(() => window.lumicap!.live()?.paused === false, null, { timeout: 30000 });
+  await expect(page.locator('#ar-overlay-message')).toBeHidden();
+  await page.waitForFunction((n) => window.lumicap!.live()!.cameraFrames > n + 5, hidden.cameraFrames, { timeout: 60000 });
+  // The recording holds the frames from before and after, and is a valid session.
+  await page.click('#ar-record');
+  await expect(page.locator('#ar-download')).toBeVisible({ timeout: 60000 });
+  const bytes = Buffer.from(
+    await page.evaluate(async () => {
+      const b = new Uint8Array(await (await fetch((document.getElementById('ar-download') as HTMLAnchorElement).href)).arrayBuffer());
+      let s = '';
+      for (let k = 0; k < b.length; k += 0x8000) s += String.fromCharCode(...b.subarray(k, k + 0x8000));
+      return btoa(s);
+    }),
+    'base64',
+  );
+  const reader = SessionReader.fromBytes(new Uint8Array(bytes));
+  expect(reader.frameCount).toBeGreaterThan(hidden.recording!.frames); // frames recorded after it was shown again
 });
 
 test('without WebXR, or where the browser cannot do immersive AR, Enter AR explains why and the demo keeps working', async ({ page }) => {

@@ -1,4 +1,4 @@
-// npm run soak [-- --minutes N] [--smoke] [--out DIR]
+// npm run soak [-- --minutes N] [--smoke] [--out DIR] [--web DIR (a copy of build/web, to rebuild meanwhile)]
 // A long replay with capture on (tools/soak/runSoak.ts says what runs and what is
 // sampled); prints the samples and the growth after warm-up, writes soak.json and
 // soak.md (default build/reports/soak). `npm run soak` builds first. Numbers only: the
@@ -12,14 +12,14 @@ import { serveStatic } from '../lib/static-server.mjs';
 import { FULL_SOAK, SMOKE_SOAK, installGlObjectCounter, runSoak, soakLines } from './runSoak';
 
 const root = path.resolve(import.meta.dirname, '..', '..');
-const { values } = parseArgs({ options: { minutes: { type: 'string' }, smoke: { type: 'boolean', default: false }, out: { type: 'string' } } });
+const { values } = parseArgs({ options: { minutes: { type: 'string' }, smoke: { type: 'boolean', default: false }, out: { type: 'string' }, web: { type: 'string' } } });
 const options = { ...(values.smoke ? SMOKE_SOAK : FULL_SOAK) };
 if (values.minutes !== undefined) {
   options.minutes = Number(values.minutes);
   if (!(options.minutes > 0)) throw new Error('--minutes must be a positive number');
 }
 const outDir = path.resolve(values.out ?? path.join(root, 'build', 'reports', 'soak'));
-const webRoot = path.join(root, 'build', 'web');
+const webRoot = path.resolve(values.web ?? path.join(root, 'build', 'web'));
 if (!fs.existsSync(path.join(webRoot, 'index.html'))) throw new Error('build/web is missing: run npm run build (npm run soak does it first)');
 
 const server = await serveStatic(webRoot);

@@ -30,6 +30,9 @@ export interface AppSnapshot {
     longestCopyMs: number;
     probeCount: number;
     keptImages: number;
+    /** The probe being built now (over several frames), and the one whose IBL is being processed; null: none. */
+    building: number | null;
+    processingIbl: number | null;
   } | null;
   /** Where the object stands (world metres), null until placed. */
   anchor: [number, number, number] | null;
@@ -118,6 +121,8 @@ export function automationApi(
               longestCopyMs: capture.longestCpuCopyMs,
               probeCount: capture.scheduler.probeCount(),
               keptImages: capture.imageCount,
+              building: capture.work.building,
+              processingIbl: capture.work.processingIbl,
             }
           : null,
         anchor: app.anchor ? [...app.anchor] : null,

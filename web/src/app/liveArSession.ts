@@ -55,6 +55,8 @@ export interface LiveStatus {
   referenceSpace: string;
   /** The grid spacing of the capture, metres (for the overlay's map). */
   spacingMetres: number;
+  /** Capture paused: the page or the XR session is hidden (frames then are not the room). */
+  paused: boolean;
 }
 
 export interface LiveView {
@@ -103,6 +105,7 @@ export class LiveArSession {
       frames: 0, cameraFrames: 0, kept: 0, rejected: 0, lastDecision: null, probe: -1, readyCones: 0, builtProbes: 0, placed: false, hit: false,
       lighting: 'static neutral environment', fill: pipeline.capture.fillDescription, hint: 'place the object first', recording: null, user: [0, 0], object: null, probes: [], referenceSpace: spaceType,
       spacingMetres: pipeline.capture.scheduler.config.spacingMetres,
+      paused: false,
     };
   }
 
@@ -162,6 +165,10 @@ export class LiveArSession {
     if (!this.hitSource) this.view.message('No hit test here: the object is placed 1 m ahead on the floor instead of on a tapped surface.');
     session.addEventListener('select', () => this.requestPlace());
     session.addEventListener('end', () => this.onEnd('the AR session ended'));
+    // Hidden (another app in front, the screen off, a system dialog): nothing is captured
+    // or recorded until it is shown again; what was captured stays.
+    session.addEventListener('visibilitychange', this.onVisibility);
+    document.addEventListener('visibilitychange', this.onVisibility);
     session.requestAnimationFrame(this.onXrFrame);
   }
 
@@ -220,10 +227,18 @@ export class LiveArSession {
     if (this.recorder) this.recorder.readback = this.readback;
   };
 
+  private readonly onVisibility = (): void => {
+    const hidden = this.session.visibilityState === 'hidden' || document.visibilityState === 'hidden';
+    if (hidden === this.status.paused) return;
+    this.status.paused = hidden;
+    this.view.message(hidden ? 'Paused while hidden: capture and recording resume when AR is shown again (nothing captured is lost).' : '');
+  };
+
   private onEnd(reason: string): void {
     if (this.ended) return;
     this.ended = true;
     this.unsubscribe();
+    document.removeEventListener('visibilitychange', this.onVisibility);
     this.hitSource?.cancel();
     this.reticle.dispose();
     this.readback.dispose();
@@ -278,6 +293,7 @@ export class LiveArSession {
 
   /** The camera image of this XR frame through the app's capture (and the recorder). */
   private captureCamera(time: number, views: readonly XRView[]): void {
+    if (this.status.paused) return;
     const f = this.camera.frame(time, views);
     if (!f) return;
     const d = this.app.processLiveFrame(f);

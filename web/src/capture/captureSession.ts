@@ -296,6 +296,11 @@ export class CaptureSession {
     return this.probes.longestCopyMs;
   }
 
+  /** The probe whose map is being built (accumulation, over several frames), and the one whose IBL is being processed. */
+  get work(): { building: number | null; processingIbl: number | null } {
+    return { building: this.queue.inProgress, processingIbl: this.queue.postInFlight };
+  }
+
   /** CPU copies still on their way from the GPU (collected by onFrame). */
   get pendingCpuCopies(): number {
     return this.probes.pendingCopyCount;
