@@ -222,6 +222,73 @@ test('the page hidden and shown again during AR: capture and recording pause, re
   expect(reader.frameCount).toBeGreaterThan(hidden.recording!.frames); // frames recorded after it was shown again
 });
 
+// Storage running out while recording. Free space is what navigator.storage.estimate
+// says, and a write can still fail: both are stubbed (window.__storageFree, __failWrites).
+async function recordWithStorageStub(page: Page): Promise<void> {
+  await page.addInitScript(() => {
+    const w = window as unknown as { __storageFree?: number; __failWrites?: boolean };
+    const estimate = StorageManager.prototype.estimate;
+    StorageManager.prototype.estimate = async function (this: StorageManager) {
+      const e = await estimate.call(this);
+      const free = Math.min(w.__storageFree ?? Infinity, (e.quota ?? 0) - (e.usage ?? 0));
+      return { ...e, quota: (e.usage ?? 0) + free };
+    };
+    const write = FileSystemWritableFileStream.prototype.write;
+    FileSystemWritableFileStream.prototype.write = function (this: FileSystemWritableFileStream, data: FileSystemWriteChunkType) {
+      return w.__failWrites ? Promise.reject(new DOMException('the quota has been exceeded', 'QuotaExceededError')) : write.call(this, data);
+    };
+  });
+  await openWithXr(page, `face=${FACE}`);
+  await page.waitForFunction(() => (window as unknown as { __xrTest: { ready: boolean } }).__xrTest.ready);
+  await page.check('#ar-record-start');
+  await enterAr(page);
+  await page.evaluate(() => (window as unknown as { __xrTest: { startLookAround(): void } }).__xrTest.startLookAround());
+  await page.waitForFunction(() => (window.lumicap!.live()?.recording?.frames ?? 0) >= 3, null, { timeout: 120000, polling: 500 });
+}
+
+test('storage nearly full while recording: the recording finishes itself as a valid session and capture goes on', async ({ page }) => {
+  test.setTimeout(300000);
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await recordWithStorageStub(page);
+  await page.evaluate(() => ((window as unknown as { __storageFree: number }).__storageFree = 2 ** 20));
+  await expect(page.locator('#ar-download')).toBeVisible({ timeout: 60000 });
+  await expect(page.locator('#ar-overlay-message')).toContainText("Recording stopped after");
+  await expect(page.locator('#ar-overlay-message')).toContainText("the device's storage is nearly full (1 MB left)");
+  await expect(page.locator('#ar-record')).toHaveText('Record');
+  const stated = Number((await page.locator('#ar-overlay-message').textContent())!.match(/after (\d+) frames/)![1]);
+  const bytes = Buffer.from(
+    await page.evaluate(async () => {
+      const b = new Uint8Array(await (await fetch((document.getElementById('ar-download') as HTMLAnchorElement).href)).arrayBuffer());
+      let s = '';
+      for (let k = 0; k < b.length; k += 0x8000) s += String.fromCharCode(...b.subarray(k, k + 0x8000));
+      return btoa(s);
+    }),
+    'base64',
+  );
+  const reader = SessionReader.fromBytes(new Uint8Array(bytes));
+  expect(reader.frameCount).toBeGreaterThanOrEqual(3);
+  expect(reader.frameCount).toBeGreaterThanOrEqual(stated); // frames encoding when it stopped are written too
+  const at = await page.evaluate(() => window.lumicap!.live()!.cameraFrames);
+  await page.waitForFunction((n) => window.lumicap!.live()!.cameraFrames > n + 5, at, { timeout: 60000 });
+  expect(await page.evaluate(() => window.lumicap!.live()!.recording)).toBeNull();
+  expect(errors).toEqual([]);
+});
+
+test('a write that fails (quota exceeded) stops the recording with a message; capture goes on', async ({ page }) => {
+  test.setTimeout(300000);
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await recordWithStorageStub(page);
+  await page.evaluate(() => ((window as unknown as { __failWrites: boolean }).__failWrites = true));
+  await expect(page.locator('#ar-overlay-message')).toContainText('Recording failed: recording could not be written: the quota has been exceeded', { timeout: 60000 });
+  await expect(page.locator('#ar-record')).toHaveText('Record');
+  const at = await page.evaluate(() => window.lumicap!.live()!.cameraFrames);
+  await page.waitForFunction((n) => window.lumicap!.live()!.cameraFrames > n + 5, at, { timeout: 60000 });
+  expect(await page.evaluate(() => window.lumicap!.live()!.recording)).toBeNull();
+  expect(errors).toEqual([]);
+});
+
 test('without WebXR, or where the browser cannot do immersive AR, Enter AR explains why and the demo keeps working', async ({ page }) => {
   // No WebXR at all.
   await page.addInitScript(() => Object.defineProperty(Navigator.prototype, 'xr', { get: () => undefined, configurable: true }));

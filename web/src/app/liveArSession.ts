@@ -17,7 +17,7 @@ import { floorAhead } from '../render/placement';
 import { objectProbeHint } from './guidance';
 import { ReticleRenderer } from '../render/reticle';
 import type { ExposureControl } from '../sources/live/exposureCapability';
-import { LiveRecorder, type RecorderStats, type RecordingFile } from '../sources/live/liveRecorder';
+import { LiveRecorder, type RecorderStats, type RecordingFile, browserFreeStorageBytes } from '../sources/live/liveRecorder';
 import { LIVE_SOURCE, XrCamera } from '../sources/live/xrCamera';
 import { LIVE_OPTIONAL_FEATURES, explainSessionError } from '../sources/live/xrSupport';
 
@@ -63,6 +63,8 @@ export interface LiveView {
   status(s: LiveStatus): void;
   message(text: string): void;
   ended(reason: string): void;
+  /** The recording stopped by itself (storage nearly full, or a failed write); blob: the finished session, null if none could be made. */
+  recordingStopped(blob: Blob | null, reason: string): void;
 }
 
 /** Frames without any view camera before we conclude camera access is not there. */
@@ -193,7 +195,22 @@ export class LiveArSession {
         cameraResponse: null,
       }),
       this.readback,
+      {
+        freeBytes: browserFreeStorageBytes,
+        full: (free) => void this.finishRecordingEarly(`the device's storage is nearly full (${(free / 2 ** 20).toFixed(0)} MB left)`),
+      },
     );
+  }
+
+  /** Finishes the file now (a valid session up to its last complete frame); capture goes on. */
+  private async finishRecordingEarly(why: string): Promise<void> {
+    const frames = this.recorder?.stats.frames ?? 0;
+    try {
+      const blob = await this.stopRecording();
+      this.view.recordingStopped(blob, `Recording stopped after ${frames} frames: ${why}. The file is a complete session; capture goes on.`);
+    } catch (e) {
+      this.view.recordingStopped(null, `Recording stopped: ${why}, and the file could not be finished (${(e as Error).message}); capture goes on.`);
+    }
   }
 
   async stopRecording(): Promise<Blob | null> {
@@ -305,7 +322,13 @@ export class LiveArSession {
     }
     if (d.keep) this.status.kept++;
     this.status.probe = d.probe;
-    this.recorder?.offer(f, d.keep);
+    try {
+      this.recorder?.offer(f, d.keep);
+    } catch (e) {
+      // A failed write (the stream is then errored: its file cannot be committed).
+      this.recorder = null;
+      this.view.recordingStopped(null, `Recording failed: ${(e as Error).message}; the partial file is not a session. Capture goes on.`);
+    }
   }
 
   private updatePlatformLight(time: number, frame: XRFrame): void {

@@ -59,6 +59,11 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): () =>
     el.textContent = text;
     el.hidden = text === '';
   };
+  const showDownload = (blob: Blob) => {
+    if (download.href) URL.revokeObjectURL(download.href);
+    download.href = URL.createObjectURL(blob);
+    download.hidden = false;
+  };
   let live: LiveArSession | null = null;
   void detectImmersiveAr().then((s) => {
     if (!s.ok) say(message, `${s.reason} The replay and synthetic demo work here.`);
@@ -97,6 +102,11 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): () =>
             document.body.dataset.arFrames = String(s.frames);
           },
           message: (text) => say(overlayMessage, text),
+          recordingStopped(blob, reason) {
+            record.textContent = 'Record';
+            if (blob) showDownload(blob);
+            say(overlayMessage, reason);
+          },
           ended(reason) {
             overlay.hidden = true;
             record.textContent = 'Record';
@@ -140,11 +150,7 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): () =>
         record.disabled = true;
         const blob = await live.stopRecording();
         record.textContent = 'Record';
-        if (blob) {
-          if (download.href) URL.revokeObjectURL(download.href);
-          download.href = URL.createObjectURL(blob);
-          download.hidden = false;
-        }
+        if (blob) showDownload(blob);
       }
     } catch (e) {
       say(overlayMessage, (e as Error).message);

@@ -77,6 +77,22 @@ export interface RecorderStats {
 
 const MAX_IN_FLIGHT = 8;
 
+// Storage: a write that fails for lack of space errors the OPFS stream, and its
+// uncommitted file is lost. So the recorder finishes the file while there is room:
+// free space is checked every STORAGE_CHECK_SECONDS of frame time, and below the
+// reserve (the manifest and central directory still to write, about 400 bytes a frame,
+// plus what is in flight and the stream's swap copy) no frame is added and the
+// session asks to finish.
+export const STORAGE_CHECK_SECONDS = 2;
+export const STORAGE_RESERVE_BYTES = 16 * 2 ** 20;
+const TAIL_BYTES_PER_FRAME = 400;
+
+/** Bytes the origin may still store (navigator.storage.estimate), null when unknown. */
+export async function browserFreeStorageBytes(): Promise<number | null> {
+  const e = await navigator.storage?.estimate?.();
+  return e?.quota !== undefined && e.usage !== undefined ? e.quota - e.usage : null;
+}
+
 export class LiveRecorder {
   private readonly sink: QueuedSink;
   private writer: SessionWriter | null = null;
@@ -85,12 +101,16 @@ export class LiveRecorder {
   private inFlight = 0;
   private frames = 0;
   private failure: Error | null = null;
+  private lastStorageCheck = -Infinity;
+  /** Set when free storage fell below the reserve: the recording takes no more frames. */
+  storageFull: { freeBytes: number } | null = null;
 
   constructor(
     private readonly file: RecordingFile,
     private readonly header: (intrinsics: Intrinsics) => SessionHeader,
     /** Replaced after a lost WebGL context (LiveArSession). */
     public readback: CameraReadback,
+    private readonly storage: { freeBytes: () => Promise<number | null>; full: (freeBytes: number) => void } = { freeBytes: browserFreeStorageBytes, full: () => {} },
   ) {
     this.sink = new QueuedSink(file);
   }
@@ -106,7 +126,16 @@ export class LiveRecorder {
    */
   offer(frame: Frame, kept: boolean): void {
     if (this.failure) throw this.failure;
+    if (this.storageFull) return;
     const t = frame.timestampSeconds;
+    if (t - this.lastStorageCheck >= STORAGE_CHECK_SECONDS) {
+      this.lastStorageCheck = t;
+      void this.storage.freeBytes().then((free) => {
+        if (free === null || this.storageFull || free >= STORAGE_RESERVE_BYTES + TAIL_BYTES_PER_FRAME * (this.frames + MAX_IN_FLIGHT)) return;
+        this.storageFull = { freeBytes: free };
+        this.storage.full(free);
+      });
+    }
     const context = t - this.lastContext >= CONTEXT_INTERVAL_SECONDS;
     if (!kept && !context) return;
     if (!kept && this.inFlight >= MAX_IN_FLIGHT) return; // the encoder is behind: skip context
