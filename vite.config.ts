@@ -28,6 +28,8 @@ export default defineConfig({
     // helpers), so the app's bundle holds none of the lab's code.
     rollupOptions: { input: { app: 'web/index.html', lab: 'web/lab.html' } },
   },
+  // Module workers (session reading off the main thread), code-split like the pages.
+  worker: { format: 'es' },
   server: { port: 5173, strictPort: false, fs: { allow: ['..'] } },
   preview: { port: 4173, strictPort: true },
 });

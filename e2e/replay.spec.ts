@@ -82,3 +82,51 @@ test('every malformed session shows its specific message and the app stays usabl
   await expect(page.locator('#message')).toBeHidden();
   expect(errors).toEqual([]);
 });
+
+test('sessions are read in a worker, a new one per session, ended when done', async ({ page }) => {
+  const workers: string[] = [];
+  const closed: string[] = [];
+  page.on('worker', (w) => {
+    workers.push(w.url());
+    w.on('close', () => closed.push(w.url()));
+  });
+  await page.goto('/?speed=max&autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const before = workers.length; // the page's own session (the demo) was read in one already
+  expect(before).toBeGreaterThanOrEqual(1);
+  for (const f of ['valid.zip', 'valid.zip']) {
+    await page.locator('#session-file').setInputFiles(path.join(corpus, f));
+    await page.waitForFunction(() => document.body.dataset.playback === 'ended');
+  }
+  const readers = workers.filter((u) => u.includes('sessionParse.worker'));
+  expect(readers.length).toBe(before + 2);
+  await expect.poll(() => closed.length).toBe(workers.length);
+});
+
+test('a session worker that crashes: a message, the app keeps running, and the next session gets a new worker', async ({ page }) => {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  // The next session worker is swapped for one that throws as it starts.
+  await page.addInitScript(() => {
+    const Original = window.Worker;
+    const w = window as unknown as { __crashNextWorker: boolean };
+    w.__crashNextWorker = false;
+    window.Worker = class extends Original {
+      constructor(url: string | URL, options?: WorkerOptions) {
+        const crash = w.__crashNextWorker && String(url).includes('sessionParse');
+        if (crash) w.__crashNextWorker = false;
+        super(crash ? URL.createObjectURL(new Blob(['throw new Error("simulated crash")'], { type: 'text/javascript' })) : url, options);
+      }
+    } as typeof Worker;
+  });
+  await page.goto('/?speed=max&autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await page.evaluate(() => ((window as unknown as { __crashNextWorker: boolean }).__crashNextWorker = true));
+  await page.locator('#session-file').setInputFiles(path.join(corpus, 'valid.zip'));
+  await expect(page.locator('#message')).toHaveText(/^the session could not be read: its worker failed \(.*simulated crash/);
+  await page.locator('#session-file').setInputFiles(path.join(corpus, 'valid.zip'));
+  await page.waitForFunction(() => document.body.dataset.playback === 'ended');
+  await expect(page.locator('#frame-info dd[data-key="frame"]')).toHaveText('3 / 3');
+  await expect(page.locator('#message')).toBeHidden();
+  expect(errors).toEqual([]);
+});

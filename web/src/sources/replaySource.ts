@@ -29,12 +29,12 @@ export class ReplaySource implements FrameSource {
     }
     if (!response.ok) throw new SessionError('fetch-failed', `could not fetch the session ${url}: HTTP ${response.status}`);
     const bytes = new Uint8Array(await response.arrayBuffer());
-    return new ReplaySource(SessionReader.fromBytes(bytes), decode, url.slice(url.lastIndexOf('/') + 1));
+    return new ReplaySource(await SessionReader.fromBytesInWorker(bytes), decode, url.slice(url.lastIndexOf('/') + 1));
   }
 
   static async fromFile(file: Blob & { name?: string }, decode: ImageDecoder): Promise<ReplaySource> {
     const bytes = new Uint8Array(await file.arrayBuffer());
-    return new ReplaySource(SessionReader.fromBytes(bytes), decode, file.name ?? 'session.zip');
+    return new ReplaySource(await SessionReader.fromBytesInWorker(bytes), decode, file.name ?? 'session.zip');
   }
 
   get frameCount(): number {

@@ -25,7 +25,8 @@ export type SessionErrorCode =
   | 'duplicate-entry'
   | 'timestamp-gap'
   | 'image-too-large'
-  | 'off-origin';
+  | 'off-origin'
+  | 'worker-failed';
 
 export class SessionError extends Error {
   override name = 'SessionError';

@@ -10,7 +10,8 @@ import { type UnzipFileInfo, unzipSync } from 'fflate';
 import type { Intrinsics, Pose } from '../common/camera';
 import { clipText, describeValue } from '../common/untrustedText';
 import type { Exposure, Frame, FrameGroundTruth, FrameImage } from './frame';
-import { SessionError } from './sessionErrors';
+import { runWorkerTask } from '../common/workerTask';
+import { SessionError, type SessionErrorCode } from './sessionErrors';
 import { type FrameEntry, MAX_FRAMES, MAX_IMAGE_SIDE, SESSION_FORMAT, SESSION_VERSION, type SessionManifest, manifestSchema } from './sessionSchema';
 
 const UNIT_QUATERNION_TOLERANCE = 1e-3;
@@ -170,11 +171,35 @@ function checkSemantics(m: SessionManifest, files: Record<string, Uint8Array>): 
   });
 }
 
+/** The session worker's answer (sessionParse.worker.ts). */
+export type SessionParseReply = { ok: true; manifest: SessionManifest; files: Record<string, Uint8Array> } | { ok: false; code: SessionErrorCode; message: string };
+
 export class SessionReader {
   private constructor(
     readonly manifest: SessionManifest,
     private readonly files: Record<string, Uint8Array>,
   ) {}
+
+  /**
+   * fromBytes in a worker (the browser): a large or hostile file does not freeze the
+   * page. `bytes`' buffer is transferred to the worker (unusable here afterwards).
+   */
+  static async fromBytesInWorker(bytes: Uint8Array): Promise<SessionReader> {
+    const buffer = bytes.byteOffset === 0 && bytes.byteLength === bytes.buffer.byteLength ? (bytes.buffer as ArrayBuffer) : bytes.slice().buffer;
+    let reply: SessionParseReply;
+    try {
+      reply = await runWorkerTask<{ bytes: ArrayBuffer }, SessionParseReply>(() => new Worker(new URL('./sessionParse.worker.ts', import.meta.url), { type: 'module', name: 'lumicap session reader' }), { bytes: buffer }, [buffer], 'the session could not be read');
+    } catch (e) {
+      throw new SessionError('worker-failed', (e as Error).message);
+    }
+    if (!reply.ok) throw new SessionError(reply.code, reply.message);
+    return new SessionReader(reply.manifest, reply.files);
+  }
+
+  /** The entries read: the manifest's images (the worker sends them back). */
+  get entries(): Record<string, Uint8Array> {
+    return this.files;
+  }
 
   /** Parses and validates a whole session; throws SessionError with a specific message. */
   static fromBytes(bytes: Uint8Array): SessionReader {
