@@ -14,7 +14,7 @@ import { probeGpu } from '../gpu/capabilities';
 import { GpuContext } from '../gpu/gpuContext';
 import { IblProcessor } from '../ibl/iblProcessor';
 import { ProbePipeline } from '../ibl/probePipeline';
-import { loadGltfAsset } from '../render/gltfAsset';
+import { loadGltfAsset, parseGltfInWorker } from '../render/gltfAsset';
 import type { DiffuseSource } from '../render/objectRenderer';
 import { cameraFromWorld, clipFromCamera, multiply } from '../render/cameraMatrices';
 import { type FloorPlacement, floorAhead } from '../render/placement';
@@ -246,7 +246,7 @@ export class AppController {
 
   /** Loads the glTF object to place (errors are the caller's to show). */
   async loadModel(url: string): Promise<void> {
-    const model = await loadGltfAsset(this.core, url);
+    const model = await loadGltfAsset(parseGltfInWorker, url); // off the main thread
     await this.scene.objects.setModel(model);
     this.model = model;
   }

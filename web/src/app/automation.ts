@@ -78,6 +78,8 @@ export interface LumicapPageApi {
   open(search: string, options?: { speed?: 'max' | number; loop?: boolean }): Promise<void>;
   /** Memory by the app's own accounting (the soak samples it). */
   memory(): MemorySnapshot;
+  /** Loads the glTF object to place, as ?model= does; rejects with the message the page would show. */
+  loadModel(url: string): Promise<void>;
   /** Test instruments, off unless asked for (they cost time per frame). */
   debug: {
     /** From now on, count the pixels the placed object covers in each shown frame (on: clears the log). */
@@ -153,6 +155,7 @@ export function automationApi(
     flushCpuCopies: () => app.capture?.capture.flushCpuCopies(),
     live: () => live()?.latestStatus ?? null,
     open: async (search, options = {}) => app.open(await sourceFromUrl(search, app.gpuContext), { speed: options.speed ?? 1, loop: options.loop ?? false }),
+    loadModel: (url) => app.loadModel(url),
     memory: () => {
       const capture = app.capture?.capture;
       return {

@@ -5,11 +5,39 @@
 // own URL and each external URI a .gltf names: sameOrigin.ts).
 import { OriginError, sameOriginUrl } from '../common/sameOrigin';
 import { clipText } from '../common/untrustedText';
+import { runWorkerTask } from '../common/workerTask';
 import type { GltfSceneData, LumicapCoreModule } from '../core/lumicap_core';
+
+/** Parses the fetched bytes: the core directly (Node, the lab), or in a worker (the app). */
+export type GltfParser = (main: Uint8Array, binary: boolean, names: string[], files: Uint8Array[]) => GltfSceneData | Promise<GltfSceneData>;
+
+export interface GltfParseRequest {
+  main: Uint8Array;
+  binary: boolean;
+  names: string[];
+  files: Uint8Array[];
+}
+export type GltfParseReply = { ok: true; scene: GltfSceneData } | { ok: false; message: string };
+
+/** The app's parser: a fresh worker with its own wasm core per model (gltfParse.worker.ts). */
+export const parseGltfInWorker: GltfParser = async (main, binary, names, files) => {
+  const transfer = [main, ...files].map((b) => b.buffer as ArrayBuffer).filter((b, i, all) => all.indexOf(b) === i);
+  let reply: GltfParseReply;
+  try {
+    reply = await runWorkerTask<GltfParseRequest, GltfParseReply>(() => new Worker(new URL('./gltfParse.worker.ts', import.meta.url), { type: 'module', name: 'lumicap glTF parser' }), { main, binary, names, files }, transfer, 'the model could not be parsed');
+  } catch (e) {
+    throw new GltfError((e as Error).message);
+  }
+  if (!reply.ok) throw new GltfError(reply.message);
+  return reply.scene;
+};
 
 export class GltfError extends Error {
   override name = 'GltfError';
 }
+
+/** Longer URIs are no file name (browsers and servers refuse far shorter request lines). */
+export const MAX_URI_CHARS = 2048;
 
 export type Fetcher = (url: string) => Promise<Uint8Array>;
 
@@ -44,7 +72,8 @@ function resolve(uri: string, base: string, what: string): string {
  * `pageUrl` is the page's address (the origin everything must come from); under Node,
  * where there is no page, a file: URL (file paths then resolve as on disk).
  */
-export async function loadGltfAsset(core: LumicapCoreModule, url: string, fetcher: Fetcher = fetchBytes, pageUrl: string = globalThis.location?.href ?? 'file:///'): Promise<GltfSceneData> {
+export async function loadGltfAsset(parser: LumicapCoreModule | GltfParser, url: string, fetcher: Fetcher = fetchBytes, pageUrl: string = globalThis.location?.href ?? 'file:///'): Promise<GltfSceneData> {
+  const parse: GltfParser = typeof parser === 'function' ? parser : (m, b, n, f) => parser.loadGltf(m, b, n, f);
   const name = clipText(url, 120);
   const mainUrl = resolve(url, pageUrl, 'model');
   const main = await fetcher(mainUrl);
@@ -59,11 +88,12 @@ export async function loadGltfAsset(core: LumicapCoreModule, url: string, fetche
       throw new GltfError(`${name} is neither a .glb nor valid glTF JSON: ${clipText((e as Error).message, 160)}`);
     }
     for (const uri of externalUris(json)) {
+      if (uri.length > MAX_URI_CHARS) throw new GltfError(`${name} refers to an external file by a URI of ${uri.length} characters (at most ${MAX_URI_CHARS}): ${clipText(uri, 60)}`);
       names.push(uri);
       files.push(await fetcher(resolve(uri, mainUrl, 'the model refers to')));
     }
   }
-  const scene = core.loadGltf(main, binary, names, files);
+  const scene = await parse(main, binary, names, files);
   if (scene.error) throw new GltfError(`${name}: ${scene.error}`);
   return scene;
 }
