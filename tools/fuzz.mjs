@@ -5,6 +5,9 @@
 // Each target starts from its committed seeds (tests/fuzz/corpus) plus what earlier
 // runs found (build/fuzz/corpus); crashes land in build/fuzz/crashes and become
 // regression cases in tests/native/gltf_hostile_test.cpp or state_codec_test.cpp.
+// Then the TypeScript session reader, property-based (fast-check, tests/unit/
+// sessionReaderFuzz.test.ts): zip structure, manifest JSON and image headers, each for
+// the same number of seconds.
 // Prints and writes build/reports/fuzz.json: executions, coverage, corpus, crashes.
 // --seeds rewrites the committed seed corpora (after a format change) and exits.
 import { spawnSync } from 'node:child_process';
@@ -14,6 +17,7 @@ import { buildFuzz } from './build.mjs';
 import { StepError, buildRoot, repoRoot } from './lib/common.mjs';
 
 const TARGETS = ['gltf_json', 'gltf_glb', 'state_codec'];
+const TS_TARGET = 'session_reader';
 
 function arg(name, fallback) {
   const i = process.argv.indexOf(`--${name}`);
@@ -45,9 +49,9 @@ async function main() {
   const seconds = Number(arg('seconds', '60'));
   if (!(seconds > 0)) throw new StepError('--seconds must be a positive number');
   const only = arg('target', null);
-  if (only && !TARGETS.includes(only)) throw new StepError(`unknown target ${only}: one of ${TARGETS.join(', ')}`);
+  if (only && !TARGETS.includes(only) && only !== TS_TARGET) throw new StepError(`unknown target ${only}: one of ${[...TARGETS, TS_TARGET].join(', ')}`);
   const results = [];
-  for (const target of only ? [only] : TARGETS) {
+  for (const target of only ? [only].filter((t) => t !== TS_TARGET) : TARGETS) {
     const work = path.join(bin, 'corpus', target);
     const crashes = path.join(bin, 'crashes');
     fs.mkdirSync(work, { recursive: true });
@@ -64,6 +68,19 @@ async function main() {
     if (s.crashed || r.status !== 0) console.log(out.split('\n').slice(-40).join('\n'));
     console.log(`  ${target.padEnd(12)} ${String(s.executions).padStart(11)} executions  ${s.execPerSecond}/s  cov ${s.coverageEdges} edges  ft ${s.features}  corpus ${s.corpusEntries}  peak ${s.peakRssMb} MB  ${s.crashed ? 'CRASH' : 'no crash'}`);
     results.push(s);
+  }
+  if (!only || only === TS_TARGET) {
+    console.log(`[lumicap] fuzzing the session reader (fast-check) for ${seconds} s per property`);
+    const r = spawnSync(path.join(repoRoot, 'node_modules', '.bin', 'vitest'), ['run', 'tests/unit/sessionReaderFuzz.test.ts'], {
+      cwd: repoRoot, encoding: 'utf8', maxBuffer: 1 << 28, env: { ...process.env, LUMICAP_FUZZ_SECONDS: String(seconds) },
+    });
+    const out = `${r.stdout}${r.stderr}`;
+    for (const m of out.matchAll(/fuzz session-reader\/([\w ]+): (\d+) cases/g)) {
+      const s = { target: `session_reader/${m[1]}`, seconds, executions: Number(m[2]), crashed: r.status !== 0, exitCode: r.status };
+      console.log(`  ${s.target.padEnd(32)} ${String(s.executions).padStart(11)} cases  ${r.status === 0 ? 'no failure' : 'FAILED'}`);
+      results.push(s);
+    }
+    if (r.status !== 0) console.log(out.split('\n').slice(-60).join('\n'));
   }
   const reportDir = path.join(buildRoot, 'reports');
   fs.mkdirSync(reportDir, { recursive: true });
