@@ -75,6 +75,10 @@ test('every malformed session shows its specific message and the app stays usabl
   // Images larger than the GPU's texture limit: refused when opened, with both sizes.
   await page.locator('#session-file').setInputFiles(path.join(corpus, 'images-beyond-gpu-limit.zip'));
   await expect(page.locator('#message')).toHaveText(/^the session's images are up to 12000 pixels wide or high; this GPU's textures hold at most \d+/);
+  // A ground truth whose panorama is not on the server: the session plays, the missing split view is explained.
+  await page.locator('#session-file').setInputFiles(path.join(corpus, 'ground-truth-not-fetched.zip'));
+  // (vite preview answers a missing file with the index page: HTTP 200, not a .hdr)
+  await expect(page.locator('#message')).toHaveText(/^No split view: the ground-truth panorama data\/hdri\/not_fetched_1k.hdr (could not be fetched \(HTTP 404\)|is missing or not a readable Radiance .hdr image)/);
   // Still usable: a good session plays.
   await page.locator('#session-file').setInputFiles(path.join(corpus, 'valid.zip'));
   await page.waitForFunction(() => document.body.dataset.playback === 'ended');

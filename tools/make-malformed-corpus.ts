@@ -108,6 +108,8 @@ fs.writeFileSync(path.join(out, 'valid.zip'), valid);
 // Reads, but its images (12000 pixels wide, by its intrinsics) exceed any phone's and
 // SwiftShader's texture limit (8192): refused when opened, before the current source stops.
 fs.writeFileSync(path.join(out, 'images-beyond-gpu-limit.zip'), session(edit((m) => Object.assign(m['intrinsics'] as Record<string, number>, { width: 12000, cx: 6000 }))));
+// Reads, but its ground-truth panorama is not on the server: no split view, and a message says so.
+fs.writeFileSync(path.join(out, 'ground-truth-not-fetched.zip'), session(edit((m) => (m['groundTruth'] = { panorama: { name: 'not_fetched_1k.hdr', sha256: '0'.repeat(64) }, radianceScale: 1, response: 'srgb', poses: m.frames.map(() => ({ position: [0, 1.5, 0], orientation: [0, 0, 0, 1] })), exposureSeconds: [0.01, 0.01, 0.01] }))));
 // Valid, but its image names are CP437 without the UTF-8 flag (old zip tools): read as CP437.
 {
   const m = edit((mm) => mm.frames.forEach((f, i) => (f['image'] = `frames/caf\u00e9-${i}.jpg`)));

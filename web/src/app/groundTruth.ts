@@ -21,9 +21,16 @@ export async function loadGroundTruth(gpu: GpuContext, ibl: IblProcessor, source
   if (!gt) return null;
   if (!PANORAMA_NAME_PATTERN.test(gt.name)) throw new Error(`the ground-truth panorama name ${JSON.stringify(clipText(gt.name, 80))} is not a file name`);
   {
+    const where = `the ground-truth panorama data/hdri/${gt.name}`;
     const r = await fetch(`data/hdri/${encodeURIComponent(gt.name)}`);
-    if (!r.ok) throw new Error(`the ground-truth panorama data/hdri/${gt.name} could not be fetched (HTTP ${r.status}): no split view`);
-    const pano = decodeHdr(new Uint8Array(await r.arrayBuffer()));
+    if (!r.ok) throw new Error(`${where} could not be fetched (HTTP ${r.status})`);
+    let pano: ReturnType<typeof decodeHdr>;
+    try {
+      pano = decodeHdr(new Uint8Array(await r.arrayBuffer()));
+    } catch (e) {
+      // A static host may answer a missing file with its index page (HTTP 200).
+      throw new Error(`${where} is missing or ${clipText((e as Error).message, 120)}`);
+    }
     const gl = gpu.gl;
     const cube = createCubeTarget(gl, 64, gl.RGBA16F, 'ground truth', 7);
     const pass = new EquirectToCubePass(gpu, pano);
