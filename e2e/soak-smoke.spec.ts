@@ -25,5 +25,5 @@ test('soak smoke: a minute of capture under a small budget, sampled', async ({ p
     expect(s.gpuImageBytes + s.gpuMapBytes).toBeLessThan(2 * SMOKE_SOAK.budgetMb * 2 ** 20);
   }
   expect(r.growth.map((g) => g.metric)).toEqual(['JS heap (bytes, after GC)', 'wasm heap (bytes)', 'GPU bytes, images + maps (budget accounting)', 'live WebGL objects']);
-  for (const g of r.growth) expect(Number.isFinite(g.growth), g.metric).toBe(true);
+  for (const g of r.growth) expect(Number.isFinite(g.growth) && Number.isFinite(g.peakGrowth), g.metric).toBe(true);
 });

@@ -54,11 +54,14 @@ export interface SoakSample {
 
 export interface SoakGrowth {
   metric: string;
-  /** Mean of the first three samples after warm-up, and of the last three. */
+  /** Means over the first and the last third of the samples after warm-up (the
+   * budget's working set and pools fluctuate from build to build: single samples are noise). */
   afterWarmup: number;
   atEnd: number;
   /** (atEnd - afterWarmup) / afterWarmup. */
   growth: number;
+  /** Largest value of the last third against the largest of the first: a peak that keeps rising is a leak. */
+  peakGrowth: number;
   /** Least-squares slope after warm-up, per minute. */
   slopePerMinute: number;
 }
@@ -102,19 +105,22 @@ async function jsHeapBytes(cdp: CDPSession): Promise<number> {
   return metrics.find((m) => m.name === 'JSHeapUsedSize')?.value ?? NaN;
 }
 
-function growthOf(metric: string, samples: SoakSample[], value: (s: SoakSample) => number): SoakGrowth {
+export function growthOf(metric: string, samples: SoakSample[], value: (s: SoakSample) => number): SoakGrowth {
   const mean = (xs: SoakSample[]) => xs.reduce((a, s) => a + value(s), 0) / xs.length;
-  const first = samples.slice(0, 3);
-  const last = samples.slice(-3);
+  const peak = (xs: SoakSample[]) => Math.max(...xs.map(value));
+  const third = Math.max(1, Math.floor(samples.length / 3));
+  const first = samples.slice(0, third);
+  const last = samples.slice(-third);
   const afterWarmup = mean(first);
   const atEnd = mean(last);
+  const ratio = (a: number, b: number) => (b > 0 ? (a - b) / b : a === 0 ? 0 : Infinity);
   const t = samples.map((s) => s.seconds / 60);
   const y = samples.map(value);
   const tm = t.reduce((a, b) => a + b, 0) / t.length;
   const ym = y.reduce((a, b) => a + b, 0) / y.length;
   const sxx = t.reduce((a, ti) => a + (ti - tm) ** 2, 0);
   const slope = sxx > 0 ? t.reduce((a, ti, i) => a + (ti - tm) * (y[i]! - ym), 0) / sxx : 0;
-  return { metric, afterWarmup, atEnd, growth: afterWarmup > 0 ? (atEnd - afterWarmup) / afterWarmup : atEnd === 0 ? 0 : Infinity, slopePerMinute: slope };
+  return { metric, afterWarmup, atEnd, growth: ratio(atEnd, afterWarmup), peakGrowth: ratio(peak(last), peak(first)), slopePerMinute: slope };
 }
 
 /** `page` has the GL counter installed and shows the app page (`/?autoplay=0&budget=...`). */
@@ -162,20 +168,24 @@ export async function runSoak(page: Page, options: SoakOptions, log: (s: string)
     }
     await page.waitForTimeout(1000);
   }
+  return { options: { ...options, query: options.query(1) }, samples, growth: soakGrowth(samples, options), pageErrors };
+}
+
+/** Growth after warm-up of each sampled quantity. */
+export function soakGrowth(samples: SoakSample[], options: Pick<SoakOptions, 'warmupFraction' | 'minutes'>): SoakGrowth[] {
   const judged = samples.filter((s) => s.seconds >= options.warmupFraction * options.minutes * 60);
-  const growth = [
+  return [
     growthOf('JS heap (bytes, after GC)', judged, (s) => s.jsHeapBytes),
     growthOf('wasm heap (bytes)', judged, (s) => s.wasmHeapBytes),
     growthOf('GPU bytes, images + maps (budget accounting)', judged, (s) => s.gpuImageBytes + s.gpuMapBytes),
     growthOf('live WebGL objects', judged, (s) => s.glObjectsTotal),
   ];
-  return { options: { ...options, query: options.query(1) }, samples, growth, pageErrors };
 }
 
 export function soakLines(r: SoakResult): string[] {
   const lines = [`soak: ${r.options.minutes} min, ${r.samples.length} samples, warm-up ${(r.options.warmupFraction * 100).toFixed(0)}%, budget ${r.options.budgetMb} MB, ${r.samples.at(-1)?.sessions ?? 0} sessions, ${r.samples.at(-1)?.framesShown ?? 0} frames, ${r.samples.at(-1)?.builds ?? 0} builds, evicted ${r.samples.at(-1)?.evictedImages ?? 0} image sets / ${r.samples.at(-1)?.evictedMaps ?? 0} maps`];
-  lines.push('| metric | after warm-up | at end | growth | slope per minute |', '|---|---:|---:|---:|---:|');
-  for (const g of r.growth) lines.push(`| ${g.metric} | ${g.afterWarmup.toFixed(0)} | ${g.atEnd.toFixed(0)} | ${(g.growth * 100).toFixed(2)}% | ${g.slopePerMinute.toFixed(1)} |`);
+  lines.push('| metric | mean, first third after warm-up | mean, last third | growth of the mean | growth of the peak | slope per minute |', '|---|---:|---:|---:|---:|---:|');
+  for (const g of r.growth) lines.push(`| ${g.metric} | ${g.afterWarmup.toFixed(0)} | ${g.atEnd.toFixed(0)} | ${(g.growth * 100).toFixed(2)}% | ${(g.peakGrowth * 100).toFixed(2)}% | ${g.slopePerMinute.toFixed(1)} |`);
   if (r.pageErrors.length) lines.push(`page errors: ${r.pageErrors.join('; ')}`);
   return lines;
 }
