@@ -96,14 +96,14 @@ test('sessions are read in a worker, a new one per session, ended when done', as
   });
   await page.goto('/?speed=max&autoplay=0');
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
-  const before = workers.length; // the page's own session (the demo) was read in one already
-  expect(before).toBeGreaterThanOrEqual(1);
+  const readersNow = () => workers.filter((u) => u.includes('sessionParse.worker')).length;
+  const before = readersNow(); // the page's own session (the demo) was read in one already
+  expect(before).toBe(1);
   for (const f of ['valid.zip', 'valid.zip']) {
     await page.locator('#session-file').setInputFiles(path.join(corpus, f));
     await page.waitForFunction(() => document.body.dataset.playback === 'ended');
   }
-  const readers = workers.filter((u) => u.includes('sessionParse.worker'));
-  expect(readers.length).toBe(before + 2);
+  expect(readersNow()).toBe(before + 2);
   await expect.poll(() => closed.length).toBe(workers.length);
 });
 
