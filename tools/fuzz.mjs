@@ -71,12 +71,17 @@ async function main() {
   }
   if (!only || only === TS_TARGET) {
     console.log(`[lumicap] fuzzing the session reader (fast-check) for ${seconds} s per property`);
-    const r = spawnSync(path.join(repoRoot, 'node_modules', '.bin', 'vitest'), ['run', 'tests/unit/sessionReaderFuzz.test.ts'], {
+    // With V8 coverage of the reader itself (@vitest/coverage-v8): lines and branches reached.
+    const coverageArgs = ['--coverage.enabled', '--coverage.provider=v8', '--coverage.include=web/src/sources/sessionReader.ts', '--coverage.reporter=text', `--coverage.reportsDirectory=${path.join(buildRoot, 'fuzz', 'ts-coverage')}`];
+    const r = spawnSync(path.join(repoRoot, 'node_modules', '.bin', 'vitest'), ['run', 'tests/unit/sessionReaderFuzz.test.ts', ...coverageArgs], {
       cwd: repoRoot, encoding: 'utf8', maxBuffer: 1 << 28, env: { ...process.env, LUMICAP_FUZZ_SECONDS: String(seconds) },
     });
     const out = `${r.stdout}${r.stderr}`;
+    const cov = out.match(/sessionReader\.ts\s*\|\s*([\d.]+)\s*\|\s*([\d.]+)\s*\|\s*([\d.]+)\s*\|\s*([\d.]+)/);
+    const coverage = cov ? { statementsPercent: Number(cov[1]), branchesPercent: Number(cov[2]), functionsPercent: Number(cov[3]), linesPercent: Number(cov[4]) } : null;
+    if (coverage) console.log(`  sessionReader.ts coverage (all three properties): lines ${coverage.linesPercent}%, branches ${coverage.branchesPercent}%`);
     for (const m of out.matchAll(/fuzz session-reader\/([\w ]+): (\d+) cases/g)) {
-      const s = { target: `session_reader/${m[1]}`, seconds, executions: Number(m[2]), crashed: r.status !== 0, exitCode: r.status };
+      const s = { target: `session_reader/${m[1]}`, seconds, executions: Number(m[2]), coverage, crashed: r.status !== 0, exitCode: r.status };
       console.log(`  ${s.target.padEnd(32)} ${String(s.executions).padStart(11)} cases  ${r.status === 0 ? 'no failure' : 'FAILED'}`);
       results.push(s);
     }
