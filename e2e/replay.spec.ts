@@ -88,23 +88,36 @@ test('every malformed session shows its specific message and the app stays usabl
 });
 
 test('sessions are read in a worker, a new one per session, ended when done', async ({ page }) => {
-  const workers: string[] = [];
-  const closed: string[] = [];
-  page.on('worker', (w) => {
-    workers.push(w.url());
-    w.on('close', () => closed.push(w.url()));
+  // Counted in the page (a worker that lives a few milliseconds can end before the
+  // test runner attaches to it): every Worker made, by name, and every terminate().
+  await page.addInitScript(() => {
+    const Original = window.Worker;
+    const w = window as unknown as { __workers: { made: string[]; ended: number } };
+    w.__workers = { made: [], ended: 0 };
+    window.Worker = class extends Original {
+      constructor(url: string | URL, options?: WorkerOptions) {
+        super(url, options);
+        w.__workers.made.push(options?.name ?? String(url));
+      }
+      override terminate(): void {
+        w.__workers.ended++;
+        super.terminate();
+      }
+    } as typeof Worker;
   });
+  const counts = () => page.evaluate(() => (window as unknown as { __workers: { made: string[]; ended: number } }).__workers);
   await page.goto('/?speed=max&autoplay=0');
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
-  const readersNow = () => workers.filter((u) => u.includes('sessionParse.worker')).length;
-  const before = readersNow(); // the page's own session (the demo) was read in one already
-  expect(before).toBe(1);
+  const readers = (made: string[]) => made.filter((n) => n === 'lumicap session reader').length;
+  expect(readers((await counts()).made)).toBe(1); // the page's own session (the demo)
   for (const f of ['valid.zip', 'valid.zip']) {
     await page.locator('#session-file').setInputFiles(path.join(corpus, f));
     await page.waitForFunction(() => document.body.dataset.playback === 'ended');
   }
-  expect(readersNow()).toBe(before + 2);
-  await expect.poll(() => closed.length).toBe(workers.length);
+  const c = await counts();
+  expect(readers(c.made)).toBe(3);
+  // Each worker ends when its file is read (the glTF parser's too, which may still be at work).
+  await expect.poll(async () => { const n = await counts(); return n.ended - n.made.length; }, { timeout: 60000 }).toBe(0);
 });
 
 test('a session worker that crashes: a message, the app keeps running, and the next session gets a new worker', async ({ page }) => {
