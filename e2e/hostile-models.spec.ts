@@ -3,6 +3,7 @@
 // stays responsive), and a parser worker that crashes leaves the app running and the
 // next model gets a new worker.
 import { type Page, expect, test } from '@playwright/test';
+import { installCrashingWorker } from './helpers/crashingWorker';
 
 const triangle = {
   asset: { version: '2.0' },
@@ -65,18 +66,7 @@ test('hostile glTF files are refused with specific, short messages, off the main
 });
 
 test('a glTF parser worker that crashes: a message, the app keeps running, the next model gets a new worker', async ({ page }) => {
-  await page.addInitScript(() => {
-    const Original = window.Worker;
-    const w = window as unknown as { __crashNextWorker: boolean };
-    w.__crashNextWorker = false;
-    window.Worker = class extends Original {
-      constructor(url: string | URL, options?: WorkerOptions) {
-        const crash = w.__crashNextWorker && String(url).includes('gltfParse');
-        if (crash) w.__crashNextWorker = false;
-        super(crash ? URL.createObjectURL(new Blob(['throw new Error("simulated crash")'], { type: 'text/javascript' })) : url, options);
-      }
-    } as typeof Worker;
-  });
+  await installCrashingWorker(page, 'gltfParse');
   await page.goto('/?autoplay=0&model=none');
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.evaluate(() => ((window as unknown as { __crashNextWorker: boolean }).__crashNextWorker = true));

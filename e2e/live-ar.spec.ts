@@ -13,6 +13,17 @@ import { openLab } from './helpers/lab';
 
 const FACE = 32;
 
+/** The bytes behind the overlay's download link (the finished recording). */
+async function downloadedRecording(page: Page): Promise<Uint8Array> {
+  const b64 = await page.evaluate(async () => {
+    const b = new Uint8Array(await (await fetch((document.getElementById('ar-download') as HTMLAnchorElement).href)).arrayBuffer());
+    let s = '';
+    for (let k = 0; k < b.length; k += 0x8000) s += String.fromCharCode(...b.subarray(k, k + 0x8000));
+    return btoa(s);
+  });
+  return new Uint8Array(Buffer.from(b64, 'base64'));
+}
+
 async function openWithXr(page: Page, query: string): Promise<void> {
   await page.addInitScript({ content: await xrTestRuntimeScript() });
   await page.goto(`/?autoplay=0&${query}`);
@@ -209,16 +220,7 @@ test('the page hidden and shown again during AR: capture and recording pause, re
   // The recording holds the frames from before and after, and is a valid session.
   await page.click('#ar-record');
   await expect(page.locator('#ar-download')).toBeVisible({ timeout: 60000 });
-  const bytes = Buffer.from(
-    await page.evaluate(async () => {
-      const b = new Uint8Array(await (await fetch((document.getElementById('ar-download') as HTMLAnchorElement).href)).arrayBuffer());
-      let s = '';
-      for (let k = 0; k < b.length; k += 0x8000) s += String.fromCharCode(...b.subarray(k, k + 0x8000));
-      return btoa(s);
-    }),
-    'base64',
-  );
-  const reader = SessionReader.fromBytes(new Uint8Array(bytes));
+  const reader = SessionReader.fromBytes(await downloadedRecording(page));
   expect(reader.frameCount).toBeGreaterThan(hidden.recording!.frames); // frames recorded after it was shown again
 });
 
@@ -257,16 +259,7 @@ test('storage nearly full while recording: the recording finishes itself as a va
   await expect(page.locator('#ar-overlay-message')).toContainText("the device's storage is nearly full (1 MB left)");
   await expect(page.locator('#ar-record')).toHaveText('Record');
   const stated = Number((await page.locator('#ar-overlay-message').textContent())!.match(/after (\d+) frames/)![1]);
-  const bytes = Buffer.from(
-    await page.evaluate(async () => {
-      const b = new Uint8Array(await (await fetch((document.getElementById('ar-download') as HTMLAnchorElement).href)).arrayBuffer());
-      let s = '';
-      for (let k = 0; k < b.length; k += 0x8000) s += String.fromCharCode(...b.subarray(k, k + 0x8000));
-      return btoa(s);
-    }),
-    'base64',
-  );
-  const reader = SessionReader.fromBytes(new Uint8Array(bytes));
+  const reader = SessionReader.fromBytes(await downloadedRecording(page));
   expect(reader.frameCount).toBeGreaterThanOrEqual(3);
   expect(reader.frameCount).toBeGreaterThanOrEqual(stated); // frames encoding when it stopped are written too
   const at = await page.evaluate(() => window.lumicap!.live()!.cameraFrames);

@@ -5,6 +5,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { type Page, expect, test } from '@playwright/test';
+import { installCrashingWorker } from './helpers/crashingWorker';
 import { SessionReader } from '../web/src/sources/sessionReader';
 
 const DEMO = 'data/sessions/demo.zip';
@@ -123,19 +124,7 @@ test('sessions are read in a worker, a new one per session, ended when done', as
 test('a session worker that crashes: a message, the app keeps running, and the next session gets a new worker', async ({ page }) => {
   const errors: string[] = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  // The next session worker is swapped for one that throws as it starts.
-  await page.addInitScript(() => {
-    const Original = window.Worker;
-    const w = window as unknown as { __crashNextWorker: boolean };
-    w.__crashNextWorker = false;
-    window.Worker = class extends Original {
-      constructor(url: string | URL, options?: WorkerOptions) {
-        const crash = w.__crashNextWorker && String(url).includes('sessionParse');
-        if (crash) w.__crashNextWorker = false;
-        super(crash ? URL.createObjectURL(new Blob(['throw new Error("simulated crash")'], { type: 'text/javascript' })) : url, options);
-      }
-    } as typeof Worker;
-  });
+  await installCrashingWorker(page, 'sessionParse');
   await page.goto('/?speed=max&autoplay=0');
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.evaluate(() => ((window as unknown as { __crashNextWorker: boolean }).__crashNextWorker = true));

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "lumicap/gltf_model.h"
+#include "gltf_properties.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const lumicap::GltfExternalFiles files = [] {
@@ -15,15 +15,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::memcpy(bin.data() + 36, idx, sizeof idx);
     return lumicap::GltfExternalFiles{{"t.bin", bin}};
   }();
-  lumicap::GltfLimits limits;
-  limits.maxVertices = 1 << 16;  // small budgets keep each run fast; the logic is the same
-  limits.maxIndices = 1 << 18;
-  const auto scene = lumicap::loadGltf(data, size, false, files, limits);
-  // Properties every result must have: an error or primitives, never both; capped messages.
-  if (scene.error.empty() == scene.primitives.empty()) __builtin_trap();
-  if (scene.error.size() > lumicap::kMaxGltfErrorChars) __builtin_trap();
-  for (const auto& p : scene.primitives)
-    for (std::uint32_t i : p.indices)
-      if (i >= p.positions.size() / 3) __builtin_trap();
+  lumicap::fuzz::checkScene(lumicap::loadGltf(data, size, false, files, lumicap::fuzz::smallLimits()));
   return 0;
 }
