@@ -7,6 +7,7 @@
 // fence, collected one face per frame by poll() (selectable: on SwiftShader one of its
 // frames still spent up to 378 ms in the copy's calls, not yet explained).
 import { type LayeredTarget, createCubeTarget, disposeTarget, readFaces, uploadCubeFaces } from '../gpu/targets';
+import { halfToFloat } from '../common/half';
 import type { ClippedSourcesOfBuild } from './clippedSources';
 
 export interface ProbeMaps {
@@ -31,16 +32,6 @@ interface PendingCopy {
   /** The copy as it arrives, one face per frame; faces read so far. */
   data: Float32Array | null;
   faces: number;
-}
-
-/** IEEE 754 binary16 to a number (exact: every half is a float). */
-function halfToFloat(h: number): number {
-  const sign = h & 0x8000 ? -1 : 1;
-  const exponent = (h >> 10) & 0x1f;
-  const mantissa = h & 0x3ff;
-  if (exponent === 0) return sign * mantissa * 2 ** -24;
-  if (exponent === 31) return mantissa ? Number.NaN : sign * Number.POSITIVE_INFINITY;
-  return sign * (1 + mantissa / 1024) * 2 ** (exponent - 15);
 }
 
 export class ProbeStore {
