@@ -26,7 +26,8 @@ export default defineConfig({
     assetsInlineLimit: 0,
     // Two entries: the app (index.html) and the lab (lab.html: eval, bench and test
     // helpers), so the app's bundle holds none of the lab's code.
-    rollupOptions: { input: { app: 'web/index.html', lab: 'web/lab.html' } },
+    // The examples (web/examples/) use only the library's entries, as a user's page would.
+    rollupOptions: { input: { app: 'web/index.html', lab: 'web/lab.html', threeExample: 'web/examples/three.html' } },
   },
   // Module workers (session reading off the main thread), code-split like the pages.
   worker: { format: 'es' },

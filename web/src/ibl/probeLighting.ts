@@ -11,6 +11,8 @@ import type { IblJob, IblProcessor, ProbeLighting } from './iblProcessor';
 export class ProbeLightingSet implements ProbeDependents {
   private readonly published = new Map<number, ProbeLighting>();
   private job: { probe: number; job: IblJob } | null = null;
+  /** Told each time a probe's lighting is published or refreshed (a rebuild's IBL done, a restore). */
+  onPublished: ((probe: number) => void) | null = null;
 
   constructor(private ibl: IblProcessor) {}
 
@@ -35,8 +37,10 @@ export class ProbeLightingSet implements ProbeDependents {
   step(): boolean {
     if (!this.job) return true;
     if (!this.ibl.step(this.job.job)) return false;
-    this.published.set(this.job.probe, this.job.job.lighting);
+    const probe = this.job.probe;
+    this.published.set(probe, this.job.job.lighting);
     this.job = null;
+    this.onPublished?.(probe);
     return true;
   }
 
@@ -53,6 +57,7 @@ export class ProbeLightingSet implements ProbeDependents {
   /** After a lost context the old lighting died with it: recompute from the restored map. */
   restored(probe: number, radiance: LayeredTarget): void {
     this.published.set(probe, this.ibl.process(radiance, null));
+    this.onPublished?.(probe);
   }
 
   /**

@@ -29,6 +29,11 @@ export class ProbePipeline {
     return this.lighting.lightingOf(probe);
   }
 
+  /** Called each time a probe's lighting is published or refreshed (after a build's IBL, after a restore). */
+  set onLightingPublished(listener: ((probe: number) => void) | null) {
+    this.lighting.onPublished = listener;
+  }
+
   /** Probes whose lighting is published. */
   litProbes(): number[] {
     return this.lighting.litProbes();
