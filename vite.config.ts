@@ -1,6 +1,6 @@
 import basicSsl from '@vitejs/plugin-basic-ssl';
 import { type Plugin, defineConfig } from 'vite';
-import { CONTENT_SECURITY_POLICY } from './web/src/app/contentSecurityPolicy';
+import { CONTENT_SECURITY_POLICY, MODEL_VIEWER_CONTENT_SECURITY_POLICY } from './web/src/app/contentSecurityPolicy';
 
 // LUMICAP_HTTPS=1 (set by `npm start -- --host`) serves over HTTPS with a self-signed
 // certificate: WebXR needs a secure context on a phone.
@@ -12,7 +12,9 @@ const https = process.env.LUMICAP_HTTPS === '1';
 const cspMeta: Plugin = {
   name: 'lumicap-csp',
   apply: 'build',
-  transformIndexHtml: () => [{ tag: 'meta', attrs: { 'http-equiv': 'Content-Security-Policy', content: CONTENT_SECURITY_POLICY }, injectTo: 'head-prepend' }],
+  transformIndexHtml: (_html, ctx) => [
+    { tag: 'meta', attrs: { 'http-equiv': 'Content-Security-Policy', content: ctx.path.endsWith('model-viewer.html') ? MODEL_VIEWER_CONTENT_SECURITY_POLICY : CONTENT_SECURITY_POLICY }, injectTo: 'head-prepend' },
+  ],
 };
 
 export default defineConfig({
@@ -27,7 +29,7 @@ export default defineConfig({
     // Two entries: the app (index.html) and the lab (lab.html: eval, bench and test
     // helpers), so the app's bundle holds none of the lab's code.
     // The examples (web/examples/) use only the library's entries, as a user's page would.
-    rollupOptions: { input: { app: 'web/index.html', lab: 'web/lab.html', threeExample: 'web/examples/three.html' } },
+    rollupOptions: { input: { app: 'web/index.html', lab: 'web/lab.html', threeExample: 'web/examples/three.html', modelViewerExample: 'web/examples/model-viewer.html' } },
   },
   // Module workers (session reading off the main thread), code-split like the pages.
   worker: { format: 'es' },

@@ -66,6 +66,38 @@ export async function buildWeb() {
   await step('build web app (vite)', () => {
     run(path.join(repoRoot, 'node_modules', '.bin', 'vite'), ['build', '--logLevel', 'warn'], { cwd: repoRoot });
   });
+  await buildLibrary();
+}
+
+// The ES module library beside the app (vite.lib.config.ts): build/lib, with type
+// declarations and a package.json, so `npm install <path>/build/lib` gives `lumicap` and
+// `lumicap/three`. A copy is served with the app (build/web/lib) for the model-viewer
+// example, which loads it as a plain module.
+export async function buildLibrary() {
+  await step('build library (vite, tsc declarations)', () => {
+    const bin = (name) => path.join(repoRoot, 'node_modules', '.bin', name);
+    run(bin('vite'), ['build', '-c', 'vite.lib.config.ts', '--logLevel', 'warn'], { cwd: repoRoot });
+    run(bin('tsc'), ['-p', 'tsconfig.lib.json'], { cwd: repoRoot });
+    const lib = path.join(buildRoot, 'lib');
+    const app = JSON.parse(fs.readFileSync(path.join(repoRoot, 'package.json'), 'utf8'));
+    const manifest = {
+      name: 'lumicap',
+      version: app.version,
+      description: app.description,
+      type: 'module',
+      exports: {
+        '.': { types: './types/lib/index.d.ts', import: './lumicap.js' },
+        './three': { types: './types/lib/three.d.ts', import: './lumicap-three.js' },
+      },
+      // The exports use three.js's EXR writer, the adapter its PMREM: the user's own copy.
+      // (fflate, zod and ktx-parse are bundled in.)
+      peerDependencies: { three: app.dependencies.three },
+    };
+    fs.writeFileSync(path.join(lib, 'package.json'), `${JSON.stringify(manifest, null, 2)}\n`);
+    fs.cpSync(lib, path.join(buildRoot, 'web', 'lib'), { recursive: true });
+    const js = fs.readFileSync(path.join(lib, 'lumicap.js'));
+    return `lumicap.js ${(js.length / 1e3).toFixed(0)} kB raw, ${(gzipSync(js, { level: 9 }).length / 1e3).toFixed(0)} kB gzip, plus the wasm core`;
+  });
 }
 
 export async function buildAll() {

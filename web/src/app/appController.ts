@@ -10,6 +10,8 @@ import type { CaptureOptions } from '../capture/captureOptions';
 import type { CaptureSession } from '../capture/captureSession';
 import type { FrameDecision } from '../core/captureScheduler';
 import type { GltfSceneData, LumicapCoreModule } from '../core/lumicap_core';
+import { type ExportFormat, encodeProbe, sessionZip } from '../export/probeExport';
+import { type ProbeSnapshot, exportableProbes, exposureScaleOf, snapshotProbe } from '../export/probeSnapshot';
 import { probeGpu } from '../gpu/capabilities';
 import { GpuContext } from '../gpu/gpuContext';
 import { IblProcessor } from '../ibl/iblProcessor';
@@ -88,6 +90,8 @@ export class AppController {
   private readonly previewExposure = new Map<number, number>();
   /** Frames at or before this time were captured already (a seek back shows them only). */
   private lastCapturedSeconds = -Infinity;
+  /** Whether this capture's frames carried exposure times (the exports state their units from it). */
+  private measuredExposure = false;
   /** The index of that frame: delivered again (a loop's last frame, a seek to it), it is not captured twice. */
   private lastCapturedIndex = -1;
   private shown = 0;
@@ -346,6 +350,7 @@ export class AppController {
     this.previewExposure.clear();
     this.lastCapturedSeconds = -Infinity;
     this.lastCapturedIndex = -1;
+    this.measuredExposure = false;
     this.shown = 0;
     this.clock.reset();
     return this.pipeline;
@@ -368,6 +373,7 @@ export class AppController {
   /** One frame through the capture (core decision, GPU capture, a share of the build work). */
   private captureFrame(frame: Frame, source: SourceInfo): FrameDecision {
     const pipeline = this.pipeline!;
+    if (frame.exposure.source !== 'unknown' && frame.exposure.seconds > 0) this.measuredExposure = true;
     const buildsBefore = pipeline.capture.completedBuilds.length;
     pipeline.capture.setFocusPoint(this.placement?.anchor ?? null); // the budget keeps the object's probes longest
     const decision = pipeline.onFrame(frame, source.capabilities);
@@ -458,6 +464,34 @@ export class AppController {
       diffuse: this.settings.diffuse,
       preview: radiance ? { radiance: radiance.texture, exposure: this.previewExposure.get(probe) ?? 1, clip: clipped && clipped.clippedTexels > 0 ? { flags: clipped.flags, faceSize: radiance.size } : null } : null,
     };
+  }
+
+  // ---- exports ----
+
+  /** The lit probe nearest the placed object (the one lighting it), else the first lit one; null when none is lit. */
+  exportProbeId(): number | null {
+    const p = this.pipeline;
+    if (!p) return null;
+    const lit = exportableProbes(p);
+    if (lit.length === 0) return null;
+    const a = this.placement?.anchor;
+    if (!a) return lit[0]!;
+    return p.nearestProbes(a[0], a[2], 64).find((d) => lit.includes(d.probe))?.probe ?? lit[0]!;
+  }
+
+  /** A lit probe's maps read back, with their units (export/probeSnapshot.ts). */
+  snapshotProbe(probe: number): ProbeSnapshot {
+    if (!this.pipeline) throw new Error('nothing is being captured');
+    return snapshotProbe(this.gl, this.pipeline, probe, exposureScaleOf(this.pipeline, this.measuredExposure));
+  }
+
+  /** 'zip': every lit probe, every format, with sidecars; a format: the object's probe in it. */
+  async exportLighting(what: 'zip' | ExportFormat): Promise<{ name: string; bytes: Uint8Array }> {
+    const probe = this.exportProbeId();
+    if (probe === null || !this.pipeline) throw new Error('no probe has lighting yet: play the session until the first build');
+    if (what !== 'zip') return { name: `lumicap-probe-${probe}.${what}`, bytes: await encodeProbe(this.snapshotProbe(probe), what) };
+    const snapshots = exportableProbes(this.pipeline).map((p) => this.snapshotProbe(p));
+    return { name: 'lumicap-probes.zip', bytes: await sessionZip(this.source?.label ?? 'session', snapshots) };
   }
 
   /** The app's GPU context (live AR's layers and the camera shim use the same WebGL context). */

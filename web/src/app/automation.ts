@@ -2,6 +2,8 @@
 // benchmark drive, read-only snapshots and a few commands, so nothing outside the app
 // reaches into its internals. Waiting is on events or document.body.dataset signals
 // (ready, playback, ar), never on sleeps: the app's own clock is the frames it shows.
+import { toBase64 } from '../common/base64';
+import type { ExportFormat } from '../export/probeExport';
 import type { CoreEnums } from '../core/lumicap_core';
 import type { SelfCheckResult } from '../core/selfCheck';
 import type { GpuCapabilities } from '../gpu/capabilities';
@@ -76,6 +78,11 @@ export interface LumicapPageApi {
   live(): LiveStatus | null;
   /** Opens the source a page URL's query names (?synthetic=... or ?session=...), as loading the page with it would. */
   open(search: string, options?: { speed?: 'max' | number; loop?: boolean }): Promise<void>;
+  /**
+   * The capture's lighting as files (base64): 'zip' every lit probe in every format with
+   * sidecars, or one format of the probe lighting the object. Rejects when no probe is lit.
+   */
+  exportLighting(what: 'zip' | ExportFormat): Promise<{ name: string; base64: string }>;
   /** Memory by the app's own accounting (the soak samples it). */
   memory(): MemorySnapshot;
   /** Loads the glTF object to place, as ?model= does; rejects with the message the page would show. */
@@ -89,12 +96,6 @@ export interface LumicapPageApi {
   };
 }
 
-function floatsToBase64(f: Float32Array): string {
-  const u = new Uint8Array(f.buffer, f.byteOffset, f.byteLength);
-  let s = '';
-  for (let k = 0; k < u.length; k += 0x8000) s += String.fromCharCode(...u.subarray(k, k + 0x8000));
-  return btoa(s);
-}
 
 export function automationApi(
   app: AppController,
@@ -149,13 +150,17 @@ export function automationApi(
     probeMap(probe) {
       const radiance = app.capture?.capture.probeMaps(probe)?.radiance;
       if (!radiance) return null;
-      return Array.from({ length: CUBE_FACES }, (_, f) => floatsToBase64(readFace(app.gl, radiance, f)));
+      return Array.from({ length: CUBE_FACES }, (_, f) => toBase64(readFace(app.gl, radiance, f)));
     },
     buildNow: (probe) => app.capture?.capture.buildNow(probe),
     flushCpuCopies: () => app.capture?.capture.flushCpuCopies(),
     live: () => live()?.latestStatus ?? null,
     open: async (search, options = {}) => app.open(await sourceFromUrl(search, app.gpuContext), { speed: options.speed ?? 1, loop: options.loop ?? false }),
     loadModel: (url) => app.loadModel(url),
+    exportLighting: async (what) => {
+      const { name, bytes } = await app.exportLighting(what);
+      return { name, base64: toBase64(bytes) };
+    },
     memory: () => {
       const capture = app.capture?.capture;
       return {

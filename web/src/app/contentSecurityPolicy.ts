@@ -17,3 +17,10 @@ export const CONTENT_SECURITY_POLICY = [
   "base-uri 'self'",
   "form-action 'none'",
 ].join('; ');
+
+/**
+ * The model-viewer example's policy: the same, with inline styles allowed. <model-viewer>
+ * (lit) sizes its shadow DOM with style attributes, which style-src 'self' blocks (the
+ * element then lays out wrongly). Styles cannot run script; scripts stay 'self' only.
+ */
+export const MODEL_VIEWER_CONTENT_SECURITY_POLICY = CONTENT_SECURITY_POLICY.replace("style-src 'self'", "style-src 'self' 'unsafe-inline'");

@@ -15,6 +15,7 @@ import { isBundledDemo, sourceFromUrl } from '../sources/sourceFromUrl';
 import { SyntheticSource } from '../sources/synthetic/syntheticSource';
 import { fillDefinitionList } from '../ui/definitionList';
 import { showCapture, showFrame } from '../ui/panels';
+import { downloadBytes } from '../ui/download';
 import { bindPlayerControls } from '../ui/playerControls';
 import { AppController, type AppView } from './appController';
 import { type LumicapPageApi, automationApi } from './automation';
@@ -204,12 +205,7 @@ async function main(): Promise<void> {
     try {
       const sink = new MemorySink();
       await recordSession(source, sink, (done, total) => (save.textContent = `Saving ${done}/${total}…`));
-      const url = URL.createObjectURL(new Blob([sink.bytes() as BlobPart], { type: 'application/zip' }));
-      const a = document.createElement('a');
-      a.href = url;
-      a.download = 'lumicap-session.zip';
-      a.click();
-      setTimeout(() => URL.revokeObjectURL(url), 60000);
+      downloadBytes('lumicap-session.zip', sink.bytes(), 'application/zip');
     } catch (e) {
       showError(`saving the session failed: ${(e as Error).message}`);
     } finally {
@@ -217,6 +213,23 @@ async function main(): Promise<void> {
       save.textContent = 'Save as session';
     }
   });
+
+  // Exports: the object's probe in one format, or every probe in every format.
+  const exportFormat = byId<HTMLSelectElement>('export-format');
+  const exportWith = (button: HTMLButtonElement, what: () => 'zip' | 'hdr' | 'exr' | 'ktx2') =>
+    button.addEventListener('click', async () => {
+      button.disabled = true;
+      try {
+        const { name, bytes } = await app.exportLighting(what());
+        downloadBytes(name, bytes);
+      } catch (e) {
+        showError(`export failed: ${(e as Error).message}`);
+      } finally {
+        button.disabled = false;
+      }
+    });
+  exportWith(byId<HTMLButtonElement>('export-probe'), () => (exportFormat.value === 'exr' || exportFormat.value === 'ktx2' ? exportFormat.value : 'hdr'));
+  exportWith(byId<HTMLButtonElement>('export-all'), () => 'zip');
 
   const speedParam = params.get('speed');
   if (speedParam === 'max' || speedParam === '2') speedSelect.value = speedParam;

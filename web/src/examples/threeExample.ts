@@ -1,7 +1,7 @@
 // The three.js example (web/examples/three.html): lumicap captures a replayed session and
 // its adapter lights a three.js scene; beside it, lumicap's own shading of the same probe,
-// spheres and exposure, and their agreement in dB. Only the library's public entries are
-// used (lib/index.ts, lib/three.ts), as a user's page would.
+// spheres and exposure, and their agreement in dB. lumicap is used only through the
+// library's public entries (lib/index.ts, lib/three.ts), as a user's page would.
 import {
   Color, LinearSRGBColorSpace, Mesh, MeshStandardMaterial, NoToneMapping, PerspectiveCamera, SRGBColorSpace, Scene, SphereGeometry, WebGLRenderer,
 } from 'three';
@@ -10,6 +10,8 @@ import { HDRLoader } from 'three/examples/jsm/loaders/HDRLoader.js';
 import { KTX2Loader } from 'three/examples/jsm/loaders/KTX2Loader.js';
 import { type ExportFormat, Lumicap, PREVIEW_CAMERA, previewSphereCentre } from '../lib/index';
 import { LumicapEnvironment } from '../lib/three';
+import { toBase64 } from '../common/base64';
+import { downloadBytes } from '../ui/download';
 import { objectPixelAgreement } from './agreement';
 import { EXAMPLE_MATERIALS } from './exampleMaterials';
 
@@ -74,17 +76,10 @@ environment.onChange = async (texture) => {
   document.getElementById('agreement')!.textContent = `probe ${environment.probe}: three.js vs lumicap ${lastAgreement.db.toFixed(1)} dB (20 log10(rms / 255) over ${lastAgreement.pixels} object pixels)`;
 };
 
-async function download(name: string, bytes: Uint8Array): Promise<void> {
-  const a = document.createElement('a');
-  a.href = URL.createObjectURL(new Blob([bytes as BlobPart]));
-  a.download = name;
-  a.click();
-  setTimeout(() => URL.revokeObjectURL(a.href), 10000);
-}
 for (const format of ['hdr', 'exr', 'ktx2'] as const) {
-  document.getElementById(`export-${format}`)!.addEventListener('click', async () => download(`probe-${environment.probe}.${format}`, await lumicap.exportProbe(environment.probe, format)));
+  document.getElementById(`export-${format}`)!.addEventListener('click', async () => downloadBytes(`probe-${environment.probe}.${format}`, await lumicap.exportProbe(environment.probe, format)));
 }
-document.getElementById('export-zip')!.addEventListener('click', async () => download('lumicap-probes.zip', await lumicap.exportSession()));
+document.getElementById('export-zip')!.addEventListener('click', async () => downloadBytes('lumicap-probes.zip', await lumicap.exportSession()));
 
 /** An export read back by three.js's own loader: its pixels as float32 (and mip levels for KTX2). */
 async function readBack(format: ExportFormat): Promise<{ width: number; height: number; levels: Float32Array[] }> {
@@ -104,12 +99,6 @@ async function readBack(format: ExportFormat): Promise<{ width: number; height: 
   return { width: texture.mipmaps[0]!.width, height: texture.mipmaps[0]!.height, levels };
 }
 
-const toBase64 = (a: ArrayBufferView) => {
-  const b = new Uint8Array(a.buffer, a.byteOffset, a.byteLength);
-  let s = '';
-  for (let k = 0; k < b.length; k += 0x8000) s += String.fromCharCode(...b.subarray(k, k + 0x8000));
-  return btoa(s);
-};
 
 declare global {
   interface Window {
