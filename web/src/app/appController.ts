@@ -11,6 +11,7 @@ import type { CaptureSession } from '../capture/captureSession';
 import type { FrameDecision } from '../core/captureScheduler';
 import type { GltfSceneData, LumicapCoreModule } from '../core/lumicap_core';
 import { type ExportFormat, encodeProbe, sessionZip } from '../export/probeExport';
+import { captureKey, loadCapture, saveCapture } from './captureStore';
 import { type ProbeSnapshot, exportableProbes, exposureScaleOf, snapshotProbe } from '../export/probeSnapshot';
 import { probeGpu } from '../gpu/capabilities';
 import { GpuContext } from '../gpu/gpuContext';
@@ -44,6 +45,8 @@ export interface AppView {
   lighting?(description: string): void;
   /** Where the response prior of the capture came from (a bracket calibration, or sRGB). */
   calibration?(state: CalibrationState): void;
+  /** What is kept on the device for the next visit (probes restored, kept, or why not). */
+  storage?(message: string): void;
 }
 
 /** What the user chose; changed through the controller's setters. */
@@ -57,9 +60,11 @@ export interface AppSettings {
   /** Diffuse from the irradiance cube (default) or SH9 (?diffuse=sh9). */
   diffuse: DiffuseSource;
   lightingMode: LightingMode;
+  /** Keep a replayed session's probes on the device for the next visit (captureStore.ts; ?keep=0: not). */
+  keepCaptures: boolean;
 }
 
-export const DEFAULT_SETTINGS: AppSettings = { capture: {}, captureEnabled: true, splitView: false, showPreview: true, diffuse: 'irradiance-cube', lightingMode: 'captured' };
+export const DEFAULT_SETTINGS: AppSettings = { capture: {}, captureEnabled: true, splitView: false, showPreview: true, diffuse: 'irradiance-cube', lightingMode: 'captured', keepCaptures: true };
 
 export type AppEvent = 'frame' | 'build' | 'gpu-lost' | 'gpu-restored';
 
@@ -90,6 +95,8 @@ export class AppController {
   private readonly previewExposure = new Map<number, number>();
   /** Frames at or before this time were captured already (a seek back shows them only). */
   private lastCapturedSeconds = -Infinity;
+  /** The kept-capture key of the current source (null: not kept), and the CPU copies count of the last write. */
+  private keep: { key: string; label: string; copies: number; timer: ReturnType<typeof setTimeout> | null } | null = null;
   /** Whether this capture's frames carried exposure times (the exports state their units from it). */
   private measuredExposure = false;
   /** The index of that frame: delivered again (a loop's last frame, a seek to it), it is not captured twice. */
@@ -271,7 +278,7 @@ export class AppController {
    * again at the first frame after the last (the bundled demo): frames come round again
    * with their own timestamps, shown and lit but not captured twice (onPlayedFrame).
    */
-  async open(source: FrameSource, { autoplay = true, speed = 1 as PlaybackSpeed, loop = false } = {}): Promise<void> {
+  async open(source: FrameSource, { autoplay = true, speed = 1 as PlaybackSpeed, loop = false, restoreKept = false } = {}): Promise<void> {
     // Refused before anything is stopped: the current source keeps playing.
     const maxSide = Number(this.gl.getParameter(this.gl.MAX_TEXTURE_SIZE));
     if (source.largestImageSide > maxSide) {
@@ -285,10 +292,15 @@ export class AppController {
     const calibration = await this.calibrationOf(source);
     if (token !== this.opening) return; // another source was opened meanwhile
     this.begin(source, calibration);
+    await this.keepCapturesOf(source, restoreKept);
+    if (token !== this.opening) return;
     void this.loadGroundTruthOf(source);
     const player = new SessionPlayer(source, {
       frame: (f) => this.onPlayedFrame(f, source),
-      ended: () => this.view.playing(false, true),
+      ended: () => {
+        this.view.playing(false, true);
+        void this.keepNow(); // the last builds, before the user leaves
+      },
       looped: (loops) => this.view.looped?.(loops),
       error: (e) => {
         this.view.error(e.message);
@@ -336,8 +348,74 @@ export class AppController {
     }
   }
 
+  /**
+   * A replayed session's probes across page reloads (captureStore.ts): with `restore`,
+   * probes kept from an earlier visit come back now (the object is lit at once; frames up
+   * to the last one captured are shown, not captured again); from now on each new build
+   * is kept. A failure to read or keep says why and changes nothing else.
+   */
+  private async keepCapturesOf(source: FrameSource, restore: boolean): Promise<void> {
+    const pipeline = this.pipeline!;
+    const key = this.settings.keepCaptures && this.settings.captureEnabled ? await captureKey(source, pipeline.capture.options).catch(() => null) : null;
+    if (!key || this.pipeline !== pipeline) return;
+    this.keep = { key, label: source.label, copies: 0, timer: null };
+    pipeline.onLightingPublished = () => this.scheduleKeep();
+    if (!restore) return;
+    try {
+      const kept = await loadCapture(key);
+      if (!kept || this.pipeline !== pipeline) return;
+      const probes = pipeline.capture.restorePersisted(kept.capture);
+      this.lastCapturedSeconds = kept.lastCapturedSeconds;
+      this.lastCapturedIndex = kept.lastCapturedIndex;
+      this.keep.copies = pipeline.capture.cpuCopiesMade; // the restored maps are what is kept
+      this.view.storage?.(`${probes.length} probes kept from the visit of ${kept.savedAt.slice(0, 16).replace('T', ' ')} UTC: lit at once; frames up to ${kept.lastCapturedSeconds.toFixed(1)} s are not captured again`);
+      this.emit('build');
+    } catch (e) {
+      this.view.storage?.(`kept probes not used: ${(e as Error).message}`);
+    }
+  }
+
+  /** Debug: the CPU copies count the last kept write had (null: nothing kept in this capture). */
+  get keptCopies(): number | null {
+    return this.keep && this.keep.copies > 0 ? this.keep.copies : null;
+  }
+
+  /** Keeps what is new now (the page is being hidden or left: a debounced write may not come). */
+  flushKeep(): void {
+    if (this.keep?.timer != null) void this.keepNow();
+  }
+
+  /** Keeps the capture a moment after new lighting (builds come in bursts). */
+  private scheduleKeep(): void {
+    const keep = this.keep;
+    if (!keep || keep.timer !== null) return;
+    keep.timer = setTimeout(() => void this.keepNow(), 1500);
+  }
+
+  private async keepNow(): Promise<void> {
+    const keep = this.keep;
+    const pipeline = this.pipeline;
+    if (!keep || !pipeline) return;
+    if (keep.timer !== null) clearTimeout(keep.timer);
+    keep.timer = null;
+    // Each build and refill ends with a CPU copy of its map: no new copy, nothing to write
+    // (a restore publishes lighting too).
+    if (pipeline.capture.cpuCopiesMade === keep.copies) return;
+    const state = pipeline.capture.persistentState();
+    if (state.maps.length === 0) return;
+    try {
+      await saveCapture(keep.key, keep.label, state, this.lastCapturedSeconds, this.lastCapturedIndex);
+      keep.copies = state.copies;
+      this.view.storage?.(`${state.maps.length} probes kept on this device for the next visit`);
+    } catch (e) {
+      this.view.storage?.(`the probes could not be kept for the next visit: ${(e as Error).message} (what was kept before is unchanged)`);
+    }
+  }
+
   /** A fresh capture and scene state for a source. */
   private begin(source: SourceInfo, calibration: CalibrationState): ProbePipeline {
+    if (this.keep?.timer) clearTimeout(this.keep.timer);
+    this.keep = null;
     this.pipeline?.dispose();
     this.source = source;
     this.calibrationState = calibration;

@@ -26,6 +26,9 @@ export interface AppSnapshot {
     litProbes: number[];
     /** Probes whose radiance map could come back after a lost context. */
     savedProbes: number;
+    /** CPU copies of maps made so far, and the count at the last write kept for the next visit (null: none). */
+    cpuCopies: number;
+    keptCopies: number | null;
     /** CPU copies of built maps still on their way from the GPU (collected on later frames). */
     pendingCopies: number;
     /** The longest one frame spent copying maps to the CPU (ms). */
@@ -120,6 +123,8 @@ export function automationApi(
               builds: capture.completedBuilds.map((b) => ({ probe: b.probe, images: b.images })),
               litProbes: pipeline!.litProbes(),
               savedProbes: capture.savedProbeCount,
+              cpuCopies: capture.cpuCopiesMade,
+              keptCopies: app.keptCopies,
               pendingCopies: capture.pendingCpuCopies,
               longestCopyMs: capture.longestCpuCopyMs,
               probeCount: capture.scheduler.probeCount(),

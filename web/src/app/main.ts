@@ -16,6 +16,8 @@ import { SyntheticSource } from '../sources/synthetic/syntheticSource';
 import { fillDefinitionList } from '../ui/definitionList';
 import { showCapture, showFrame } from '../ui/panels';
 import { downloadBytes } from '../ui/download';
+import { forgetEverything } from './localStore';
+import { keepPageSettings } from './pageSettings';
 import { bindPlayerControls } from '../ui/playerControls';
 import { AppController, type AppView } from './appController';
 import { type LumicapPageApi, automationApi } from './automation';
@@ -119,6 +121,9 @@ async function main(): Promise<void> {
       byId('calibration-info').textContent = state.message;
       document.body.dataset.calibration = state.origin;
     },
+    storage(message) {
+      byId('storage-info').textContent = message;
+    },
   };
   const params = new URLSearchParams(location.search);
   // The bundled demo loops (the object stays on show, lit by what the first pass captured);
@@ -147,7 +152,10 @@ async function main(): Promise<void> {
   const budgetMb = budgetParam === null ? NaN : Number(budgetParam);
   if (budgetParam !== null && !(budgetMb >= 8 && budgetMb <= 4096)) showError(`URL parameter budget=${budgetParam} must be a number of MB in 8..4096; using the default`);
   const memoryBudget = budgetMb >= 8 && budgetMb <= 4096 ? { memoryBudgetBytes: budgetMb * 2 ** 20 } : {};
-  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, cpuCopyReadback, clippedSources, ...memoryBudget }, captureEnabled: captureParam !== 'off' });
+  // A replayed session's probes kept for the next visit (default), or not (?keep=0).
+  const keepParam = params.get('keep') ?? '1';
+  if (keepParam !== '0' && keepParam !== '1') showError(`URL parameter keep=${keepParam} must be 0 or 1; keeping`);
+  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, cpuCopyReadback, clippedSources, ...memoryBudget }, captureEnabled: captureParam !== 'off', keepCaptures: keepParam !== '0' });
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',
@@ -188,7 +196,7 @@ async function main(): Promise<void> {
   const openFile = async (file: File) => {
     clearError();
     try {
-      await app.open(await ReplaySource.fromFile(file, decodeWithBrowser), { speed: selectedSpeed() });
+      await app.open(await ReplaySource.fromFile(file, decodeWithBrowser), { speed: selectedSpeed(), restoreKept: true });
     } catch (e) {
       showError((e as Error).message);
     }
@@ -233,8 +241,23 @@ async function main(): Promise<void> {
 
   const speedParam = params.get('speed');
   if (speedParam === 'max' || speedParam === '2') speedSelect.value = speedParam;
+  await keepPageSettings(params, { lighting: lightingSelect, split, speed: speedSelect, exportFormat }, (m) => view.storage?.(m), {
+    lighting: (v) => app.setLightingMode(v),
+    split: (on) => app.setSplitView(on),
+  });
+  // Leaving or hiding the page: keep the newest probes now (IndexedDB usually finishes the write).
+  addEventListener('pagehide', () => app.flushKeep());
+  document.addEventListener('visibilitychange', () => document.visibilityState === 'hidden' && app.flushKeep());
+  byId<HTMLButtonElement>('forget-stored').addEventListener('click', async () => {
+    try {
+      await forgetEverything();
+      view.storage?.('everything lumicap kept on this device is deleted (calibration, settings, probes); this page keeps running with what it has');
+    } catch (e) {
+      view.storage?.(`could not delete what is stored: ${(e as Error).message}`);
+    }
+  });
   try {
-    await app.open(await sourceFromUrl(location.search, app.gpuContext), { autoplay: params.get('autoplay') !== '0', speed: selectedSpeed(), loop: loopUrlSource });
+    await app.open(await sourceFromUrl(location.search, app.gpuContext), { autoplay: params.get('autoplay') !== '0', speed: selectedSpeed(), loop: loopUrlSource, restoreKept: true });
   } catch (e) {
     showError((e as Error).message);
   }

@@ -42,6 +42,19 @@ export interface ProbeDependents extends PostBuildWork {
   restored(probe: number, radiance: LayeredTarget): void;
 }
 
+/** A capture as a page reload keeps it (persistentState / restorePersisted). */
+export interface PersistedCapture {
+  mode: 'hdr' | 'sdr';
+  faceSize: number;
+  /** The core scheduler's serialized state. */
+  core: Uint8Array;
+  /** Built maps: six float RGBA faces each (radiance, coverage). */
+  maps: Array<{ probe: number; builds: number; faces: Float32Array[] }>;
+  frameExposure: number;
+  /** CPU copies made by the capture when this was taken (changes with every build and refill). */
+  copies: number;
+}
+
 export interface CompletedBuild {
   probe: number;
   images: number;
@@ -150,6 +163,47 @@ export class CaptureSession {
 
   get savedProbeCount(): number {
     return this.probes.savedProbeCount;
+  }
+
+  /** CPU copies of maps made so far (each build and refill ends with one). */
+  get cpuCopiesMade(): number {
+    return this.probes.copiesMade;
+  }
+
+  /**
+   * What a page reload needs to carry this capture on (app/captureStore.ts keeps it): the
+   * core's state (probes, cones, plans) and each built map's CPU copy. Not kept: the
+   * images (GPU textures), and the self-calibration's thumbnails, so after a restore the
+   * cones refill and a session without exposure times solves its gauge afresh.
+   */
+  persistentState(): PersistedCapture {
+    return { mode: this.options.mode, faceSize: this.options.faceSize, core: this.scheduler.serialize(), maps: this.probes.savedCopies(), frameExposure: this.frameExposure, copies: this.probes.copiesMade };
+  }
+
+  /**
+   * Takes a capture kept from an earlier page (the same source and options): the core's
+   * state, then every kept map on the GPU with its dependents (IBL) recomputed; the core
+   * forgets the images it planned, which do not exist here. Throws (changing nothing) when
+   * the state does not fit these options or the core refuses it. Returns the probes restored.
+   */
+  restorePersisted(saved: PersistedCapture): number[] {
+    if (saved.mode !== this.options.mode || saved.faceSize !== this.options.faceSize) throw new Error(`kept for ${saved.mode} at ${saved.faceSize} px, this capture is ${this.options.mode} at ${this.options.faceSize} px`);
+    if (this.completedBuilds.length > 0 || this.probes.built().length > 0) throw new Error('this capture has already built probes');
+    for (const m of saved.maps) {
+      if (m.faces.length !== 6 || m.faces.some((f) => f.length !== saved.faceSize * saved.faceSize * 4)) throw new Error(`probe ${m.probe}'s kept map is not six ${saved.faceSize}-texel faces`);
+    }
+    this.scheduler.restore(saved.core);
+    for (let p = 0; p < this.scheduler.probeCount(); p++) this.scheduler.forgetImages(p);
+    this.frameExposure = saved.frameExposure;
+    const restored: number[] = [];
+    for (const m of saved.maps) {
+      if (m.probe < 0 || m.probe >= this.scheduler.probeCount()) continue;
+      const target = this.probes.adoptSaved(m.probe, m.builds, m.faces, this.clock);
+      this.dependents?.restored(m.probe, target);
+      restored.push(m.probe);
+    }
+    this.enforceBudget();
+    return restored;
   }
   /** Keep CPU copies of built maps (default), so a lost context loses no probe. */
   set keepCpuCopies(on: boolean) {

@@ -40,6 +40,8 @@ export class ProbeStore {
   private readonly saved = new Map<number, Float32Array[]>();
   /** Copies on their way from the GPU (a newer request for a probe replaces its older one). */
   private readonly pending = new Map<number, PendingCopy>();
+  /** CPU copies completed so far (builds and refills): what is kept changes when this does. */
+  copiesMade = 0;
   /** Keep CPU copies of built maps so a lost WebGL context loses no probe (1.5 MB per probe at face 128). */
   keepCpuCopies = true;
   readback: CpuCopyReadback = 'sync';
@@ -97,6 +99,7 @@ export class ProbeStore {
     const started = performance.now();
     if (this.readback === 'sync') {
       this.saved.set(probe, readFaces(this.gl, m.radiance));
+      this.copiesMade++;
       this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
       return;
     }
@@ -177,6 +180,7 @@ export class ProbeStore {
     this.cancelCopy(probe);
     if (!m?.radiance) return; // dropped meanwhile
     this.saved.set(probe, Array.from({ length: 6 }, (_, f) => data.subarray(f * faceFloats, (f + 1) * faceFloats)));
+    this.copiesMade++;
   }
 
   private cancelCopy(probe: number): void {
@@ -185,6 +189,21 @@ export class ProbeStore {
     this.gl.deleteSync(p.fence);
     this.gl.deleteBuffer(p.buffer);
     this.pending.delete(probe);
+  }
+
+  /** The CPU copies of built maps, with their build counts (what a page reload can keep). */
+  savedCopies(): Array<{ probe: number; builds: number; faces: Float32Array[] }> {
+    return [...this.saved].map(([probe, faces]) => ({ probe, builds: this.maps.get(probe)?.builds ?? 1, faces }));
+  }
+
+  /** A map kept from an earlier page: its entry, GPU cube and CPU copy made from the faces. */
+  adoptSaved(probe: number, builds: number, faces: Float32Array[], clock: number): LayeredTarget {
+    const m = this.entry(probe, clock);
+    m.builds = builds;
+    const target = this.radianceTarget(probe, clock);
+    uploadCubeFaces(this.gl, target, faces);
+    this.saved.set(probe, faces);
+    return target;
   }
 
   get savedProbeCount(): number {
