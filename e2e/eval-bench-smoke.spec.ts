@@ -9,6 +9,7 @@ import { writeBenchReport } from '../tools/bench/report';
 import { SMOKE_BENCH, runBench } from '../tools/bench/runBench';
 import { reproducibleFigures, writeReport } from '../tools/eval/report';
 import { SMOKE_SCENES, SMOKE_SETTINGS, machineInfo, runEval } from '../tools/eval/runEval';
+import { runExport } from '../tools/export/runExport';
 
 test('eval smoke: every method and metric, the report, and the same figures on a second run', async ({ page }) => {
   test.setTimeout(300000);
@@ -90,4 +91,24 @@ test('bench smoke: every figure measured, both sides decide and align alike, the
   const { markdown } = writeBenchReport(out, r, SMOKE_BENCH, await machineInfo(page), 'npm run bench -- --smoke');
   expect(fs.readFileSync(markdown, 'utf8')).toContain('three.js PMREM');
   fs.rmSync(out, { recursive: true });
+});
+
+test('export smoke: npm run export\'s run on the demo session writes every lit probe in every format', async ({ page }) => {
+  test.setTimeout(300000);
+  await page.goto('/?autoplay=0&model=none&speed=max&keep=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  const run = await runExport(page, path.resolve(import.meta.dirname, '..', 'build', 'web', 'data', 'sessions', 'demo.zip'), 'zip');
+  expect(run.litProbes.length).toBeGreaterThan(0);
+  const names = run.files.map((f) => f.name);
+  expect(names[0]).toBe('lumicap-probes.zip');
+  for (const p of run.litProbes) for (const ext of ['hdr', 'exr', 'ktx2', 'json']) expect(names).toContain(`probe-${p}.${ext}`);
+  const index = JSON.parse(new TextDecoder().decode(run.files.find((f) => f.name === 'session.json')!.bytes));
+  expect(index.probes.map((p: { probe: number }) => p.probe).sort()).toEqual([...run.litProbes].sort());
+  const side = JSON.parse(new TextDecoder().decode(run.files.find((f) => f.name === `probe-${run.litProbes[0]}.json`)!.bytes));
+  // The demo session carries exposure times: the units say so, and coverage is a fraction.
+  expect(side.exposureScale).toBe('measured');
+  expect(side.seenFraction).toBeGreaterThan(0);
+  expect(side.seenFraction).toBeLessThanOrEqual(1);
+  const hdr = run.files.find((f) => f.name === `probe-${run.litProbes[0]}.hdr`)!.bytes;
+  expect(new TextDecoder().decode(hdr.subarray(0, 10))).toBe('#?RADIANCE');
 });
