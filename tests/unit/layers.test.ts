@@ -1,5 +1,6 @@
 // The architecture's one rule, checked on the source: data flows
-//   source -> core decision -> GPU capture -> IBL -> rendering -> UI / app
+//   source -> core decision -> GPU capture -> IBL -> exports -> rendering -> UI -> library / app
+// (the library, web/src/lib, is the app's peer for other pages; the examples use it)
 // and imports only point down that chain. Below the chain sit the shared maths (common)
 // and the WebGL2 helpers and passes (gpu); the lab (eval, bench, test harness) sits on
 // top and may use anything. A module may import its own layer or any lower one.
@@ -8,7 +9,7 @@ import path from 'node:path';
 import { describe, expect, it } from 'vitest';
 
 const SRC = path.resolve(import.meta.dirname, '..', '..', 'web', 'src');
-const LAYERS = ['common', 'gpu', 'sources', 'core', 'capture', 'ibl', 'render', 'ui', 'app', 'lab'] as const;
+const LAYERS = ['common', 'gpu', 'sources', 'core', 'capture', 'ibl', 'export', 'render', 'ui', 'lib', 'app', 'examples', 'lab'] as const;
 
 function layerOf(file: string): number {
   const top = path.relative(SRC, file).split(path.sep)[0]!;
