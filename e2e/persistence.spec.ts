@@ -28,34 +28,8 @@ async function playedToEnd(page: Page): Promise<void> {
 
 const storageInfo = (page: Page) => page.locator('#storage-info');
 
-/** The kept capture's maps straight from IndexedDB: per probe, its halves as base64. */
-async function keptMaps(page: Page): Promise<Record<number, string>> {
-  return page.evaluate(
-    () =>
-      new Promise((resolve, reject) => {
-        const req = indexedDB.open('lumicap');
-        req.onerror = () => reject(req.error);
-        req.onsuccess = () => {
-          const all = req.result.transaction('captures').objectStore('captures').getAll();
-          all.onsuccess = () => {
-            req.result.close();
-            const out: Record<number, string> = {};
-            for (const m of all.result[0]?.maps ?? []) {
-              const b = new Uint8Array(m.halves.buffer, m.halves.byteOffset, m.halves.byteLength);
-              let s = '';
-              for (let k = 0; k < b.length; k += 0x8000) s += String.fromCharCode(...b.subarray(k, k + 0x8000));
-              out[m.probe] = btoa(s);
-            }
-            resolve(out);
-          };
-          all.onerror = () => reject(all.error);
-        };
-      }),
-  );
-}
-
-/** The kept capture records, read straight from IndexedDB (not through the app). */
-async function keptCaptures(page: Page): Promise<Array<{ version: number; maps: number; savedAt: string }>> {
+/** The kept capture records, read straight from IndexedDB (not through the app): each map's halves as base64. */
+async function keptRecords(page: Page): Promise<Array<{ version: number; savedAt: string; maps: Record<number, string> }>> {
   return page.evaluate(
     () =>
       new Promise((resolve, reject) => {
@@ -65,12 +39,29 @@ async function keptCaptures(page: Page): Promise<Array<{ version: number; maps: 
           const db = req.result;
           if (!db.objectStoreNames.contains('captures')) return (db.close(), resolve([]));
           const all = db.transaction('captures').objectStore('captures').getAll();
-          all.onsuccess = () => (db.close(), resolve(all.result.map((r: { version: number; maps: unknown[]; savedAt: string }) => ({ version: r.version, maps: r.maps.length, savedAt: r.savedAt }))));
+          all.onsuccess = () => {
+            db.close();
+            resolve(
+              all.result.map((r: { version: number; savedAt: string; maps: Array<{ probe: number; halves: Uint16Array }> }) => {
+                const maps: Record<number, string> = {};
+                for (const m of r.maps) {
+                  const b = new Uint8Array(m.halves.buffer, m.halves.byteOffset, m.halves.byteLength);
+                  let s = '';
+                  for (let k = 0; k < b.length; k += 0x8000) s += String.fromCharCode(...b.subarray(k, k + 0x8000));
+                  maps[m.probe] = btoa(s);
+                }
+                return { version: r.version, savedAt: r.savedAt, maps };
+              }),
+            );
+          };
           all.onerror = () => reject(all.error);
         };
       }),
   );
 }
+
+/** The kept records in brief: version, probes kept, when. */
+const keptCaptures = async (page: Page) => (await keptRecords(page)).map((r) => ({ version: r.version, maps: Object.keys(r.maps).length, savedAt: r.savedAt }));
 
 test("a replayed session's probes come back after a reload, bit for bit, without capturing again", async ({ page }) => {
   await page.goto(DEMO);
@@ -83,7 +74,7 @@ test("a replayed session's probes come back after a reload, bit for bit, without
   const before = await page.evaluate(() => ({ lit: window.lumicap!.state().capture!.litProbes }));
   expect(before.lit.length).toBeGreaterThan(0);
   await expect(storageInfo(page)).toContainText(`${before.lit.length} probes kept on this device for the next visit`);
-  const kept = await keptMaps(page);
+  const kept = (await keptRecords(page))[0]!.maps;
   expect(Object.keys(kept).map(Number).sort()).toEqual([...before.lit].sort());
   await page.goto(DEMO.replace('speed=max', 'autoplay=0'));
   await page.waitForFunction(() => document.body.dataset.ready === 'true');

@@ -66,6 +66,7 @@ export function exposureScaleOf(pipeline: ProbePipeline, sourceHasExposure: bool
 
 /** Reads a lit probe's maps back (throws, naming the probe, when it has no published lighting). */
 export function snapshotProbe(gl: WebGL2RenderingContext, pipeline: ProbePipeline, probe: number, exposure: ExposureScale): ProbeSnapshot {
+  if (gl.isContextLost()) throw new Error('the WebGL context is lost: the probes can be read again once it is restored');
   const maps = pipeline.capture.probeMaps(probe);
   const lighting = pipeline.lightingOf(probe);
   if (!maps?.radiance || !lighting) throw new Error(`probe ${probe} has no lighting yet (it is built and prefiltered first)`);

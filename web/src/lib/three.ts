@@ -33,6 +33,7 @@ export class LumicapEnvironment {
   private target: WebGLRenderTarget | null = null;
   private readonly off: () => void;
   private readonly options: Required<EnvironmentOptions>;
+  private disposed = false;
 
   constructor(
     private readonly lumicap: Lumicap,
@@ -41,9 +42,13 @@ export class LumicapEnvironment {
   ) {
     this.options = { follow: options.follow ?? 'nearest', at: options.at ?? [0, 0] };
     this.pmrem = new PMREMGenerator(renderer);
-    this.off = lumicap.on('lighting', ({ probe }) => {
-      if (probe === this.wanted()) this.update(probe);
-    });
+    // After the frame that published the lighting (a microtask): lumicap is then between
+    // frames, so on a shared context three.js's PMREM never runs inside lumicap's passes.
+    this.off = lumicap.on('lighting', ({ probe }) =>
+      queueMicrotask(() => {
+        if (!this.disposed && probe === this.wanted()) this.update(probe);
+      }),
+    );
   }
 
   /** The PMREM-filtered environment for scene.environment (null before the first lighting). */
@@ -87,6 +92,7 @@ export class LumicapEnvironment {
   }
 
   dispose(): void {
+    this.disposed = true;
     this.off();
     this.equirect?.dispose();
     this.target?.dispose();
