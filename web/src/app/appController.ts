@@ -565,6 +565,10 @@ export class AppController {
 
   /** 'zip': every lit probe, every format, with sidecars; a format: the object's probe in it. */
   async exportLighting(what: 'zip' | ExportFormat): Promise<{ name: string; bytes: Uint8Array }> {
+    if (this.gpuLost) throw new Error('the GPU context is lost: export again once it is restored');
+    // Work in flight finishes first (a build's IBL runs over several frames, and none come
+    // after playback ends), so each probe's radiance and its prefiltered levels are of one build.
+    this.pipeline?.capture.finishPendingWork();
     const probe = this.exportProbeId();
     if (probe === null || !this.pipeline) throw new Error('no probe has lighting yet: play the session until the first build');
     if (what !== 'zip') return { name: `lumicap-probe-${probe}.${what}`, bytes: await encodeProbe(this.snapshotProbe(probe), what) };

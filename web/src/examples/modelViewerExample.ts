@@ -28,6 +28,8 @@ try {
   const source = await lumicap.openSession(params.get('session') ?? '../data/sessions/demo.zip');
   lumicap.play(source, { speed: 'max' });
   await lumicap.finished();
+  lumicap.finishPendingWork(); // the last build's IBL (no frames come after the end to run it)
+  await new Promise((r) => setTimeout(r, 0)); // the adapter's update after that lighting
   document.body.dataset.ready = 'true';
 } catch (e) {
   status.textContent = `Could not light the model: ${(e as Error).message}`;

@@ -127,6 +127,8 @@ try {
   const source = await lumicap.openSession(params.get('session') ?? '../data/sessions/demo.zip');
   lumicap.play(source, { speed: 'max' });
   await lumicap.finished();
+  lumicap.finishPendingWork(); // the last build's IBL (no frames come after the end to run it)
+  await new Promise((r) => setTimeout(r, 0)); // the adapter's update after that lighting
   if (environment.probe < 0) throw new Error('the session ended without any probe getting lighting');
   for (const id of ['export-hdr', 'export-exr', 'export-ktx2', 'export-zip']) (document.getElementById(id) as HTMLButtonElement).disabled = false;
   say(`Done: ${lumicap.litProbes().length} probes lit; the scene shows probe ${environment.probe}${shared ? ' (lumicap on three.js’s context)' : ''}.`);

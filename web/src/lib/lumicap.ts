@@ -192,13 +192,27 @@ export class Lumicap {
     return this.gpuWork(() => snapshotProbe(this.gl, c.pipeline, probe, exposureScaleOf(c.pipeline, this.measuredExposure)));
   }
 
-  /** One probe as a file: 'hdr' (Radiance), 'exr' (OpenEXR half RGBA), 'ktx2' (RGBA16F cube + prefiltered chain). */
+  /**
+   * Runs the capture's work in flight to the end now (due builds and their IBL, which
+   * otherwise take a share of each frame): a stall, for the end of a source or an export.
+   */
+  finishPendingWork(): void {
+    const p = this.current?.pipeline;
+    if (p) this.gpuWork(() => p.capture.finishPendingWork());
+  }
+
+  /**
+   * One probe as a file: 'hdr' (Radiance), 'exr' (OpenEXR half RGBA), 'ktx2' (RGBA16F cube
+   * + prefiltered chain). Work in flight finishes first, so radiance and levels are of one build.
+   */
   exportProbe(probe: number, format: ExportFormat): Promise<Uint8Array> {
+    this.finishPendingWork();
     return encodeProbe(this.readProbe(probe), format);
   }
 
-  /** Every lit probe, every format and a sidecar each, in one zip. */
+  /** Every lit probe, every format and a sidecar each, in one zip (work in flight finished first). */
   exportSession(name = this.current?.source.label ?? 'session'): Promise<Uint8Array> {
+    this.finishPendingWork();
     return sessionZip(name, this.litProbes().map((p) => this.readProbe(p)));
   }
 
