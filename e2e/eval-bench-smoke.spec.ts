@@ -15,7 +15,15 @@ test('eval smoke: every method and metric, the report, and the same figures on a
   test.setTimeout(300000);
   await openLab(page);
   const first = await runEval(page, SMOKE_SCENES, SMOKE_SETTINGS, () => {});
-  const second = await runEval(page, SMOKE_SCENES, SMOKE_SETTINGS, () => {});
+  // The second run also exports its probes (npm run eval -- --export): the figures must not change.
+  const second = await runEval(page, SMOKE_SCENES, { ...SMOKE_SETTINGS, exportProbes: true }, () => {});
+  const exported = second[0]!.exports!;
+  expect(exported['truth']!.map((f) => f.name)).toEqual(['truth.hdr']);
+  expect(exported['hdr-lumicap']!.map((f) => f.name.replace(/\d+/, 'N'))).toEqual(['probe-N.hdr', 'probe-N.exr', 'probe-N.ktx2', 'probe-N.json']);
+  for (const r of second) {
+    delete r.exports;
+    delete r.settings.exportProbes;
+  }
   const r = first[0]!;
   expect(r.frames).toBe(SMOKE_SETTINGS.durationSeconds * SMOKE_SETTINGS.fps);
   expect(r.probesBuilt).toBeGreaterThan(0);

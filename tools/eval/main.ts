@@ -1,4 +1,4 @@
-// npm run eval [-- --smoke] [--out DIR] [--scenes id,id] [--duration S]
+// npm run eval [-- --smoke] [--out DIR] [--scenes id,id] [--duration S] [--export (each scene's evaluated probes as files, in probes/)]
 // Capture quality against ground truth: synthetic sessions through the real pipeline in
 // headless Chromium; prints a table and writes eval.json, eval.md, coverage.svg and
 // images to the output folder (default build/reports/eval). `npm run eval` builds first.
@@ -11,8 +11,8 @@ import { printTable, writeReport } from './report';
 import { EVAL_SCENES, FULL_SETTINGS, SMOKE_SCENES, SMOKE_SETTINGS, machineInfo, runEval } from './runEval';
 
 const root = path.resolve(import.meta.dirname, '..', '..');
-const { values } = parseArgs({ options: { smoke: { type: 'boolean', default: false }, out: { type: 'string' }, scenes: { type: 'string' }, duration: { type: 'string' } } });
-const settings = { ...(values.smoke ? SMOKE_SETTINGS : FULL_SETTINGS) };
+const { values } = parseArgs({ options: { smoke: { type: 'boolean', default: false }, out: { type: 'string' }, scenes: { type: 'string' }, duration: { type: 'string' }, export: { type: 'boolean', default: false } } });
+const settings = { ...(values.smoke ? SMOKE_SETTINGS : FULL_SETTINGS), exportProbes: values.export };
 if (values.duration !== undefined) {
   settings.durationSeconds = Number(values.duration);
   if (!(settings.durationSeconds > 0 && settings.durationSeconds <= 600)) throw new Error(`--duration ${values.duration} must be in (0, 600] seconds`);
@@ -37,6 +37,16 @@ try {
   const results = await runEval(page, scenes, settings);
   printTable(results);
   const command = `npm run eval${process.argv.length > 2 ? ` -- ${process.argv.slice(2).join(' ')}` : ''}`;
+  // --export: each scene's evaluated probes as files (and the truth), beside the report.
+  for (const r of results) {
+    for (const [method, files] of Object.entries(r.exports ?? {})) {
+      const dir = path.join(outDir, 'probes', r.spec.id, method);
+      fs.mkdirSync(dir, { recursive: true });
+      for (const f of files) fs.writeFileSync(path.join(dir, f.name), Buffer.from(f.base64, 'base64'));
+    }
+    if (r.exports) console.log(`eval: ${r.spec.id}: exported ${Object.keys(r.exports).join(', ')} to ${path.relative(root, path.join(outDir, 'probes', r.spec.id))}`);
+    delete r.exports; // files, not report figures
+  }
   const { json, markdown } = writeReport(outDir, results, machine, command);
   if (errors.length) console.log(`page errors: ${errors.join('; ')}`);
   console.log(`eval: wrote ${path.relative(root, markdown)} and ${path.relative(root, json)} in ${((Date.now() - started) / 1000).toFixed(0)} s`);

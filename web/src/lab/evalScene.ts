@@ -31,6 +31,11 @@ import { SyntheticSource } from '../sources/synthetic/syntheticSource';
 import { calibrateBracketCurve } from '../app/calibration';
 import { type CapturedMethod, FILL_ROWS, FILL_ROW_ENGINES, METHODS, type MethodName, PHONE_METHODS } from './evalMethods';
 import { type CubeFaces, compareCubes } from './cubeMetrics';
+import { toBase64 } from '../common/base64';
+import { cubeToEquirect } from '../export/equirect';
+import { probeFiles } from '../export/probeExport';
+import { snapshotProbe } from '../export/probeSnapshot';
+import { encodeRadianceHdr } from '../export/radianceHdr';
 import { objectRmsDb } from './imageMetrics';
 
 export interface EvalSceneSpec {
@@ -54,6 +59,8 @@ export interface EvalSettings {
   /** Side of one rendered object image (the sphere row is 4 of them wide). */
   renderSize: number;
   thumbnails: boolean;
+  /** Also return the evaluated probe of lumicap's engines as export files, and the truth as .hdr (npm run eval -- --export). */
+  exportProbes?: boolean;
 }
 
 /** What the phone engines recovered against the truth (their last radiometry solve). */
@@ -112,6 +119,8 @@ export interface SceneResult {
   clippedSources: { clippedTexels: number; regions: number; modelled: number; mainDirectionErrorDegrees: number | null; notes: string[] } | null;
   /** PNG data URLs: map thumbnails and renders, by name. */
   images: Record<string, string>;
+  /** With settings.exportProbes: per method (and 'truth'), its files (export/probeExport.ts), base64. */
+  exports?: Record<string, Array<{ name: string; base64: string }>>;
   wallSeconds: number;
 }
 
@@ -560,6 +569,25 @@ function clippedSummary(c: ClippedSourcesOfBuild | null, truth: CubeFaces, n: nu
   };
 }
 
+/**
+ * lumicap's evaluated probes as the page exports them (the scene's exposure scale: the
+ * synthetic camera's measured times, the phone engine's from the pixels), beside the truth
+ * as a Radiance panorama in the same convention.
+ */
+async function exportFiles(gpu: GpuContext, engines: Engines, maps: Record<MethodName, MethodMap | null>, truth: CubeFaces, n: number): Promise<NonNullable<SceneResult['exports']>> {
+  const out: NonNullable<SceneResult['exports']> = {
+    truth: [{ name: 'truth.hdr', base64: toBase64(encodeRadianceHdr(cubeToEquirect(truth, n), 4 * n, 2 * n, { comments: ['the ground truth: the panorama the synthetic camera rendered, as a cube and back'] })) }],
+  };
+  for (const method of ['hdr-lumicap', 'hdr-lumicap-phone'] as const) {
+    const engine = engines[method];
+    const probe = maps[method]?.probe ?? -1;
+    if (!engine || probe < 0) continue;
+    const files = await probeFiles(snapshotProbe(gpu.gl, engine, probe, method === 'hdr-lumicap' ? 'measured' : 'estimated'));
+    out[method] = files.map((f) => ({ name: f.name, base64: toBase64(f.bytes) }));
+  }
+  return out;
+}
+
 export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spec: EvalSceneSpec, settings: EvalSettings, log: (s: string) => void = () => {}): Promise<SceneResult> {
   const started = performance.now();
   const n = settings.faceSize;
@@ -624,7 +652,9 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
     methods.push(result);
     thumbnails(method, m.faces, result.scale, lit);
   }
+  const exports = settings.exportProbes ? await exportFiles(gpu, engines, maps, truth, n) : undefined;
   const result: SceneResult = {
+    exports,
     spec, settings, frames: source.frameCount, keptImages: run.kept, probesCreated: ours.capture.scheduler.probeCount(), probesBuilt: built.size, evaluatedProbe,
     builds: ours.capture.completedBuilds.length, firstBuildSeconds: run.firstBuildSeconds, coverage80Seconds: run.coverage80Seconds, timeline: run.timeline, calibration, methods,
     clippedSources: clippedSummary(ours.capture.probeMaps(evaluatedProbe)?.clipped ?? null, truth, n), images,
