@@ -255,6 +255,10 @@ export class Lumicap {
     if (this.disposed) return;
     this.disposed = true;
     this.stop();
-    this.gpuWork(() => (this.preview?.preview.dispose(), this.gpu.dispose()));
+    this.gpuWork(() => {
+      this.preview?.preview.dispose();
+      this.ibl.dispose();
+      this.gpu.dispose();
+    });
   }
 }
