@@ -531,6 +531,11 @@ val textureRefJs(const lumicap::GltfTextureRef& t) {
   val o = val::object();
   o.set("image", t.image);
   o.set("texCoord", t.texCoord);
+  o.set("wrapS", t.wrapS);
+  o.set("wrapT", t.wrapT);
+  o.set("minFilter", t.minFilter);
+  o.set("magFilter", t.magFilter);
+  o.set("uvFromTexcoord", val::array(std::vector<float>(t.uvFromTexcoord.begin(), t.uvFromTexcoord.end())));
   return o;
 }
 
@@ -553,6 +558,8 @@ val loadGltfJs(const val& mainBytes, bool binary, const val& names, const val& f
     o.set("normals", typedCopy("Float32Array", p.normals));
     o.set("tangents", typedCopy("Float32Array", p.tangents));
     o.set("texcoords", typedCopy("Float32Array", p.texcoords));
+    o.set("texcoords1", typedCopy("Float32Array", p.texcoords1));
+    o.set("colors", typedCopy("Float32Array", p.colors));
     o.set("indices", typedCopy("Uint32Array", p.indices));
     o.set("material", p.material);
     o.set("worldFromModel", val::array(std::vector<float>(p.worldFromModel.begin(), p.worldFromModel.end())));
@@ -575,6 +582,11 @@ val loadGltfJs(const val& mainBytes, bool binary, const val& names, const val& f
     o.set("occlusionStrength", m.occlusionStrength);
     o.set("emissiveTexture", textureRefJs(m.emissiveTexture));
     o.set("emissiveFactor", val::array(std::vector<float>(m.emissiveFactor.begin(), m.emissiveFactor.end())));
+    o.set("emissiveStrength", m.emissiveStrength);
+    o.set("unlit", m.unlit);
+    o.set("specularGlossiness", m.specularGlossiness);
+    o.set("specularFactor", val::array(std::vector<float>(m.specularFactor.begin(), m.specularFactor.end())));
+    o.set("glossinessFactor", m.glossinessFactor);
     // glTF's own spelling: no numbering to keep equal across languages.
     o.set("alphaMode", std::string(m.alphaMode == lumicap::AlphaMode::Mask ? "MASK" : m.alphaMode == lumicap::AlphaMode::Blend ? "BLEND" : "OPAQUE"));
     o.set("alphaCutoff", m.alphaCutoff);

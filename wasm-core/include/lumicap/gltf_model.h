@@ -12,9 +12,19 @@
 
 namespace lumicap {
 
+// A texture slot of a material: the image, its sampler and how its UVs are found.
 struct GltfTextureRef {
   int image = -1;    // index into GltfScene::images, -1 for none
-  int texCoord = 0;  // TEXCOORD_n (only 0 is loaded)
+  int texCoord = 0;  // TEXCOORD_0 or TEXCOORD_1 (KHR_texture_transform's texCoord applied)
+  // Sampler (glTF / GL enums). Filters -1: the file names none (the renderer's default,
+  // trilinear). Wraps default to REPEAT as the spec says.
+  int wrapS = 10497;
+  int wrapT = 10497;
+  int minFilter = -1;
+  int magFilter = -1;
+  // KHR_texture_transform: uv' = uvFromTexcoord * (uv, 1), a 3x3 affine map, column-major
+  // (identity when the slot has no transform).
+  std::array<float, 9> uvFromTexcoord{1, 0, 0, 0, 1, 0, 0, 0, 1};
 };
 
 enum class AlphaMode : int { Opaque = 0, Mask = 1, Blend = 2 };
@@ -32,6 +42,14 @@ struct GltfMaterial {
   float occlusionStrength = 1;
   GltfTextureRef emissiveTexture;
   std::array<float, 3> emissiveFactor{0, 0, 0};
+  float emissiveStrength = 1;  // KHR_materials_emissive_strength
+  // KHR_materials_pbrSpecularGlossiness (archived, still in files): baseColorFactor and
+  // baseColorTexture then hold its diffuse, metallicRoughnessTexture its
+  // specular-glossiness texture (RGB specular, sRGB; A glossiness, linear).
+  bool specularGlossiness = false;
+  std::array<float, 3> specularFactor{1, 1, 1};
+  float glossinessFactor = 1;
+  bool unlit = false;          // KHR_materials_unlit: base colour as shown, no lighting
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;
   bool doubleSided = false;
@@ -42,6 +60,8 @@ struct GltfPrimitive {
   std::vector<float> normals;    // xyz
   std::vector<float> tangents;   // xyzw (w: bitangent sign)
   std::vector<float> texcoords;  // uv (TEXCOORD_0), zeros when absent
+  std::vector<float> texcoords1; // uv (TEXCOORD_1), empty when absent
+  std::vector<float> colors;     // rgba (COLOR_0, linear; alpha 1 for a VEC3), empty when absent
   std::vector<std::uint32_t> indices;
   int material = -1;                       // -1: the default material
   std::array<float, 16> worldFromModel{};  // column-major
@@ -66,6 +86,11 @@ struct GltfScene {
   std::size_t vertexCount() const;
   std::size_t indexCount() const;
 };
+
+// The glTF extensions the loader and renderer implement: a file that requires any other
+// is refused, naming it; one that only uses another gets a warning (its fallback is drawn).
+extern const char* const kSupportedGltfExtensions[];
+extern const std::size_t kSupportedGltfExtensionCount;
 
 // Files a .gltf refers to (buffers, images), by their URI as written in the JSON.
 using GltfExternalFiles = std::map<std::string, std::vector<std::uint8_t>>;

@@ -130,4 +130,15 @@ std::string clip(const std::string& s, std::size_t chars) {
   return s.substr(0, n) + "...";
 }
 
+std::vector<std::string> requiredExtensions(const char* text, std::size_t size) {
+  std::vector<std::string> out;
+  const json j = json::parse(text, text + size, nullptr, false);
+  if (!j.is_object()) return out;
+  const auto it = j.find("extensionsRequired");
+  if (it == j.end() || !it->is_array()) return out;
+  for (const auto& e : *it)
+    if (e.is_string()) out.push_back(e.get<std::string>());
+  return out;
+}
+
 }  // namespace lumicap::gltf_guard

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace lumicap::gltf_guard {
 
@@ -15,6 +16,11 @@ constexpr std::uint64_t kMaxByteQuantity = 0x7fffffffu;
 
 // Empty if the JSON text passes; else the first problem, with its JSON path.
 std::string checkJson(const char* text, std::size_t size);
+
+// The top-level extensionsRequired of JSON text checkJson passed (non-strings skipped):
+// read before tinygltf, which fails on what such an extension replaces (a Draco mesh's
+// accessors have no buffer view) with a message that does not name the extension.
+std::vector<std::string> requiredExtensions(const char* text, std::size_t size);
 
 // The JSON chunk of a .glb, located with checked lengths; an error if the header
 // or the chunk's length is inconsistent with the file.

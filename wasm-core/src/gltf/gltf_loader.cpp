@@ -84,42 +84,95 @@ const unsigned char* checkedData(const tinygltf::Model& m, const tinygltf::Acces
   return buffer.data.data() + view.byteOffset + a.byteOffset;
 }
 
-// Reads accessor `index` as floats (components per element `want`), checking bounds;
-// `maxCount` elements at most (the model's remaining budget), checked before allocating.
-std::vector<float> readFloats(const tinygltf::Model& m, int index, int want, const char* what, std::size_t maxCount, const char* budgetName) {
+// One component of an attribute element as a float (normalised integers to [0, 1] or
+// [-1, 1] as the spec's equations; KHR_mesh_quantization's unnormalised integers as is).
+float decodeComponent(const unsigned char* p, int componentType, bool normalized, const std::string& name) {
+  switch (componentType) {
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, p, 4); return v; }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0f : *p;
+    case TINYGLTF_COMPONENT_TYPE_BYTE: { const auto b = *reinterpret_cast<const signed char*>(p); return normalized ? std::max(b / 127.0f, -1.0f) : b; }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t u; std::memcpy(&u, p, 2); return normalized ? u / 65535.0f : u; }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t v; std::memcpy(&v, p, 2); return normalized ? std::max(v / 32767.0f, -1.0f) : v; }
+    default: fail(name + " has a component type not allowed for attributes");
+  }
+}
+
+// The bytes [begin, begin + length) of a buffer view, bounds-checked.
+const unsigned char* checkedViewBytes(const tinygltf::Model& m, int viewIndex, std::uint64_t offset, std::uint64_t length, const std::string& what) {
+  if (viewIndex < 0 || viewIndex >= static_cast<int>(m.bufferViews.size())) fail(what + " refers to a missing buffer view");
+  const auto& view = m.bufferViews[static_cast<std::size_t>(viewIndex)];
+  if (view.buffer < 0 || view.buffer >= static_cast<int>(m.buffers.size())) fail(what + " buffer view refers to a missing buffer");
+  const auto& buffer = m.buffers[static_cast<std::size_t>(view.buffer)];
+  if (static_cast<std::uint64_t>(view.byteOffset) + view.byteLength > buffer.data.size()) fail(what + " buffer view runs past the end of its buffer");
+  if (offset + length > view.byteLength) fail(what + " reads past the end of its buffer view");
+  return buffer.data.data() + view.byteOffset + offset;
+}
+
+// Sparse substitutions (glTF 2.0, 3.6.2.3): `count` (index, value) pairs replace elements
+// of the base values, indices strictly increasing and below the accessor's count.
+void applySparse(const tinygltf::Model& m, const tinygltf::Accessor& a, int comps, int compSize, std::vector<float>& out, int stride, int read, const std::string& name) {
+  const auto& sp = a.sparse;
+  if (sp.count <= 0 || static_cast<std::size_t>(sp.count) > a.count) fail(name + " has " + std::to_string(sp.count) + " sparse substitutions for " + std::to_string(a.count) + " elements");
+  const int indexSize = sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2 : sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
+  if (indexSize == 0) fail(name + " sparse indices must be unsigned byte, short or int");
+  if (sp.indices.byteOffset < 0 || sp.values.byteOffset < 0) fail(name + " has a negative sparse byteOffset");
+  const auto count = static_cast<std::uint64_t>(sp.count);
+  const unsigned char* indices = checkedViewBytes(m, sp.indices.bufferView, static_cast<std::uint64_t>(sp.indices.byteOffset), count * indexSize, name + " sparse indices");
+  const std::uint64_t element = static_cast<std::uint64_t>(comps) * compSize;
+  const unsigned char* values = checkedViewBytes(m, sp.values.bufferView, static_cast<std::uint64_t>(sp.values.byteOffset), count * element, name + " sparse values");
+  std::uint64_t previous = 0;
+  for (std::uint64_t k = 0; k < count; ++k) {
+    std::uint32_t index = 0;
+    if (indexSize == 1) index = indices[k];
+    else if (indexSize == 2) { std::uint16_t u; std::memcpy(&u, indices + 2 * k, 2); index = u; }
+    else std::memcpy(&index, indices + 4 * k, 4);
+    if (index >= a.count) fail(name + " sparse index " + std::to_string(index) + " is out of range for " + std::to_string(a.count) + " elements");
+    if (k > 0 && index <= previous) fail(name + " sparse indices are not strictly increasing");
+    previous = index;
+    for (int c = 0; c < read; ++c) {
+      const float v = decodeComponent(values + k * element + static_cast<std::uint64_t>(c) * compSize, a.componentType, a.normalized, name);
+      if (!std::isfinite(v)) fail(name + " holds a non-finite sparse value");
+      out[index * static_cast<std::size_t>(stride) + static_cast<std::size_t>(c)] = v;
+    }
+  }
+}
+
+// Reads accessor `index` as floats, checking bounds; `want` components per element, or
+// any of `accepted` (then the element's own count, padded with `pad` up to `want`: COLOR_0
+// is VEC3 or VEC4). `maxCount` elements at most (the model's remaining budget), checked
+// before allocating. Sparse substitutions are applied.
+std::vector<float> readFloats(const tinygltf::Model& m, int index, int want, const char* what, std::size_t maxCount, const char* budgetName, std::initializer_list<int> accepted = {}, float pad = 0.0f) {
   if (index < 0 || index >= static_cast<int>(m.accessors.size())) fail(std::string(what) + " accessor " + std::to_string(index) + " does not exist");
   const auto& a = m.accessors[static_cast<std::size_t>(index)];
   const int comps = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
-  if (comps != want) fail(std::string(what) + " accessor " + std::to_string(index) + " has " + std::to_string(comps) + " components, expected " + std::to_string(want));
+  const bool ok = accepted.size() == 0 ? comps == want : std::find(accepted.begin(), accepted.end(), comps) != accepted.end();
+  if (!ok) fail(std::string(what) + " accessor " + std::to_string(index) + " has " + std::to_string(comps) + " components, expected " + std::to_string(want));
   const int compSize = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
   if (compSize <= 0) fail(std::string(what) + " accessor " + std::to_string(index) + " has an unknown component type");
   const std::string name = std::string(what) + " accessor " + std::to_string(index);
   // Hostile counts are refused before anything is allocated.
   if (a.count > maxCount) fail(name + " has " + std::to_string(a.count) + " elements: more than the " + std::to_string(maxCount) + " " + budgetName);
-  if (a.bufferView < 0) return std::vector<float>(a.count * static_cast<std::size_t>(want), 0.0f);  // zero-initialised
+  const int read = std::min(comps, want);
+  std::vector<float> out(a.count * static_cast<std::size_t>(want), 0.0f);  // no buffer view: zeros (sparse may add to them)
+  if (read < want)
+    for (std::size_t i = 0; i < a.count; ++i)
+      for (int c = read; c < want; ++c) out[i * static_cast<std::size_t>(want) + static_cast<std::size_t>(c)] = pad;
   if (a.bufferView >= static_cast<int>(m.bufferViews.size())) fail(name + " refers to a missing buffer view");
-  const std::uint64_t element = static_cast<std::uint64_t>(comps) * static_cast<std::uint64_t>(compSize);
-  const auto& view = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
-  const std::uint64_t stride = view.byteStride ? view.byteStride : element;
-  const unsigned char* base = checkedData(m, a, element, stride, name);
-  std::vector<float> out(a.count * static_cast<std::size_t>(want), 0.0f);
-  for (std::size_t i = 0; i < a.count; ++i) {
-    const unsigned char* e = base + i * stride;
-    for (int c = 0; c < want; ++c) {
-      const unsigned char* p = e + c * compSize;
-      float v = 0;
-      switch (a.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = a.normalized ? *p / 255.0f : *p; break;
-        case TINYGLTF_COMPONENT_TYPE_BYTE: v = a.normalized ? std::max(*reinterpret_cast<const signed char*>(p) / 127.0f, -1.0f) : *reinterpret_cast<const signed char*>(p); break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t u; std::memcpy(&u, p, 2); v = a.normalized ? u / 65535.0f : u; break; }
-        case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t s; std::memcpy(&s, p, 2); v = a.normalized ? std::max(s / 32767.0f, -1.0f) : s; break; }
-        default: fail(name + " has a component type not allowed for attributes");
+  if (a.bufferView >= 0) {
+    const std::uint64_t element = static_cast<std::uint64_t>(comps) * static_cast<std::uint64_t>(compSize);
+    const auto& view = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+    const std::uint64_t stride = view.byteStride ? view.byteStride : element;
+    const unsigned char* base = checkedData(m, a, element, stride, name);
+    for (std::size_t i = 0; i < a.count; ++i) {
+      const unsigned char* e = base + i * stride;
+      for (int c = 0; c < read; ++c) {
+        const float v = decodeComponent(e + c * compSize, a.componentType, a.normalized, name);
+        if (!std::isfinite(v)) fail(name + " holds a non-finite value");
+        out[i * static_cast<std::size_t>(want) + static_cast<std::size_t>(c)] = v;
       }
-      if (!std::isfinite(v)) fail(name + " holds a non-finite value");
-      out[i * static_cast<std::size_t>(want) + static_cast<std::size_t>(c)] = v;
     }
   }
+  if (a.sparse.isSparse) applySparse(m, a, comps, compSize, out, want, read, name);
   return out;
 }
 
@@ -127,6 +180,7 @@ std::vector<std::uint32_t> readIndices(const tinygltf::Model& m, int index, std:
   if (index < 0 || index >= static_cast<int>(m.accessors.size())) fail("index accessor " + std::to_string(index) + " does not exist");
   const auto& a = m.accessors[static_cast<std::size_t>(index)];
   if (a.type != TINYGLTF_TYPE_SCALAR) fail("index accessor " + std::to_string(index) + " is not scalar");
+  if (a.sparse.isSparse) fail("index accessor " + std::to_string(index) + " is sparse: sparse substitutions are supported for vertex attributes, not for indices");
   if (a.count > maxCount) fail("index accessor " + std::to_string(index) + " has " + std::to_string(a.count) + " elements: more than the " + std::to_string(maxCount) + " indices the model has left of its budget");
   const int size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ? 4 : 0;
   if (size == 0) fail("index accessor " + std::to_string(index) + " must be unsigned byte, short or int");
@@ -206,18 +260,87 @@ glm::mat4 localMatrix(const tinygltf::Node& node) {
   return m;
 }
 
-GltfTextureRef textureRef(const tinygltf::Model& m, int textureIndex, int texCoord) {
+// KHR_texture_transform's matrix, uv' = T R S uv, in three.js's form (Matrix3.setUvTransform
+// with centre 0: u' = sx (c u + s v) + tx, v' = sy (-s u + c v) + ty), which draws the
+// extension's own test model (TextureTransformTest) right; column-major.
+std::array<float, 9> uvTransform(const tinygltf::Value& t) {
+  auto number = [&](const char* key, int i, double fallback) {
+    if (!t.Has(key)) return fallback;
+    const auto& v = t.Get(key);
+    if (i < 0) return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+    return v.IsArray() && static_cast<int>(v.ArrayLen()) > i && v.Get(i).IsNumber() ? v.Get(i).GetNumberAsDouble() : fallback;
+  };
+  const double tx = number("offset", 0, 0), ty = number("offset", 1, 0), rot = number("rotation", -1, 0);
+  const double sx = number("scale", 0, 1), sy = number("scale", 1, 1);
+  for (double v : {tx, ty, rot, sx, sy})
+    if (!std::isfinite(v)) fail("a KHR_texture_transform holds a non-finite value");
+  const double c = std::cos(rot), s = std::sin(rot);
+  return {static_cast<float>(sx * c), static_cast<float>(-sy * s), 0, static_cast<float>(sx * s), static_cast<float>(sy * c), 0, static_cast<float>(tx), static_cast<float>(ty), 1};
+}
+
+// A material's texture slot (TextureInfo, NormalTextureInfo or OcclusionTextureInfo):
+// the image, the texture's sampler and the slot's UV set and transform.
+template <typename Info>
+GltfTextureRef textureRef(const tinygltf::Model& m, const Info& info, const char* slot, std::vector<std::string>& warnings) {
   GltfTextureRef r;
+  const int textureIndex = info.index;
   if (textureIndex < 0) return r;
   if (textureIndex >= static_cast<int>(m.textures.size())) fail("material refers to missing texture " + std::to_string(textureIndex));
-  const int source = m.textures[static_cast<std::size_t>(textureIndex)].source;
+  const auto& texture = m.textures[static_cast<std::size_t>(textureIndex)];
+  const int source = texture.source;
   if (source < 0 || source >= static_cast<int>(m.images.size())) fail("texture " + std::to_string(textureIndex) + " refers to a missing image");
   r.image = source;
+  if (texture.sampler >= static_cast<int>(m.samplers.size())) fail("texture " + std::to_string(textureIndex) + " refers to missing sampler " + std::to_string(texture.sampler));
+  if (texture.sampler >= 0) {
+    const auto& sm = m.samplers[static_cast<std::size_t>(texture.sampler)];
+    r.wrapS = sm.wrapS, r.wrapT = sm.wrapT, r.minFilter = sm.minFilter, r.magFilter = sm.magFilter;
+  }
+  int texCoord = info.texCoord;
+  if (const auto t = info.extensions.find("KHR_texture_transform"); t != info.extensions.end()) {
+    r.uvFromTexcoord = uvTransform(t->second);
+    if (t->second.Has("texCoord") && t->second.Get("texCoord").IsNumber()) texCoord = static_cast<int>(t->second.Get("texCoord").GetNumberAsDouble());
+  }
+  if (texCoord < 0 || texCoord > 1) {
+    warnings.push_back(std::string("the ") + slot + " texture uses TEXCOORD_" + std::to_string(texCoord) + "; only TEXCOORD_0 and TEXCOORD_1 are loaded, so it is drawn with TEXCOORD_0");
+    texCoord = 0;
+  }
   r.texCoord = texCoord;
   return r;
 }
 
+// What each extension lumicap refuses is, for the refusal message.
+std::string extensionWhat(const std::string& name) {
+  static const std::map<std::string, std::string> what = {
+      {"KHR_draco_mesh_compression", "Draco-compressed meshes"},
+      {"EXT_meshopt_compression", "meshopt-compressed buffers"},
+      {"KHR_materials_pbrSpecularGlossiness", "the specular-glossiness material model"},
+      {"KHR_technique_webgl", "custom shader techniques"},
+      {"KHR_techniques_webgl", "custom shader techniques"},
+      {"KHR_texture_basisu", "Basis Universal (KTX2) textures"},
+      {"EXT_texture_webp", "WebP textures"},
+      {"KHR_materials_variants", "material variants"},
+      {"EXT_mesh_gpu_instancing", "GPU instancing"},
+  };
+  const auto it = what.find(name);
+  return it == what.end() ? "" : " (" + it->second + ")";
+}
+
+bool supportedExtension(const std::string& name) {
+  for (std::size_t i = 0; i < kSupportedGltfExtensionCount; ++i)
+    if (name == kSupportedGltfExtensions[i]) return true;
+  return false;
+}
+
+std::string supportedList() {
+  std::string list;
+  for (std::size_t i = 0; i < kSupportedGltfExtensionCount; ++i) list += (i ? ", " : "") + std::string(kSupportedGltfExtensions[i]);
+  return list;
+}
+
 }  // namespace
+
+const char* const kSupportedGltfExtensions[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_pbrSpecularGlossiness"};
+const std::size_t kSupportedGltfExtensionCount = sizeof(kSupportedGltfExtensions) / sizeof(kSupportedGltfExtensions[0]);
 
 std::size_t GltfScene::vertexCount() const {
   std::size_t n = 0;
@@ -235,13 +358,18 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
   try {
     if (bytes == nullptr || size == 0) fail("the file is empty");
     if (size > gltf_guard::kMaxByteQuantity) fail("the file is larger than 2 GB");
+    const char* jsonText = reinterpret_cast<const char*>(bytes);
+    std::size_t jsonSize = size;
     if (binary) {
       const auto chunk = gltf_guard::glbJsonChunk(bytes, size);
       if (!chunk.error.empty()) fail(chunk.error);
-      if (auto e = gltf_guard::checkJson(chunk.text, chunk.size); !e.empty()) fail(e);
-    } else if (auto e = gltf_guard::checkJson(reinterpret_cast<const char*>(bytes), size); !e.empty()) {
-      fail(e);
+      jsonText = chunk.text, jsonSize = chunk.size;
     }
+    if (auto e = gltf_guard::checkJson(jsonText, jsonSize); !e.empty()) fail(e);
+    // glTF 2.0, 3.12: a loader must refuse a file requiring an extension it does not
+    // implement (drawing it anyway draws it wrong); checked before tinygltf parses.
+    for (const auto& e : gltf_guard::requiredExtensions(jsonText, jsonSize))
+      if (!supportedExtension(e)) fail("the model requires the glTF extension " + clip(e, kMaxNameChars) + extensionWhat(e) + ", which lumicap does not support (supported: " + supportedList() + ")");
     tinygltf::TinyGLTF loader;
     tinygltf::FsCallbacks fs{&fileExists, &expandPath, &readFile, &writeFile, const_cast<GltfExternalFiles*>(&external)};
     loader.SetFsCallbacks(fs);
@@ -252,6 +380,10 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
                            : loader.LoadASCIIFromString(&m, &err, &warn, reinterpret_cast<const char*>(bytes), static_cast<unsigned>(size), "");
     if (!warn.empty()) scene.warnings.push_back(clip(warn, kMaxGltfErrorChars));
     if (!ok) fail("not a valid glTF 2.0 " + std::string(binary ? "binary (.glb)" : "file (.gltf)") + ": " + (err.empty() ? "parse failed" : clip(err, 240)));
+    // One only used may be ignored: its fallback is drawn, with a warning.
+    for (const auto& e : m.extensionsUsed)
+      if (!supportedExtension(e) && std::find(m.extensionsRequired.begin(), m.extensionsRequired.end(), e) == m.extensionsRequired.end())
+        scene.warnings.push_back("the model uses the glTF extension " + clip(e, kMaxNameChars) + extensionWhat(e) + ", which lumicap does not support: it is drawn without it (the file's fallback)");
 
     for (const auto& img : m.images) {
       GltfImage out;
@@ -272,16 +404,51 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
       g.name = mat.name;
       const auto& pbr = mat.pbrMetallicRoughness;
       for (int i = 0; i < 4 && i < static_cast<int>(pbr.baseColorFactor.size()); ++i) g.baseColorFactor[static_cast<std::size_t>(i)] = static_cast<float>(pbr.baseColorFactor[static_cast<std::size_t>(i)]);
-      g.baseColorTexture = textureRef(m, pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord);
+      g.baseColorTexture = textureRef(m, pbr.baseColorTexture, "base colour", scene.warnings);
       g.metallicFactor = static_cast<float>(pbr.metallicFactor);
       g.roughnessFactor = static_cast<float>(pbr.roughnessFactor);
-      g.metallicRoughnessTexture = textureRef(m, pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord);
-      g.normalTexture = textureRef(m, mat.normalTexture.index, mat.normalTexture.texCoord);
+      g.metallicRoughnessTexture = textureRef(m, pbr.metallicRoughnessTexture, "metallic-roughness", scene.warnings);
+      g.normalTexture = textureRef(m, mat.normalTexture, "normal", scene.warnings);
       g.normalScale = static_cast<float>(mat.normalTexture.scale);
-      g.occlusionTexture = textureRef(m, mat.occlusionTexture.index, mat.occlusionTexture.texCoord);
+      g.occlusionTexture = textureRef(m, mat.occlusionTexture, "occlusion", scene.warnings);
       g.occlusionStrength = static_cast<float>(mat.occlusionTexture.strength);
-      g.emissiveTexture = textureRef(m, mat.emissiveTexture.index, mat.emissiveTexture.texCoord);
+      g.emissiveTexture = textureRef(m, mat.emissiveTexture, "emissive", scene.warnings);
       for (int i = 0; i < 3 && i < static_cast<int>(mat.emissiveFactor.size()); ++i) g.emissiveFactor[static_cast<std::size_t>(i)] = static_cast<float>(mat.emissiveFactor[static_cast<std::size_t>(i)]);
+      if (const auto e = mat.extensions.find("KHR_materials_emissive_strength"); e != mat.extensions.end() && e->second.Has("emissiveStrength")) {
+        const auto& v = e->second.Get("emissiveStrength");
+        const double strength = v.IsNumber() ? v.GetNumberAsDouble() : -1;
+        if (!std::isfinite(strength) || strength < 0) fail("material '" + clip(mat.name, kMaxNameChars) + "' has an emissiveStrength that is not a non-negative number");
+        g.emissiveStrength = static_cast<float>(strength);
+      }
+      g.unlit = mat.extensions.count("KHR_materials_unlit") > 0;
+      if (const auto e = mat.extensions.find("KHR_materials_pbrSpecularGlossiness"); e != mat.extensions.end()) {
+        const auto& sg = e->second;
+        auto numbers = [&](const char* key, float* out, int n) {
+          if (!sg.Has(key)) return;
+          const auto& v = sg.Get(key);
+          if (n == 1 && v.IsNumber()) out[0] = static_cast<float>(v.GetNumberAsDouble());
+          for (int i = 0; n > 1 && v.IsArray() && i < n && i < static_cast<int>(v.ArrayLen()); ++i)
+            if (v.Get(i).IsNumber()) out[i] = static_cast<float>(v.Get(i).GetNumberAsDouble());
+          for (int i = 0; i < n; ++i)
+            if (!std::isfinite(out[i])) fail("material '" + clip(mat.name, kMaxNameChars) + "' has a non-finite " + key);
+        };
+        g.specularGlossiness = true;
+        g.baseColorFactor = {1, 1, 1, 1};
+        numbers("diffuseFactor", g.baseColorFactor.data(), 4);
+        numbers("specularFactor", g.specularFactor.data(), 3);
+        numbers("glossinessFactor", &g.glossinessFactor, 1);
+        auto texture = [&](const char* key, const char* slot) {
+          tinygltf::TextureInfo info;
+          if (!sg.Has(key) || !sg.Get(key).IsObject()) return GltfTextureRef{};
+          const auto& t = sg.Get(key);
+          if (t.Has("index") && t.Get("index").IsNumber()) info.index = static_cast<int>(t.Get("index").GetNumberAsDouble());
+          if (t.Has("texCoord") && t.Get("texCoord").IsNumber()) info.texCoord = static_cast<int>(t.Get("texCoord").GetNumberAsDouble());
+          if (t.Has("extensions") && t.Get("extensions").Has("KHR_texture_transform")) info.extensions["KHR_texture_transform"] = t.Get("extensions").Get("KHR_texture_transform");
+          return textureRef(m, info, slot, scene.warnings);
+        };
+        g.baseColorTexture = texture("diffuseTexture", "diffuse");
+        g.metallicRoughnessTexture = texture("specularGlossinessTexture", "specular-glossiness");
+      }
       g.alphaMode = mat.alphaMode == "MASK" ? AlphaMode::Mask : mat.alphaMode == "BLEND" ? AlphaMode::Blend : AlphaMode::Opaque;
       g.alphaCutoff = static_cast<float>(mat.alphaCutoff);
       g.doubleSided = mat.doubleSided;
@@ -300,7 +467,6 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
       for (int n = 0; n < static_cast<int>(m.nodes.size()); ++n) stack.emplace_back(n, glm::mat4(1.0f));
     }
     std::size_t visits = 0, instances = 0;
-    bool sparseWarned = false;
     while (!stack.empty()) {
       auto [nodeIndex, parent] = stack.back();
       stack.pop_back();
@@ -326,19 +492,17 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
         const std::size_t n = p.positions.size() / 3;
         vertices += n;
         for (const auto& [attribute, accessor] : prim.attributes) {
-          const bool read = attribute == "NORMAL" || attribute == "TEXCOORD_0" || attribute == "TANGENT";
+          const bool read = attribute == "NORMAL" || attribute == "TEXCOORD_0" || attribute == "TEXCOORD_1" || attribute == "TANGENT" || attribute == "COLOR_0";
           if (!read || accessor < 0 || accessor >= static_cast<int>(m.accessors.size())) continue;  // unread, or readFloats says why
           const auto count = m.accessors[static_cast<std::size_t>(accessor)].count;
           if (count != n) fail(attribute + " accessor " + std::to_string(accessor) + " has " + std::to_string(count) + " elements, POSITION has " + std::to_string(n));
         }
         if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) p.normals = readFloats(m, it->second, 3, "NORMAL", n, "POSITION elements");
         if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) p.texcoords = readFloats(m, it->second, 2, "TEXCOORD_0", n, "POSITION elements");
+        if (auto it = prim.attributes.find("TEXCOORD_1"); it != prim.attributes.end()) p.texcoords1 = readFloats(m, it->second, 2, "TEXCOORD_1", n, "POSITION elements");
         if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) p.tangents = readFloats(m, it->second, 4, "TANGENT", n, "POSITION elements");
-        for (const auto& [attribute, accessor] : prim.attributes) {
-          if (sparseWarned || accessor < 0 || accessor >= static_cast<int>(m.accessors.size()) || !m.accessors[static_cast<std::size_t>(accessor)].sparse.isSparse) continue;
-          scene.warnings.push_back("sparse accessor substitutions are not applied: " + attribute + " is drawn with its base values");
-          sparseWarned = true;
-        }
+        // COLOR_0 is VEC3 or VEC4 (glTF 2.0, 3.7.2.1): alpha 1 when absent.
+        if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) p.colors = readFloats(m, it->second, 4, "COLOR_0", n, "POSITION elements", {3, 4}, 1.0f);
         if (prim.indices >= 0) {
           p.indices = readIndices(m, prim.indices, n, limits.maxIndices - indexTotal);
         } else {
@@ -364,6 +528,13 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
       }
     }
     if (scene.primitives.empty()) fail("the model has no triangle primitives to draw");
+    // What is loaded but not played or applied yet: said, so a still model is not a surprise.
+    if (!m.animations.empty()) scene.warnings.push_back("the model has " + std::to_string(m.animations.size()) + " animation" + (m.animations.size() > 1 ? "s" : "") + ": lumicap does not play animations yet, it draws the model at rest");
+    if (!m.skins.empty()) scene.warnings.push_back("skinned meshes are drawn in their bind pose (skinning is not applied yet)");
+    bool morphs = false;
+    for (const auto& mesh : m.meshes)
+      for (const auto& prim : mesh.primitives) morphs |= !prim.targets.empty();
+    if (morphs) scene.warnings.push_back("morph targets are not applied: meshes are drawn with their base shape");
     scene.boundsMin = {lo.x, lo.y, lo.z};
     scene.boundsMax = {hi.x, hi.y, hi.z};
   } catch (const LoadError& e) {

@@ -187,7 +187,16 @@ export interface LumicapCoreModule {
 export interface GltfTextureRef {
   /** Index into GltfSceneData.images, -1 for none. */
   image: number;
+  /** 0 or 1: TEXCOORD_0 or TEXCOORD_1 (KHR_texture_transform's texCoord applied). */
   texCoord: number;
+  /** The texture's sampler, as GL enums (REPEAT 10497 when the file names none). */
+  wrapS: number;
+  wrapT: number;
+  /** -1 when the file names none (the renderer's default: trilinear). */
+  minFilter: number;
+  magFilter: number;
+  /** KHR_texture_transform as a column-major 3x3 affine map of the UVs (identity when none). */
+  uvFromTexcoord: number[];
 }
 
 export interface GltfMaterialData {
@@ -203,6 +212,17 @@ export interface GltfMaterialData {
   occlusionStrength: number;
   emissiveTexture: GltfTextureRef;
   emissiveFactor: [number, number, number];
+  /** KHR_materials_emissive_strength (1 when absent). */
+  emissiveStrength: number;
+  /** KHR_materials_unlit: the base colour shown as is, no lighting. */
+  unlit: boolean;
+  /**
+   * KHR_materials_pbrSpecularGlossiness: baseColorFactor / baseColorTexture hold its
+   * diffuse, metallicRoughnessTexture its specular-glossiness texture (RGB sRGB, A linear).
+   */
+  specularGlossiness: boolean;
+  specularFactor: [number, number, number];
+  glossinessFactor: number;
   /** glTF's own spelling (material.alphaMode). */
   alphaMode: GltfAlphaMode;
   alphaCutoff: number;
@@ -216,6 +236,10 @@ export interface GltfPrimitiveData {
   normals: Float32Array;
   tangents: Float32Array;
   texcoords: Float32Array;
+  /** TEXCOORD_1; empty when the primitive has none. */
+  texcoords1: Float32Array;
+  /** COLOR_0 as linear RGBA; empty when the primitive has none. */
+  colors: Float32Array;
   indices: Uint32Array;
   material: number;
   /** Column-major 4x4. */

@@ -1,0 +1,274 @@
+// glTF 2.0 features beyond the basic metal-rough mesh (issue #20), on the Khronos test
+// models made for each (fetched by set-up from Debian's draco source) and on small
+// edits of them: extensionsRequired refused by name, KHR_texture_transform, samplers,
+// TEXCOORD_1, COLOR_0, sparse accessors, KHR_materials_unlit / emissive_strength.
+// Expected values are read from the files independently (nlohmann JSON and the raw
+// .bin bytes), not through tinygltf.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "lumicap/gltf_model.h"
+
+namespace lumicap {
+namespace {
+
+const std::string kModels = std::string(LUMICAP_ASSETS_DIR) + "/models/";
+
+std::vector<std::uint8_t> readAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("missing test asset " + path + " (run npm run setup)");
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+struct Model {
+  nlohmann::json json;
+  GltfExternalFiles files;
+};
+
+Model readModel(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  const std::string dir = kModels + path.substr(0, slash + 1);
+  const auto text = readAll(kModels + path);
+  Model m{nlohmann::json::parse(text.begin(), text.end()), {}};
+  for (const char* list : {"buffers", "images"})
+    if (m.json.contains(list))
+      for (const auto& e : m.json[list])
+        if (e.contains("uri")) m.files[e["uri"]] = readAll(dir + e["uri"].get<std::string>());
+  return m;
+}
+
+GltfScene load(const Model& m) {
+  const std::string text = m.json.dump();
+  return loadGltf(reinterpret_cast<const std::uint8_t*>(text.data()), text.size(), false, m.files);
+}
+
+GltfScene loadGlb(const std::string& path) {
+  const auto bytes = readAll(kModels + path);
+  return loadGltf(bytes.data(), bytes.size(), true);
+}
+
+// Float accessor `index` of a model read straight from its buffer (no sparse, tight or strided).
+std::vector<float> rawFloats(const Model& m, int index) {
+  const auto& a = m.json["accessors"][static_cast<std::size_t>(index)];
+  const auto& v = m.json["bufferViews"][a["bufferView"].get<std::size_t>()];
+  const auto& bin = m.files.at(m.json["buffers"][v["buffer"].get<std::size_t>()]["uri"].get<std::string>());
+  const std::map<std::string, int> comps = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}};
+  const int n = comps.at(a["type"].get<std::string>());
+  const std::size_t stride = v.value("byteStride", 4 * n);
+  const std::size_t start = v.value("byteOffset", 0) + a.value("byteOffset", 0);
+  std::vector<float> out;
+  for (std::size_t i = 0; i < a["count"].get<std::size_t>(); ++i)
+    for (int c = 0; c < n; ++c) {
+      float f;
+      std::memcpy(&f, bin.data() + start + i * stride + 4 * static_cast<std::size_t>(c), 4);
+      out.push_back(f);
+    }
+  return out;
+}
+
+const GltfMaterial& material(const GltfScene& s, const std::string& name) {
+  for (const auto& m : s.materials)
+    if (m.name == name) return m;
+  throw std::runtime_error("no material " + name);
+}
+
+bool startsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+
+TEST(GltfFeatures, ARequiredExtensionLumicapLacksIsRefusedByName) {
+  const auto draco = loadGlb("Box/glTF_Binary/Box_Draco.glb");
+  EXPECT_TRUE(startsWith(draco.error, "the model requires the glTF extension KHR_draco_mesh_compression (Draco-compressed meshes), which lumicap does not support")) << draco.error;
+  EXPECT_TRUE(draco.primitives.empty());
+  // Made required in a model that draws without it, a named one is refused; only used,
+  // the model loads with a warning.
+  auto m = readModel("KhronosSampleModels/Duck/glTF/Duck.gltf");
+  m.json["extensionsUsed"] = {"KHR_materials_variants"};
+  const auto used = load(m);
+  ASSERT_EQ(used.error, "");
+  bool warned = false;
+  for (const auto& w : used.warnings) warned |= w.find("KHR_materials_variants (material variants), which lumicap does not support: it is drawn without it") != std::string::npos;
+  EXPECT_TRUE(warned);
+  m.json["extensionsRequired"] = {"KHR_materials_variants"};
+  EXPECT_TRUE(startsWith(load(m).error, "the model requires the glTF extension KHR_materials_variants (material variants), which lumicap does not support (supported: KHR_texture_transform")) << load(m).error;
+  // An unknown one is named too.
+  m.json["extensionsRequired"] = {"EXT_made_up"};
+  EXPECT_TRUE(startsWith(load(m).error, "the model requires the glTF extension EXT_made_up, which")) << load(m).error;
+}
+
+TEST(GltfFeatures, SupportedRequiredExtensionsLoad) {
+  const auto transform = load(readModel("glTF/TextureTransformTestWithRequired/TextureTransformTestWithRequired.gltf"));
+  EXPECT_EQ(transform.error, "");
+  const auto unlit = load(readModel("KhronosSampleModels/UnlitTest/glTF/UnlitTest.gltf"));
+  ASSERT_EQ(unlit.error, "");
+  ASSERT_FALSE(unlit.materials.empty());
+  for (const auto& mat : unlit.materials) EXPECT_TRUE(mat.unlit) << mat.name;
+}
+
+// uv' = M (uv, 1) against the extension's parameters evaluated here: offset t, rotation
+// r, scale s, u' = s.x (cos r u + sin r v) + t.x, v' = s.y (-sin r u + cos r v) + t.y.
+TEST(GltfFeatures, TextureTransformGivesTheUvMapOfEachSlot) {
+  const auto m = readModel("KhronosSampleModels/TextureTransformTest/glTF/TextureTransformTest.gltf");
+  const auto s = load(m);
+  ASSERT_EQ(s.error, "");
+  for (const auto& jm : m.json["materials"]) {
+    const auto& info = jm["pbrMetallicRoughness"]["baseColorTexture"];
+    const auto& g = material(s, jm["name"]).baseColorTexture;
+    nlohmann::json t = info.contains("extensions") ? info["extensions"]["KHR_texture_transform"] : nlohmann::json::object();
+    const double tx = t.contains("offset") ? t["offset"][0].get<double>() : 0, ty = t.contains("offset") ? t["offset"][1].get<double>() : 0;
+    const double r = t.value("rotation", 0.0);
+    const double sx = t.contains("scale") ? t["scale"][0].get<double>() : 1, sy = t.contains("scale") ? t["scale"][1].get<double>() : 1;
+    for (const auto& uv : {std::array<double, 2>{0.25, 0.75}, std::array<double, 2>{1.0, 0.0}}) {
+      const double wantU = sx * (std::cos(r) * uv[0] + std::sin(r) * uv[1]) + tx;
+      const double wantV = sy * (-std::sin(r) * uv[0] + std::cos(r) * uv[1]) + ty;
+      const auto& M = g.uvFromTexcoord;  // column-major
+      EXPECT_NEAR(M[0] * uv[0] + M[3] * uv[1] + M[6], wantU, 1e-6) << jm["name"];
+      EXPECT_NEAR(M[1] * uv[0] + M[4] * uv[1] + M[7], wantV, 1e-6) << jm["name"];
+    }
+    // The texture's sampler (the transformed ones clamp, without mipmaps).
+    const auto& tex = m.json["textures"][info["index"].get<std::size_t>()];
+    if (tex.contains("sampler")) {
+      const auto& sampler = m.json["samplers"][tex["sampler"].get<std::size_t>()];
+      EXPECT_EQ(g.wrapS, sampler.value("wrapS", 10497));
+      EXPECT_EQ(g.minFilter, sampler.value("minFilter", -1));
+    }
+  }
+}
+
+TEST(GltfFeatures, EachSlotCarriesItsTexturesSampler) {
+  const auto m = readModel("KhronosSampleModels/TextureSettingsTest/glTF/TextureSettingsTest.gltf");
+  const auto s = load(m);
+  ASSERT_EQ(s.error, "");
+  int checked = 0;
+  for (const auto& jm : m.json["materials"]) {
+    if (!jm["pbrMetallicRoughness"].contains("baseColorTexture")) continue;
+    const auto& tex = m.json["textures"][jm["pbrMetallicRoughness"]["baseColorTexture"]["index"].get<std::size_t>()];
+    const auto& sampler = m.json["samplers"][tex["sampler"].get<std::size_t>()];
+    const auto& g = material(s, jm["name"]).baseColorTexture;
+    EXPECT_EQ(g.wrapS, sampler["wrapS"].get<int>()) << jm["name"];
+    EXPECT_EQ(g.wrapT, sampler["wrapT"].get<int>()) << jm["name"];
+    EXPECT_EQ(g.minFilter, sampler["minFilter"].get<int>());
+    EXPECT_EQ(g.magFilter, sampler["magFilter"].get<int>());
+    ++checked;
+  }
+  EXPECT_GE(checked, 6);  // mirror, repeat and clamp in s and t
+}
+
+TEST(GltfFeatures, SecondUvSetAndVertexColoursAreLoaded) {
+  const auto mu = readModel("MultiUVTest/glTF/MultiUVTest.gltf");
+  const auto s = load(mu);
+  ASSERT_EQ(s.error, "");
+  ASSERT_EQ(s.primitives.size(), 1u);
+  EXPECT_EQ(s.materials[0].emissiveTexture.texCoord, 1);
+  EXPECT_EQ(s.materials[0].baseColorTexture.texCoord, 0);
+  const int uv1 = mu.json["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"];
+  EXPECT_EQ(s.primitives[0].texcoords1, rawFloats(mu, uv1));
+  EXPECT_NE(s.primitives[0].texcoords1, s.primitives[0].texcoords);
+
+  const auto vc = readModel("VertexColorTest/glTF/VertexColorTest.gltf");
+  const auto v = load(vc);
+  ASSERT_EQ(v.error, "");
+  int withColours = 0;
+  for (std::size_t k = 0; k < vc.json["meshes"].size(); ++k)
+    for (const auto& p : vc.json["meshes"][k]["primitives"])
+      if (p["attributes"].contains("COLOR_0")) {
+        ++withColours;
+        const auto want = rawFloats(vc, p["attributes"]["COLOR_0"]);
+        bool found = false;
+        for (const auto& g : v.primitives) found |= g.colors == want;
+        EXPECT_TRUE(found);
+      }
+  EXPECT_GE(withColours, 1);
+  for (const auto& g : v.primitives) EXPECT_TRUE(g.colors.empty() || g.colors.size() == 4 * g.positions.size() / 3);
+}
+
+// A VEC3 unsigned-byte normalised COLOR_0 (the other form the spec allows): /255, alpha 1.
+TEST(GltfFeatures, NormalisedByteColoursBecomeLinearFloatsWithAlphaOne) {
+  auto m = readModel("Triangle/glTF/Triangle.gltf");
+  auto& bin = m.files.at(m.json["buffers"][0]["uri"].get<std::string>());
+  const std::size_t at = bin.size();
+  for (std::uint8_t b : {255, 0, 0, 0, 0, 255, 0, 0, 0, 0, 255, 0}) bin.push_back(b);  // 4-byte aligned elements
+  m.json["buffers"][0]["byteLength"] = bin.size();
+  m.json["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", at}, {"byteLength", 12}, {"byteStride", 4}});
+  m.json["accessors"].push_back({{"bufferView", m.json["bufferViews"].size() - 1}, {"componentType", 5121}, {"normalized", true}, {"count", 3}, {"type", "VEC3"}});
+  m.json["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = m.json["accessors"].size() - 1;
+  const auto s = load(m);
+  ASSERT_EQ(s.error, "");
+  EXPECT_EQ(s.primitives[0].colors, (std::vector<float>{1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1}));
+}
+
+// SimpleSparseAccessor: the positions' accessor has sparse substitutions; the expected
+// positions are its base values with each (index, value) pair applied, read here.
+TEST(GltfFeatures, SparseSubstitutionsAreApplied) {
+  const auto m = readModel("KhronosSampleModels/SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf");
+  const auto s = load(m);
+  ASSERT_EQ(s.error, "");
+  ASSERT_EQ(s.primitives.size(), 1u);
+  const int pos = m.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  const auto& a = m.json["accessors"][static_cast<std::size_t>(pos)];
+  ASSERT_TRUE(a.contains("sparse"));
+  auto want = rawFloats(m, pos);
+  const auto& sp = a["sparse"];
+  const auto& bin = m.files.begin()->second;
+  auto viewStart = [&](const nlohmann::json& part) { return m.json["bufferViews"][part["bufferView"].get<std::size_t>()].value("byteOffset", 0) + part.value("byteOffset", 0); };
+  const std::size_t iStart = viewStart(sp["indices"]), vStart = viewStart(sp["values"]);
+  const int iType = sp["indices"]["componentType"];
+  for (std::size_t k = 0; k < sp["count"].get<std::size_t>(); ++k) {
+    std::uint32_t index = 0;
+    if (iType == 5123) { std::uint16_t u; std::memcpy(&u, bin.data() + iStart + 2 * k, 2); index = u; }
+    else if (iType == 5125) std::memcpy(&index, bin.data() + iStart + 4 * k, 4);
+    else index = bin[iStart + k];
+    std::memcpy(&want[3 * index], bin.data() + vStart + 12 * k, 12);
+  }
+  EXPECT_NE(want, rawFloats(m, pos));  // the substitutions change something
+  EXPECT_EQ(s.primitives[0].positions, want);
+
+  auto broken = m;
+  broken.json["accessors"][static_cast<std::size_t>(pos)]["sparse"]["count"] = a["count"].get<int>() + 1;
+  EXPECT_TRUE(startsWith(load(broken).error, "POSITION accessor " + std::to_string(pos) + " has ")) << load(broken).error;
+  broken = m;
+  broken.json["accessors"][static_cast<std::size_t>(pos)]["sparse"]["indices"]["byteOffset"] = 100000;
+  EXPECT_TRUE(startsWith(load(broken).error, "POSITION accessor " + std::to_string(pos) + " sparse indices reads past the end of its buffer view")) << load(broken).error;
+}
+
+// SpecGlossVsMetalRough requires KHR_materials_pbrSpecularGlossiness: its spec-gloss
+// bottle's factors and textures come from the extension, the metal-rough one's as before.
+TEST(GltfFeatures, SpecularGlossinessMaterialsAreRead) {
+  const auto m = readModel("KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf");
+  const auto s = load(m);
+  ASSERT_EQ(s.error, "");
+  for (const auto& jm : m.json["materials"]) {
+    const auto& g = material(s, jm["name"]);
+    const bool sg = jm.contains("extensions") && jm["extensions"].contains("KHR_materials_pbrSpecularGlossiness");
+    EXPECT_EQ(g.specularGlossiness, sg) << jm["name"];
+    if (!sg) continue;
+    const auto& e = jm["extensions"]["KHR_materials_pbrSpecularGlossiness"];
+    const auto diffuse = e.value("diffuseFactor", std::vector<float>{1, 1, 1, 1});
+    for (int i = 0; i < 4; ++i) EXPECT_FLOAT_EQ(g.baseColorFactor[static_cast<std::size_t>(i)], diffuse[static_cast<std::size_t>(i)]);
+    const auto specular = e.value("specularFactor", std::vector<float>{1, 1, 1});
+    for (int i = 0; i < 3; ++i) EXPECT_FLOAT_EQ(g.specularFactor[static_cast<std::size_t>(i)], specular[static_cast<std::size_t>(i)]);
+    EXPECT_FLOAT_EQ(g.glossinessFactor, e.value("glossinessFactor", 1.0f));
+    auto imageOf = [&](const char* key) { return e.contains(key) ? m.json["textures"][e[key]["index"].get<std::size_t>()]["source"].get<int>() : -1; };
+    EXPECT_EQ(g.baseColorTexture.image, imageOf("diffuseTexture"));
+    EXPECT_EQ(g.metallicRoughnessTexture.image, imageOf("specularGlossinessTexture"));
+  }
+}
+
+TEST(GltfFeatures, EmissiveStrengthIsReadAndValidated) {
+  auto m = readModel("Triangle/glTF/Triangle.gltf");
+  m.json["materials"] = {{{"name", "glow"}, {"emissiveFactor", {1, 0.5, 0}}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 6.5}}}}}}};
+  m.json["meshes"][0]["primitives"][0]["material"] = 0;
+  m.json["extensionsUsed"] = {"KHR_materials_emissive_strength"};
+  const auto s = load(m);
+  ASSERT_EQ(s.error, "");
+  EXPECT_EQ(s.materials[0].emissiveStrength, 6.5f);
+  EXPECT_FALSE(s.materials[0].unlit);
+  m.json["materials"][0]["extensions"]["KHR_materials_emissive_strength"]["emissiveStrength"] = -1;
+  EXPECT_TRUE(startsWith(load(m).error, "material 'glow' has an emissiveStrength that is not a non-negative number")) << load(m).error;
+}
+
+}  // namespace
+}  // namespace lumicap
