@@ -21,28 +21,8 @@ async function render(page: Page, url: string, environment: 'lebombo' | 'warm'):
         environment === 'lebombo'
           ? lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/lebombo_1k.hdr')).arrayBuffer()))
           : { width: 8, height: 4, rgba: new Float32Array(Array.from({ length: 32 }, () => [0.72, 0.36, 0.18, 1]).flat()) };
-      const cube = lab.createCubeTarget(gl, 64, gl.RGBA16F, 'golden probe', 7);
-      const toCube = new lab.EquirectToCubePass(gpu, pano);
-      toCube.run(cube);
-      const ibl = new lab.IblProcessor(gpu);
-      const lighting = ibl.process(cube, null);
-      const r = new lab.ObjectRenderer(gpu);
-      await r.setModel(await lab.loadGltfAsset(core, url));
-      // Standing at the origin, 0.35 m tall, as the app places it.
-      const worldFromObject = lab.standingTransform({ min: r.boundsMin, max: r.boundsMax }, [0, 0, 0]);
-      const pose = { position: [0, 0.175, 1] as [number, number, number], orientation: [0, 0, 0, 1] as [number, number, number, number] };
-      const k = { fx: 500, fy: 500, cx: size / 2, cy: size / 2, width: size, height: size };
-      const forward = lab.createForwardResponseTexture(gl, { kind: 'named', name: 'srgb' });
-      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-      gl.viewport(0, 0, size, size);
-      gl.clearColor(0, 0, 0, 0);
-      gl.clear(gl.COLOR_BUFFER_BIT);
-      r.draw({
-        clipFromWorld: lab.multiply(lab.clipFromCamera(k), lab.cameraFromWorld(pose)), cameraPosition: pose.position, worldFromObject,
-        a: { lighting, scale: 1 }, b: { lighting, scale: 1 }, mixB: 0, brdfLut: ibl.brdfLut, forwardResponse: forward, exposureSeconds: 0.25,
-      });
-      const px = new Uint8Array(size * size * 4);
-      gl.readPixels(0, 0, size, size, gl.RGBA, gl.UNSIGNED_BYTE, px);
+      // Standing at the origin, 0.35 m tall, as the app places it (modelRenders.ts).
+      const { rgba: px } = await (await lab.loadModelRenders()).renderWithLumicap(gl, gpu, core, url, pano, { size, exposureSeconds: 0.25 });
       let str = '';
       for (let i = 0; i < px.length; i += 0x8000) str += String.fromCharCode(...px.subarray(i, i + 0x8000));
       return btoa(str);

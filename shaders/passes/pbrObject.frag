@@ -6,6 +6,10 @@
 // fallback cross-fading to captured light). The result, radiance in the capture's
 // units, goes through the camera's own exposure and response so object and backdrop
 // match (linear lighting, then the same output transform as the camera image).
+// Each texture slot reads its own UV set (TEXCOORD_0 or _1) through its own
+// KHR_texture_transform; COLOR_0 multiplies the base colour. KHR_materials_unlit shows
+// the base colour as is (display-referred, as three.js's MeshBasicMaterial), and
+// KHR_materials_pbrSpecularGlossiness shades with its specular colour as F0.
 precision highp float;
 precision highp int;
 
@@ -17,6 +21,8 @@ in vec3 vWorldPosition;
 in vec3 vNormal;
 in vec4 vTangent;
 in vec2 vTexcoord;
+in vec2 vTexcoord1;
+in vec4 vColor;
 
 uniform vec3 uCameraPosition;
 uniform vec4 uBaseColorFactor;
@@ -34,6 +40,14 @@ uniform sampler2D uMetallicRoughnessTexture;
 uniform sampler2D uNormalTexture;
 uniform sampler2D uOcclusionTexture;
 uniform sampler2D uEmissiveTexture;   // sRGB
+// Per slot (0 base colour, 1 metallic-roughness or specular-glossiness, 2 normal,
+// 3 occlusion, 4 emissive): the UV set and the KHR_texture_transform map.
+uniform int uUvSet[5];
+uniform mat3 uUvTransform[5];
+uniform int uUnlit;
+uniform int uSpecularGlossiness;  // 1: metallic-roughness slot holds specular (sRGB) and glossiness (A)
+uniform vec3 uSpecularFactor;
+uniform float uGlossinessFactor;
 
 uniform samplerCube uSpecularA;
 uniform samplerCube uSpecularB;
@@ -71,14 +85,35 @@ vec3 irradiance(sampler2D sh, vec3 n) {
   return max(sh9Irradiance(L, n), vec3(0.0));
 }
 
+vec2 slotUv(int slot) {
+  vec2 uv = uUvSet[slot] == 1 ? vTexcoord1 : vTexcoord;
+  return (uUvTransform[slot] * vec3(uv, 1.0)).xy;
+}
+
+// The sRGB transfer (IEC 61966-2-1): unlit colours go to the display as they are.
+vec3 srgbEncode(vec3 c) {
+  c = clamp(c, 0.0, 1.0);
+  return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+
 void main() {
-  vec4 base = uBaseColorFactor;
-  if (uHasTexture.x != 0) base *= texture(uBaseColorTexture, vTexcoord);
+  vec4 base = uBaseColorFactor * vColor;
+  if (uHasTexture.x != 0) base *= texture(uBaseColorTexture, slotUv(0));
   if (uAlphaMode == ALPHA_MODE_MASK && base.a < uAlphaCutoff) discard;
+  if (uUnlit != 0) {
+    outColor = vec4(srgbEncode(base.rgb), uAlphaMode == ALPHA_MODE_BLEND ? base.a : 1.0);
+    return;
+  }
   float metallic = uMetallicFactor;
   float perceptualRoughness = uRoughnessFactor;
-  if (uHasTexture.y != 0) {
-    vec4 mr = texture(uMetallicRoughnessTexture, vTexcoord);
+  vec3 specularColour = uSpecularFactor;
+  if (uSpecularGlossiness != 0) {
+    // KHR_materials_pbrSpecularGlossiness: roughness = 1 - glossiness.
+    vec4 sg = uHasTexture.y != 0 ? texture(uMetallicRoughnessTexture, slotUv(1)) : vec4(1.0);
+    specularColour *= sg.rgb;
+    perceptualRoughness = 1.0 - uGlossinessFactor * sg.a;
+  } else if (uHasTexture.y != 0) {
+    vec4 mr = texture(uMetallicRoughnessTexture, slotUv(1));
     perceptualRoughness *= mr.g;
     metallic *= mr.b;
   }
@@ -88,16 +123,21 @@ void main() {
   if (uHasTexture.z != 0) {
     vec3 t = normalize(vTangent.xyz - n * dot(n, vTangent.xyz));
     vec3 b = cross(n, t) * vTangent.w;
-    vec3 tn = texture(uNormalTexture, vTexcoord).xyz * 2.0 - 1.0;
+    vec3 tn = texture(uNormalTexture, slotUv(2)).xyz * 2.0 - 1.0;
     tn.xy *= uNormalScale;
     n = normalize(mat3(t, b, n) * tn);
   }
-  float ao = uHasTexture.w != 0 ? mix(1.0, texture(uOcclusionTexture, vTexcoord).r, uOcclusionStrength) : 1.0;
+  float ao = uHasTexture.w != 0 ? mix(1.0, texture(uOcclusionTexture, slotUv(3)).r, uOcclusionStrength) : 1.0;
   vec3 v = normalize(uCameraPosition - vWorldPosition);
   float NoV = clamp(dot(n, v), 1e-4, 1.0);
   vec3 r = reflect(-v, n);
   vec3 f0 = mix(vec3(0.04), base.rgb, metallic);
   vec3 diffuseColour = base.rgb * (1.0 - metallic);
+  if (uSpecularGlossiness != 0) {
+    // The extension's c_diff = diffuse (1 - max(specular)), F0 = specular.
+    f0 = specularColour;
+    diffuseColour = base.rgb * (1.0 - max(max(specularColour.r, specularColour.g), specularColour.b));
+  }
   vec2 ab = texture(uBrdfLut, vec2(NoV, perceptualRoughness)).rg;
   vec3 specA = readSpecular(uMirrorA, uSpecularA, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.x;
   vec3 specB = readSpecular(uMirrorB, uSpecularB, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.y;
@@ -124,7 +164,7 @@ void main() {
     diffuse = diffuseColour * irr;
   }
   vec3 emissive = uEmissiveFactor;
-  if (uHasEmissiveTexture != 0) emissive *= texture(uEmissiveTexture, vTexcoord).rgb;
+  if (uHasEmissiveTexture != 0) emissive *= texture(uEmissiveTexture, slotUv(4)).rgb;
   // Emissive 1 shows as full scale whatever the exposure (a lamp reads as white).
   vec3 radiance = (diffuse + specular) * ao + emissive / uExposureSeconds;
   // Camera output transform: exposure, saturation, the camera's response.

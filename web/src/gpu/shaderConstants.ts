@@ -5,7 +5,7 @@ import { CUBE_FACE_AXES } from '../common/cubeFaces';
 import { LOBE_SPREAD_SAMPLES, LOBE_SPREAD_TABLE } from '../common/specularLod';
 
 /** Vertex attribute locations of the object renderer (pbrObject.vert uses the defines). */
-export const ATTRIBUTE = { position: 0, normal: 1, tangent: 2, texcoord: 3 } as const;
+export const ATTRIBUTE = { position: 0, normal: 1, tangent: 2, texcoord: 3, texcoord1: 4, color: 5 } as const;
 
 export type ShaderDefines = Readonly<Record<string, string | number>>;
 
@@ -20,6 +20,8 @@ export const SHADER_CONSTANTS: ShaderDefines = {
   ATTRIBUTE_NORMAL: ATTRIBUTE.normal,
   ATTRIBUTE_TANGENT: ATTRIBUTE.tangent,
   ATTRIBUTE_TEXCOORD: ATTRIBUTE.texcoord,
+  ATTRIBUTE_TEXCOORD1: ATTRIBUTE.texcoord1,
+  ATTRIBUTE_COLOR: ATTRIBUTE.color,
   LOBE_SPREAD_SAMPLES,
   LOBE_SPREAD_TABLE: `float[${LOBE_SPREAD_SAMPLES}](${LOBE_SPREAD_TABLE.map((v) => v.toExponential(8)).join(', ')})`,
 };

@@ -41,6 +41,8 @@ export { objectRmsDb } from './imageMetrics';
 export { floatsToBase64, timeRebuild } from './benchPage';
 /** The prefilter benchmark (three.js PMREM side by side), a separate chunk loaded on demand. */
 export const loadPrefilterBench = () => import('./prefilterBench');
+/** lumicap's and three.js's renders of a glTF model (three.js loaded only when asked). */
+export const loadModelRenders = () => import('./modelRenders');
 /** A recorded session held in memory as a replay source. */
 export async function replaySourceFromBytes(bytes: Uint8Array) {
   const { ReplaySource } = await import('../sources/replaySource');

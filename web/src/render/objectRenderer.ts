@@ -4,7 +4,7 @@
 // coverage() counts the pixels of a view the object covers (a flat mask, read back).
 import frag from '../../../shaders/passes/pbrObject.frag?raw';
 import vert from '../../../shaders/passes/pbrObject.vert?raw';
-import type { GltfAlphaMode, GltfMaterialData, GltfSceneData } from '../core/lumicap_core';
+import type { GltfAlphaMode, GltfMaterialData, GltfSceneData, GltfTextureRef } from '../core/lumicap_core';
 import type { GpuContext } from '../gpu/gpuContext';
 import { type PassState, withPassState } from '../gpu/passState';
 import type { Program } from '../gpu/program';
@@ -12,6 +12,7 @@ import { ATTRIBUTE } from '../gpu/shaderConstants';
 import { createRenderbufferTarget } from '../gpu/targets';
 import type { ProbeLighting } from '../ibl/iblProcessor';
 import { type Mat4, multiply, normalMatrix } from './cameraMatrices';
+import { DEFAULT_MATERIAL } from './gltfDefaults';
 import { standingTransform } from './placement';
 
 // The coverage mask: the object's triangles in flat white (no material, both faces).
@@ -32,6 +33,17 @@ interface GpuPrimitive {
   count: number;
   material: number;
   worldFromModel: Float32Array;
+  /** COLOR_0 present (else the attribute is the constant white). */
+  hasColors: boolean;
+}
+
+/** The material texture slots in the shader's order (uUvSet / uUvTransform index = unit). */
+const SLOTS = ['baseColorTexture', 'metallicRoughnessTexture', 'normalTexture', 'occlusionTexture', 'emissiveTexture'] as const;
+const SLOT_SAMPLERS = ['uBaseColorTexture', 'uMetallicRoughnessTexture', 'uNormalTexture', 'uOcclusionTexture', 'uEmissiveTexture'] as const;
+
+/** Whether a slot's image holds colour (decoded from sRGB on sampling) rather than data. */
+function slotIsSrgb(m: GltfMaterialData, slot: (typeof SLOTS)[number]): boolean {
+  return slot === 'baseColorTexture' || slot === 'emissiveTexture' || (slot === 'metallicRoughnessTexture' && m.specularGlossiness);
 }
 
 export type DiffuseSource = 'irradiance-cube' | 'sh9';
@@ -67,12 +79,6 @@ const ALPHA_MODE: Record<GltfAlphaMode, number> = { OPAQUE: 0, MASK: 1, BLEND: 2
 /** Texture units: 0-4 material textures, 5-12 lighting (two sets) and lookups. */
 const TEXTURE_UNITS = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14] as const;
 
-const DEFAULT_MATERIAL: GltfMaterialData = {
-  name: 'default', baseColorFactor: [1, 1, 1, 1], baseColorTexture: { image: -1, texCoord: 0 }, metallicFactor: 1, roughnessFactor: 1,
-  metallicRoughnessTexture: { image: -1, texCoord: 0 }, normalTexture: { image: -1, texCoord: 0 }, normalScale: 1,
-  occlusionTexture: { image: -1, texCoord: 0 }, occlusionStrength: 1, emissiveTexture: { image: -1, texCoord: 0 }, emissiveFactor: [0, 0, 0],
-  alphaMode: 'OPAQUE', alphaCutoff: 0.5, doubleSided: false,
-};
 
 export class ObjectRenderer {
   private readonly gl: WebGL2RenderingContext;
@@ -81,6 +87,8 @@ export class ObjectRenderer {
   private primitives: GpuPrimitive[] = [];
   private materials: GltfMaterialData[] = [];
   private textures = new Map<string, WebGLTexture>(); // `${image}:${srgb}`
+  /** WebGL2 sampler objects by glTF sampler state (`${wrapS}:${wrapT}:${min}:${mag}`). */
+  private samplers = new Map<string, WebGLSampler>();
   private images: Array<ImageBitmap | null> = [];
   private readonly white: WebGLTexture;
   private readonly gpu: GpuContext;
@@ -138,23 +146,29 @@ export class ObjectRenderer {
       attribute(ATTRIBUTE.normal, p.normals, 3);
       attribute(ATTRIBUTE.tangent, p.tangents, 4);
       attribute(ATTRIBUTE.texcoord, p.texcoords, 2);
+      // No TEXCOORD_1: the slot that asks for it reads TEXCOORD_0's buffer (no copy).
+      if (p.texcoords1.length > 0) attribute(ATTRIBUTE.texcoord1, p.texcoords1, 2);
+      else {
+        gl.bindBuffer(gl.ARRAY_BUFFER, buffers[3]!);
+        gl.enableVertexAttribArray(ATTRIBUTE.texcoord1);
+        gl.vertexAttribPointer(ATTRIBUTE.texcoord1, 2, gl.FLOAT, false, 0, 0);
+      }
+      const hasColors = p.colors.length > 0;
+      if (hasColors) attribute(ATTRIBUTE.color, p.colors, 4);
+      else gl.disableVertexAttribArray(ATTRIBUTE.color);
       const ib = gl.createBuffer()!;
       gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, ib);
       gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, p.indices, gl.STATIC_DRAW);
       buffers.push(ib);
       gl.bindVertexArray(null);
-      this.primitives.push({ vao, buffers, count: p.indices.length, material: p.material, worldFromModel: new Float32Array(p.worldFromModel) });
+      this.primitives.push({ vao, buffers, count: p.indices.length, material: p.material, worldFromModel: new Float32Array(p.worldFromModel), hasColors });
     }
     this.boundsMin = [...scene.boundsMin];
     this.boundsMax = [...scene.boundsMax];
     // Upload every texture now, on a scratch unit: creating one lazily inside draw()
     // would rebind whatever unit happened to be active (we lost the response lookup so).
     gl.activeTexture(gl.TEXTURE15);
-    for (const m of this.materials) {
-      this.texture(m.baseColorTexture.image, true);
-      this.texture(m.emissiveTexture.image, true);
-      for (const t of [m.metallicRoughnessTexture, m.normalTexture, m.occlusionTexture]) this.texture(t.image, false);
-    }
+    for (const m of this.materials) for (const slot of SLOTS) this.texture(m[slot].image, slotIsSrgb(m, slot));
     gl.bindTexture(gl.TEXTURE_2D, null);
     gl.activeTexture(gl.TEXTURE0);
   }
@@ -173,16 +187,43 @@ export class ObjectRenderer {
       gl.texImage2D(gl.TEXTURE_2D, 0, srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, bitmap);
       gl.generateMipmap(gl.TEXTURE_2D);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
-      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.REPEAT);
-      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.REPEAT);
       this.textures.set(key, t);
     }
     return t;
   }
 
+  /**
+   * The sampler object for a slot's glTF sampler (wrap and filter per texture, glTF 2.0
+   * 3.8.4; the file's own enums are GL's). No filter named: trilinear, as three.js does.
+   */
+  private sampler(ref: GltfTextureRef): WebGLSampler {
+    const gl = this.gl;
+    const wraps: number[] = [gl.REPEAT, gl.CLAMP_TO_EDGE, gl.MIRRORED_REPEAT];
+    const mins: number[] = [gl.NEAREST, gl.LINEAR, gl.NEAREST_MIPMAP_NEAREST, gl.LINEAR_MIPMAP_NEAREST, gl.NEAREST_MIPMAP_LINEAR, gl.LINEAR_MIPMAP_LINEAR];
+    const wrapS = wraps.includes(ref.wrapS) ? ref.wrapS : gl.REPEAT;
+    const wrapT = wraps.includes(ref.wrapT) ? ref.wrapT : gl.REPEAT;
+    const min = mins.includes(ref.minFilter) ? ref.minFilter : gl.LINEAR_MIPMAP_LINEAR;
+    const mag = ref.magFilter === gl.NEAREST ? gl.NEAREST : gl.LINEAR;
+    const key = `${wrapS}:${wrapT}:${min}:${mag}`;
+    let s = this.samplers.get(key);
+    if (!s) {
+      s = gl.createSampler()!;
+      gl.samplerParameteri(s, gl.TEXTURE_WRAP_S, wrapS);
+      gl.samplerParameteri(s, gl.TEXTURE_WRAP_T, wrapT);
+      gl.samplerParameteri(s, gl.TEXTURE_MIN_FILTER, min);
+      gl.samplerParameteri(s, gl.TEXTURE_MAG_FILTER, mag);
+      this.samplers.set(key, s);
+    }
+    return s;
+  }
+
   /** Draws into the bound framebuffer's current viewport, with depth testing; leaves the GL state as it was. */
   draw(d: DrawParams): void {
-    withPassState(this.gl, this.state, () => this.drawPrimitives(d));
+    withPassState(this.gl, this.state, () => {
+      this.drawPrimitives(d);
+      // Sampler objects override texture parameters: leave none bound for other passes.
+      for (let unit = 0; unit < SLOTS.length; unit++) this.gl.bindSampler(unit, null);
+    });
   }
 
   private drawPrimitives(d: DrawParams): void {
@@ -221,19 +262,26 @@ export class ObjectRenderer {
       gl.uniform4fv(p.uniform('uBaseColorFactor'), m.baseColorFactor);
       gl.uniform1f(p.uniform('uMetallicFactor'), m.metallicFactor);
       gl.uniform1f(p.uniform('uRoughnessFactor'), m.roughnessFactor);
-      gl.uniform3fv(p.uniform('uEmissiveFactor'), m.emissiveFactor);
+      const strength = m.emissiveStrength;
+      gl.uniform3f(p.uniform('uEmissiveFactor'), m.emissiveFactor[0] * strength, m.emissiveFactor[1] * strength, m.emissiveFactor[2] * strength);
       gl.uniform1f(p.uniform('uNormalScale'), m.normalScale);
       gl.uniform1f(p.uniform('uOcclusionStrength'), m.occlusionStrength);
       gl.uniform1i(p.uniform('uAlphaMode'), ALPHA_MODE[m.alphaMode]);
       gl.uniform1f(p.uniform('uAlphaCutoff'), m.alphaCutoff);
+      gl.uniform1i(p.uniform('uUnlit'), m.unlit ? 1 : 0);
+      gl.uniform1i(p.uniform('uSpecularGlossiness'), m.specularGlossiness ? 1 : 0);
+      gl.uniform3fv(p.uniform('uSpecularFactor'), m.specularFactor);
+      gl.uniform1f(p.uniform('uGlossinessFactor'), m.glossinessFactor);
       const has = (t: { image: number }) => (t.image >= 0 && this.images[t.image] ? 1 : 0);
       gl.uniform4i(p.uniform('uHasTexture'), has(m.baseColorTexture), has(m.metallicRoughnessTexture), has(m.normalTexture), has(m.occlusionTexture));
       gl.uniform1i(p.uniform('uHasEmissiveTexture'), has(m.emissiveTexture));
-      bindTex(0, 'uBaseColorTexture', gl.TEXTURE_2D, this.texture(m.baseColorTexture.image, true));
-      bindTex(1, 'uMetallicRoughnessTexture', gl.TEXTURE_2D, this.texture(m.metallicRoughnessTexture.image, false));
-      bindTex(2, 'uNormalTexture', gl.TEXTURE_2D, this.texture(m.normalTexture.image, false));
-      bindTex(3, 'uOcclusionTexture', gl.TEXTURE_2D, this.texture(m.occlusionTexture.image, false));
-      bindTex(4, 'uEmissiveTexture', gl.TEXTURE_2D, this.texture(m.emissiveTexture.image, true));
+      gl.uniform1iv(p.uniform('uUvSet[0]'), SLOTS.map((slot) => m[slot].texCoord));
+      gl.uniformMatrix3fv(p.uniform('uUvTransform[0]'), false, SLOTS.flatMap((slot) => m[slot].uvFromTexcoord));
+      SLOTS.forEach((slot, unit) => {
+        bindTex(unit, SLOT_SAMPLERS[unit]!, gl.TEXTURE_2D, this.texture(m[slot].image, slotIsSrgb(m, slot)));
+        gl.bindSampler(unit, this.sampler(m[slot]));
+      });
+      if (!prim.hasColors) gl.vertexAttrib4f(ATTRIBUTE.color, 1, 1, 1, 1); // the constant COLOR_0 (context state, not the VAO's)
       if (m.doubleSided) gl.disable(gl.CULL_FACE);
       else gl.enable(gl.CULL_FACE);
       if (m.alphaMode === 'BLEND') gl.enable(gl.BLEND);
@@ -300,6 +348,8 @@ export class ObjectRenderer {
     this.primitives = [];
     for (const t of this.textures.values()) gl.deleteTexture(t);
     this.textures.clear();
+    for (const sm of this.samplers.values()) gl.deleteSampler(sm);
+    this.samplers.clear();
     for (const b of this.images) b?.close();
     this.images = [];
   }

@@ -1,6 +1,7 @@
 // UV spheres as glTF-shaped scene data (what the core's loader returns), for the white
 // furnace test and the evaluation's material spheres: no file, exact normals and tangents.
 import type { GltfMaterialData, GltfSceneData } from '../core/lumicap_core';
+import { DEFAULT_MATERIAL } from './gltfDefaults';
 
 export interface SphereSpec {
   center: readonly [number, number, number];
@@ -11,12 +12,7 @@ export interface SphereSpec {
 }
 
 function material(s: SphereSpec, index: number): GltfMaterialData {
-  const none = { image: -1, texCoord: 0 };
-  return {
-    name: `sphere ${index}`, baseColorFactor: [s.baseColor[0], s.baseColor[1], s.baseColor[2], 1], baseColorTexture: none, metallicFactor: s.metallic, roughnessFactor: s.roughness,
-    metallicRoughnessTexture: none, normalTexture: none, normalScale: 1, occlusionTexture: none, occlusionStrength: 1,
-    emissiveTexture: none, emissiveFactor: [0, 0, 0], alphaMode: 'OPAQUE', alphaCutoff: 0.5, doubleSided: false,
-  };
+  return { ...DEFAULT_MATERIAL, name: `sphere ${index}`, baseColorFactor: [s.baseColor[0], s.baseColor[1], s.baseColor[2], 1], metallicFactor: s.metallic, roughnessFactor: s.roughness };
 }
 
 export function sphereScene(spheres: readonly SphereSpec[], rings = 48, segments = 96): GltfSceneData {
@@ -52,7 +48,7 @@ export function sphereScene(spheres: readonly SphereSpec[], rings = 48, segments
     }
     return {
       positions: new Float32Array(pos), normals: new Float32Array(nrm), tangents: new Float32Array(tan), texcoords: new Float32Array(uv),
-      indices: new Uint32Array(idx), material: index, worldFromModel: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], tangentsDerived: false,
+      texcoords1: new Float32Array(0), colors: new Float32Array(0), indices: new Uint32Array(idx), material: index, worldFromModel: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], tangentsDerived: false,
     };
   });
   return { error: '', warnings: [], images: [], boundsMin: lo, boundsMax: hi, primitives, materials: spheres.map(material) };
