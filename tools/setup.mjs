@@ -5,7 +5,8 @@
 //   2. OpenCV 4.6.0 for wasm    (from Debian's source package, cached outside the repo)
 //   3. npm ci                   (from the committed lockfile)
 //   4. assets                   (panoramas, glTF models, trajectory; sha256-checked, cached)
-//   5. demo session             (synthetic, from a fetched panorama; cached)
+//   5. gltfpack models          (quantised and meshopt-compressed copies of two fetched models)
+//   6. demo session             (synthetic, from a fetched panorama; cached)
 import fs from 'node:fs';
 import path from 'node:path';
 import { buildOpenCvWasm } from './lib/opencv-wasm.mjs';
@@ -30,6 +31,7 @@ export const DEBIAN_PACKAGES = [
   'python3-pip', // pip download of PyPI assets
   'ca-certificates',
   'xz-utils',
+  'gltfpack', // the quantised and meshopt-compressed test models (what gltfpack users bring)
 ];
 
 function missingDebianPackages() {
@@ -80,17 +82,41 @@ async function makeDemoSession() {
   return log.trim().split('\n').pop();
 }
 
+// What gltfpack (meshoptimizer's glTF optimiser, a common last step before the web)
+// makes of two fetched models, for the glTF tests: its default output quantises
+// (KHR_mesh_quantization, UVs dequantised through KHR_texture_transform); -c adds
+// EXT_meshopt_compression. Remade when the inputs or gltfpack's version change.
+export const GLTFPACK_MODELS = [
+  { out: 'Duck-quantised.glb', input: 'KhronosSampleModels/Duck/glTF/Duck.gltf', args: [] },
+  { out: 'Lantern-quantised.glb', input: 'Lantern/glTF/Lantern.gltf', args: [] },
+  { out: 'Duck-meshopt.glb', input: 'KhronosSampleModels/Duck/glTF/Duck.gltf', args: ['-c'] },
+];
+
+async function makeGltfpackModels() {
+  const models = path.join(assetsDir, 'models');
+  const dir = path.join(models, 'gltfpack');
+  const version = run('sh', ['-c', 'gltfpack -v 2>&1 || true']).trim().split('\n')[0];
+  const key = sha256String([version, ...GLTFPACK_MODELS.map((m) => `${m.out}:${m.args.join(' ')}:${sha256File(path.join(models, m.input))}`)].join('\n'));
+  const stamp = path.join(dir, '.key');
+  if (readStamp(stamp) === key && GLTFPACK_MODELS.every((m) => fs.existsSync(path.join(dir, m.out)))) return `up to date (${version})`;
+  fs.mkdirSync(dir, { recursive: true });
+  for (const m of GLTFPACK_MODELS) run('gltfpack', [...m.args, '-i', path.join(models, m.input), '-o', path.join(dir, m.out)], { stdio: ['ignore', 'pipe', 'pipe'] });
+  writeStamp(stamp, key);
+  return `${GLTFPACK_MODELS.length} models made (${version})`;
+}
+
 function listFiles(dir) {
   return fs.readdirSync(dir, { withFileTypes: true }).flatMap((e) => (e.isDirectory() ? listFiles(path.join(dir, e.name)) : [path.join(dir, e.name)])).sort();
 }
 
 export async function setup() {
   const t0 = Date.now();
-  await step('setup 1/5 Debian packages', installDebianPackages);
-  await step('setup 2/5 OpenCV for WebAssembly', buildOpenCvWasm);
-  await step('setup 3/5 npm ci', npmCi);
-  await step('setup 4/5 assets', fetchAssets);
-  await step('setup 5/5 demo session', makeDemoSession);
+  await step('setup 1/6 Debian packages', installDebianPackages);
+  await step('setup 2/6 OpenCV for WebAssembly', buildOpenCvWasm);
+  await step('setup 3/6 npm ci', npmCi);
+  await step('setup 4/6 assets', fetchAssets);
+  await step('setup 5/6 gltfpack models', makeGltfpackModels);
+  await step('setup 6/6 demo session', makeDemoSession);
   writeStamp(path.join(repoRoot, 'build', '.setup-done'), new Date().toISOString());
   console.log(`[lumicap] set-up complete in ${fmtSeconds(Date.now() - t0)}`);
 }

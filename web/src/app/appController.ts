@@ -5,6 +5,7 @@
 // The controller holds that state (the current source and its capture, the object and
 // where it stands, the user's settings), switches sources, and restores everything
 // after a lost WebGL context.
+import { clipText } from '../common/untrustedText';
 import type { Vec3 } from '../common/vec';
 import type { CaptureOptions } from '../capture/captureOptions';
 import type { CaptureSession } from '../capture/captureSession';
@@ -17,7 +18,7 @@ import { probeGpu } from '../gpu/capabilities';
 import { GpuContext } from '../gpu/gpuContext';
 import { IblProcessor } from '../ibl/iblProcessor';
 import { ProbePipeline } from '../ibl/probePipeline';
-import { loadGltfAsset, parseGltfInWorker } from '../render/gltfAsset';
+import { type Fetcher, loadGltfAsset, parseGltfInWorker } from '../render/gltfAsset';
 import type { DiffuseSource } from '../render/objectRenderer';
 import { cameraFromWorld, clipFromCamera, multiply } from '../render/cameraMatrices';
 import { type FloorPlacement, floorAhead } from '../render/placement';
@@ -87,6 +88,7 @@ export class AppController {
   private pipeline: ProbePipeline | null = null;
   /** The loaded object's data, kept to upload it again after a lost context. */
   private model: GltfSceneData | null = null;
+  private modelName = '';
   private placement: FloorPlacement | null = null;
   private placementGiven = false;
   private groundTruth: GroundTruthLighting | null = null;
@@ -255,11 +257,29 @@ export class AppController {
     this.pipeline?.capture.setPlatformEstimate(coefficients);
   }
 
-  /** Loads the glTF object to place (errors are the caller's to show). */
-  async loadModel(url: string): Promise<void> {
-    const model = await loadGltfAsset(parseGltfInWorker, url); // off the main thread
+  /**
+   * Loads the glTF object to place, from a URL or (with `fetcher`) from the user's files;
+   * returns it, with the loader's warnings. On failure the object shown stays (errors
+   * are the caller's to show).
+   */
+  async loadModel(url: string, fetcher?: Fetcher, pageUrl?: string): Promise<GltfSceneData> {
+    const model = await loadGltfAsset(parseGltfInWorker, url, fetcher, pageUrl); // parsed off the main thread
     await this.scene.objects.setModel(model);
     this.model = model;
+    const file = url.split('/').pop() ?? url;
+    let name = file;
+    try {
+      name = decodeURIComponent(file);
+    } catch {
+      /* shown as written */
+    }
+    this.modelName = clipText(name, 80);
+    return model;
+  }
+
+  /** The placed object's file name and the loader's warnings, null when none is loaded. */
+  get modelInfo(): { name: string; warnings: readonly string[] } | null {
+    return this.model ? { name: this.modelName, warnings: this.model.warnings } : null;
   }
 
   // ---- sources ----

@@ -39,6 +39,8 @@ export interface AppSnapshot {
     building: number | null;
     processingIbl: number | null;
   } | null;
+  /** The placed object: its name and the loader's warnings; null when none is loaded. */
+  model: { name: string; warnings: string[] } | null;
   /** Where the object stands (world metres), null until placed. */
   anchor: [number, number, number] | null;
   /** Which light the object got in the last frame drawn. */
@@ -88,8 +90,11 @@ export interface LumicapPageApi {
   exportLighting(what: 'zip' | ExportFormat): Promise<{ name: string; base64: string }>;
   /** Memory by the app's own accounting (the soak samples it). */
   memory(): MemorySnapshot;
-  /** Loads the glTF object to place, as ?model= does; rejects with the message the page would show. */
-  loadModel(url: string): Promise<void>;
+  /**
+   * Loads the glTF object to place, as ?model= does; resolves to the loader's warnings
+   * (what it drew differently or left out), rejects with the message the page would show.
+   */
+  loadModel(url: string): Promise<string[]>;
   /** Test instruments, off unless asked for (they cost time per frame). */
   debug: {
     /** From now on, count the pixels the placed object covers in each shown frame (on: clears the log). */
@@ -133,6 +138,7 @@ export function automationApi(
               processingIbl: capture.work.processingIbl,
             }
           : null,
+        model: app.modelInfo ? { name: app.modelInfo.name, warnings: [...app.modelInfo.warnings] } : null,
         anchor: app.anchor ? [...app.anchor] : null,
         lighting: app.lighting,
         gpu: app.gpuState,
@@ -161,7 +167,7 @@ export function automationApi(
     flushCpuCopies: () => app.capture?.capture.flushCpuCopies(),
     live: () => live()?.latestStatus ?? null,
     open: async (search, options = {}) => app.open(await sourceFromUrl(search, app.gpuContext), { speed: options.speed ?? 1, loop: options.loop ?? false }),
-    loadModel: (url) => app.loadModel(url),
+    loadModel: async (url) => (await app.loadModel(url)).warnings,
     exportLighting: async (what) => {
       const { name, bytes } = await app.exportLighting(what);
       return { name, base64: toBase64(bytes) };

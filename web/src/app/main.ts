@@ -19,6 +19,7 @@ import { downloadBytes } from '../ui/download';
 import { forgetEverything } from './localStore';
 import { keepPageSettings } from './pageSettings';
 import { bindPlayerControls } from '../ui/playerControls';
+import { modelFromFiles } from './modelFiles';
 import { AppController, type AppView } from './appController';
 import { type LumicapPageApi, automationApi } from './automation';
 import { setUpLiveAr } from './liveArUi';
@@ -161,14 +162,35 @@ async function main(): Promise<void> {
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',
     duck: 'data/models/KhronosSampleModels/Duck/glTF_Binary/Duck.glb',
   };
-  const modelName = params.get('model') ?? 'lantern';
-  if (modelName !== 'none') {
+  // The object: its name and the loader's warnings (what it drew differently or left out).
+  const showModel = () => {
+    const info = app.modelInfo;
+    byId('model-status').textContent = info ? `${info.name}${info.warnings.length ? ` (${info.warnings.length} warning${info.warnings.length > 1 ? 's' : ''})` : ''}` : 'no object';
+    const list = byId('model-warnings');
+    list.replaceChildren(...(info?.warnings ?? []).map((w) => Object.assign(document.createElement('li'), { textContent: w })));
+    list.hidden = !info?.warnings.length;
+  };
+  const loadModel = async (load: () => Promise<unknown>) => {
     try {
-      await app.loadModel(models[modelName] ?? modelName);
+      await load();
     } catch (e) {
       showError(`the object could not be loaded: ${(e as Error).message}`);
     }
-  }
+    showModel();
+  };
+  const modelName = params.get('model') ?? 'lantern';
+  if (modelName !== 'none') await loadModel(() => app.loadModel(models[modelName] ?? modelName));
+  else showModel();
+  const modelFile = byId<HTMLInputElement>('model-file');
+  modelFile.addEventListener('change', () => {
+    const files = [...(modelFile.files ?? [])];
+    modelFile.value = '';
+    clearError();
+    void loadModel(async () => {
+      const m = modelFromFiles(files);
+      await app.loadModel(m.url, m.fetcher, m.pageUrl);
+    });
+  });
   const anchorParam = params.get('anchor')?.split(',').map(Number);
   if (anchorParam?.length === 3 && anchorParam.every(Number.isFinite)) app.setAnchor(anchorParam as [number, number, number]);
   const diffuse = params.get('diffuse');

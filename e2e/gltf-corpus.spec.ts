@@ -1,0 +1,204 @@
+// The glTF corpus (issue #20): real files from Debian's draco source (Khronos sample and
+// test models, each made to show one feature) and gltfpack's outputs, fetched by set-up.
+// Each either renders or is refused with a message naming the feature. What renders is
+// compared with an independent renderer, three.js (GLTFLoader's own materials, the same
+// panorama through PMREMGenerator, the same view and placement: web/src/lab/modelRenders.ts),
+// on object pixels: 20 log10(rms / 255).
+//
+// Bound: -30 dB (3.2% of full scale RMS) for every feature class. What the two renderers
+// legitimately differ in: three.js's PMREM against lumicap's prefilter (a few % at the
+// sharp levels, npm run bench), its analytic DFG fit against our BRDF table, its
+// irradiance from the roughest PMREM level against our irradiance cube, and edge
+// rasterisation. Measured here (SwiftShader): -35.6 dB (TwoSidedPlane, seen at a grazing
+// angle) to -59 dB; the issue suggested starting from -25 dB. Negative controls show the
+// bound sees each feature: three.js drawing the same file without it (an edited copy)
+// must fall outside it.
+import { type Page, expect, test } from '@playwright/test';
+import { objectRmsDb } from '../web/src/lab/imageMetrics';
+import { openLab } from './helpers/lab';
+
+const BOUND_DB = -30;
+const D = 'data/models/';
+
+interface Case {
+  file: string;
+  /** The feature class the model stands for. */
+  feature: string;
+  /** Refused: the message must contain this. */
+  refused?: string;
+  /** A loader warning that must be given. */
+  warning?: string;
+  /** Negative control: the file without the feature (three.js draws it; it must disagree). */
+  without?: (j: Record<string, any>) => void;
+}
+
+const stripTextureTransforms = (j: Record<string, any>) => {
+  const visit = (o: unknown): void => {
+    if (!o || typeof o !== 'object') return;
+    const rec = o as Record<string, any>;
+    if (rec['extensions']?.['KHR_texture_transform']) delete rec['extensions']['KHR_texture_transform'];
+    for (const v of Object.values(rec)) visit(v);
+  };
+  visit(j['materials']);
+  j['extensionsUsed'] = (j['extensionsUsed'] ?? []).filter((e: string) => e !== 'KHR_texture_transform');
+  j['extensionsRequired'] = (j['extensionsRequired'] ?? []).filter((e: string) => e !== 'KHR_texture_transform');
+};
+
+const CORPUS: Case[] = [
+  { file: 'KhronosSampleModels/Duck/glTF_Binary/Duck.glb', feature: 'textured metal-rough (.glb)' },
+  { file: 'Lantern/glTF/Lantern.gltf', feature: 'normal, emissive and metal-rough maps' },
+  { file: 'KhronosSampleModels/TextureTransformTest/glTF/TextureTransformTest.gltf', feature: 'KHR_texture_transform', without: stripTextureTransforms },
+  { file: 'glTF/TextureTransformTestWithRequired/TextureTransformTestWithRequired.gltf', feature: 'KHR_texture_transform, required' },
+  {
+    file: 'KhronosSampleModels/TextureSettingsTest/glTF/TextureSettingsTest.gltf', feature: 'sampler wrap modes',
+    without: (j) => { for (const s of j['samplers']) (s.wrapS = 10497), (s.wrapT = 10497); },
+  },
+  {
+    file: 'MultiUVTest/glTF/MultiUVTest.gltf', feature: 'TEXCOORD_1',
+    without: (j) => { for (const m of j['materials']) if (m.emissiveTexture) m.emissiveTexture.texCoord = 0; },
+  },
+  {
+    file: 'VertexColorTest/glTF/VertexColorTest.gltf', feature: 'COLOR_0',
+    without: (j) => { for (const mesh of j['meshes']) for (const p of mesh.primitives) delete p.attributes.COLOR_0; },
+  },
+  {
+    file: 'KhronosSampleModels/UnlitTest/glTF/UnlitTest.gltf', feature: 'KHR_materials_unlit',
+    without: (j) => { for (const m of j['materials']) delete m.extensions; j['extensionsUsed'] = []; j['extensionsRequired'] = []; },
+  },
+  { file: 'KhronosSampleModels/SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf', feature: 'sparse accessors' },
+  { file: 'gltfpack/Duck-quantised.glb', feature: 'KHR_mesh_quantization (gltfpack)' },
+  { file: 'gltfpack/Lantern-quantised.glb', feature: 'KHR_mesh_quantization with dequantising UV transforms (gltfpack)' },
+  { file: 'TwoSidedPlane/glTF/TwoSidedPlane.gltf', feature: 'a flat, double-sided model (size normalisation)' },
+  { file: 'Triangle/glTF/Triangle.gltf', feature: 'no indices, no normals' },
+  { file: 'Box/glTF_Binary/Box.glb', feature: 'plain .glb' },
+  { file: 'KhronosSampleModels/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf', feature: 'morph targets (drawn at rest)', warning: 'morph targets are not applied' },
+  { file: 'CesiumMan/glTF_Binary/CesiumMan.glb', feature: 'skin and animation (drawn at rest)', warning: 'skinned meshes are drawn in their bind pose' },
+  { file: 'sphere_lights.gltf', feature: 'KHR_lights_punctual (used, not required)', warning: 'KHR_lights_punctual, which lumicap does not support: it is drawn without it' },
+  { file: 'Box/glTF_Binary/Box_Draco.glb', feature: 'Draco compression', refused: 'requires the glTF extension KHR_draco_mesh_compression (Draco-compressed meshes)' },
+  { file: 'gltfpack/Duck-meshopt.glb', feature: 'meshopt compression (gltfpack -c)', refused: 'requires the glTF extension EXT_meshopt_compression (meshopt-compressed buffers)' },
+];
+
+type Renders = { lumicap: string | null; three: string | null; error: string; warnings: string[] };
+
+/** Renders `url` with lumicap and (when `withThree`) three.js; RGBA8 as base64. */
+async function render(page: Page, url: string, withThree: boolean, withLumicap = true): Promise<Renders> {
+  return page.evaluate(
+    async ({ url, withThree, withLumicap }) => {
+      const { gl, gpu, core, blocks: lab } = window.lumicapLab!;
+      const m = await lab.loadModelRenders();
+      const pano = lab.decodeHdr(new Uint8Array(await (await fetch('data/hdri/lebombo_1k.hdr')).arrayBuffer()));
+      const b64 = (px: Uint8Array) => {
+        let s = '';
+        for (let i = 0; i < px.length; i += 0x8000) s += String.fromCharCode(...px.subarray(i, i + 0x8000));
+        return btoa(s);
+      };
+      const out: Renders = { lumicap: null, three: null, error: '', warnings: [] };
+      if (withLumicap) {
+        try {
+          const own = await m.renderWithLumicap(gl, gpu, core, url, pano);
+          out.lumicap = b64(own.rgba);
+          out.warnings = own.warnings;
+        } catch (e) {
+          out.error = (e as Error).message;
+        }
+      }
+      if (withThree) out.three = b64(await m.renderWithThree(url, pano));
+      return out;
+    },
+    { url, withThree, withLumicap },
+  );
+}
+
+const pixels = (b64: string) => new Uint8Array(Buffer.from(b64, 'base64'));
+const objectPixels = (px: Uint8Array) => px.reduce((n, v, i) => n + (i % 4 === 3 && v > 0 ? 1 : 0), 0);
+
+/** Serves an edited copy of a .gltf beside the original (its relative URIs still resolve). */
+async function serveEdited(page: Page, file: string, edit: (j: Record<string, any>) => void): Promise<string> {
+  const original = await page.evaluate((u) => fetch(u).then((r) => r.text()), D + file);
+  const json = JSON.parse(original) as Record<string, any>;
+  edit(json);
+  const url = D + file.replace(/\.gltf$/, '.without-feature.gltf');
+  await page.route(`**/${url}`, (route) => route.fulfill({ status: 200, contentType: 'model/gltf+json', body: JSON.stringify(json) }));
+  return url;
+}
+
+for (const c of CORPUS) {
+  test(`glTF corpus: ${c.file} (${c.feature})`, async ({ page }) => {
+    test.setTimeout(180000);
+    await openLab(page);
+    const r = await render(page, D + c.file, !c.refused);
+    if (c.refused) {
+      console.log(`${c.file}: refused: ${r.error}`);
+      expect(r.error).toContain(c.refused);
+      expect(r.lumicap).toBeNull();
+      return;
+    }
+    expect(r.error).toBe('');
+    const own = pixels(r.lumicap!);
+    expect(objectPixels(own)).toBeGreaterThan(1000);
+    if (c.warning) expect(r.warnings.join('\n')).toContain(c.warning);
+    const agreement = objectRmsDb(own, pixels(r.three!));
+    console.log(`${c.file}: ${agreement.pixels} object pixels, lumicap vs three.js ${agreement.db.toFixed(1)} dB; warnings ${JSON.stringify(r.warnings)}`);
+    expect(agreement.db).toBeLessThan(BOUND_DB);
+    if (c.without) {
+      const edited = await serveEdited(page, c.file, c.without);
+      const without = await render(page, edited, true, false);
+      const control = objectRmsDb(own, pixels(without.three!));
+      console.log(`${c.file}: against three.js drawing it without ${c.feature}: ${control.db.toFixed(1)} dB`);
+      expect(control.db).toBeGreaterThan(BOUND_DB);
+    }
+  });
+}
+
+// KHR_materials_pbrSpecularGlossiness, which three.js no longer implements: the sample
+// pairs a spec-gloss bottle with a metal-rough one made to look the same, so the file with
+// the spec-gloss bottle given the metal-rough material must render (nearly) the same.
+// -30 dB: the two materials' textures are separate conversions of one asset, not equal.
+test('glTF corpus: KHR_materials_pbrSpecularGlossiness renders as its metal-rough twin', async ({ page }) => {
+  test.setTimeout(180000);
+  await openLab(page);
+  const file = 'KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf';
+  const r = await render(page, D + file, false);
+  expect(r.error).toBe('');
+  const twin = await serveEdited(page, file, (j) => {
+    const mr = j['materials'].findIndex((m: { name: string }) => m.name === 'BottleMat_MR');
+    const sg = j['materials'].findIndex((m: { name: string }) => m.name === 'BottleMat_SpecGloss');
+    for (const mesh of j['meshes']) for (const p of mesh.primitives) if (p.material === sg) p.material = mr;
+  });
+  const t = await render(page, twin, false);
+  const same = objectRmsDb(pixels(r.lumicap!), pixels(t.lumicap!));
+  console.log(`spec-gloss bottle vs the same bottle in metal-rough: ${same.db.toFixed(1)} dB over ${same.pixels} pixels`);
+  expect(same.db).toBeLessThan(BOUND_DB);
+  // And it can fail: the file's spec-gloss material ignored (the default material instead).
+  const plain = await serveEdited(page, file, (j) => {
+    const sg = j['materials'].findIndex((m: { name: string }) => m.name === 'BottleMat_SpecGloss');
+    j['materials'][sg] = { name: 'plain' };
+    j['extensionsRequired'] = [];
+  });
+  const p = await render(page, plain, false);
+  const control = objectRmsDb(pixels(p.lumicap!), pixels(t.lumicap!));
+  console.log(`the default material in its place: ${control.db.toFixed(1)} dB`);
+  expect(control.db).toBeGreaterThan(BOUND_DB);
+});
+
+// The page: the loader's warnings are listed under the object, a refusal is shown as the
+// error with the previous object kept, and a model can be opened from the user's files.
+test('the page shows a model\'s warnings and refusal, and opens a model from files', async ({ page }) => {
+  test.setTimeout(180000);
+  await page.goto(`/?autoplay=0&model=${D}sphere_lights.gltf`);
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  await expect(page.locator('#model-status')).toHaveText('sphere_lights.gltf (1 warning)');
+  await expect(page.locator('#model-warnings')).toContainText('KHR_lights_punctual');
+  const refused = await page.evaluate((u) => window.lumicap!.loadModel(u).then(() => 'loaded', (e: Error) => e.message), `${D}Box/glTF_Binary/Box_Draco.glb`);
+  expect(refused).toContain('KHR_draco_mesh_compression');
+  expect((await page.evaluate(() => window.lumicap!.state().model))?.name).toBe('sphere_lights.gltf'); // kept
+  // A .gltf with its .bin and image, chosen together.
+  const dir = `build/web/${D}KhronosSampleModels/Duck/glTF/`;
+  await page.locator('#model-file').setInputFiles([`${dir}Duck.gltf`, `${dir}Duck0.bin`, `${dir}DuckCM.png`]);
+  await expect(page.locator('#model-status')).toHaveText('Duck.gltf');
+  await expect(page.locator('#model-warnings')).toBeHidden();
+  // Without its .bin: refused, naming the missing file; the Duck stays.
+  await page.locator('#model-file').setInputFiles([`${dir}Duck.gltf`, `${dir}DuckCM.png`]);
+  await expect(page.locator('#message')).toContainText('Duck0.bin, which was not among the chosen files');
+  await expect(page.locator('#model-status')).toHaveText('Duck.gltf');
+});
