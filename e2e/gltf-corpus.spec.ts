@@ -9,8 +9,8 @@
 // legitimately differ in: three.js's PMREM against lumicap's prefilter (a few % at the
 // sharp levels, npm run bench), its analytic DFG fit against our BRDF table, its
 // irradiance from the roughest PMREM level against our irradiance cube, and edge
-// rasterisation. Measured here (SwiftShader): -35.6 dB (TwoSidedPlane, seen at a grazing
-// angle) to -59 dB; the issue suggested starting from -25 dB. Negative controls show the
+// rasterisation. Measured here (SwiftShader): -32.9 dB (assimp's Cameras, a plane seen at
+// a grazing angle; TwoSidedPlane -35.6) to -59 dB; the issue suggested starting from -25 dB. Negative controls show the
 // bound sees each feature: three.js drawing the same file without it (an edited copy)
 // must fall outside it.
 import { type Page, expect, test } from '@playwright/test';
@@ -30,6 +30,8 @@ interface Case {
   warning?: string;
   /** Negative control: the file without the feature (three.js draws it; it must disagree). */
   without?: (j: Record<string, any>) => void;
+  /** Why three.js is not compared (it draws this file differently by design). */
+  noThree?: string;
 }
 
 const stripTextureTransforms = (j: Record<string, any>) => {
@@ -74,6 +76,30 @@ const CORPUS: Case[] = [
   { file: 'KhronosSampleModels/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf', feature: 'morph targets (drawn at rest)', warning: 'morph targets are not applied' },
   { file: 'CesiumMan/glTF_Binary/CesiumMan.glb', feature: 'skin and animation (drawn at rest)', warning: 'skinned meshes are drawn in their bind pose' },
   { file: 'sphere_lights.gltf', feature: 'KHR_lights_punctual (used, not required)', warning: 'KHR_lights_punctual, which lumicap does not support: it is drawn without it' },
+  // assimp's glTF 2.0 test models (Debian's assimp source).
+  { file: 'assimp/BoxTextured-glTF/BoxTextured.gltf', feature: 'external .bin and image' },
+  { file: 'assimp/BoxTextured-glTF-Embedded/BoxTextured.gltf', feature: 'data: URIs' },
+  { file: 'assimp/BoxTextured-glTF-Binary/BoxTextured.glb', feature: '.glb with an embedded image' },
+  { file: 'assimp/BoxTexcoords-glTF/boxTexcoords.gltf', feature: 'texture coordinates' },
+  { file: 'assimp/cameras/Cameras.gltf', feature: 'a scene with cameras' },
+  { file: 'assimp/issue_3269/texcoord_crash.gltf', feature: 'the texcoord crash case (assimp issue 3269)' },
+  { file: 'assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_04.gltf', feature: 'TRIANGLE_STRIP' },
+  { file: 'assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_05.gltf', feature: 'TRIANGLE_FAN' },
+  { file: 'assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_12.gltf', feature: 'indexed TRIANGLE_FAN' },
+  { file: 'assimp/2CylinderEngine-glTF-Binary/2CylinderEngine.glb', feature: '115 primitives, 85k vertices' },
+  { file: 'assimp/simple_skin/simple_skin.gltf', feature: 'skin (drawn at rest)', warning: 'skinned meshes are drawn in their bind pose' },
+  {
+    file: 'assimp/BoxBadNormals-glTF-Binary/BoxBadNormals.glb', feature: 'zero-length normals', warning: '4 of 24 vertices had a zero-length NORMAL',
+    noThree: 'three.js shades the zero normals black; lumicap gives them their faces\' normal',
+  },
+  {
+    file: 'assimp/ClearCoat-glTF/ClearCoatTest.gltf', feature: 'KHR_materials_clearcoat (used, not required)', warning: 'KHR_materials_clearcoat, which lumicap does not support: it is drawn without it',
+    noThree: 'three.js draws the clearcoat, lumicap the file\'s fallback without it (not implemented yet)',
+  },
+  {
+    file: 'assimp/BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf', feature: 'KHR_materials_pbrSpecularGlossiness',
+    noThree: 'three.js no longer implements spec-gloss (checked against its metal-rough twin below)',
+  },
   { file: 'Box/glTF_Binary/Box_Draco.glb', feature: 'Draco compression', refused: 'requires the glTF extension KHR_draco_mesh_compression (Draco-compressed meshes)' },
   { file: 'gltfpack/Duck-meshopt.glb', feature: 'meshopt compression (gltfpack -c)', refused: 'requires the glTF extension EXT_meshopt_compression (meshopt-compressed buffers)' },
 ];
@@ -126,7 +152,7 @@ for (const c of CORPUS) {
   test(`glTF corpus: ${c.file} (${c.feature})`, async ({ page }) => {
     test.setTimeout(180000);
     await openLab(page);
-    const r = await render(page, D + c.file, !c.refused);
+    const r = await render(page, D + c.file, !c.refused && !c.noThree);
     if (c.refused) {
       console.log(`${c.file}: refused: ${r.error}`);
       expect(r.error).toContain(c.refused);
@@ -137,6 +163,10 @@ for (const c of CORPUS) {
     const own = pixels(r.lumicap!);
     expect(objectPixels(own)).toBeGreaterThan(1000);
     if (c.warning) expect(r.warnings.join('\n')).toContain(c.warning);
+    if (c.noThree) {
+      console.log(`${c.file}: ${objectPixels(own)} object pixels; not compared with three.js: ${c.noThree}; warnings ${JSON.stringify(r.warnings)}`);
+      return;
+    }
     const agreement = objectRmsDb(own, pixels(r.three!));
     console.log(`${c.file}: ${agreement.pixels} object pixels, lumicap vs three.js ${agreement.db.toFixed(1)} dB; warnings ${JSON.stringify(r.warnings)}`);
     expect(agreement.db).toBeLessThan(BOUND_DB);
@@ -179,6 +209,44 @@ test('glTF corpus: KHR_materials_pbrSpecularGlossiness renders as its metal-roug
   const control = objectRmsDb(pixels(p.lumicap!), pixels(t.lumicap!));
   console.log(`the default material in its place: ${control.db.toFixed(1)} dB`);
   expect(control.db).toBeGreaterThan(BOUND_DB);
+});
+
+// assimp's models that are broken on purpose, at the page: each refused, naming its defect.
+const BROKEN: Array<[string, string]> = [
+  ['BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb', 'POSITION accessor 2 holds a non-finite value'],
+  ['IncorrectVertexArrays/Cube.gltf', 'a triangle primitive has 35 indices, not a multiple of 3'],
+  ['IndexOutOfRange/AllIndicesOutOfRange.gltf', 'index 65535 at position 0 is out of range for 24 vertices'],
+  ['IndexOutOfRange/IndexOutOfRange.gltf', 'index 255 at position 0 is out of range for 24 vertices'],
+  // A 404 from a static server; vite's preview server answers with its index page instead
+  // (a size mismatch): either way the message names the file.
+  ['MissingBin/BoxTextured.gltf', 'BoxTextured0.bin'],
+  ['RecursiveNodes/RecursiveNodes.gltf', 'the node hierarchy has a cycle'],
+  ['SchemaFailures/sceneWrongType.gltf', 'not valid glTF 2.0: scene must be a non-negative integer (it is a string)'],
+  ['TestNoRootNode/NoScene.gltf', 'its scene has no node with a mesh'],
+  ['TestNoRootNode/SceneWithoutNodes.gltf', 'its scene has no node with a mesh'],
+  ['BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf', 'requires the glTF extension KHR_technique_webgl (custom shader techniques)'],
+  ['draco/2CylinderEngine.gltf', 'requires the glTF extension KHR_draco_mesh_compression'],
+  ['glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf', 'the model has only points or lines (1 primitive)'],
+  ['glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_08.gltf', 'the model has only points or lines (1 primitive)'],
+  ['wrongTypes/badArray.gltf', 'meshes[0].primitives must be an array (it is an object)'],
+  ['wrongTypes/badExtension.gltf', 'extensions.KHR_texture_transform must be an object (it is a string)'],
+  ['wrongTypes/badNumber.gltf', 'materials[0].normalTexture.index is missing (required)'],
+  ['wrongTypes/badObject.gltf', 'materials[0].pbrMetallicRoughness must be an object (it is an array)'],
+  ['wrongTypes/badString.gltf', 'scenes[0].name must be a string (it is a number)'],
+  ['wrongTypes/badUint.gltf', 'baseColorTexture.index must be a non-negative integer'],
+];
+
+test('glTF corpus: assimp\'s broken-on-purpose models are refused at the page, naming the defect', async ({ page }) => {
+  test.setTimeout(180000);
+  await page.goto('/?autoplay=0');
+  await page.waitForFunction(() => document.body.dataset.ready === 'true');
+  for (const [file, message] of BROKEN) {
+    const got = await page.evaluate((u) => window.lumicap!.loadModel(u).then(() => 'loaded', (e: Error) => e.message), `${D}assimp/${file}`);
+    console.log(`${file}: ${got}`);
+    expect(got, file).toContain(message);
+  }
+  // The object shown before stays.
+  expect((await page.evaluate(() => window.lumicap!.state().model))?.name).toBe('Lantern.gltf');
 });
 
 // The page: the loader's warnings are listed under the object, a refusal is shown as the

@@ -270,5 +270,80 @@ TEST(GltfFeatures, EmissiveStrengthIsReadAndValidated) {
   EXPECT_TRUE(startsWith(load(m).error, "material 'glow' has an emissiveStrength that is not a non-negative number")) << load(m).error;
 }
 
+// Triangle strips and fans become triangle lists with the spec's winding (glTF 2.0,
+// 3.7.2.1), on the glTF Asset Generator's quads (assimp's copy): strip 0 1 2 3 is
+// (0 1 2) (2 1 3), fan 0 1 2 3 is (0 1 2) (0 2 3); both cover the quad that the
+// triangle-list version (mode 4) covers, with the same facing.
+TEST(GltfFeatures, StripsAndFansBecomeTriangleLists) {
+  const std::string dir = "assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/";
+  auto area = [](const GltfPrimitive& p) {
+    double a = 0;  // signed, in the xy plane where the quads lie
+    for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
+      const float* v0 = &p.positions[3 * p.indices[t]];
+      const float* v1 = &p.positions[3 * p.indices[t + 1]];
+      const float* v2 = &p.positions[3 * p.indices[t + 2]];
+      a += 0.5 * ((v1[0] - v0[0]) * (v2[1] - v0[1]) - (v2[0] - v0[0]) * (v1[1] - v0[1]));
+    }
+    return a;
+  };
+  const auto list = load(readModel(dir + "Mesh_PrimitiveMode_06.gltf"));
+  ASSERT_EQ(list.error, "");
+  const double want = area(list.primitives[0]);
+  EXPECT_NEAR(std::abs(want), 1.0, 1e-6);
+  const auto strip = load(readModel(dir + "Mesh_PrimitiveMode_04.gltf"));
+  ASSERT_EQ(strip.error, "");
+  EXPECT_EQ(strip.primitives[0].indices, (std::vector<std::uint32_t>{0, 1, 2, 2, 1, 3}));
+  EXPECT_NEAR(area(strip.primitives[0]), want, 1e-6);
+  const auto fan = load(readModel(dir + "Mesh_PrimitiveMode_05.gltf"));
+  ASSERT_EQ(fan.error, "");
+  EXPECT_EQ(fan.primitives[0].indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
+  EXPECT_NEAR(area(fan.primitives[0]), want, 1e-6);
+}
+
+// assimp's glTF 2.0 test models that are broken on purpose: each is refused, and the
+// message names its defect.
+TEST(GltfFeatures, AssimpsBrokenModelsAreRefusedWithTheirDefect) {
+  const std::vector<std::pair<std::string, std::string>> broken = {
+      {"BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "POSITION accessor 2 holds a non-finite value"},
+      {"IncorrectVertexArrays/Cube.gltf", "a triangle primitive has 35 indices, not a multiple of 3"},
+      {"IndexOutOfRange/AllIndicesOutOfRange.gltf", "index 65535 at position 0 is out of range for 24 vertices"},
+      {"IndexOutOfRange/IndexOutOfRange.gltf", "index 255 at position 0 is out of range for 24 vertices"},
+      {"RecursiveNodes/RecursiveNodes.gltf", "the node hierarchy has a cycle"},
+      {"TestNoRootNode/NoScene.gltf", "the model has no triangle primitives to draw (its scene has no node with a mesh)"},
+      {"TestNoRootNode/SceneWithoutNodes.gltf", "the model has no triangle primitives to draw (its scene has no node with a mesh)"},
+      {"BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf", "the model requires the glTF extension KHR_technique_webgl (custom shader techniques)"},
+      {"draco/2CylinderEngine.gltf", "the model requires the glTF extension KHR_draco_mesh_compression"},
+      {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf", "the model has only points or lines (1 primitive), which lumicap does not draw"},
+      {"wrongTypes/badArray.gltf", "not valid glTF 2.0: meshes[0].primitives must be an array (it is an object)"},
+      {"wrongTypes/badExtension.gltf", "not valid glTF 2.0: materials[0].pbrMetallicRoughness.baseColorTexture.extensions.KHR_texture_transform must be an object (it is a string)"},
+      {"wrongTypes/badNumber.gltf", "not valid glTF 2.0: materials[0].normalTexture.index is missing (required)"},
+      {"wrongTypes/badObject.gltf", "not valid glTF 2.0: materials[0].pbrMetallicRoughness must be an object (it is an array)"},
+      {"wrongTypes/badString.gltf", "not valid glTF 2.0: scenes[0].name must be a string (it is a number)"},
+      {"wrongTypes/badUint.gltf", "not valid glTF 2.0: materials[0].pbrMetallicRoughness.baseColorTexture.index must be a non-negative integer (it is a number)"},
+  };
+  for (const auto& [file, message] : broken) {
+    const std::string path = "assimp/" + file;
+    const GltfScene s = file.size() > 4 && file.substr(file.size() - 4) == ".glb" ? loadGlb(path) : load(readModel(path));
+    EXPECT_TRUE(startsWith(s.error, message)) << file << ": " << s.error;
+    EXPECT_TRUE(s.primitives.empty()) << file;
+  }
+  // SchemaFailures/sceneWrongType.gltf also lacks its .bin: the schema is checked first.
+  const auto text = readAll(kModels + "assimp/SchemaFailures/sceneWrongType.gltf");
+  EXPECT_EQ(loadGltf(text.data(), text.size(), false).error, "not valid glTF 2.0: scene must be a non-negative integer (it is a string)");
+}
+
+// BoxBadNormals: four vertices have a zero NORMAL (they shaded black, NaN): they get their
+// faces' normal, with a warning; the others keep theirs.
+TEST(GltfFeatures, ZeroLengthNormalsAreReplacedByFaceNormals) {
+  const auto s = loadGlb("assimp/BoxBadNormals-glTF-Binary/BoxBadNormals.glb");
+  ASSERT_EQ(s.error, "");
+  const auto& n = s.primitives[0].normals;
+  int zero = 0;
+  for (std::size_t i = 0; 3 * i < n.size(); ++i) zero += std::hypot(n[3 * i], n[3 * i + 1], n[3 * i + 2]) < 1e-6 ? 1 : 0;
+  EXPECT_EQ(zero, 0);
+  ASSERT_FALSE(s.warnings.empty());
+  EXPECT_EQ(s.warnings[0], "4 of 24 vertices had a zero-length NORMAL: given their faces' normal instead");
+}
+
 }  // namespace
 }  // namespace lumicap

@@ -17,10 +17,18 @@ constexpr std::uint64_t kMaxByteQuantity = 0x7fffffffu;
 // Empty if the JSON text passes; else the first problem, with its JSON path.
 std::string checkJson(const char* text, std::size_t size);
 
-// The top-level extensionsRequired of JSON text checkJson passed (non-strings skipped):
-// read before tinygltf, which fails on what such an extension replaces (a Draco mesh's
-// accessors have no buffer view) with a message that does not name the extension.
-std::vector<std::string> requiredExtensions(const char* text, std::size_t size);
+// What is read from the JSON document (text checkJson passed) before tinygltf sees it:
+//  - required: the top-level extensionsRequired (non-strings skipped), since tinygltf
+//    fails on what such an extension replaces (a Draco mesh's accessors have no buffer
+//    view) with a message that does not name the extension;
+//  - schemaError: the first property of the glTF 2.0 schema with the wrong JSON type or
+//    range (tinygltf ignores those and uses the default: a material that is not an object
+//    became plain white), with its JSON path; empty when none.
+struct JsonFacts {
+  std::vector<std::string> required;
+  std::string schemaError;
+};
+JsonFacts readJsonFacts(const char* text, std::size_t size);
 
 // The JSON chunk of a .glb, located with checked lengths; an error if the header
 // or the chunk's length is inconsistent with the file.

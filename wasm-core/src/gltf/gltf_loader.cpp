@@ -247,6 +247,36 @@ void deriveTangents(GltfPrimitive& p) {
   p.tangentsDerived = true;
 }
 
+// Triangle strips and fans as triangle lists (glTF 2.0, 3.7.2.1: strip triangle i is
+// (i, i + 1, i + 2), every other one flipped to keep the winding; fan i is (0, i + 1, i + 2)).
+std::vector<std::uint32_t> triangleList(const std::vector<std::uint32_t>& v, int mode) {
+  std::vector<std::uint32_t> out;
+  if (v.size() < 3) return out;
+  out.reserve(3 * (v.size() - 2));
+  for (std::size_t i = 0; i + 2 < v.size(); ++i) {
+    if (mode == TINYGLTF_MODE_TRIANGLE_FAN) out.insert(out.end(), {v[0], v[i + 1], v[i + 2]});
+    else if (i % 2 == 0) out.insert(out.end(), {v[i], v[i + 1], v[i + 2]});
+    else out.insert(out.end(), {v[i + 1], v[i], v[i + 2]});
+  }
+  return out;
+}
+
+// Vertices whose NORMAL has no direction (a zero vector normalises to NaN and shades
+// black) get the area-weighted normal of their faces; returns how many.
+std::size_t replaceZeroNormals(GltfPrimitive& p) {
+  std::vector<std::size_t> zero;
+  for (std::size_t i = 0; 3 * i + 2 < p.normals.size(); ++i)
+    if (glm::length(glm::make_vec3(&p.normals[3 * i])) < 1e-6f) zero.push_back(i);
+  if (zero.empty()) return 0;
+  GltfPrimitive derived;
+  derived.positions = p.positions;
+  derived.indices = p.indices;
+  deriveNormals(derived);
+  for (std::size_t i : zero)
+    for (int c = 0; c < 3; ++c) p.normals[3 * i + static_cast<std::size_t>(c)] = derived.normals[3 * i + static_cast<std::size_t>(c)];
+  return zero.size();
+}
+
 glm::mat4 localMatrix(const tinygltf::Node& node) {
   if (node.matrix.size() == 16) {
     glm::mat4 m;
@@ -368,8 +398,10 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
     if (auto e = gltf_guard::checkJson(jsonText, jsonSize); !e.empty()) fail(e);
     // glTF 2.0, 3.12: a loader must refuse a file requiring an extension it does not
     // implement (drawing it anyway draws it wrong); checked before tinygltf parses.
-    for (const auto& e : gltf_guard::requiredExtensions(jsonText, jsonSize))
+    const auto facts = gltf_guard::readJsonFacts(jsonText, jsonSize);
+    for (const auto& e : facts.required)
       if (!supportedExtension(e)) fail("the model requires the glTF extension " + clip(e, kMaxNameChars) + extensionWhat(e) + ", which lumicap does not support (supported: " + supportedList() + ")");
+    if (!facts.schemaError.empty()) fail("not valid glTF 2.0: " + facts.schemaError);
     tinygltf::TinyGLTF loader;
     tinygltf::FsCallbacks fs{&fileExists, &expandPath, &readFile, &writeFile, const_cast<GltfExternalFiles*>(&external)};
     loader.SetFsCallbacks(fs);
@@ -466,7 +498,7 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
     } else {
       for (int n = 0; n < static_cast<int>(m.nodes.size()); ++n) stack.emplace_back(n, glm::mat4(1.0f));
     }
-    std::size_t visits = 0, instances = 0;
+    std::size_t visits = 0, instances = 0, skippedPointsOrLines = 0;
     while (!stack.empty()) {
       auto [nodeIndex, parent] = stack.back();
       stack.pop_back();
@@ -480,8 +512,12 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
       // Each instance is a copy on the GPU: node reuse multiplied one mesh 262,144 times.
       if (++instances > limits.maxMeshInstances) fail("the scene draws more than " + std::to_string(limits.maxMeshInstances) + " mesh instances (nodes reused as children of several parents multiply them)");
       for (const auto& prim : m.meshes[static_cast<std::size_t>(node.mesh)].primitives) {
-        if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
-          scene.warnings.push_back("skipped a primitive with mode " + std::to_string(prim.mode) + " (only triangles are drawn)");
+        // Triangles, strips and fans are drawn (strips and fans as triangle lists); points
+        // and lines are not (glTF 2.0, 3.7.2.1: modes 0-3).
+        const int mode = prim.mode == -1 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+        if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+          if (mode < 0 || mode > 3) fail("a primitive of mesh " + std::to_string(node.mesh) + " has mode " + std::to_string(mode) + ", which is not a glTF 2.0 primitive mode");
+          ++skippedPointsOrLines;
           continue;
         }
         const auto pos = prim.attributes.find("POSITION");
@@ -510,13 +546,19 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
           p.indices.resize(n);
           for (std::size_t i = 0; i < n; ++i) p.indices[i] = static_cast<std::uint32_t>(i);
         }
-        if (p.indices.size() % 3 != 0) fail("a triangle primitive has " + std::to_string(p.indices.size()) + " indices, not a multiple of 3");
+        if (mode != TINYGLTF_MODE_TRIANGLES) {
+          if (p.indices.size() > 2 && 3 * (p.indices.size() - 2) > limits.maxIndices - indexTotal) fail("the model has more than " + std::to_string(limits.maxIndices) + " indices (as triangle lists)");
+          p.indices = triangleList(p.indices, mode);
+        }
+        else if (p.indices.size() % 3 != 0) fail("a triangle primitive has " + std::to_string(p.indices.size()) + " indices, not a multiple of 3");
         indexTotal += p.indices.size();
         if (indexTotal > limits.maxIndices) fail("the model has more than " + std::to_string(limits.maxIndices) + " indices");
         if (prim.material >= static_cast<int>(m.materials.size())) fail("a primitive refers to missing material " + std::to_string(prim.material));
         p.material = prim.material;
         if (p.texcoords.empty()) p.texcoords.assign(2 * n, 0.0f);
         if (p.normals.empty()) deriveNormals(p);
+        else if (const auto zero = replaceZeroNormals(p); zero > 0)
+          scene.warnings.push_back(std::to_string(zero) + " of " + std::to_string(n) + " vertices had a zero-length NORMAL: given their faces' normal instead");
         if (p.tangents.empty()) deriveTangents(p);
         std::memcpy(p.worldFromModel.data(), glm::value_ptr(world), sizeof(float) * 16);
         for (std::size_t i = 0; i < n; ++i) {
@@ -527,7 +569,9 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
         scene.primitives.push_back(std::move(p));
       }
     }
-    if (scene.primitives.empty()) fail("the model has no triangle primitives to draw");
+    if (scene.primitives.empty() && skippedPointsOrLines > 0) fail("the model has only points or lines (" + std::to_string(skippedPointsOrLines) + (skippedPointsOrLines > 1 ? " primitives" : " primitive") + "), which lumicap does not draw: it lights surfaces");
+    if (scene.primitives.empty()) fail("the model has no triangle primitives to draw (its scene has no node with a mesh)");
+    if (skippedPointsOrLines > 0) scene.warnings.push_back("skipped " + std::to_string(skippedPointsOrLines) + (skippedPointsOrLines > 1 ? " point or line primitives" : " point or line primitive") + " (only surfaces are drawn)");
     // What is loaded but not played or applied yet: said, so a still model is not a surprise.
     if (!m.animations.empty()) scene.warnings.push_back("the model has " + std::to_string(m.animations.size()) + " animation" + (m.animations.size() > 1 ? "s" : "") + ": lumicap does not play animations yet, it draws the model at rest");
     if (!m.skins.empty()) scene.warnings.push_back("skinned meshes are drawn in their bind pose (skinning is not applied yet)");

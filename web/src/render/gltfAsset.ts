@@ -80,6 +80,7 @@ export async function loadGltfAsset(parser: LumicapCoreModule | GltfParser, url:
   const binary = main.length >= 4 && main[0] === 0x67 && main[1] === 0x6c && main[2] === 0x54 && main[3] === 0x46; // "glTF"
   const names: string[] = [];
   const files: Uint8Array[] = [];
+  const missing = new Map<string, string>(); // URI -> why it could not be fetched
   if (!binary) {
     let json: unknown;
     try {
@@ -89,11 +90,20 @@ export async function loadGltfAsset(parser: LumicapCoreModule | GltfParser, url:
     }
     for (const uri of externalUris(json)) {
       if (uri.length > MAX_URI_CHARS) throw new GltfError(`${name} refers to an external file by a URI of ${uri.length} characters (at most ${MAX_URI_CHARS}): ${clipText(uri, 60)}`);
-      names.push(uri);
-      files.push(await fetcher(resolve(uri, mainUrl, 'the model refers to')));
+      const fileUrl = resolve(uri, mainUrl, 'the model refers to');
+      try {
+        files.push(await fetcher(fileUrl));
+        names.push(uri);
+      } catch (e) {
+        // Left to the core: a file that is broken in other ways is refused for those first.
+        missing.set(uri, (e as Error).message);
+      }
     }
   }
   const scene = await parse(main, binary, names, files);
-  if (scene.error) throw new GltfError(`${name}: ${scene.error}`);
+  if (scene.error) {
+    const notProvided = [...missing.keys()].find((uri) => scene.error.includes(`'${clipText(uri, 80)}' was not provided`) || scene.error.includes(`File not found : ${uri}`));
+    throw new GltfError(notProvided ? missing.get(notProvided)! : `${name}: ${scene.error}`);
+  }
   return scene;
 }
