@@ -31,6 +31,9 @@ export default defineConfig({
     // The examples (web/examples/) use only the library's entries, as a user's page would.
     rollupOptions: { input: { app: 'web/index.html', lab: 'web/lab.html', threeExample: 'web/examples/three.html', modelViewerExample: 'web/examples/model-viewer.html' } },
   },
+  // Pages by their own paths, no single-page fallback: a missing file is a 404, not the
+  // app's index page (a model's missing .bin came back as 6845 bytes of HTML).
+  appType: 'mpa',
   // Module workers (session reading off the main thread), code-split like the pages.
   worker: { format: 'es' },
   server: { port: 5173, strictPort: false, fs: { allow: ['..'] } },

@@ -100,6 +100,13 @@ const CORPUS: Case[] = [
     file: 'assimp/BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf', feature: 'KHR_materials_pbrSpecularGlossiness',
     noThree: 'three.js no longer implements spec-gloss (checked against its metal-rough twin below)',
   },
+  // tinygltf's test models (Debian's tinygltf source).
+  { file: 'tinygltf/Cube/Cube.gltf', feature: 'textured cube' },
+  { file: 'tinygltf/Cube-texture-ext/Cube-textransform.gltf', feature: 'KHR_texture_transform on a cube' },
+  { file: 'tinygltf/CubeImageUriSpaces/CubeImageUriMultipleSpaces.gltf', feature: 'image URIs with leading and repeated spaces' },
+  { file: 'tinygltf/box01.glb', feature: '.glb' },
+  { file: 'tinygltf/Extensions-issue97/test.gltf', feature: 'an unknown vendor extension (used)', warning: 'VENDOR_material_some_ext, which lumicap does not support' },
+  { file: 'tinygltf/SparseMorphTargets-issue280/singleBlendshapeCube_sparse.glb', feature: 'sparse morph targets (drawn at rest)', warning: 'morph targets are not applied' },
   { file: 'Box/glTF_Binary/Box_Draco.glb', feature: 'Draco compression', refused: 'requires the glTF extension KHR_draco_mesh_compression (Draco-compressed meshes)' },
   { file: 'gltfpack/Duck-meshopt.glb', feature: 'meshopt compression (gltfpack -c)', refused: 'requires the glTF extension EXT_meshopt_compression (meshopt-compressed buffers)' },
 ];
@@ -211,37 +218,41 @@ test('glTF corpus: KHR_materials_pbrSpecularGlossiness renders as its metal-roug
   expect(control.db).toBeGreaterThan(BOUND_DB);
 });
 
-// assimp's models that are broken on purpose, at the page: each refused, naming its defect.
+// assimp's and tinygltf's models that are broken on purpose, at the page: each refused,
+// naming its defect.
 const BROKEN: Array<[string, string]> = [
-  ['BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb', 'POSITION accessor 2 holds a non-finite value'],
-  ['IncorrectVertexArrays/Cube.gltf', 'a triangle primitive has 35 indices, not a multiple of 3'],
-  ['IndexOutOfRange/AllIndicesOutOfRange.gltf', 'index 65535 at position 0 is out of range for 24 vertices'],
-  ['IndexOutOfRange/IndexOutOfRange.gltf', 'index 255 at position 0 is out of range for 24 vertices'],
-  // A 404 from a static server; vite's preview server answers with its index page instead
-  // (a size mismatch): either way the message names the file.
-  ['MissingBin/BoxTextured.gltf', 'BoxTextured0.bin'],
-  ['RecursiveNodes/RecursiveNodes.gltf', 'the node hierarchy has a cycle'],
-  ['SchemaFailures/sceneWrongType.gltf', 'not valid glTF 2.0: scene must be a non-negative integer (it is a string)'],
-  ['TestNoRootNode/NoScene.gltf', 'its scene has no node with a mesh'],
-  ['TestNoRootNode/SceneWithoutNodes.gltf', 'its scene has no node with a mesh'],
-  ['BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf', 'requires the glTF extension KHR_technique_webgl (custom shader techniques)'],
-  ['draco/2CylinderEngine.gltf', 'requires the glTF extension KHR_draco_mesh_compression'],
-  ['glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf', 'the model has only points or lines (1 primitive)'],
-  ['glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_08.gltf', 'the model has only points or lines (1 primitive)'],
-  ['wrongTypes/badArray.gltf', 'meshes[0].primitives must be an array (it is an object)'],
-  ['wrongTypes/badExtension.gltf', 'extensions.KHR_texture_transform must be an object (it is a string)'],
-  ['wrongTypes/badNumber.gltf', 'materials[0].normalTexture.index is missing (required)'],
-  ['wrongTypes/badObject.gltf', 'materials[0].pbrMetallicRoughness must be an object (it is an array)'],
-  ['wrongTypes/badString.gltf', 'scenes[0].name must be a string (it is a number)'],
-  ['wrongTypes/badUint.gltf', 'baseColorTexture.index must be a non-negative integer'],
+  ['assimp/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb', 'POSITION accessor 2 holds a non-finite value'],
+  ['assimp/IncorrectVertexArrays/Cube.gltf', 'a triangle primitive has 35 indices, not a multiple of 3'],
+  ['assimp/IndexOutOfRange/AllIndicesOutOfRange.gltf', 'index 65535 at position 0 is out of range for 24 vertices'],
+  ['assimp/IndexOutOfRange/IndexOutOfRange.gltf', 'index 255 at position 0 is out of range for 24 vertices'],
+  ['assimp/MissingBin/BoxTextured.gltf', 'BoxTextured0.bin: HTTP 404'],
+  ['assimp/RecursiveNodes/RecursiveNodes.gltf', 'the node hierarchy has a cycle'],
+  ['assimp/SchemaFailures/sceneWrongType.gltf', 'not valid glTF 2.0: scene must be a non-negative integer (it is a string)'],
+  ['assimp/TestNoRootNode/NoScene.gltf', 'its scene has no node with a mesh'],
+  ['assimp/TestNoRootNode/SceneWithoutNodes.gltf', 'its scene has no node with a mesh'],
+  ['assimp/BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf', 'requires the glTF extension KHR_technique_webgl (custom shader techniques)'],
+  ['assimp/draco/2CylinderEngine.gltf', 'requires the glTF extension KHR_draco_mesh_compression'],
+  ['assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf', 'the model has only points or lines (1 primitive)'],
+  ['assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_08.gltf', 'the model has only points or lines (1 primitive)'],
+  ['assimp/wrongTypes/badArray.gltf', 'meshes[0].primitives must be an array (it is an object)'],
+  ['assimp/wrongTypes/badExtension.gltf', 'extensions.KHR_texture_transform must be an object (it is a string)'],
+  ['assimp/wrongTypes/badNumber.gltf', 'materials[0].normalTexture.index is missing (required)'],
+  ['assimp/wrongTypes/badObject.gltf', 'materials[0].pbrMetallicRoughness must be an object (it is an array)'],
+  ['assimp/wrongTypes/badString.gltf', 'scenes[0].name must be a string (it is a number)'],
+  ['assimp/wrongTypes/badUint.gltf', 'baseColorTexture.index must be a non-negative integer'],
+  // tinygltf's bounds-checking models (Debian's tinygltf source).
+  ['tinygltf/BoundsChecking/integer-out-of-bounds.gltf', 'bufferViews[0].byteLength is 1e300'],
+  ['tinygltf/BoundsChecking/invalid-buffer-index.gltf', 'image[0] buffer "1" not found'],
+  ['tinygltf/BoundsChecking/invalid-buffer-view-index.gltf', 'accessor[0] invalid bufferView'],
+  ['tinygltf/BoundsChecking/invalid-primitive-indices.gltf', 'primitive indices accessor out of bounds'],
 ];
 
-test('glTF corpus: assimp\'s broken-on-purpose models are refused at the page, naming the defect', async ({ page }) => {
+test('glTF corpus: assimp\'s and tinygltf\'s broken-on-purpose models are refused at the page, naming the defect', async ({ page }) => {
   test.setTimeout(180000);
   await page.goto('/?autoplay=0');
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   for (const [file, message] of BROKEN) {
-    const got = await page.evaluate((u) => window.lumicap!.loadModel(u).then(() => 'loaded', (e: Error) => e.message), `${D}assimp/${file}`);
+    const got = await page.evaluate((u) => window.lumicap!.loadModel(u).then(() => 'loaded', (e: Error) => e.message), `${D}${file}`);
     console.log(`${file}: ${got}`);
     expect(got, file).toContain(message);
   }

@@ -65,3 +65,14 @@ describe('placement scale', () => {
     expect(placementScale({ min: [3, 3, 3], max: [3, 3, 3] })).toBe(1);
   });
 });
+
+describe('external file names', () => {
+  it('keeps spaces in URIs, leading and repeated ones too (tinygltf CubeImageUriSpaces)', async () => {
+    const { module } = await loadNodeCore();
+    for (const name of ['CubeImageUriSpaces.gltf', 'CubeImageUriMultipleSpaces.gltf']) {
+      const s = await loadGltfAsset(module, path.join(models, 'tinygltf/CubeImageUriSpaces', name), fromDisk);
+      expect(s.images).toHaveLength(1);
+      expect(s.images[0]!.mimeType).toBe('image/png');
+    }
+  });
+});

@@ -61,7 +61,9 @@ export function externalUris(json: unknown): string[] {
 
 function resolve(uri: string, base: string, what: string): string {
   try {
-    return sameOriginUrl(uri, base).href;
+    // Spaces as written (files name images " 2x2 image.png"): the URL parser would drop a
+    // leading or trailing one, so they are percent-encoded first.
+    return sameOriginUrl(uri.replace(/ /g, '%20'), base).href;
   } catch (e) {
     if (e instanceof OriginError) throw new GltfError(`${what} ${e.message}`);
     throw e;
