@@ -32,6 +32,8 @@ interface Case {
   without?: (j: Record<string, any>) => void;
   /** Why three.js is not compared (it draws this file differently by design). */
   noThree?: string;
+  /** The file edited to show a feature no corpus file has (both renderers draw the edit). */
+  make?: (j: Record<string, any>) => void;
 }
 
 const stripTextureTransforms = (j: Record<string, any>) => {
@@ -76,6 +78,23 @@ const CORPUS: Case[] = [
   { file: 'KhronosSampleModels/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf', feature: 'morph targets (drawn at rest)', warning: 'morph targets are not applied' },
   { file: 'CesiumMan/glTF_Binary/CesiumMan.glb', feature: 'skin and animation (drawn at rest)', warning: 'skinned meshes are drawn in their bind pose' },
   { file: 'sphere_lights.gltf', feature: 'KHR_lights_punctual (used, not required)', warning: 'KHR_lights_punctual, which lumicap does not support: it is drawn without it' },
+  {
+    file: 'KhronosSampleModels/Duck/glTF/Duck.gltf', feature: 'KHR_materials_ior (the Duck at ior 2.5: F0 0.18)',
+    make: (j) => {
+      j['materials'][0].extensions = { KHR_materials_ior: { ior: 2.5 } };
+      j['extensionsUsed'] = ['KHR_materials_ior'];
+    },
+    without: (j) => { delete j['materials'][0].extensions; },
+  },
+  {
+    file: 'KhronosSampleModels/Duck/glTF/Duck.gltf', feature: 'KHR_materials_specular (strength 0.3, orange tint, the Duck\'s texture as colour)',
+    make: (j) => {
+      j['materials'][0].extensions = { KHR_materials_specular: { specularFactor: 0.3, specularColorFactor: [1, 0.3, 0.1], specularColorTexture: { index: 0 } } };
+      j['materials'][0].pbrMetallicRoughness.roughnessFactor = 0.2;
+      j['extensionsUsed'] = ['KHR_materials_specular'];
+    },
+    without: (j) => { delete j['materials'][0].extensions; },
+  },
   // assimp's glTF 2.0 test models (Debian's assimp source).
   { file: 'assimp/BoxTextured-glTF/BoxTextured.gltf', feature: 'external .bin and image' },
   { file: 'assimp/BoxTextured-glTF-Embedded/BoxTextured.gltf', feature: 'data: URIs' },
@@ -146,11 +165,11 @@ const pixels = (b64: string) => new Uint8Array(Buffer.from(b64, 'base64'));
 const objectPixels = (px: Uint8Array) => px.reduce((n, v, i) => n + (i % 4 === 3 && v > 0 ? 1 : 0), 0);
 
 /** Serves an edited copy of a .gltf beside the original (its relative URIs still resolve). */
-async function serveEdited(page: Page, file: string, edit: (j: Record<string, any>) => void): Promise<string> {
+async function serveEdited(page: Page, file: string, edit: (j: Record<string, any>) => void, suffix = 'without-feature'): Promise<string> {
   const original = await page.evaluate((u) => fetch(u).then((r) => r.text()), D + file);
   const json = JSON.parse(original) as Record<string, any>;
   edit(json);
-  const url = D + file.replace(/\.gltf$/, '.without-feature.gltf');
+  const url = D + file.replace(/\.gltf$/, `.${suffix}.gltf`);
   await page.route(`**/${url}`, (route) => route.fulfill({ status: 200, contentType: 'model/gltf+json', body: JSON.stringify(json) }));
   return url;
 }
@@ -159,7 +178,8 @@ for (const c of CORPUS) {
   test(`glTF corpus: ${c.file} (${c.feature})`, async ({ page }) => {
     test.setTimeout(180000);
     await openLab(page);
-    const r = await render(page, D + c.file, !c.refused && !c.noThree);
+    const url = c.make ? await serveEdited(page, c.file, c.make, 'with-feature') : D + c.file;
+    const r = await render(page, url, !c.refused && !c.noThree);
     if (c.refused) {
       console.log(`${c.file}: refused: ${r.error}`);
       expect(r.error).toContain(c.refused);
@@ -178,7 +198,7 @@ for (const c of CORPUS) {
     console.log(`${c.file}: ${agreement.pixels} object pixels, lumicap vs three.js ${agreement.db.toFixed(1)} dB; warnings ${JSON.stringify(r.warnings)}`);
     expect(agreement.db).toBeLessThan(BOUND_DB);
     if (c.without) {
-      const edited = await serveEdited(page, c.file, c.without);
+      const edited = await serveEdited(page, c.file, (j) => (c.make?.(j), c.without!(j)));
       const without = await render(page, edited, true, false);
       const control = objectRmsDb(own, pixels(without.three!));
       console.log(`${c.file}: against three.js drawing it without ${c.feature}: ${control.db.toFixed(1)} dB`);

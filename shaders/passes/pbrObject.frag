@@ -40,11 +40,18 @@ uniform sampler2D uMetallicRoughnessTexture;
 uniform sampler2D uNormalTexture;
 uniform sampler2D uOcclusionTexture;
 uniform sampler2D uEmissiveTexture;   // sRGB
+uniform sampler2D uSpecularStrengthTexture;  // KHR_materials_specular: A = strength
+uniform sampler2D uSpecularColorTexture;     // KHR_materials_specular: RGB, sRGB
+uniform ivec2 uHasSpecularTexture;           // strength, colour
+uniform float uSpecularStrength;             // KHR_materials_specular specularFactor (1 when absent)
+uniform vec3 uSpecularColorFactor;           // KHR_materials_specular specularColorFactor
 // Per slot (0 base colour, 1 metallic-roughness or specular-glossiness, 2 normal,
-// 3 occlusion, 4 emissive): the UV set and the KHR_texture_transform map.
-uniform int uUvSet[5];
-uniform mat3 uUvTransform[5];
+// 3 occlusion, 4 emissive, 5 specular strength, 6 specular colour): the UV set and the
+// KHR_texture_transform map.
+uniform int uUvSet[7];
+uniform mat3 uUvTransform[7];
 uniform int uUnlit;
+uniform float uDielectricF0;  // ((ior - 1) / (ior + 1))^2 (KHR_materials_ior; 0.04 at ior 1.5)
 uniform int uSpecularGlossiness;  // 1: metallic-roughness slot holds specular (sRGB) and glossiness (A)
 uniform vec3 uSpecularFactor;
 uniform float uGlossinessFactor;
@@ -53,11 +60,15 @@ uniform samplerCube uSpecularA;
 uniform samplerCube uSpecularB;
 uniform samplerCube uMirrorA;  // the radiance cubes: roughness 0 (specularRead.glsl)
 uniform samplerCube uMirrorB;
+// The diffuse source is a compile-time choice (DIFFUSE_FROM_CUBE, objectRenderer.ts), so
+// only its two textures take units: the material textures need the others.
+#if DIFFUSE_FROM_CUBE
+uniform samplerCube uIrradianceA;  // irradiance / pi cubes
+uniform samplerCube uIrradianceB;
+#else
 uniform sampler2D uSh9A;  // 9 x 6 per-face rows, solid-angle sums in alpha
 uniform sampler2D uSh9B;
-uniform samplerCube uIrradianceA;  // irradiance / pi cubes (uDiffuseFromCube = 1)
-uniform samplerCube uIrradianceB;
-uniform int uDiffuseFromCube;      // 0: SH9 (the issue's choice), 1: the irradiance cube
+#endif
 uniform vec2 uRadianceScale;  // multiplies lighting A and B (units of each set)
 uniform float uSpecularLevels;
 uniform float uMixB;
@@ -69,6 +80,7 @@ uniform sampler2D uForwardResponse; // 1024 x 1, RGB = f per channel: linear exp
 
 out vec4 outColor;
 
+#if !DIFFUSE_FROM_CUBE
 vec3 shCoefficient(sampler2D sh, int k) {
   vec3 sum = vec3(0.0);
   float omega = 0.0;
@@ -84,6 +96,7 @@ vec3 irradiance(sampler2D sh, vec3 n) {
   for (int k = 0; k < 9; k++) L[k] = shCoefficient(sh, k);
   return max(sh9Irradiance(L, n), vec3(0.0));
 }
+#endif
 
 vec2 slotUv(int slot) {
   vec2 uv = uUvSet[slot] == 1 ? vTexcoord1 : vTexcoord;
@@ -131,18 +144,29 @@ void main() {
   vec3 v = normalize(uCameraPosition - vWorldPosition);
   float NoV = clamp(dot(n, v), 1e-4, 1.0);
   vec3 r = reflect(-v, n);
-  vec3 f0 = mix(vec3(0.04), base.rgb, metallic);
+  // KHR_materials_specular: a dielectric's F0 tinted and scaled, its F90 scaled (both 1
+  // when absent); metals keep F0 = base colour, F90 = 1 (the extension's equations).
+  float strength = uSpecularStrength * (uHasSpecularTexture.x != 0 ? texture(uSpecularStrengthTexture, slotUv(5)).a : 1.0);
+  vec3 tint = uSpecularColorFactor * (uHasSpecularTexture.y != 0 ? texture(uSpecularColorTexture, slotUv(6)).rgb : vec3(1.0));
+  vec3 f0 = mix(min(vec3(uDielectricF0) * tint, vec3(1.0)) * strength, base.rgb, metallic);
+  float f90 = mix(strength, 1.0, metallic);
   vec3 diffuseColour = base.rgb * (1.0 - metallic);
   if (uSpecularGlossiness != 0) {
     // The extension's c_diff = diffuse (1 - max(specular)), F0 = specular.
     f0 = specularColour;
+    f90 = 1.0;
     diffuseColour = base.rgb * (1.0 - max(max(specularColour.r, specularColour.g), specularColour.b));
   }
   vec2 ab = texture(uBrdfLut, vec2(NoV, perceptualRoughness)).rg;
   vec3 specA = readSpecular(uMirrorA, uSpecularA, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.x;
   vec3 specB = readSpecular(uMirrorB, uSpecularB, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.y;
-  vec3 irrA = (uDiffuseFromCube != 0 ? PI * texture(uIrradianceA, n).rgb : irradiance(uSh9A, n)) * uRadianceScale.x;
-  vec3 irrB = (uDiffuseFromCube != 0 ? PI * texture(uIrradianceB, n).rgb : irradiance(uSh9B, n)) * uRadianceScale.y;
+#if DIFFUSE_FROM_CUBE
+  vec3 irrA = PI * texture(uIrradianceA, n).rgb * uRadianceScale.x;
+  vec3 irrB = PI * texture(uIrradianceB, n).rgb * uRadianceScale.y;
+#else
+  vec3 irrA = irradiance(uSh9A, n) * uRadianceScale.x;
+  vec3 irrB = irradiance(uSh9B, n) * uRadianceScale.y;
+#endif
   vec3 prefiltered = mix(specA, specB, uMixB);
   vec3 irr = mix(irrA, irrB, uMixB) / PI;
   vec3 specular;
@@ -151,7 +175,7 @@ void main() {
     // Fdez-Aguera 2019, "A Multiple-Scattering Microfacet Model for Real-Time Image-based
     // Lighting": single scattering loses energy on rough surfaces (a white rough metal
     // sphere in a uniform room darkens); add the lost part back with the average Fresnel.
-    vec3 fssEss = f0 * ab.x + ab.y;
+    vec3 fssEss = f0 * ab.x + f90 * ab.y;
     float ess = ab.x + ab.y;
     float ems = 1.0 - ess;
     vec3 fAvg = f0 + (1.0 - f0) / 21.0;
@@ -160,7 +184,7 @@ void main() {
     specular = fssEss * prefiltered + fmsEms * irr;
     diffuse = kd * irr;
   } else {
-    specular = prefiltered * (f0 * ab.x + ab.y);
+    specular = prefiltered * (f0 * ab.x + f90 * ab.y);
     diffuse = diffuseColour * irr;
   }
   vec3 emissive = uEmissiveFactor;

@@ -257,6 +257,38 @@ TEST(GltfFeatures, SpecularGlossinessMaterialsAreRead) {
   }
 }
 
+TEST(GltfFeatures, IorIsReadAndValidated) {
+  auto m = readModel("Triangle/glTF/Triangle.gltf");
+  m.json["materials"] = {{{"name", "glass"}, {"extensions", {{"KHR_materials_ior", {{"ior", 1.33}}}}}}};
+  m.json["meshes"][0]["primitives"][0]["material"] = 0;
+  m.json["extensionsUsed"] = m.json["extensionsRequired"] = {"KHR_materials_ior"};
+  auto s = load(m);
+  ASSERT_EQ(s.error, "");
+  EXPECT_FLOAT_EQ(s.materials[0].ior, 1.33f);
+  m.json["materials"][0].erase("extensions");
+  EXPECT_FLOAT_EQ(load(m).materials[0].ior, 1.5f);  // the extension's default (F0 0.04)
+  m.json["materials"][0]["extensions"]["KHR_materials_ior"]["ior"] = 0.5;
+  EXPECT_TRUE(startsWith(load(m).error, "material 'glass' has an ior that is neither 0 nor at least 1")) << load(m).error;
+}
+
+TEST(GltfFeatures, KhrSpecularIsRead) {
+  auto m = readModel("KhronosSampleModels/Duck/glTF/Duck.gltf");
+  m.json["materials"][0]["extensions"] = {{"KHR_materials_specular", {{"specularFactor", 0.25}, {"specularColorFactor", {1, 0.5, 0}}, {"specularTexture", {{"index", 0}, {"texCoord", 1}}}, {"specularColorTexture", {{"index", 0}}}}}};
+  const auto s = load(m);
+  ASSERT_EQ(s.error, "");
+  const auto& g = s.materials[0];
+  EXPECT_FLOAT_EQ(g.specularStrength, 0.25f);
+  EXPECT_EQ(g.specularColorFactor, (std::array<float, 3>{1, 0.5f, 0}));
+  const int image = m.json["textures"][0]["source"];
+  EXPECT_EQ(g.specularStrengthTexture.image, image);
+  EXPECT_EQ(g.specularStrengthTexture.texCoord, 1);
+  EXPECT_EQ(g.specularColorTexture.image, image);
+  // Absent: strength 1, white, no texture (F0 and F90 as without the extension).
+  const auto plain = load(readModel("KhronosSampleModels/Duck/glTF/Duck.gltf"));
+  EXPECT_FLOAT_EQ(plain.materials[0].specularStrength, 1.0f);
+  EXPECT_EQ(plain.materials[0].specularColorTexture.image, -1);
+}
+
 TEST(GltfFeatures, EmissiveStrengthIsReadAndValidated) {
   auto m = readModel("Triangle/glTF/Triangle.gltf");
   m.json["materials"] = {{{"name", "glow"}, {"emissiveFactor", {1, 0.5, 0}}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 6.5}}}}}}};

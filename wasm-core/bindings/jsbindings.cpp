@@ -583,6 +583,11 @@ val loadGltfJs(const val& mainBytes, bool binary, const val& names, const val& f
     o.set("emissiveTexture", textureRefJs(m.emissiveTexture));
     o.set("emissiveFactor", val::array(std::vector<float>(m.emissiveFactor.begin(), m.emissiveFactor.end())));
     o.set("emissiveStrength", m.emissiveStrength);
+    o.set("ior", m.ior);
+    o.set("specularStrength", m.specularStrength);
+    o.set("specularStrengthTexture", textureRefJs(m.specularStrengthTexture));
+    o.set("specularColorFactor", val::array(std::vector<float>(m.specularColorFactor.begin(), m.specularColorFactor.end())));
+    o.set("specularColorTexture", textureRefJs(m.specularColorTexture));
     o.set("unlit", m.unlit);
     o.set("specularGlossiness", m.specularGlossiness);
     o.set("specularFactor", val::array(std::vector<float>(m.specularFactor.begin(), m.specularFactor.end())));

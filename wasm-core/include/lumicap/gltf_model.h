@@ -43,6 +43,13 @@ struct GltfMaterial {
   GltfTextureRef emissiveTexture;
   std::array<float, 3> emissiveFactor{0, 0, 0};
   float emissiveStrength = 1;  // KHR_materials_emissive_strength
+  float ior = 1.5f;            // KHR_materials_ior: dielectric F0 = ((ior - 1) / (ior + 1))^2
+  // KHR_materials_specular: a dielectric's F0 = min(F0(ior) colour, 1) strength, F90 =
+  // strength; strength = specularFactor x texture A, colour = specularColorFactor x RGB.
+  float specularStrength = 1;
+  GltfTextureRef specularStrengthTexture;
+  std::array<float, 3> specularColorFactor{1, 1, 1};
+  GltfTextureRef specularColorTexture;
   // KHR_materials_pbrSpecularGlossiness (archived, still in files): baseColorFactor and
   // baseColorTexture then hold its diffuse, metallicRoughnessTexture its
   // specular-glossiness texture (RGB specular, sRGB; A glossiness, linear).

@@ -338,6 +338,29 @@ GltfTextureRef textureRef(const tinygltf::Model& m, const Info& info, const char
   return r;
 }
 
+// A texture slot that lives inside a material extension (a textureInfo tinygltf leaves
+// as a generic Value), read as the core slots are.
+GltfTextureRef extensionTextureRef(const tinygltf::Model& m, const tinygltf::Value& extension, const char* key, const char* slot, std::vector<std::string>& warnings) {
+  tinygltf::TextureInfo info;
+  if (!extension.Has(key) || !extension.Get(key).IsObject()) return GltfTextureRef{};
+  const auto& t = extension.Get(key);
+  if (t.Has("index") && t.Get("index").IsNumber()) info.index = static_cast<int>(t.Get("index").GetNumberAsDouble());
+  if (t.Has("texCoord") && t.Get("texCoord").IsNumber()) info.texCoord = static_cast<int>(t.Get("texCoord").GetNumberAsDouble());
+  if (t.Has("extensions") && t.Get("extensions").Has("KHR_texture_transform")) info.extensions["KHR_texture_transform"] = t.Get("extensions").Get("KHR_texture_transform");
+  return textureRef(m, info, slot, warnings);
+}
+
+// Numbers of an extension's property: one (n = 1) or an array of n; absent: unchanged.
+void extensionNumbers(const tinygltf::Value& extension, const char* key, float* out, int n, const std::string& material) {
+  if (!extension.Has(key)) return;
+  const auto& v = extension.Get(key);
+  if (n == 1 && v.IsNumber()) out[0] = static_cast<float>(v.GetNumberAsDouble());
+  for (int i = 0; n > 1 && v.IsArray() && i < n && i < static_cast<int>(v.ArrayLen()); ++i)
+    if (v.Get(i).IsNumber()) out[i] = static_cast<float>(v.Get(i).GetNumberAsDouble());
+  for (int i = 0; i < n; ++i)
+    if (!std::isfinite(out[i])) fail("material '" + clip(material, kMaxNameChars) + "' has a non-finite " + key);
+}
+
 // What each extension lumicap refuses is, for the refusal message.
 std::string extensionWhat(const std::string& name) {
   static const std::map<std::string, std::string> what = {
@@ -369,7 +392,7 @@ std::string supportedList() {
 
 }  // namespace
 
-const char* const kSupportedGltfExtensions[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_pbrSpecularGlossiness"};
+const char* const kSupportedGltfExtensions[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness"};
 const std::size_t kSupportedGltfExtensionCount = sizeof(kSupportedGltfExtensions) / sizeof(kSupportedGltfExtensions[0]);
 
 std::size_t GltfScene::vertexCount() const {
@@ -453,33 +476,29 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
         g.emissiveStrength = static_cast<float>(strength);
       }
       g.unlit = mat.extensions.count("KHR_materials_unlit") > 0;
+      // KHR_materials_ior: 1 or more, or 0 (the extension's special case, F0 = 1).
+      if (const auto e = mat.extensions.find("KHR_materials_ior"); e != mat.extensions.end() && e->second.Has("ior")) {
+        const auto& v = e->second.Get("ior");
+        const double ior = v.IsNumber() ? v.GetNumberAsDouble() : -1;
+        if (!std::isfinite(ior) || (ior < 1 && ior != 0)) fail("material '" + clip(mat.name, kMaxNameChars) + "' has an ior that is neither 0 nor at least 1");
+        g.ior = static_cast<float>(ior);
+      }
+      if (const auto e = mat.extensions.find("KHR_materials_specular"); e != mat.extensions.end()) {
+        extensionNumbers(e->second, "specularFactor", &g.specularStrength, 1, mat.name);
+        extensionNumbers(e->second, "specularColorFactor", g.specularColorFactor.data(), 3, mat.name);
+        g.specularStrengthTexture = extensionTextureRef(m, e->second, "specularTexture", "specular", scene.warnings);
+        g.specularColorTexture = extensionTextureRef(m, e->second, "specularColorTexture", "specular colour", scene.warnings);
+      }
       if (const auto e = mat.extensions.find("KHR_materials_pbrSpecularGlossiness"); e != mat.extensions.end()) {
         const auto& sg = e->second;
-        auto numbers = [&](const char* key, float* out, int n) {
-          if (!sg.Has(key)) return;
-          const auto& v = sg.Get(key);
-          if (n == 1 && v.IsNumber()) out[0] = static_cast<float>(v.GetNumberAsDouble());
-          for (int i = 0; n > 1 && v.IsArray() && i < n && i < static_cast<int>(v.ArrayLen()); ++i)
-            if (v.Get(i).IsNumber()) out[i] = static_cast<float>(v.Get(i).GetNumberAsDouble());
-          for (int i = 0; i < n; ++i)
-            if (!std::isfinite(out[i])) fail("material '" + clip(mat.name, kMaxNameChars) + "' has a non-finite " + key);
-        };
+        auto numbers = [&](const char* key, float* out, int n) { extensionNumbers(sg, key, out, n, mat.name); };
         g.specularGlossiness = true;
         g.baseColorFactor = {1, 1, 1, 1};
         numbers("diffuseFactor", g.baseColorFactor.data(), 4);
         numbers("specularFactor", g.specularFactor.data(), 3);
         numbers("glossinessFactor", &g.glossinessFactor, 1);
-        auto texture = [&](const char* key, const char* slot) {
-          tinygltf::TextureInfo info;
-          if (!sg.Has(key) || !sg.Get(key).IsObject()) return GltfTextureRef{};
-          const auto& t = sg.Get(key);
-          if (t.Has("index") && t.Get("index").IsNumber()) info.index = static_cast<int>(t.Get("index").GetNumberAsDouble());
-          if (t.Has("texCoord") && t.Get("texCoord").IsNumber()) info.texCoord = static_cast<int>(t.Get("texCoord").GetNumberAsDouble());
-          if (t.Has("extensions") && t.Get("extensions").Has("KHR_texture_transform")) info.extensions["KHR_texture_transform"] = t.Get("extensions").Get("KHR_texture_transform");
-          return textureRef(m, info, slot, scene.warnings);
-        };
-        g.baseColorTexture = texture("diffuseTexture", "diffuse");
-        g.metallicRoughnessTexture = texture("specularGlossinessTexture", "specular-glossiness");
+        g.baseColorTexture = extensionTextureRef(m, sg, "diffuseTexture", "diffuse", scene.warnings);
+        g.metallicRoughnessTexture = extensionTextureRef(m, sg, "specularGlossinessTexture", "specular-glossiness", scene.warnings);
       }
       g.alphaMode = mat.alphaMode == "MASK" ? AlphaMode::Mask : mat.alphaMode == "BLEND" ? AlphaMode::Blend : AlphaMode::Opaque;
       g.alphaCutoff = static_cast<float>(mat.alphaCutoff);

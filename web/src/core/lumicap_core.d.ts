@@ -214,6 +214,17 @@ export interface GltfMaterialData {
   emissiveFactor: [number, number, number];
   /** KHR_materials_emissive_strength (1 when absent). */
   emissiveStrength: number;
+  /** KHR_materials_ior (1.5 when absent): a dielectric's F0 = ((ior - 1) / (ior + 1))^2. */
+  ior: number;
+  /**
+   * KHR_materials_specular (1, no texture, white when absent): a dielectric's F0 =
+   * min(F0(ior) colour, 1) strength and F90 = strength, strength = specularStrength x
+   * texture A, colour = specularColorFactor x texture RGB (sRGB).
+   */
+  specularStrength: number;
+  specularStrengthTexture: GltfTextureRef;
+  specularColorFactor: [number, number, number];
+  specularColorTexture: GltfTextureRef;
   /** KHR_materials_unlit: the base colour shown as is, no lighting. */
   unlit: boolean;
   /**

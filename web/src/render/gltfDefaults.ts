@@ -9,6 +9,7 @@ export const NO_TEXTURE: GltfTextureRef = { image: -1, texCoord: 0, wrapS: 10497
 export const DEFAULT_MATERIAL: GltfMaterialData = {
   name: 'default', baseColorFactor: [1, 1, 1, 1], baseColorTexture: NO_TEXTURE, metallicFactor: 1, roughnessFactor: 1,
   metallicRoughnessTexture: NO_TEXTURE, normalTexture: NO_TEXTURE, normalScale: 1, occlusionTexture: NO_TEXTURE, occlusionStrength: 1,
-  emissiveTexture: NO_TEXTURE, emissiveFactor: [0, 0, 0], emissiveStrength: 1, unlit: false,
+  emissiveTexture: NO_TEXTURE, emissiveFactor: [0, 0, 0], emissiveStrength: 1, ior: 1.5, unlit: false,
+  specularStrength: 1, specularStrengthTexture: NO_TEXTURE, specularColorFactor: [1, 1, 1], specularColorTexture: NO_TEXTURE,
   specularGlossiness: false, specularFactor: [1, 1, 1], glossinessFactor: 1, alphaMode: 'OPAQUE', alphaCutoff: 0.5, doubleSided: false,
 };

@@ -38,12 +38,12 @@ interface GpuPrimitive {
 }
 
 /** The material texture slots in the shader's order (uUvSet / uUvTransform index = unit). */
-const SLOTS = ['baseColorTexture', 'metallicRoughnessTexture', 'normalTexture', 'occlusionTexture', 'emissiveTexture'] as const;
-const SLOT_SAMPLERS = ['uBaseColorTexture', 'uMetallicRoughnessTexture', 'uNormalTexture', 'uOcclusionTexture', 'uEmissiveTexture'] as const;
+const SLOTS = ['baseColorTexture', 'metallicRoughnessTexture', 'normalTexture', 'occlusionTexture', 'emissiveTexture', 'specularStrengthTexture', 'specularColorTexture'] as const;
+const SLOT_SAMPLERS = ['uBaseColorTexture', 'uMetallicRoughnessTexture', 'uNormalTexture', 'uOcclusionTexture', 'uEmissiveTexture', 'uSpecularStrengthTexture', 'uSpecularColorTexture'] as const;
 
 /** Whether a slot's image holds colour (decoded from sRGB on sampling) rather than data. */
 function slotIsSrgb(m: GltfMaterialData, slot: (typeof SLOTS)[number]): boolean {
-  return slot === 'baseColorTexture' || slot === 'emissiveTexture' || (slot === 'metallicRoughnessTexture' && m.specularGlossiness);
+  return slot === 'baseColorTexture' || slot === 'emissiveTexture' || slot === 'specularColorTexture' || (slot === 'metallicRoughnessTexture' && m.specularGlossiness);
 }
 
 export type DiffuseSource = 'irradiance-cube' | 'sh9';
@@ -76,13 +76,18 @@ export interface DrawParams {
 /** glTF alpha modes as the shader's uAlphaMode values (defined here, injected as ALPHA_MODE_*). */
 const ALPHA_MODE: Record<GltfAlphaMode, number> = { OPAQUE: 0, MASK: 1, BLEND: 2 };
 
-/** Texture units: 0-4 material textures, 5-12 lighting (two sets) and lookups. */
+/**
+ * Texture units: 0-6 the material's slots (SLOTS), 7-14 lighting (two sets: specular,
+ * diffuse, mirror) and the lookups; 15 is the scratch unit uploads use. A fragment shader
+ * may have only 16 (WebGL2's minimum), so the diffuse source is a program variant.
+ */
 const TEXTURE_UNITS = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14] as const;
 
 
 export class ObjectRenderer {
   private readonly gl: WebGL2RenderingContext;
-  private readonly program: Program;
+  /** One program per diffuse source (DIFFUSE_FROM_CUBE: only its textures take units). */
+  private readonly programs: Record<DiffuseSource, Program>;
   private readonly state: PassState;
   private primitives: GpuPrimitive[] = [];
   private materials: GltfMaterialData[] = [];
@@ -101,7 +106,10 @@ export class ObjectRenderer {
     this.gl = gl;
     this.gpu = gpu;
     const defines = Object.fromEntries(Object.entries(ALPHA_MODE).map(([name, value]) => [`ALPHA_MODE_${name}`, value]));
-    this.program = gpu.program('pbrObject', frag, defines, vert);
+    this.programs = {
+      'irradiance-cube': gpu.program('pbrObject', frag, { ...defines, DIFFUSE_FROM_CUBE: 1 }, vert),
+      sh9: gpu.program('pbrObject', frag, { ...defines, DIFFUSE_FROM_CUBE: 0 }, vert),
+    };
     // Blending (for BLEND materials) and culling are switched per material inside draw();
     // the helper restores them and the blend factors afterwards.
     const over = { equationRgb: gl.FUNC_ADD, equationAlpha: gl.FUNC_ADD, srcRgb: gl.SRC_ALPHA, dstRgb: gl.ONE_MINUS_SRC_ALPHA, srcAlpha: gl.SRC_ALPHA, dstAlpha: gl.ONE_MINUS_SRC_ALPHA };
@@ -228,7 +236,8 @@ export class ObjectRenderer {
 
   private drawPrimitives(d: DrawParams): void {
     const gl = this.gl;
-    const p = this.program;
+    const diffuse = d.diffuse ?? 'irradiance-cube';
+    const p = this.programs[diffuse];
     p.use();
     if (!d.keepDepth) gl.clear(gl.DEPTH_BUFFER_BIT);
     gl.uniformMatrix4fv(p.uniform('uClipFromWorld'), false, d.clipFromWorld);
@@ -238,17 +247,19 @@ export class ObjectRenderer {
       gl.bindTexture(target, tex);
       gl.uniform1i(p.uniform(name), unit);
     };
-    bindTex(5, 'uSpecularA', gl.TEXTURE_CUBE_MAP, d.a.lighting.specular);
-    bindTex(6, 'uSpecularB', gl.TEXTURE_CUBE_MAP, d.b.lighting.specular);
-    bindTex(7, 'uSh9A', gl.TEXTURE_2D, d.a.lighting.sh9.texture);
-    bindTex(8, 'uSh9B', gl.TEXTURE_2D, d.b.lighting.sh9.texture);
+    bindTex(7, 'uSpecularA', gl.TEXTURE_CUBE_MAP, d.a.lighting.specular);
+    bindTex(8, 'uSpecularB', gl.TEXTURE_CUBE_MAP, d.b.lighting.specular);
     bindTex(9, 'uBrdfLut', gl.TEXTURE_2D, d.brdfLut);
     bindTex(10, 'uForwardResponse', gl.TEXTURE_2D, d.forwardResponse);
-    bindTex(11, 'uIrradianceA', gl.TEXTURE_CUBE_MAP, d.a.lighting.irradiance.texture);
-    bindTex(12, 'uIrradianceB', gl.TEXTURE_CUBE_MAP, d.b.lighting.irradiance.texture);
+    if (diffuse === 'irradiance-cube') {
+      bindTex(11, 'uIrradianceA', gl.TEXTURE_CUBE_MAP, d.a.lighting.irradiance.texture);
+      bindTex(12, 'uIrradianceB', gl.TEXTURE_CUBE_MAP, d.b.lighting.irradiance.texture);
+    } else {
+      bindTex(11, 'uSh9A', gl.TEXTURE_2D, d.a.lighting.sh9.texture);
+      bindTex(12, 'uSh9B', gl.TEXTURE_2D, d.b.lighting.sh9.texture);
+    }
     bindTex(13, 'uMirrorA', gl.TEXTURE_CUBE_MAP, d.a.lighting.mirror);
     bindTex(14, 'uMirrorB', gl.TEXTURE_CUBE_MAP, d.b.lighting.mirror);
-    gl.uniform1i(p.uniform('uDiffuseFromCube'), (d.diffuse ?? 'irradiance-cube') === 'irradiance-cube' ? 1 : 0);
     gl.uniform2f(p.uniform('uRadianceScale'), d.a.scale, d.b.scale);
     gl.uniform1f(p.uniform('uSpecularLevels'), d.a.lighting.levels);
     gl.uniform1f(p.uniform('uMixB'), d.mixB);
@@ -268,11 +279,15 @@ export class ObjectRenderer {
       gl.uniform1f(p.uniform('uOcclusionStrength'), m.occlusionStrength);
       gl.uniform1i(p.uniform('uAlphaMode'), ALPHA_MODE[m.alphaMode]);
       gl.uniform1f(p.uniform('uAlphaCutoff'), m.alphaCutoff);
+      const has = (t: { image: number }) => (t.image >= 0 && this.images[t.image] ? 1 : 0);
       gl.uniform1i(p.uniform('uUnlit'), m.unlit ? 1 : 0);
+      gl.uniform1f(p.uniform('uDielectricF0'), ((m.ior - 1) / (m.ior + 1)) ** 2);
+      gl.uniform1f(p.uniform('uSpecularStrength'), m.specularStrength);
+      gl.uniform3fv(p.uniform('uSpecularColorFactor'), m.specularColorFactor);
+      gl.uniform2i(p.uniform('uHasSpecularTexture'), has(m.specularStrengthTexture), has(m.specularColorTexture));
       gl.uniform1i(p.uniform('uSpecularGlossiness'), m.specularGlossiness ? 1 : 0);
       gl.uniform3fv(p.uniform('uSpecularFactor'), m.specularFactor);
       gl.uniform1f(p.uniform('uGlossinessFactor'), m.glossinessFactor);
-      const has = (t: { image: number }) => (t.image >= 0 && this.images[t.image] ? 1 : 0);
       gl.uniform4i(p.uniform('uHasTexture'), has(m.baseColorTexture), has(m.metallicRoughnessTexture), has(m.normalTexture), has(m.occlusionTexture));
       gl.uniform1i(p.uniform('uHasEmissiveTexture'), has(m.emissiveTexture));
       gl.uniform1iv(p.uniform('uUvSet[0]'), SLOTS.map((slot) => m[slot].texCoord));
