@@ -8,17 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "lumicap/gltf_model.h"
+#include "test_assets.h"
 
 namespace lumicap {
 namespace {
 
-const std::string kModels = std::string(LUMICAP_ASSETS_DIR) + "/models/";
-
-std::vector<std::uint8_t> readAll(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("missing test asset " + path + " (run npm run setup)");
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
+using test_assets::kModels;
+using test_assets::readAll;
 
 // A .gltf and the external files its JSON names (buffers, images).
 GltfScene loadGltfFile(const std::string& dir, const std::string& name, std::string* json = nullptr) {

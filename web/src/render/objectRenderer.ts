@@ -92,6 +92,8 @@ export class ObjectRenderer {
   private primitives: GpuPrimitive[] = [];
   private materials: GltfMaterialData[] = [];
   private textures = new Map<string, WebGLTexture>(); // `${image}:${srgb}`
+  /** Per material: its slots' UV sets and transforms as the shader's uniform arrays (made once, not per draw). */
+  private uvUniforms = new Map<number, { sets: Int32Array; transforms: Float32Array }>();
   /** WebGL2 sampler objects by glTF sampler state (`${wrapS}:${wrapT}:${min}:${mag}`). */
   private samplers = new Map<string, WebGLSampler>();
   private images: Array<ImageBitmap | null> = [];
@@ -200,6 +202,15 @@ export class ObjectRenderer {
     return t;
   }
 
+  private slotUvs(material: number, m: GltfMaterialData): { sets: Int32Array; transforms: Float32Array } {
+    let u = this.uvUniforms.get(material);
+    if (!u) {
+      u = { sets: Int32Array.from(SLOTS, (slot) => m[slot].texCoord), transforms: Float32Array.from(SLOTS.flatMap((slot) => m[slot].uvFromTexcoord)) };
+      this.uvUniforms.set(material, u);
+    }
+    return u;
+  }
+
   /**
    * The sampler object for a slot's glTF sampler (wrap and filter per texture, glTF 2.0
    * 3.8.4; the file's own enums are GL's). No filter named: trilinear, as three.js does.
@@ -290,8 +301,9 @@ export class ObjectRenderer {
       gl.uniform1f(p.uniform('uGlossinessFactor'), m.glossinessFactor);
       gl.uniform4i(p.uniform('uHasTexture'), has(m.baseColorTexture), has(m.metallicRoughnessTexture), has(m.normalTexture), has(m.occlusionTexture));
       gl.uniform1i(p.uniform('uHasEmissiveTexture'), has(m.emissiveTexture));
-      gl.uniform1iv(p.uniform('uUvSet[0]'), SLOTS.map((slot) => m[slot].texCoord));
-      gl.uniformMatrix3fv(p.uniform('uUvTransform[0]'), false, SLOTS.flatMap((slot) => m[slot].uvFromTexcoord));
+      const uv = this.slotUvs(prim.material, m);
+      gl.uniform1iv(p.uniform('uUvSet[0]'), uv.sets);
+      gl.uniformMatrix3fv(p.uniform('uUvTransform[0]'), false, uv.transforms);
       SLOTS.forEach((slot, unit) => {
         bindTex(unit, SLOT_SAMPLERS[unit]!, gl.TEXTURE_2D, this.texture(m[slot].image, slotIsSrgb(m, slot)));
         gl.bindSampler(unit, this.sampler(m[slot]));
@@ -365,6 +377,7 @@ export class ObjectRenderer {
     this.textures.clear();
     for (const sm of this.samplers.values()) gl.deleteSampler(sm);
     this.samplers.clear();
+    this.uvUniforms.clear();
     for (const b of this.images) b?.close();
     this.images = [];
   }
