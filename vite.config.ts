@@ -1,5 +1,8 @@
+import fs from 'node:fs';
+import path from 'node:path';
 import basicSsl from '@vitejs/plugin-basic-ssl';
 import { type Plugin, defineConfig } from 'vite';
+import { THREE_DRACO_FILES, THREE_DRACO_PATH } from './web/src/lab/threeDraco';
 import { CONTENT_SECURITY_POLICY, MODEL_VIEWER_CONTENT_SECURITY_POLICY } from './web/src/app/contentSecurityPolicy';
 
 // LUMICAP_HTTPS=1 (set by `npm start -- --host`) serves over HTTPS with a self-signed
@@ -17,10 +20,28 @@ const cspMeta: Plugin = {
   ],
 };
 
+// three.js's Draco decoder (Google's wasm build, shipped with three) for the lab's
+// three.js reference renders of Draco models (web/src/lab/modelRenders.ts), served at a
+// fixed path rather than as hashed assets. lumicap itself decodes Draco in its own core.
+const threeDraco: Plugin = {
+  name: 'lumicap-three-draco',
+  configureServer(server) {
+    server.middlewares.use((req, res, next) => {
+      const name = (req.url ?? '').split('?')[0]!.split(`/${THREE_DRACO_PATH}`)[1];
+      if (!name || !THREE_DRACO_FILES.includes(name)) return next();
+      res.setHeader('Content-Type', name.endsWith('.wasm') ? 'application/wasm' : 'text/javascript');
+      res.end(fs.readFileSync(path.resolve('node_modules/three/examples/jsm/libs/draco', name)));
+    });
+  },
+  generateBundle() {
+    for (const name of THREE_DRACO_FILES) this.emitFile({ type: 'asset', fileName: `${THREE_DRACO_PATH}${name}`, source: fs.readFileSync(path.resolve('node_modules/three/examples/jsm/libs/draco', name)) });
+  },
+};
+
 export default defineConfig({
   root: 'web',
   publicDir: 'public',
-  plugins: [cspMeta, ...(https ? [basicSsl()] : [])],
+  plugins: [cspMeta, threeDraco, ...(https ? [basicSsl()] : [])],
   build: {
     outDir: '../build/web',
     emptyOutDir: true,

@@ -126,8 +126,13 @@ const CORPUS: Case[] = [
   { file: 'tinygltf/box01.glb', feature: '.glb' },
   { file: 'tinygltf/Extensions-issue97/test.gltf', feature: 'an unknown vendor extension (used)', warning: 'VENDOR_material_some_ext, which lumicap does not support' },
   { file: 'tinygltf/SparseMorphTargets-issue280/singleBlendshapeCube_sparse.glb', feature: 'sparse morph targets (drawn at rest)', warning: 'morph targets are not applied' },
-  { file: 'Box/glTF_Binary/Box_Draco.glb', feature: 'Draco compression', refused: 'requires the glTF extension KHR_draco_mesh_compression (Draco-compressed meshes)' },
-  { file: 'gltfpack/Duck-meshopt.glb', feature: 'meshopt compression (gltfpack -c)', refused: 'requires the glTF extension EXT_meshopt_compression (meshopt-compressed buffers)' },
+  // Compressed geometry: lumicap decodes in its core (Draco and meshoptimizer compiled to
+  // wasm), three.js with its own decoders (DRACOLoader's wasm, MeshoptDecoder).
+  { file: 'Box/glTF_Binary/Box_Draco.glb', feature: 'KHR_draco_mesh_compression' },
+  { file: 'assimp/draco/2CylinderEngine.gltf', feature: 'KHR_draco_mesh_compression, 115 primitives, external .bin' },
+  { file: 'gltfpack/Duck-meshopt.glb', feature: 'EXT_meshopt_compression (gltfpack -c)' },
+  { file: 'gltfpack/Lantern-meshopt-cc.glb', feature: 'EXT_meshopt_compression with the OCTAHEDRAL filter (gltfpack -cc)' },
+  { file: 'gltfpack/CesiumMan-meshopt-cc.glb', feature: 'EXT_meshopt_compression of a skinned, animated model (QUATERNION filter)', warning: 'skinned meshes are drawn in their bind pose' },
 ];
 
 type Renders = { lumicap: string | null; three: string | null; error: string; warnings: string[] };
@@ -251,7 +256,6 @@ const BROKEN: Array<[string, string]> = [
   ['assimp/TestNoRootNode/NoScene.gltf', 'its scene has no node with a mesh'],
   ['assimp/TestNoRootNode/SceneWithoutNodes.gltf', 'its scene has no node with a mesh'],
   ['assimp/BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf', 'requires the glTF extension KHR_technique_webgl (custom shader techniques)'],
-  ['assimp/draco/2CylinderEngine.gltf', 'requires the glTF extension KHR_draco_mesh_compression'],
   ['assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf', 'the model has only points or lines (1 primitive)'],
   ['assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_08.gltf', 'the model has only points or lines (1 primitive)'],
   ['assimp/wrongTypes/badArray.gltf', 'meshes[0].primitives must be an array (it is an object)'],
@@ -288,8 +292,8 @@ test('the page shows a model\'s warnings and refusal, and opens a model from fil
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await expect(page.locator('#model-status')).toHaveText('sphere_lights.gltf (1 warning)');
   await expect(page.locator('#model-warnings')).toContainText('KHR_lights_punctual');
-  const refused = await page.evaluate((u) => window.lumicap!.loadModel(u).then(() => 'loaded', (e: Error) => e.message), `${D}Box/glTF_Binary/Box_Draco.glb`);
-  expect(refused).toContain('KHR_draco_mesh_compression');
+  const refused = await page.evaluate((u) => window.lumicap!.loadModel(u).then(() => 'loaded', (e: Error) => e.message), `${D}assimp/BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf`);
+  expect(refused).toContain('KHR_technique_webgl');
   expect((await page.evaluate(() => window.lumicap!.state().model))?.name).toBe('sphere_lights.gltf'); // kept
   // A .gltf with its .bin and image, chosen together.
   const dir = `build/web/${D}KhronosSampleModels/Duck/glTF/`;

@@ -14,9 +14,12 @@ import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import { buildFuzz } from './build.mjs';
+import { assetsDir } from './lib/assets.mjs';
 import { StepError, buildRoot, repoRoot } from './lib/common.mjs';
 
 const TARGETS = ['gltf_json', 'gltf_glb', 'state_codec'];
+// Fetched seeds beside the committed ones: the Draco and meshopt Boxes (as CMakeLists.txt's ctest run).
+const EXTRA_SEEDS = { gltf_glb: [path.join(assetsDir, 'models', 'Box', 'glTF_Binary'), path.join(assetsDir, 'models', 'gltfpack', 'fuzz-seeds')] };
 const TS_TARGET = 'session_reader';
 
 function arg(name, fallback) {
@@ -60,7 +63,7 @@ async function main() {
     const r = spawnSync(
       path.join(bin, `lumicap_fuzz_${target}`),
       [`-max_total_time=${seconds}`, '-print_final_stats=1', '-max_len=8192', '-timeout=10', '-rss_limit_mb=2048', `-artifact_prefix=${crashes}/${target}-`,
-        `-dict=${path.join(repoRoot, 'tests', 'fuzz', `${target}.dict`)}`, work, path.join(repoRoot, 'tests', 'fuzz', 'corpus', target)],
+        `-dict=${path.join(repoRoot, 'tests', 'fuzz', `${target}.dict`)}`, work, path.join(repoRoot, 'tests', 'fuzz', 'corpus', target), ...(EXTRA_SEEDS[target] ?? [])],
       { encoding: 'utf8', maxBuffer: 1 << 28 },
     );
     const out = `${r.stdout}${r.stderr}`;

@@ -3,14 +3,16 @@
 // Idempotent: each step checks a stamp or the system first, so a second run takes seconds.
 //   1. Debian packages          (apt-get, only what is missing)
 //   2. OpenCV 4.6.0 for wasm    (from Debian's source package, cached outside the repo)
-//   3. npm ci                   (from the committed lockfile)
-//   4. assets                   (panoramas, glTF models, trajectory; sha256-checked, cached)
-//   5. gltfpack models          (quantised and meshopt-compressed copies of two fetched models)
-//   6. demo session             (synthetic, from a fetched panorama; cached)
+//   3. mesh decoder sources     (Draco and meshoptimizer, Debian's source packages; for wasm)
+//   4. npm ci                   (from the committed lockfile)
+//   5. assets                   (panoramas, glTF models, trajectory; sha256-checked, cached)
+//   6. gltfpack models          (quantised and meshopt-compressed copies of fetched models)
+//   7. demo session             (synthetic, from a fetched panorama; cached)
 import fs from 'node:fs';
 import path from 'node:path';
 import { buildOpenCvWasm } from './lib/opencv-wasm.mjs';
 import { assetsDir, fetchAssets } from './lib/assets.mjs';
+import { unpackDecoderSources } from './lib/decoder-sources.mjs';
 import { StepError, fmtSeconds, readStamp, repoRoot, run, sha256File, sha256String, step, writeStamp } from './lib/common.mjs';
 
 export const DEBIAN_PACKAGES = [
@@ -32,6 +34,8 @@ export const DEBIAN_PACKAGES = [
   'ca-certificates',
   'xz-utils',
   'gltfpack', // the quantised and meshopt-compressed test models (what gltfpack users bring)
+  'libdraco-dev', // Draco's decoder natively (the reference for the wasm build of its source)
+  'libmeshoptimizer-dev', // meshoptimizer's decoder natively (likewise)
 ];
 
 function missingDebianPackages() {
@@ -90,6 +94,13 @@ export const GLTFPACK_MODELS = [
   { out: 'Duck-quantised.glb', input: 'KhronosSampleModels/Duck/glTF/Duck.gltf', args: [] },
   { out: 'Lantern-quantised.glb', input: 'Lantern/glTF/Lantern.gltf', args: [] },
   { out: 'Duck-meshopt.glb', input: 'KhronosSampleModels/Duck/glTF/Duck.gltf', args: ['-c'] },
+  // -cc: meshopt's higher compression, with the OCTAHEDRAL filter on normals and tangents
+  { out: 'Lantern-meshopt-cc.glb', input: 'Lantern/glTF/Lantern.gltf', args: ['-cc'] },
+  // an animated skinned model: QUATERNION-filtered rotations
+  { out: 'CesiumMan-meshopt-cc.glb', input: 'CesiumMan/glTF_Binary/CesiumMan.glb', args: ['-cc'] },
+  { out: 'CesiumMan-quantised.glb', input: 'CesiumMan/glTF_Binary/CesiumMan.glb', args: [] },
+  // small enough (< 4 KB) to seed the .glb fuzzer (CMakeLists.txt) with meshopt data
+  { out: 'fuzz-seeds/Box-meshopt.glb', input: 'Box/glTF_Binary/Box.glb', args: ['-c'] },
 ];
 
 async function makeGltfpackModels() {
@@ -99,7 +110,7 @@ async function makeGltfpackModels() {
   const key = sha256String([version, ...GLTFPACK_MODELS.map((m) => `${m.out}:${m.args.join(' ')}:${sha256File(path.join(models, m.input))}`)].join('\n'));
   const stamp = path.join(dir, '.key');
   if (readStamp(stamp) === key && GLTFPACK_MODELS.every((m) => fs.existsSync(path.join(dir, m.out)))) return `up to date (${version})`;
-  fs.mkdirSync(dir, { recursive: true });
+  for (const m of GLTFPACK_MODELS) fs.mkdirSync(path.dirname(path.join(dir, m.out)), { recursive: true });
   for (const m of GLTFPACK_MODELS) run('gltfpack', [...m.args, '-i', path.join(models, m.input), '-o', path.join(dir, m.out)], { stdio: ['ignore', 'pipe', 'pipe'] });
   writeStamp(stamp, key);
   return `${GLTFPACK_MODELS.length} models made (${version})`;
@@ -111,12 +122,13 @@ function listFiles(dir) {
 
 export async function setup() {
   const t0 = Date.now();
-  await step('setup 1/6 Debian packages', installDebianPackages);
-  await step('setup 2/6 OpenCV for WebAssembly', buildOpenCvWasm);
-  await step('setup 3/6 npm ci', npmCi);
-  await step('setup 4/6 assets', fetchAssets);
-  await step('setup 5/6 gltfpack models', makeGltfpackModels);
-  await step('setup 6/6 demo session', makeDemoSession);
+  await step('setup 1/7 Debian packages', installDebianPackages);
+  await step('setup 2/7 OpenCV for WebAssembly', buildOpenCvWasm);
+  await step('setup 3/7 mesh decoder sources', unpackDecoderSources);
+  await step('setup 4/7 npm ci', npmCi);
+  await step('setup 5/7 assets', fetchAssets);
+  await step('setup 6/7 gltfpack models', makeGltfpackModels);
+  await step('setup 7/7 demo session', makeDemoSession);
   writeStamp(path.join(repoRoot, 'build', '.setup-done'), new Date().toISOString());
   console.log(`[lumicap] set-up complete in ${fmtSeconds(Date.now() - t0)}`);
 }

@@ -76,12 +76,15 @@ const GltfMaterial& material(const GltfScene& s, const std::string& name) {
 bool startsWith(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 
 TEST(GltfFeatures, ARequiredExtensionLumicapLacksIsRefusedByName) {
-  const auto draco = loadGlb("Box/glTF_Binary/Box_Draco.glb");
-  EXPECT_TRUE(startsWith(draco.error, "the model requires the glTF extension KHR_draco_mesh_compression (Draco-compressed meshes), which lumicap does not support")) << draco.error;
-  EXPECT_TRUE(draco.primitives.empty());
   // Made required in a model that draws without it, a named one is refused; only used,
   // the model loads with a warning.
   auto m = readModel("KhronosSampleModels/Duck/glTF/Duck.gltf");
+  m.json["extensionsRequired"] = {"KHR_texture_basisu"};
+  m.json["extensionsUsed"] = {"KHR_texture_basisu"};
+  const auto basis = load(m);
+  EXPECT_TRUE(startsWith(basis.error, "the model requires the glTF extension KHR_texture_basisu (Basis Universal (KTX2) textures), which lumicap does not support")) << basis.error;
+  EXPECT_TRUE(basis.primitives.empty());
+  m.json.erase("extensionsRequired");
   m.json["extensionsUsed"] = {"KHR_materials_variants"};
   const auto used = load(m);
   ASSERT_EQ(used.error, "");
@@ -340,7 +343,6 @@ TEST(GltfFeatures, AssimpsBrokenModelsAreRefusedWithTheirDefect) {
       {"TestNoRootNode/NoScene.gltf", "the model has no triangle primitives to draw (its scene has no node with a mesh)"},
       {"TestNoRootNode/SceneWithoutNodes.gltf", "the model has no triangle primitives to draw (its scene has no node with a mesh)"},
       {"BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf", "the model requires the glTF extension KHR_technique_webgl (custom shader techniques)"},
-      {"draco/2CylinderEngine.gltf", "the model requires the glTF extension KHR_draco_mesh_compression"},
       {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf", "the model has only points or lines (1 primitive), which lumicap does not draw"},
       {"wrongTypes/badArray.gltf", "not valid glTF 2.0: meshes[0].primitives must be an array (it is an object)"},
       {"wrongTypes/badExtension.gltf", "not valid glTF 2.0: materials[0].pbrMetallicRoughness.baseColorTexture.extensions.KHR_texture_transform must be an object (it is a string)"},

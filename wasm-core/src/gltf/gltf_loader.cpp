@@ -22,6 +22,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "gltf_decompress.h"
 #include "gltf_json_guard.h"
 #include "lumicap/gltf_model.h"
 
@@ -37,17 +38,27 @@ struct LoadError {
 using gltf_guard::clip;
 constexpr std::size_t kMaxNameChars = 80;  // an untrusted name or URI in a message
 
-// ---- tinygltf callbacks: files from the caller's map, images kept encoded ----
-bool fileExists(const std::string& path, void* user) { return static_cast<const GltfExternalFiles*>(user)->count(path) > 0; }
+// ---- tinygltf callbacks: files from the caller's map (and the decoded buffers), images kept encoded ----
+struct FileSet {
+  const GltfExternalFiles* caller;
+  const GltfExternalFiles* decoded;  // gltf_decompress's buffers, by their own URIs
+  const std::vector<std::uint8_t>* find(const std::string& path) const {
+    for (const auto* files : {decoded, caller}) {
+      const auto it = files->find(path);
+      if (it != files->end()) return &it->second;
+    }
+    return nullptr;
+  }
+};
+bool fileExists(const std::string& path, void* user) { return static_cast<const FileSet*>(user)->find(path) != nullptr; }
 std::string expandPath(const std::string& path, void*) { return path; }
 bool readFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-  const auto& files = *static_cast<const GltfExternalFiles*>(user);
-  const auto it = files.find(path);
-  if (it == files.end()) {
+  const auto* file = static_cast<const FileSet*>(user)->find(path);
+  if (file == nullptr) {
     if (err) *err += "external file '" + clip(path, kMaxNameChars) + "' was not provided";
     return false;
   }
-  out->assign(it->second.begin(), it->second.end());
+  out->assign(file->begin(), file->end());
   return true;
 }
 bool writeFile(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
@@ -392,7 +403,7 @@ std::string supportedList() {
 
 }  // namespace
 
-const char* const kSupportedGltfExtensions[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness"};
+const char* const kSupportedGltfExtensions[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness", "KHR_draco_mesh_compression", "EXT_meshopt_compression"};
 const std::size_t kSupportedGltfExtensionCount = sizeof(kSupportedGltfExtensions) / sizeof(kSupportedGltfExtensions[0]);
 
 std::size_t GltfScene::vertexCount() const {
@@ -421,18 +432,25 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
     if (auto e = gltf_guard::checkJson(jsonText, jsonSize); !e.empty()) fail(e);
     // glTF 2.0, 3.12: a loader must refuse a file requiring an extension it does not
     // implement (drawing it anyway draws it wrong); checked before tinygltf parses.
+    // Draco and meshopt geometry is decoded first, into plain glTF (gltf_decompress.h).
+    const auto glbBinary = binary ? gltf_decompress::glbBinaryChunk(bytes, size) : gltf_decompress::GlbBinary{};
+    const auto decompressed = gltf_decompress::decompress(jsonText, jsonSize, glbBinary.bytes, glbBinary.size, external, {limits.maxVertices, limits.maxIndices});
+    if (!decompressed.error.empty()) fail("the compressed geometry cannot be decoded: " + clip(decompressed.error, 300));
+    if (decompressed.changed) jsonText = decompressed.json.data(), jsonSize = decompressed.json.size();
     const auto facts = gltf_guard::readJsonFacts(jsonText, jsonSize);
     for (const auto& e : facts.required)
       if (!supportedExtension(e)) fail("the model requires the glTF extension " + clip(e, kMaxNameChars) + extensionWhat(e) + ", which lumicap does not support (supported: " + supportedList() + ")");
     if (!facts.schemaError.empty()) fail("not valid glTF 2.0: " + facts.schemaError);
     tinygltf::TinyGLTF loader;
-    tinygltf::FsCallbacks fs{&fileExists, &expandPath, &readFile, &writeFile, const_cast<GltfExternalFiles*>(&external)};
+    FileSet files{&external, &decompressed.buffers};
+    tinygltf::FsCallbacks fs{&fileExists, &expandPath, &readFile, &writeFile, &files};
     loader.SetFsCallbacks(fs);
     loader.SetImageLoader(&keepImageBytes, nullptr);
     tinygltf::Model m;
     std::string err, warn;
-    const bool ok = binary ? loader.LoadBinaryFromMemory(&m, &err, &warn, bytes, static_cast<unsigned>(size), "")
-                           : loader.LoadASCIIFromString(&m, &err, &warn, reinterpret_cast<const char*>(bytes), static_cast<unsigned>(size), "");
+    const bool ok = decompressed.changed ? loader.LoadASCIIFromString(&m, &err, &warn, jsonText, static_cast<unsigned>(jsonSize), "")
+                    : binary             ? loader.LoadBinaryFromMemory(&m, &err, &warn, bytes, static_cast<unsigned>(size), "")
+                                         : loader.LoadASCIIFromString(&m, &err, &warn, reinterpret_cast<const char*>(bytes), static_cast<unsigned>(size), "");
     if (!warn.empty()) scene.warnings.push_back(clip(warn, kMaxGltfErrorChars));
     if (!ok) fail("not a valid glTF 2.0 " + std::string(binary ? "binary (.glb)" : "file (.gltf)") + ": " + (err.empty() ? "parse failed" : clip(err, 240)));
     // One only used may be ignored: its fallback is drawn, with a warning.

@@ -2,7 +2,7 @@
 // images and the glTF corpus test (e2e/golden.spec.ts, e2e/gltf-corpus.spec.ts):
 //  - lumicap: the core's loader and ObjectRenderer, lit by a probe made from a panorama
 //    (EquirectToCubePass, IblProcessor), through the sRGB response, as the app draws it;
-//  - three.js, the independent renderer: GLTFLoader's own materials (MeshStandardMaterial,
+//  - three.js, the independent renderer (and decoder: its DRACOLoader and MeshoptDecoder): GLTFLoader's own materials (MeshStandardMaterial,
 //    MeshPhysicalMaterial or MeshBasicMaterial as the file asks), scene.environment = the
 //    same panorama through PMREMGenerator, linear lighting, sRGB output.
 // Both stand the model on the origin, scaled as the app places it (standingTransform),
@@ -12,7 +12,9 @@ import {
   Box3, DataTexture, EquirectangularReflectionMapping, FloatType, LinearFilter, LinearSRGBColorSpace, Matrix4, NoToneMapping, PMREMGenerator, PerspectiveCamera,
   RGBAFormat, SRGBColorSpace, Scene, WebGLRenderer,
 } from 'three';
+import { DRACOLoader } from 'three/examples/jsm/loaders/DRACOLoader.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { MeshoptDecoder } from 'three/examples/jsm/libs/meshopt_decoder.module.js';
 import type { Panorama } from '../common/panorama';
 import type { LumicapCoreModule } from '../core/lumicap_core';
 import type { GpuContext } from '../gpu/gpuContext';
@@ -24,6 +26,7 @@ import { cameraFromWorld, clipFromCamera, multiply } from '../render/cameraMatri
 import { loadGltfAsset } from '../render/gltfAsset';
 import { ObjectRenderer } from '../render/objectRenderer';
 import { standingTransform } from '../render/placement';
+import { THREE_DRACO_PATH } from './threeDraco';
 
 export interface ModelView {
   /** Image side, pixels. */
@@ -108,7 +111,11 @@ export async function renderWithThree(url: string, panorama: Panorama, view: Mod
   const scene = new Scene();
   scene.environment = target.texture;
   scene.environmentIntensity = view.exposureSeconds;
-  const gltf = await new GLTFLoader().loadAsync(new URL(url, location.href).href);
+  // Compressed geometry through three.js's own decoders (Google's Draco wasm build served
+  // at vite.config.ts's THREE_DRACO_PATH, zeux's meshopt decoder), not lumicap's core.
+  const draco = new DRACOLoader().setDecoderPath(new URL(THREE_DRACO_PATH, location.href).href);
+  const loader = new GLTFLoader().setDRACOLoader(draco).setMeshoptDecoder(MeshoptDecoder);
+  const gltf = await loader.loadAsync(new URL(url, location.href).href).finally(() => draco.dispose());
   const root = gltf.scene;
   // lumicap draws no punctual lights (KHR_lights_punctual is warned about, not drawn).
   const lights: import('three').Object3D[] = [];
