@@ -75,8 +75,8 @@ const CORPUS: Case[] = [
   { file: 'TwoSidedPlane/glTF/TwoSidedPlane.gltf', feature: 'a flat, double-sided model (size normalisation)' },
   { file: 'Triangle/glTF/Triangle.gltf', feature: 'no indices, no normals' },
   { file: 'Box/glTF_Binary/Box.glb', feature: 'plain .glb' },
-  { file: 'KhronosSampleModels/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf', feature: 'morph targets (drawn at rest)', warning: 'morph targets are not applied' },
-  { file: 'CesiumMan/glTF_Binary/CesiumMan.glb', feature: 'skin and animation (drawn at rest)', warning: 'skinned meshes are drawn in their bind pose' },
+  { file: 'KhronosSampleModels/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf', feature: 'morph targets (at rest; posing: gltf-animation.spec.ts)' },
+  { file: 'CesiumMan/glTF_Binary/CesiumMan.glb', feature: 'skin and animation (at rest; posing: gltf-animation.spec.ts)' },
   { file: 'sphere_lights.gltf', feature: 'KHR_lights_punctual (used, not required)', warning: 'KHR_lights_punctual, which lumicap does not support: it is drawn without it' },
   {
     file: 'KhronosSampleModels/Duck/glTF/Duck.gltf', feature: 'KHR_materials_ior (the Duck at ior 2.5: F0 0.18)',
@@ -106,7 +106,7 @@ const CORPUS: Case[] = [
   { file: 'assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_05.gltf', feature: 'TRIANGLE_FAN' },
   { file: 'assimp/glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_12.gltf', feature: 'indexed TRIANGLE_FAN' },
   { file: 'assimp/2CylinderEngine-glTF-Binary/2CylinderEngine.glb', feature: '115 primitives, 85k vertices' },
-  { file: 'assimp/simple_skin/simple_skin.gltf', feature: 'skin (drawn at rest)', warning: 'skinned meshes are drawn in their bind pose' },
+  { file: 'assimp/simple_skin/simple_skin.gltf', feature: 'skin (at rest)' },
   {
     file: 'assimp/BoxBadNormals-glTF-Binary/BoxBadNormals.glb', feature: 'zero-length normals', warning: '4 of 24 vertices had a zero-length NORMAL',
     noThree: 'three.js shades the zero normals black; lumicap gives them their faces\' normal',
@@ -125,14 +125,14 @@ const CORPUS: Case[] = [
   { file: 'tinygltf/CubeImageUriSpaces/CubeImageUriMultipleSpaces.gltf', feature: 'image URIs with leading and repeated spaces' },
   { file: 'tinygltf/box01.glb', feature: '.glb' },
   { file: 'tinygltf/Extensions-issue97/test.gltf', feature: 'an unknown vendor extension (used)', warning: 'VENDOR_material_some_ext, which lumicap does not support' },
-  { file: 'tinygltf/SparseMorphTargets-issue280/singleBlendshapeCube_sparse.glb', feature: 'sparse morph targets (drawn at rest)', warning: 'morph targets are not applied' },
+  { file: 'tinygltf/SparseMorphTargets-issue280/singleBlendshapeCube_sparse.glb', feature: 'sparse morph targets (at rest)' },
   // Compressed geometry: lumicap decodes in its core (Draco and meshoptimizer compiled to
   // wasm), three.js with its own decoders (DRACOLoader's wasm, MeshoptDecoder).
   { file: 'Box/glTF_Binary/Box_Draco.glb', feature: 'KHR_draco_mesh_compression' },
   { file: 'assimp/draco/2CylinderEngine.gltf', feature: 'KHR_draco_mesh_compression, 115 primitives, external .bin' },
   { file: 'gltfpack/Duck-meshopt.glb', feature: 'EXT_meshopt_compression (gltfpack -c)' },
   { file: 'gltfpack/Lantern-meshopt-cc.glb', feature: 'EXT_meshopt_compression with the OCTAHEDRAL filter (gltfpack -cc)' },
-  { file: 'gltfpack/CesiumMan-meshopt-cc.glb', feature: 'EXT_meshopt_compression of a skinned, animated model (QUATERNION filter)', warning: 'skinned meshes are drawn in their bind pose' },
+  { file: 'gltfpack/CesiumMan-meshopt-cc.glb', feature: 'EXT_meshopt_compression of a skinned, animated model (QUATERNION filter)' },
 ];
 
 type Renders = { lumicap: string | null; three: string | null; error: string; warnings: string[] };

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -53,7 +54,7 @@ std::vector<float> rawFloats(const Model& m, int index) {
   const auto& a = m.json["accessors"][static_cast<std::size_t>(index)];
   const auto& v = m.json["bufferViews"][a["bufferView"].get<std::size_t>()];
   const auto& bin = m.files.at(m.json["buffers"][v["buffer"].get<std::size_t>()]["uri"].get<std::string>());
-  const std::map<std::string, int> comps = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}};
+  const std::map<std::string, int> comps = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT4", 16}};
   const int n = comps.at(a["type"].get<std::string>());
   const std::size_t stride = v.value("byteStride", 4 * n);
   const std::size_t start = v.value("byteOffset", 0) + a.value("byteOffset", 0);
@@ -373,6 +374,75 @@ TEST(GltfFeatures, ZeroLengthNormalsAreReplacedByFaceNormals) {
   EXPECT_EQ(zero, 0);
   ASSERT_FALSE(s.warnings.empty());
   EXPECT_EQ(s.warnings[0], "4 of 24 vertices had a zero-length NORMAL: given their faces' normal instead");
+}
+
+// Animation data (skins, morph targets, channels) as the file has it, read independently
+// from the JSON and the raw .bin: the posing itself is checked against three.js
+// (e2e/gltf-animation.spec.ts).
+TEST(GltfFeatures, AnimationDataIsReadAsTheFileHasIt) {
+  const auto interp = readModel("InterpolationTest/glTF/InterpolationTest.gltf");
+  const auto s = load(interp);
+  ASSERT_EQ(s.error, "");
+  ASSERT_EQ(s.animations.size(), interp.json["animations"].size());
+  for (std::size_t a = 0; a < s.animations.size(); ++a) {
+    const auto& want = interp.json["animations"][a];
+    ASSERT_EQ(s.animations[a].channels.size(), want["channels"].size());
+    EXPECT_EQ(s.animations[a].name, want["name"].get<std::string>());
+    const auto& ch = want["channels"][0];
+    const auto& sampler = want["samplers"][ch["sampler"].get<std::size_t>()];
+    const auto& got = s.animations[a].channels[0];
+    EXPECT_EQ(got.node, ch["target"]["node"].get<int>());
+    const std::string path = ch["target"]["path"];
+    EXPECT_EQ(static_cast<int>(got.path), path == "translation" ? 0 : path == "rotation" ? 1 : path == "scale" ? 2 : 3);
+    const std::string interpolation = sampler["interpolation"];
+    EXPECT_EQ(static_cast<int>(got.interpolation), interpolation == "STEP" ? 0 : interpolation == "LINEAR" ? 1 : 2);
+    EXPECT_EQ(got.times, rawFloats(interp, sampler["input"].get<int>()));
+    EXPECT_EQ(got.values, rawFloats(interp, sampler["output"].get<int>()));
+    EXPECT_FLOAT_EQ(s.animations[a].durationSeconds, got.times.back());
+  }
+  // Every node's parent is the node that lists it as a child.
+  for (std::size_t n = 0; n < interp.json["nodes"].size(); ++n)
+    for (const auto& c : interp.json["nodes"][n].value("children", nlohmann::json::array())) EXPECT_EQ(s.nodes[c.get<std::size_t>()].parent, static_cast<int>(n));
+
+  const auto fox = readModel("Fox/glTF/Fox.gltf");
+  const auto f = load(fox);
+  ASSERT_EQ(f.error, "");
+  ASSERT_EQ(f.skins.size(), 1u);
+  const auto& skin = fox.json["skins"][0];
+  EXPECT_EQ(f.skins[0].joints, skin["joints"].get<std::vector<int>>());
+  EXPECT_EQ(f.skins[0].inverseBindMatrices, rawFloats(fox, skin["inverseBindMatrices"].get<int>()));
+  ASSERT_EQ(f.primitives.size(), 1u);
+  EXPECT_EQ(f.primitives[0].skin, 0);
+  EXPECT_EQ(f.primitives[0].weights, rawFloats(fox, fox.json["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"].get<int>()));
+  EXPECT_EQ(f.primitives[0].joints.size(), f.primitives[0].weights.size());
+
+  const auto cube = readModel("KhronosSampleModels/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf");
+  const auto c = load(cube);
+  ASSERT_EQ(c.error, "");
+  const auto& targets = cube.json["meshes"][0]["primitives"][0]["targets"];
+  ASSERT_EQ(c.primitives[0].targetPositions.size(), targets.size());
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    EXPECT_EQ(c.primitives[0].targetPositions[t], rawFloats(cube, targets[t]["POSITION"].get<int>()));
+    EXPECT_EQ(c.primitives[0].targetNormals[t], rawFloats(cube, targets[t]["NORMAL"].get<int>()));
+  }
+  EXPECT_TRUE(c.warnings.empty());  // morph targets and animations are no longer "not applied"
+}
+
+TEST(GltfFeatures, BrokenAnimationDataIsRefusedByName) {
+  const auto fox = readModel("Fox/glTF/Fox.gltf");
+  auto expectRefused = [&](const std::function<void(nlohmann::json&)>& change, const std::string& message) {
+    auto m = fox;
+    change(m.json);
+    const auto s = load(m);
+    EXPECT_TRUE(startsWith(s.error, message)) << s.error;
+    EXPECT_TRUE(s.primitives.empty());
+  };
+  expectRefused([](auto& j) { j["skins"][0]["joints"] = {j["skins"][0]["joints"][0]}; j["skins"][0].erase("inverseBindMatrices"); }, "a JOINTS_0 value (");
+  expectRefused([](auto& j) { j["skins"][0]["joints"][0] = 999; }, "skin 0 refers to missing joint node 999");
+  expectRefused([](auto& j) { j["animations"][0]["channels"][0]["target"]["node"] = 999; }, "animation 0 targets missing node 999");
+  expectRefused([](auto& j) { j["animations"][0]["channels"][0]["target"]["path"] = "colour"; }, "animation 0 has target path 'colour', not a glTF 2.0 one");
+  expectRefused([](auto& j) { j["animations"][0]["samplers"][0]["interpolation"] = "CUBICSPLINE"; }, "animation 0 has ");  // a third of the values CUBICSPLINE needs
+  expectRefused([](auto& j) { j["animations"][0]["samplers"][0]["input"] = j["animations"][0]["samplers"][0]["output"]; }, "animation input accessor");
 }
 
 }  // namespace

@@ -564,6 +564,15 @@ val loadGltfJs(const val& mainBytes, bool binary, const val& names, const val& f
     o.set("material", p.material);
     o.set("worldFromModel", val::array(std::vector<float>(p.worldFromModel.begin(), p.worldFromModel.end())));
     o.set("tangentsDerived", p.tangentsDerived);
+    o.set("node", p.node);
+    o.set("skin", p.skin);
+    o.set("joints", typedCopy("Float32Array", p.joints));
+    o.set("weights", typedCopy("Float32Array", p.weights));
+    val targetPositions = val::array(), targetNormals = val::array();
+    for (const auto& t : p.targetPositions) targetPositions.call<void>("push", typedCopy("Float32Array", t));
+    for (const auto& t : p.targetNormals) targetNormals.call<void>("push", typedCopy("Float32Array", t));
+    o.set("targetPositions", targetPositions);
+    o.set("targetNormals", targetNormals);
     prims.call<void>("push", o);
   }
   out.set("primitives", prims);
@@ -608,6 +617,48 @@ val loadGltfJs(const val& mainBytes, bool binary, const val& names, const val& f
     images.call<void>("push", o);
   }
   out.set("images", images);
+  val nodes = val::array();
+  for (const auto& n : scene.nodes) {
+    val o = val::object();
+    o.set("parent", n.parent);
+    o.set("translation", val::array(std::vector<float>(n.translation.begin(), n.translation.end())));
+    o.set("rotation", val::array(std::vector<float>(n.rotation.begin(), n.rotation.end())));
+    o.set("scale", val::array(std::vector<float>(n.scale.begin(), n.scale.end())));
+    o.set("matrix", n.hasMatrix ? val::array(std::vector<float>(n.matrix.begin(), n.matrix.end())) : val::null());
+    o.set("weights", val::array(n.weights));
+    nodes.call<void>("push", o);
+  }
+  out.set("nodes", nodes);
+  val skins = val::array();
+  for (const auto& k : scene.skins) {
+    val o = val::object();
+    o.set("joints", val::array(k.joints));
+    o.set("inverseBindMatrices", typedCopy("Float32Array", k.inverseBindMatrices));
+    skins.call<void>("push", o);
+  }
+  out.set("skins", skins);
+  val animations = val::array();
+  for (const auto& a : scene.animations) {
+    val o = val::object();
+    o.set("name", a.name);
+    o.set("durationSeconds", a.durationSeconds);
+    val channels = val::array();
+    for (const auto& c : a.channels) {
+      static const char* const kPaths[] = {"translation", "rotation", "scale", "weights"};
+      static const char* const kInterpolations[] = {"STEP", "LINEAR", "CUBICSPLINE"};
+      val ch = val::object();
+      ch.set("node", c.node);
+      ch.set("path", std::string(kPaths[static_cast<int>(c.path)]));
+      ch.set("interpolation", std::string(kInterpolations[static_cast<int>(c.interpolation)]));
+      ch.set("components", c.components);
+      ch.set("times", typedCopy("Float32Array", c.times));
+      ch.set("values", typedCopy("Float32Array", c.values));
+      channels.call<void>("push", ch);
+    }
+    o.set("channels", channels);
+    animations.call<void>("push", o);
+  }
+  out.set("animations", animations);
   out.set("boundsMin", val::array(std::vector<float>(scene.boundsMin.begin(), scene.boundsMin.end())));
   out.set("boundsMax", val::array(std::vector<float>(scene.boundsMax.begin(), scene.boundsMax.end())));
   return out;

@@ -62,6 +62,46 @@ struct GltfMaterial {
   bool doubleSided = false;
 };
 
+// ---- Animation (glTF 2.0, 3.7.2.2 morph targets, 3.7.3 skins, 3.11 animations) ----
+// Loaded as data; web/src/render/gltfAnimation.ts poses the model per frame (off the
+// capture's path). The primitives above stay the rest pose.
+struct GltfNode {
+  int parent = -1;
+  // Rest transform: T R S (rotation as a quaternion x, y, z, w), or a matrix (a node with
+  // a matrix is not animated: glTF 2.0, 3.5.3).
+  std::array<float, 3> translation{0, 0, 0};
+  std::array<float, 4> rotation{0, 0, 0, 1};
+  std::array<float, 3> scale{1, 1, 1};
+  bool hasMatrix = false;
+  std::array<float, 16> matrix{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};  // column-major
+  std::vector<float> weights;  // its mesh's morph weights at rest (node.weights, else mesh.weights)
+};
+
+struct GltfSkin {
+  std::vector<int> joints;                 // node indices
+  std::vector<float> inverseBindMatrices;  // 16 per joint, column-major (identity when absent)
+};
+
+enum class GltfAnimationPath : int { Translation = 0, Rotation = 1, Scale = 2, Weights = 3 };
+enum class GltfInterpolation : int { Step = 0, Linear = 1, CubicSpline = 2 };
+
+// One channel with its sampler's keyframes (times in seconds; values `components` per
+// key, times 3 for CUBICSPLINE: in-tangent, value, out-tangent).
+struct GltfAnimationChannel {
+  int node = -1;
+  GltfAnimationPath path = GltfAnimationPath::Translation;
+  GltfInterpolation interpolation = GltfInterpolation::Linear;
+  int components = 3;
+  std::vector<float> times;
+  std::vector<float> values;
+};
+
+struct GltfAnimation {
+  std::string name;
+  float durationSeconds = 0;  // the last keyframe time over all channels
+  std::vector<GltfAnimationChannel> channels;
+};
+
 struct GltfPrimitive {
   std::vector<float> positions;  // xyz per vertex, model space
   std::vector<float> normals;    // xyz
@@ -74,6 +114,15 @@ struct GltfPrimitive {
   std::array<float, 16> worldFromModel{};  // column-major
   bool normalsDerived = false;
   bool tangentsDerived = false;
+  // For posing: the node that places this instance, its skin (-1: none), JOINTS_0 and
+  // WEIGHTS_0 (4 per vertex, empty without a skin), and morph targets' deltas (one array
+  // per target, 3 per vertex; normals empty when the target has none).
+  int node = -1;
+  int skin = -1;
+  std::vector<float> joints;
+  std::vector<float> weights;
+  std::vector<std::vector<float>> targetPositions;
+  std::vector<std::vector<float>> targetNormals;
 };
 
 struct GltfImage {
@@ -88,6 +137,9 @@ struct GltfScene {
   std::vector<GltfImage> images;
   std::array<float, 3> boundsMin{0, 0, 0};  // world space, over all primitives
   std::array<float, 3> boundsMax{0, 0, 0};
+  std::vector<GltfNode> nodes;
+  std::vector<GltfSkin> skins;
+  std::vector<GltfAnimation> animations;
   std::vector<std::string> warnings;
   std::string error;  // empty on success
   std::size_t vertexCount() const;
@@ -112,6 +164,8 @@ struct GltfLimits {
   std::size_t maxVertices = 2'000'000;
   std::size_t maxIndices = 6'000'000;
   std::size_t maxMeshInstances = 4096;
+  std::size_t maxAnimationKeys = 4'000'000;  // keyframe floats over all channels
+  std::size_t maxJoints = 1024;              // per skin
 };
 
 // Loads a .glb (binary) or .gltf (JSON, with its external files).

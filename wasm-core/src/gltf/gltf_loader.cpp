@@ -401,6 +401,125 @@ std::string supportedList() {
   return list;
 }
 
+// ---- Animation data (glTF 2.0, 3.7.2.2, 3.7.3, 3.11) ----
+
+// A primitive's skin, JOINTS_0 / WEIGHTS_0 and morph targets, checked against its node.
+void readPosingData(const tinygltf::Model& m, const tinygltf::Node& node, int nodeIndex, const tinygltf::Primitive& prim, GltfPrimitive& p, const GltfLimits& limits) {
+  const std::size_t n = p.positions.size() / 3;
+  p.node = nodeIndex;
+  if (node.skin >= static_cast<int>(m.skins.size())) fail("node " + std::to_string(nodeIndex) + " refers to missing skin " + std::to_string(node.skin));
+  const auto joints = prim.attributes.find("JOINTS_0"), weights = prim.attributes.find("WEIGHTS_0");
+  if (node.skin >= 0 && joints != prim.attributes.end() && weights != prim.attributes.end()) {
+    p.skin = node.skin;
+    p.joints = readFloats(m, joints->second, 4, "JOINTS_0", n, "POSITION elements");
+    p.weights = readFloats(m, weights->second, 4, "WEIGHTS_0", n, "POSITION elements");
+    if (p.joints.size() != 4 * n || p.weights.size() != 4 * n) fail("JOINTS_0 and WEIGHTS_0 must have one element per vertex");
+    const auto jointCount = m.skins[static_cast<std::size_t>(node.skin)].joints.size();
+    for (const float j : p.joints)
+      if (j < 0 || j >= static_cast<float>(jointCount) || j != std::floor(j)) fail("a JOINTS_0 value (" + std::to_string(j) + ") is not a joint of skin " + std::to_string(node.skin) + " (" + std::to_string(jointCount) + " joints)");
+  }
+  const std::size_t targets = prim.targets.size();
+  if (targets * n > limits.maxVertices) fail("the morph targets hold more than " + std::to_string(limits.maxVertices) + " vertices");
+  for (std::size_t t = 0; t < targets; ++t) {
+    const auto& target = prim.targets[t];
+    const auto pos = target.find("POSITION"), nor = target.find("NORMAL");
+    p.targetPositions.push_back(pos == target.end() ? std::vector<float>(3 * n, 0.0f) : readFloats(m, pos->second, 3, "morph target POSITION", n, "POSITION elements"));
+    p.targetNormals.push_back(nor == target.end() ? std::vector<float>() : readFloats(m, nor->second, 3, "morph target NORMAL", n, "POSITION elements"));
+    if (p.targetPositions.back().size() != 3 * n || (!p.targetNormals.back().empty() && p.targetNormals.back().size() != 3 * n)) fail("a morph target has not one element per vertex");
+  }
+}
+
+void readAnimationData(const tinygltf::Model& m, GltfScene& scene, const GltfLimits& limits) {
+  scene.nodes.resize(m.nodes.size());
+  for (std::size_t i = 0; i < m.nodes.size(); ++i) {
+    const auto& node = m.nodes[i];
+    auto& out = scene.nodes[i];
+    for (const int c : node.children) {
+      if (c < 0 || c >= static_cast<int>(m.nodes.size())) fail("node " + std::to_string(i) + " has missing child " + std::to_string(c));
+      if (scene.nodes[static_cast<std::size_t>(c)].parent >= 0) fail("node " + std::to_string(c) + " has two parents (glTF 2.0 nodes form trees)");
+      scene.nodes[static_cast<std::size_t>(c)].parent = static_cast<int>(i);
+    }
+    if (node.matrix.size() == 16) {
+      out.hasMatrix = true;
+      for (int k = 0; k < 16; ++k) out.matrix[static_cast<std::size_t>(k)] = static_cast<float>(node.matrix[static_cast<std::size_t>(k)]);
+    }
+    for (std::size_t k = 0; k < 3 && node.translation.size() == 3; ++k) out.translation[k] = static_cast<float>(node.translation[k]);
+    for (std::size_t k = 0; k < 4 && node.rotation.size() == 4; ++k) out.rotation[k] = static_cast<float>(node.rotation[k]);
+    for (std::size_t k = 0; k < 3 && node.scale.size() == 3; ++k) out.scale[k] = static_cast<float>(node.scale[k]);
+    const auto& w = !node.weights.empty() || node.mesh < 0 || node.mesh >= static_cast<int>(m.meshes.size()) ? node.weights : m.meshes[static_cast<std::size_t>(node.mesh)].weights;
+    for (const double v : w) out.weights.push_back(static_cast<float>(v));
+    for (const float v : out.translation) if (!std::isfinite(v)) fail("node " + std::to_string(i) + " has a non-finite transform");
+    for (const float v : out.rotation) if (!std::isfinite(v)) fail("node " + std::to_string(i) + " has a non-finite transform");
+    for (const float v : out.scale) if (!std::isfinite(v)) fail("node " + std::to_string(i) + " has a non-finite transform");
+  }
+  // A parent chain longer than the node count is a cycle (a node that is its own ancestor).
+  for (std::size_t i = 0; i < scene.nodes.size(); ++i) {
+    std::size_t steps = 0;
+    for (int a = scene.nodes[i].parent; a >= 0; a = scene.nodes[static_cast<std::size_t>(a)].parent)
+      if (++steps > scene.nodes.size()) fail("the node hierarchy has a cycle or is implausibly large");
+  }
+  for (std::size_t i = 0; i < m.skins.size(); ++i) {
+    const auto& skin = m.skins[i];
+    GltfSkin out;
+    if (skin.joints.size() > limits.maxJoints) fail("skin " + std::to_string(i) + " has " + std::to_string(skin.joints.size()) + " joints, more than " + std::to_string(limits.maxJoints));
+    for (const int j : skin.joints) {
+      if (j < 0 || j >= static_cast<int>(m.nodes.size())) fail("skin " + std::to_string(i) + " refers to missing joint node " + std::to_string(j));
+      out.joints.push_back(j);
+    }
+    if (skin.inverseBindMatrices >= 0) {
+      if (m.accessors.at(static_cast<std::size_t>(skin.inverseBindMatrices)).type != TINYGLTF_TYPE_MAT4) fail("skin " + std::to_string(i) + "'s inverseBindMatrices are not MAT4");
+      out.inverseBindMatrices = readFloats(m, skin.inverseBindMatrices, 16, "inverseBindMatrices", out.joints.size(), "joints of its skin");
+      if (out.inverseBindMatrices.size() != 16 * out.joints.size()) fail("skin " + std::to_string(i) + " has " + std::to_string(out.inverseBindMatrices.size() / 16) + " inverse bind matrices for " + std::to_string(out.joints.size()) + " joints");
+    } else {
+      for (std::size_t j = 0; j < out.joints.size(); ++j) out.inverseBindMatrices.insert(out.inverseBindMatrices.end(), {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
+    }
+    scene.skins.push_back(std::move(out));
+  }
+  std::size_t keys = 0;
+  std::size_t ignored = 0;
+  for (std::size_t a = 0; a < m.animations.size(); ++a) {
+    const auto& anim = m.animations[a];
+    GltfAnimation out;
+    out.name = clip(anim.name.empty() ? "animation " + std::to_string(a) : anim.name, kMaxNameChars);
+    for (const auto& ch : anim.channels) {
+      if (ch.target_node < 0) continue;  // targets no node (an extension's): nothing to pose
+      if (ch.target_node >= static_cast<int>(m.nodes.size())) fail("animation " + std::to_string(a) + " targets missing node " + std::to_string(ch.target_node));
+      if (ch.sampler < 0 || ch.sampler >= static_cast<int>(anim.samplers.size())) fail("animation " + std::to_string(a) + " refers to missing sampler " + std::to_string(ch.sampler));
+      const auto& sm = anim.samplers[static_cast<std::size_t>(ch.sampler)];
+      GltfAnimationChannel c;
+      c.node = ch.target_node;
+      const auto& path = ch.target_path;
+      c.path = path == "translation" ? GltfAnimationPath::Translation : path == "rotation" ? GltfAnimationPath::Rotation : path == "scale" ? GltfAnimationPath::Scale : GltfAnimationPath::Weights;
+      if (path != "translation" && path != "rotation" && path != "scale" && path != "weights") fail("animation " + std::to_string(a) + " has target path '" + clip(path, 40) + "', not a glTF 2.0 one");
+      if (scene.nodes[static_cast<std::size_t>(c.node)].hasMatrix) {
+        ++ignored;  // glTF 2.0, 3.5.3: an animated node has no matrix
+        continue;
+      }
+      c.interpolation = sm.interpolation == "STEP" ? GltfInterpolation::Step : sm.interpolation == "CUBICSPLINE" ? GltfInterpolation::CubicSpline : GltfInterpolation::Linear;
+      c.times = readFloats(m, sm.input, 1, "animation input", limits.maxAnimationKeys - keys, "keyframe values an animation may have");
+      if (c.times.empty()) fail("animation " + std::to_string(a) + " has a sampler without keyframes");
+      for (std::size_t k = 1; k < c.times.size(); ++k)
+        if (!(c.times[k] > c.times[k - 1])) fail("animation " + std::to_string(a) + "'s keyframe times do not increase (glTF 2.0, 3.11)");
+      if (c.times.front() < 0) fail("animation " + std::to_string(a) + " has a negative keyframe time");
+      const auto node = m.nodes[static_cast<std::size_t>(c.node)];
+      const std::size_t targets = node.mesh >= 0 && node.mesh < static_cast<int>(m.meshes.size()) && !m.meshes[static_cast<std::size_t>(node.mesh)].primitives.empty() ? m.meshes[static_cast<std::size_t>(node.mesh)].primitives[0].targets.size() : 0;
+      c.components = c.path == GltfAnimationPath::Rotation ? 4 : c.path == GltfAnimationPath::Weights ? static_cast<int>(targets) : 3;
+      if (c.components == 0) fail("animation " + std::to_string(a) + " animates the morph weights of node " + std::to_string(c.node) + ", which has no morph targets");
+      const std::size_t perKey = static_cast<std::size_t>(c.components) * (c.interpolation == GltfInterpolation::CubicSpline ? 3u : 1u);
+      const auto& output = m.accessors.at(static_cast<std::size_t>(sm.output));
+      const int outComps = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(output.type));
+      const std::vector<float> raw = readFloats(m, sm.output, outComps, "animation output", (limits.maxAnimationKeys - keys) / std::max(1, outComps), "keyframe values an animation may have");
+      if (raw.size() != perKey * c.times.size()) fail("animation " + std::to_string(a) + " has " + std::to_string(raw.size()) + " output values for " + std::to_string(c.times.size()) + " keyframes of " + std::to_string(perKey));
+      c.values = raw;
+      keys += c.times.size() + c.values.size();
+      out.durationSeconds = std::max(out.durationSeconds, c.times.back());
+      out.channels.push_back(std::move(c));
+    }
+    scene.animations.push_back(std::move(out));
+  }
+  if (ignored > 0) scene.warnings.push_back(std::to_string(ignored) + " animation channel" + (ignored > 1 ? "s target nodes" : " targets a node") + " given as a matrix, which glTF 2.0 does not animate: ignored");
+}
+
 }  // namespace
 
 const char* const kSupportedGltfExtensions[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness", "KHR_draco_mesh_compression", "EXT_meshopt_compression"};
@@ -597,6 +716,7 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
         else if (const auto zero = replaceZeroNormals(p); zero > 0)
           scene.warnings.push_back(std::to_string(zero) + " of " + std::to_string(n) + " vertices had a zero-length NORMAL: given their faces' normal instead");
         if (p.tangents.empty()) deriveTangents(p);
+        readPosingData(m, node, nodeIndex, prim, p, limits);
         std::memcpy(p.worldFromModel.data(), glm::value_ptr(world), sizeof(float) * 16);
         for (std::size_t i = 0; i < n; ++i) {
           const glm::vec3 w = glm::vec3(world * glm::vec4(glm::make_vec3(&p.positions[3 * i]), 1.0f));
@@ -609,13 +729,7 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
     if (scene.primitives.empty() && skippedPointsOrLines > 0) fail("the model has only points or lines (" + std::to_string(skippedPointsOrLines) + (skippedPointsOrLines > 1 ? " primitives" : " primitive") + "), which lumicap does not draw: it lights surfaces");
     if (scene.primitives.empty()) fail("the model has no triangle primitives to draw (its scene has no node with a mesh)");
     if (skippedPointsOrLines > 0) scene.warnings.push_back("skipped " + std::to_string(skippedPointsOrLines) + (skippedPointsOrLines > 1 ? " point or line primitives" : " point or line primitive") + " (only surfaces are drawn)");
-    // What is loaded but not played or applied yet: said, so a still model is not a surprise.
-    if (!m.animations.empty()) scene.warnings.push_back("the model has " + std::to_string(m.animations.size()) + " animation" + (m.animations.size() > 1 ? "s" : "") + ": lumicap does not play animations yet, it draws the model at rest");
-    if (!m.skins.empty()) scene.warnings.push_back("skinned meshes are drawn in their bind pose (skinning is not applied yet)");
-    bool morphs = false;
-    for (const auto& mesh : m.meshes)
-      for (const auto& prim : mesh.primitives) morphs |= !prim.targets.empty();
-    if (morphs) scene.warnings.push_back("morph targets are not applied: meshes are drawn with their base shape");
+    readAnimationData(m, scene, limits);
     scene.boundsMin = {lo.x, lo.y, lo.z};
     scene.boundsMax = {hi.x, hi.y, hi.z};
   } catch (const LoadError& e) {

@@ -30,6 +30,7 @@ import type { FrameSource, SourceInfo } from '../sources/frameSource';
 import { SessionError } from '../sources/sessionErrors';
 import { type PlaybackSpeed, SessionPlayer } from '../sources/sessionPlayer';
 import { type CalibrationOrigin, type CalibrationState, NO_CALIBRATION, calibrateBracket } from './calibration';
+import { AnimationPlayer } from './animationPlayer';
 import { FrameClock } from './frameClock';
 import { watchContextLoss } from './gpuLifecycle';
 import { loadGroundTruth } from './groundTruth';
@@ -88,6 +89,7 @@ export class AppController {
   private pipeline: ProbePipeline | null = null;
   /** The loaded object's data, kept to upload it again after a lost context. */
   private model: GltfSceneData | null = null;
+  private animation: AnimationPlayer | null = null;
   private modelName = '';
   private placement: FloorPlacement | null = null;
   private placementGiven = false;
@@ -266,6 +268,7 @@ export class AppController {
     const model = await loadGltfAsset(parseGltfInWorker, url, fetcher, pageUrl); // parsed off the main thread
     await this.scene.objects.setModel(model);
     this.model = model;
+    this.animation = AnimationPlayer.forModel(model);
     const file = url.split('/').pop() ?? url;
     let name = file;
     try {
@@ -277,9 +280,20 @@ export class AppController {
     return model;
   }
 
-  /** The placed object's file name and the loader's warnings, null when none is loaded. */
-  get modelInfo(): { name: string; warnings: readonly string[] } | null {
-    return this.model ? { name: this.modelName, warnings: this.model.warnings } : null;
+  /** The placed object's file name, the loader's warnings and its animation, null when none is loaded. */
+  get modelInfo(): { name: string; warnings: readonly string[]; animation: { clip: string; playing: boolean } | null } | null {
+    if (!this.model) return null;
+    return { name: this.modelName, warnings: this.model.warnings, animation: this.animation ? { clip: this.animation.clipName, playing: this.animation.playing } : null };
+  }
+
+  /** Plays or pauses the object's animation (it loops; nothing happens without one). */
+  setAnimationPlaying(on: boolean): void {
+    this.animation?.setPlaying(on, performance.now());
+  }
+
+  // The object's pose for the frame about to be drawn (its animation, if it has one).
+  private poseObject(): void {
+    if (this.animation) this.scene.objects.setPose(this.animation.poseAt(performance.now()));
   }
 
   // ---- sources ----
@@ -508,6 +522,7 @@ export class AppController {
     const measured = frame.exposure.source !== 'unknown' && frame.exposure.seconds > 0;
     // Without an exposure time, the capture's estimate for this frame (when it captured it).
     const exposure = measured ? frame.exposure.seconds : decision ? this.pipeline!.capture.frameExposureSeconds : 1;
+    this.poseObject();
     const lighting = this.scene.drawFrame(frame, this.sceneState(decision), now, exposure);
     if (this.coverageLog && this.placement) {
       const clipFromWorld = multiply(clipFromCamera(frame.intrinsics), cameraFromWorld(frame.worldFromCamera));
@@ -544,6 +559,7 @@ export class AppController {
    * caller bound (the XR layer's); returns which light it got (null: nothing placed).
    */
   drawObjectForView(view: CameraView, exposureSeconds: number): string | null {
+    this.poseObject();
     const lighting = this.scene.drawObject(view, this.sceneState(null), exposureSeconds, this.clock.seconds);
     if (lighting !== null) this.lastLighting = lighting;
     return lighting;

@@ -39,8 +39,8 @@ export interface AppSnapshot {
     building: number | null;
     processingIbl: number | null;
   } | null;
-  /** The placed object: its name and the loader's warnings; null when none is loaded. */
-  model: { name: string; warnings: string[] } | null;
+  /** The placed object: its name, the loader's warnings and its animation (the clip played, playing or paused); null when none is loaded. */
+  model: { name: string; warnings: string[]; animation: { clip: string; playing: boolean } | null } | null;
   /** Where the object stands (world metres), null until placed. */
   anchor: [number, number, number] | null;
   /** Which light the object got in the last frame drawn. */
@@ -138,7 +138,7 @@ export function automationApi(
               processingIbl: capture.work.processingIbl,
             }
           : null,
-        model: app.modelInfo ? { name: app.modelInfo.name, warnings: [...app.modelInfo.warnings] } : null,
+        model: app.modelInfo ? { name: app.modelInfo.name, warnings: [...app.modelInfo.warnings], animation: app.modelInfo.animation } : null,
         anchor: app.anchor ? [...app.anchor] : null,
         lighting: app.lighting,
         gpu: app.gpuState,

@@ -169,7 +169,14 @@ async function main(): Promise<void> {
     const list = byId('model-warnings');
     list.replaceChildren(...(info?.warnings ?? []).map((w) => Object.assign(document.createElement('li'), { textContent: w })));
     list.hidden = !info?.warnings.length;
+    const animation = byId<HTMLButtonElement>('model-animation');
+    animation.hidden = !info?.animation;
+    if (info?.animation) animation.textContent = `${info.animation.playing ? 'Pause' : 'Play'} animation “${info.animation.clip}”`;
   };
+  byId('model-animation').addEventListener('click', () => {
+    app.setAnimationPlaying(!app.modelInfo?.animation?.playing);
+    showModel();
+  });
   const loadModel = async (load: () => Promise<unknown>) => {
     try {
       await load();

@@ -256,6 +256,52 @@ export interface GltfPrimitiveData {
   /** Column-major 4x4. */
   worldFromModel: number[];
   tangentsDerived: boolean;
+  /** The node that places this instance (GltfSceneData.nodes). */
+  node: number;
+  /** Its skin (GltfSceneData.skins), -1 for none. */
+  skin: number;
+  /** JOINTS_0 and WEIGHTS_0, 4 per vertex; empty without a skin. */
+  joints: Float32Array;
+  weights: Float32Array;
+  /** Morph targets' deltas, 3 per vertex, one array per target (normals empty when the target has none). */
+  targetPositions: Float32Array[];
+  targetNormals: Float32Array[];
+}
+
+/** A node's rest transform (glTF 2.0, 3.5.3) and parent, for posing. */
+export interface GltfNodeData {
+  parent: number;
+  translation: [number, number, number];
+  /** Quaternion x, y, z, w. */
+  rotation: [number, number, number, number];
+  scale: [number, number, number];
+  /** Column-major; when set, the node is not animated and T, R, S are unused. */
+  matrix: number[] | null;
+  /** Its mesh's morph weights at rest. */
+  weights: number[];
+}
+
+export interface GltfSkinData {
+  joints: number[];
+  /** 16 per joint, column-major. */
+  inverseBindMatrices: Float32Array;
+}
+
+export interface GltfAnimationChannelData {
+  node: number;
+  path: 'translation' | 'rotation' | 'scale' | 'weights';
+  interpolation: 'STEP' | 'LINEAR' | 'CUBICSPLINE';
+  /** Values per key (times 3 for CUBICSPLINE: in-tangent, value, out-tangent). */
+  components: number;
+  /** Seconds, increasing. */
+  times: Float32Array;
+  values: Float32Array;
+}
+
+export interface GltfAnimationData {
+  name: string;
+  durationSeconds: number;
+  channels: GltfAnimationChannelData[];
 }
 
 export interface GltfSceneData {
@@ -265,6 +311,9 @@ export interface GltfSceneData {
   primitives: GltfPrimitiveData[];
   materials: GltfMaterialData[];
   images: Array<{ name: string; mimeType: string; bytes: Uint8Array }>;
+  nodes: GltfNodeData[];
+  skins: GltfSkinData[];
+  animations: GltfAnimationData[];
   boundsMin: [number, number, number];
   boundsMax: [number, number, number];
 }

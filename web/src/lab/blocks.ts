@@ -43,6 +43,7 @@ export { floatsToBase64, timeRebuild } from './benchPage';
 export const loadPrefilterBench = () => import('./prefilterBench');
 /** lumicap's and three.js's renders of a glTF model (three.js loaded only when asked). */
 export const loadModelRenders = () => import('./modelRenders');
+export const loadAnimationPoses = () => import('./animationPoses');
 /** A recorded session held in memory as a replay source. */
 export async function replaySourceFromBytes(bytes: Uint8Array) {
   const { ReplaySource } = await import('../sources/replaySource');

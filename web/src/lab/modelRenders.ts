@@ -9,7 +9,7 @@
 // seen from 1 m at eye height 0.175 m with a 500 px focal length, and return RGBA8 rows
 // bottom-up (readPixels order); alpha is 0 where the object is not.
 import {
-  Box3, DataTexture, EquirectangularReflectionMapping, FloatType, LinearFilter, LinearSRGBColorSpace, Matrix4, NoToneMapping, PMREMGenerator, PerspectiveCamera,
+  AnimationMixer, Box3, DataTexture, EquirectangularReflectionMapping, FloatType, LinearFilter, LinearSRGBColorSpace, Matrix4, NoToneMapping, PMREMGenerator, PerspectiveCamera,
   RGBAFormat, SRGBColorSpace, Scene, WebGLRenderer,
 } from 'three';
 import { DRACOLoader } from 'three/examples/jsm/loaders/DRACOLoader.js';
@@ -25,6 +25,7 @@ import { IblProcessor } from '../ibl/iblProcessor';
 import { cameraFromWorld, clipFromCamera, multiply } from '../render/cameraMatrices';
 import { loadGltfAsset } from '../render/gltfAsset';
 import { ObjectRenderer } from '../render/objectRenderer';
+import { GltfAnimator } from '../render/gltfAnimation';
 import { standingTransform } from '../render/placement';
 import { THREE_DRACO_PATH } from './threeDraco';
 
@@ -43,7 +44,13 @@ const FOCAL_PX = 500;
 const PROBE_SIZE = 64;
 
 /** lumicap's render; the loader's error (a refusal) rejects with its message. */
-export async function renderWithLumicap(gl: WebGL2RenderingContext, gpu: GpuContext, core: LumicapCoreModule, url: string, panorama: Panorama, view: ModelView = DEFAULT_MODEL_VIEW): Promise<{ rgba: Uint8Array; warnings: string[] }> {
+/** A pose to draw instead of the rest pose: `seconds` into animation `clip`. */
+export interface AnimationTime {
+  clip: number;
+  seconds: number;
+}
+
+export async function renderWithLumicap(gl: WebGL2RenderingContext, gpu: GpuContext, core: LumicapCoreModule, url: string, panorama: Panorama, view: ModelView = DEFAULT_MODEL_VIEW, at?: AnimationTime): Promise<{ rgba: Uint8Array; warnings: string[] }> {
   const size = view.size;
   const model = await loadGltfAsset(core, url);
   const cube = createCubeTarget(gl, PROBE_SIZE, gl.RGBA16F, 'model render probe', Math.log2(PROBE_SIZE) + 1);
@@ -52,6 +59,7 @@ export async function renderWithLumicap(gl: WebGL2RenderingContext, gpu: GpuCont
   const lighting = ibl.process(cube, null);
   const r = new ObjectRenderer(gpu);
   await r.setModel(model);
+  if (at) r.setPose(new GltfAnimator(model).pose(at.clip, at.seconds));  // placed by the rest bounds, as the app does
   const worldFromObject = standingTransform({ min: r.boundsMin, max: r.boundsMax }, [0, 0, 0]);
   const k = { fx: FOCAL_PX, fy: FOCAL_PX, cx: size / 2, cy: size / 2, width: size, height: size };
   const forward = createForwardResponseTexture(gl, { kind: 'named', name: 'srgb' });
@@ -92,7 +100,7 @@ export function panoramaForThree(p: Panorama): Float32Array {
 }
 
 /** three.js's render of the same model, view and light. */
-export async function renderWithThree(url: string, panorama: Panorama, view: ModelView = DEFAULT_MODEL_VIEW): Promise<Uint8Array> {
+export async function renderWithThree(url: string, panorama: Panorama, view: ModelView = DEFAULT_MODEL_VIEW, at?: AnimationTime): Promise<Uint8Array> {
   const size = view.size;
   if (panorama.width % 4 !== 0) throw new Error('the panorama width must be a multiple of 4 (a quarter-turn shift)');
   const canvas = document.createElement('canvas');
@@ -130,6 +138,12 @@ export async function renderWithThree(url: string, panorama: Panorama, view: Mod
   placed.matrix = new Matrix4().fromArray(standingTransform(lumicapBounds, [0, 0, 0]));
   placed.add(root);
   scene.add(placed);
+  if (at) {
+    // Posed after the placement's bounds were taken at rest (lumicap places by its rest bounds).
+    const mixer = new AnimationMixer(root);
+    mixer.clipAction(gltf.animations[at.clip]!).play();
+    mixer.setTime(at.seconds);
+  }
   const camera = new PerspectiveCamera((2 * Math.atan(size / 2 / FOCAL_PX) * 180) / Math.PI, 1, 0.01, 100);
   camera.position.set(...POSE.position);
   camera.quaternion.set(...POSE.orientation);

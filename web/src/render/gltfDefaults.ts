@@ -1,6 +1,6 @@
 // glTF 2.0's defaults as lumicap's loader returns them (wasm-core/include/lumicap/gltf_model.h),
 // for materials made in code (the material spheres) and primitives without one.
-import type { GltfMaterialData, GltfTextureRef } from '../core/lumicap_core';
+import type { GltfMaterialData, GltfPrimitiveData, GltfTextureRef } from '../core/lumicap_core';
 
 /** An empty texture slot: no image, TEXCOORD_0, REPEAT, the renderer's filters, no transform. */
 export const NO_TEXTURE: GltfTextureRef = { image: -1, texCoord: 0, wrapS: 10497, wrapT: 10497, minFilter: -1, magFilter: -1, uvFromTexcoord: [1, 0, 0, 0, 1, 0, 0, 0, 1] };
@@ -12,4 +12,9 @@ export const DEFAULT_MATERIAL: GltfMaterialData = {
   emissiveTexture: NO_TEXTURE, emissiveFactor: [0, 0, 0], emissiveStrength: 1, ior: 1.5, unlit: false,
   specularStrength: 1, specularStrengthTexture: NO_TEXTURE, specularColorFactor: [1, 1, 1], specularColorTexture: NO_TEXTURE,
   specularGlossiness: false, specularFactor: [1, 1, 1], glossinessFactor: 1, alphaMode: 'OPAQUE', alphaCutoff: 0.5, doubleSided: false,
+};
+
+/** A primitive made in code: placed by its own matrix, no skin, no morph targets. */
+export const UNPOSED_PRIMITIVE: Pick<GltfPrimitiveData, 'node' | 'skin' | 'joints' | 'weights' | 'targetPositions' | 'targetNormals'> = {
+  node: -1, skin: -1, joints: new Float32Array(0), weights: new Float32Array(0), targetPositions: [], targetNormals: [],
 };

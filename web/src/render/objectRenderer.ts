@@ -37,6 +37,14 @@ interface GpuPrimitive {
   hasColors: boolean;
 }
 
+/** What setPose changes (render/gltfAnimation.ts's GltfPose). */
+export interface PrimitivePose {
+  worldFromModel: Float32Array[];
+  positions: Array<Float32Array | null>;
+  normals: Array<Float32Array | null>;
+  tangents: Array<Float32Array | null>;
+}
+
 /** The material texture slots in the shader's order (uUvSet / uUvTransform index = unit). */
 const SLOTS = ['baseColorTexture', 'metallicRoughnessTexture', 'normalTexture', 'occlusionTexture', 'emissiveTexture', 'specularStrengthTexture', 'specularColorTexture'] as const;
 const SLOT_SAMPLERS = ['uBaseColorTexture', 'uMetallicRoughnessTexture', 'uNormalTexture', 'uOcclusionTexture', 'uEmissiveTexture', 'uSpecularStrengthTexture', 'uSpecularColorTexture'] as const;
@@ -144,10 +152,12 @@ export class ObjectRenderer {
       const vao = gl.createVertexArray()!;
       gl.bindVertexArray(vao);
       const buffers: WebGLBuffer[] = [];
+      // Positions, normals and tangents change per frame when the primitive is skinned or morphed.
+      const deforms = p.skin >= 0 || p.targetPositions.length > 0;
       const attribute = (location: number, data: Float32Array, size: number) => {
         const b = gl.createBuffer()!;
         gl.bindBuffer(gl.ARRAY_BUFFER, b);
-        gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW);
+        gl.bufferData(gl.ARRAY_BUFFER, data, deforms && location <= ATTRIBUTE.tangent ? gl.DYNAMIC_DRAW : gl.STATIC_DRAW);
         gl.enableVertexAttribArray(location);
         gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
         buffers.push(b);
@@ -237,6 +247,26 @@ export class ObjectRenderer {
   }
 
   /** Draws into the bound framebuffer's current viewport, with depth testing; leaves the GL state as it was. */
+  /**
+   * Poses the model (an animation frame): each primitive's matrix, and the vertices of
+   * the skinned or morphed ones (buffers 0-2: position, normal, tangent, as setModel made them).
+   */
+  setPose(pose: PrimitivePose): void {
+    const gl = this.gl;
+    this.primitives.forEach((prim, i) => {
+      prim.worldFromModel = pose.worldFromModel[i] ?? prim.worldFromModel;
+      const update = (buffer: number, data: Float32Array | null | undefined) => {
+        if (!data) return;
+        gl.bindBuffer(gl.ARRAY_BUFFER, prim.buffers[buffer]!);
+        gl.bufferSubData(gl.ARRAY_BUFFER, 0, data);
+      };
+      update(0, pose.positions[i]);
+      update(1, pose.normals[i]);
+      update(2, pose.tangents[i]);
+    });
+    gl.bindBuffer(gl.ARRAY_BUFFER, null);
+  }
+
   draw(d: DrawParams): void {
     withPassState(this.gl, this.state, () => {
       this.drawPrimitives(d);

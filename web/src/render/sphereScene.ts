@@ -1,7 +1,7 @@
 // UV spheres as glTF-shaped scene data (what the core's loader returns), for the white
 // furnace test and the evaluation's material spheres: no file, exact normals and tangents.
 import type { GltfMaterialData, GltfSceneData } from '../core/lumicap_core';
-import { DEFAULT_MATERIAL } from './gltfDefaults';
+import { DEFAULT_MATERIAL, UNPOSED_PRIMITIVE } from './gltfDefaults';
 
 export interface SphereSpec {
   center: readonly [number, number, number];
@@ -48,8 +48,8 @@ export function sphereScene(spheres: readonly SphereSpec[], rings = 48, segments
     }
     return {
       positions: new Float32Array(pos), normals: new Float32Array(nrm), tangents: new Float32Array(tan), texcoords: new Float32Array(uv),
-      texcoords1: new Float32Array(0), colors: new Float32Array(0), indices: new Uint32Array(idx), material: index, worldFromModel: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], tangentsDerived: false,
+      texcoords1: new Float32Array(0), colors: new Float32Array(0), indices: new Uint32Array(idx), material: index, worldFromModel: [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1], tangentsDerived: false, ...UNPOSED_PRIMITIVE,
     };
   });
-  return { error: '', warnings: [], images: [], boundsMin: lo, boundsMax: hi, primitives, materials: spheres.map(material) };
+  return { error: '', warnings: [], images: [], nodes: [], skins: [], animations: [], boundsMin: lo, boundsMax: hi, primitives, materials: spheres.map(material) };
 }
