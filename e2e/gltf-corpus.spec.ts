@@ -95,6 +95,48 @@ const CORPUS: Case[] = [
     },
     without: (j) => { delete j['materials'][0].extensions; },
   },
+  {
+    file: 'KhronosSampleModels/Duck/glTF/Duck.gltf', feature: 'KHR_materials_clearcoat (a glossy coat, roughness 0.05, over the rough Duck)',
+    make: (j) => {
+      j['materials'][0].extensions = { KHR_materials_clearcoat: { clearcoatFactor: 1, clearcoatRoughnessFactor: 0.05 } };
+      j['materials'][0].pbrMetallicRoughness.roughnessFactor = 0.8;
+      j['extensionsUsed'] = ['KHR_materials_clearcoat'];
+    },
+    without: (j) => { delete j['materials'][0].extensions; },
+  },
+  {
+    file: 'KhronosSampleModels/Duck/glTF/Duck.gltf', feature: 'KHR_materials_sheen (a white sheen, roughness 0.8, its colour textured, over a dark Duck)',
+    make: (j) => {
+      j['materials'][0].extensions = { KHR_materials_sheen: { sheenColorFactor: [1, 1, 1], sheenRoughnessFactor: 0.8, sheenColorTexture: { index: 0 } } };
+      j['materials'][0].pbrMetallicRoughness.baseColorFactor = [0.15, 0.15, 0.15, 1];
+      j['extensionsUsed'] = ['KHR_materials_sheen'];
+    },
+    without: (j) => { delete j['materials'][0].extensions; },
+  },
+  {
+    // Nine distinct textures (one image through nine samplers) in nine slots: a material
+    // gets eight texture units, so the last slot is drawn without its texture, said.
+    file: 'KhronosSampleModels/Duck/glTF/Duck.gltf', feature: 'more distinct textures than a material\'s texture units',
+    make: (j) => {
+      const wraps = [10497, 33071, 33648];
+      j['samplers'] = wraps.flatMap((s) => wraps.map((t) => ({ wrapS: s, wrapT: t })));
+      j['textures'] = j['samplers'].map((_: unknown, i: number) => ({ source: 0, sampler: i }));
+      const m = j['materials'][0];
+      m.pbrMetallicRoughness.baseColorTexture = { index: 0 };
+      m.pbrMetallicRoughness.metallicRoughnessTexture = { index: 1 };
+      m.normalTexture = { index: 2 };
+      m.occlusionTexture = { index: 3 };
+      m.emissiveTexture = { index: 4 };
+      m.extensions = {
+        KHR_materials_specular: { specularTexture: { index: 5 }, specularColorTexture: { index: 6 } },
+        KHR_materials_clearcoat: { clearcoatFactor: 1, clearcoatTexture: { index: 7 }, clearcoatRoughnessTexture: { index: 8 } },
+      };
+      j['extensionsUsed'] = ['KHR_materials_specular', 'KHR_materials_clearcoat'];
+    },
+    warning: 'has more distinct textures than the 8 units a material gets: drawn without its clearcoatRoughness texture',
+    noThree: 'lumicap leaves one texture out by design (eight units per material), three.js does not',
+  },
+  { file: 'KhronosSampleModels/SheenCloth/glTF_Binary/SheenCloth.glb', feature: 'KHR_materials_sheen (Khronos sample: colour and roughness textures)' },
   // assimp's glTF 2.0 test models (Debian's assimp source).
   { file: 'assimp/BoxTextured-glTF/BoxTextured.gltf', feature: 'external .bin and image' },
   { file: 'assimp/BoxTextured-glTF-Embedded/BoxTextured.gltf', feature: 'data: URIs' },
@@ -112,8 +154,8 @@ const CORPUS: Case[] = [
     noThree: 'three.js shades the zero normals black; lumicap gives them their faces\' normal',
   },
   {
-    file: 'assimp/ClearCoat-glTF/ClearCoatTest.gltf', feature: 'KHR_materials_clearcoat (used, not required)', warning: 'KHR_materials_clearcoat, which lumicap does not support: it is drawn without it',
-    noThree: 'three.js draws the clearcoat, lumicap the file\'s fallback without it (not implemented yet)',
+    file: 'assimp/ClearCoat-glTF/ClearCoatTest.gltf', feature: 'KHR_materials_clearcoat (factors, textures and coat normal maps)',
+    without: (j) => { for (const m of j['materials']) delete m.extensions?.KHR_materials_clearcoat; },
   },
   {
     file: 'assimp/BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf', feature: 'KHR_materials_pbrSpecularGlossiness',

@@ -33,28 +33,25 @@ uniform float uNormalScale;
 uniform float uOcclusionStrength;
 uniform int uAlphaMode;     // ALPHA_MODE_OPAQUE, _MASK or _BLEND (objectRenderer.ts)
 uniform float uAlphaCutoff;
-uniform ivec4 uHasTexture;  // base colour, metallic-roughness, normal, occlusion
-uniform int uHasEmissiveTexture;
-uniform sampler2D uBaseColorTexture;  // sRGB texture (decoded on sampling)
-uniform sampler2D uMetallicRoughnessTexture;
-uniform sampler2D uNormalTexture;
-uniform sampler2D uOcclusionTexture;
-uniform sampler2D uEmissiveTexture;   // sRGB
-uniform sampler2D uSpecularStrengthTexture;  // KHR_materials_specular: A = strength
-uniform sampler2D uSpecularColorTexture;     // KHR_materials_specular: RGB, sRGB
-uniform ivec2 uHasSpecularTexture;           // strength, colour
+// The material's textures, packed into MATERIAL_TEXTURE_COUNT units (objectRenderer.ts):
+// slot k (SLOT_* order) samples uMaterialTexture[uSlotTexture[k]], none when -1. Each
+// slot reads its UV set (TEXCOORD_0 or _1) through its KHR_texture_transform map.
+uniform sampler2D uMaterialTexture[MATERIAL_TEXTURE_COUNT];  // sRGB ones decode on sampling
+uniform int uSlotTexture[SLOT_COUNT];
+uniform int uUvSet[SLOT_COUNT];
+uniform mat3 uUvTransform[SLOT_COUNT];
 uniform float uSpecularStrength;             // KHR_materials_specular specularFactor (1 when absent)
 uniform vec3 uSpecularColorFactor;           // KHR_materials_specular specularColorFactor
-// Per slot (0 base colour, 1 metallic-roughness or specular-glossiness, 2 normal,
-// 3 occlusion, 4 emissive, 5 specular strength, 6 specular colour): the UV set and the
-// KHR_texture_transform map.
-uniform int uUvSet[7];
-uniform mat3 uUvTransform[7];
 uniform int uUnlit;
 uniform float uDielectricF0;  // ((ior - 1) / (ior + 1))^2 (KHR_materials_ior; 0.04 at ior 1.5)
 uniform int uSpecularGlossiness;  // 1: metallic-roughness slot holds specular (sRGB) and glossiness (A)
 uniform vec3 uSpecularFactor;
 uniform float uGlossinessFactor;
+uniform float uClearcoatFactor;            // KHR_materials_clearcoat (0 when absent)
+uniform float uClearcoatRoughnessFactor;
+uniform float uClearcoatNormalScale;
+uniform vec3 uSheenColorFactor;            // KHR_materials_sheen (0 when absent)
+uniform float uSheenRoughnessFactor;
 
 uniform samplerCube uSpecularA;
 uniform samplerCube uSpecularB;
@@ -103,6 +100,39 @@ vec2 slotUv(int slot) {
   return (uUvTransform[slot] * vec3(uv, 1.0)).xy;
 }
 
+bool hasSlot(int slot) { return uSlotTexture[slot] >= 0; }
+
+// A slot's texel, or `none` without a texture. Sampler arrays take constant indices only
+// (GLSL ES 3.00, 4.1.7.1): the unit is chosen by a switch on a uniform (uniform control
+// flow, so derivatives and mip selection hold).
+vec4 slotTexel(int slot, vec4 none) {
+  vec2 uv = slotUv(slot);
+  switch (uSlotTexture[slot]) {
+    case 0: return texture(uMaterialTexture[0], uv);
+    case 1: return texture(uMaterialTexture[1], uv);
+    case 2: return texture(uMaterialTexture[2], uv);
+    case 3: return texture(uMaterialTexture[3], uv);
+    case 4: return texture(uMaterialTexture[4], uv);
+    case 5: return texture(uMaterialTexture[5], uv);
+    case 6: return texture(uMaterialTexture[6], uv);
+    case 7: return texture(uMaterialTexture[7], uv);
+    default: return none;
+  }
+}
+
+// The environment BRDF of the split sum (F0 A + F90 B), for the clearcoat layer.
+vec3 environmentBrdf(vec2 ab, vec3 f0, float f90) { return f0 * ab.x + f90 * ab.y; }
+
+// Estevez and Kulla 2017, "Production Friendly Microfacet Sheen BRDF": the Charlie sheen
+// lobe's directional albedo, as three.js fits it (IBLSheenBRDF).
+float sheenAlbedo(float NoV, float roughness) {
+  float r2 = roughness * roughness;
+  float rInv = 1.0 / (roughness + 0.1);
+  float a = -1.9362 + 1.0678 * roughness + 0.4573 * r2 - 0.8469 * rInv;
+  float b = -0.6014 + 0.5538 * roughness - 0.4670 * r2 - 0.1255 * rInv;
+  return clamp(exp(a * NoV + b), 0.0, 1.0);
+}
+
 // The sRGB transfer (IEC 61966-2-1): unlit colours go to the display as they are.
 vec3 srgbEncode(vec3 c) {
   c = clamp(c, 0.0, 1.0);
@@ -111,7 +141,7 @@ vec3 srgbEncode(vec3 c) {
 
 void main() {
   vec4 base = uBaseColorFactor * vColor;
-  if (uHasTexture.x != 0) base *= texture(uBaseColorTexture, slotUv(0));
+  base *= slotTexel(SLOT_BASE_COLOR, vec4(1.0));
   if (uAlphaMode == ALPHA_MODE_MASK && base.a < uAlphaCutoff) discard;
   if (uUnlit != 0) {
     outColor = vec4(srgbEncode(base.rgb), uAlphaMode == ALPHA_MODE_BLEND ? base.a : 1.0);
@@ -122,32 +152,33 @@ void main() {
   vec3 specularColour = uSpecularFactor;
   if (uSpecularGlossiness != 0) {
     // KHR_materials_pbrSpecularGlossiness: roughness = 1 - glossiness.
-    vec4 sg = uHasTexture.y != 0 ? texture(uMetallicRoughnessTexture, slotUv(1)) : vec4(1.0);
+    vec4 sg = slotTexel(SLOT_METALLIC_ROUGHNESS, vec4(1.0));
     specularColour *= sg.rgb;
     perceptualRoughness = 1.0 - uGlossinessFactor * sg.a;
-  } else if (uHasTexture.y != 0) {
-    vec4 mr = texture(uMetallicRoughnessTexture, slotUv(1));
+  } else if (hasSlot(SLOT_METALLIC_ROUGHNESS)) {
+    vec4 mr = slotTexel(SLOT_METALLIC_ROUGHNESS, vec4(1.0));
     perceptualRoughness *= mr.g;
     metallic *= mr.b;
   }
   perceptualRoughness = clamp(perceptualRoughness, 0.03, 1.0);
-  vec3 n = normalize(vNormal);
-  if (!gl_FrontFacing) n = -n;
-  if (uHasTexture.z != 0) {
-    vec3 t = normalize(vTangent.xyz - n * dot(n, vTangent.xyz));
-    vec3 b = cross(n, t) * vTangent.w;
-    vec3 tn = texture(uNormalTexture, slotUv(2)).xyz * 2.0 - 1.0;
+  vec3 geometricNormal = normalize(vNormal);
+  if (!gl_FrontFacing) geometricNormal = -geometricNormal;
+  vec3 tangent = normalize(vTangent.xyz - geometricNormal * dot(geometricNormal, vTangent.xyz));
+  mat3 tbn = mat3(tangent, cross(geometricNormal, tangent) * vTangent.w, geometricNormal);
+  vec3 n = geometricNormal;
+  if (hasSlot(SLOT_NORMAL)) {
+    vec3 tn = slotTexel(SLOT_NORMAL, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
     tn.xy *= uNormalScale;
-    n = normalize(mat3(t, b, n) * tn);
+    n = normalize(tbn * tn);
   }
-  float ao = uHasTexture.w != 0 ? mix(1.0, texture(uOcclusionTexture, slotUv(3)).r, uOcclusionStrength) : 1.0;
+  float ao = hasSlot(SLOT_OCCLUSION) ? mix(1.0, slotTexel(SLOT_OCCLUSION, vec4(1.0)).r, uOcclusionStrength) : 1.0;
   vec3 v = normalize(uCameraPosition - vWorldPosition);
   float NoV = clamp(dot(n, v), 1e-4, 1.0);
   vec3 r = reflect(-v, n);
   // KHR_materials_specular: a dielectric's F0 tinted and scaled, its F90 scaled (both 1
   // when absent); metals keep F0 = base colour, F90 = 1 (the extension's equations).
-  float strength = uSpecularStrength * (uHasSpecularTexture.x != 0 ? texture(uSpecularStrengthTexture, slotUv(5)).a : 1.0);
-  vec3 tint = uSpecularColorFactor * (uHasSpecularTexture.y != 0 ? texture(uSpecularColorTexture, slotUv(6)).rgb : vec3(1.0));
+  float strength = uSpecularStrength * slotTexel(SLOT_SPECULAR_STRENGTH, vec4(1.0)).a;
+  vec3 tint = uSpecularColorFactor * slotTexel(SLOT_SPECULAR_COLOR, vec4(1.0)).rgb;
   vec3 f0 = mix(min(vec3(uDielectricF0) * tint, vec3(1.0)) * strength, base.rgb, metallic);
   float f90 = mix(strength, 1.0, metallic);
   vec3 diffuseColour = base.rgb * (1.0 - metallic);
@@ -188,9 +219,37 @@ void main() {
     diffuse = diffuseColour * irr;
   }
   vec3 emissive = uEmissiveFactor;
-  if (uHasEmissiveTexture != 0) emissive *= texture(uEmissiveTexture, slotUv(4)).rgb;
+  emissive *= slotTexel(SLOT_EMISSIVE, vec4(1.0)).rgb;
+  // KHR_materials_sheen: the Charlie lobe lit by the irradiance (three.js's IBL sheen), the
+  // layer below dimmed by the energy the sheen takes (1 - max(colour) albedo).
+  vec3 sheenColour = uSheenColorFactor * slotTexel(SLOT_SHEEN_COLOR, vec4(1.0)).rgb;
+  float sheenRoughness = clamp(uSheenRoughnessFactor * slotTexel(SLOT_SHEEN_ROUGHNESS, vec4(1.0)).a, 1e-4, 1.0);
+  float sheenBrdf = sheenAlbedo(NoV, sheenRoughness);
+  float sheenScaling = 1.0 - max(max(sheenColour.r, sheenColour.g), sheenColour.b) * sheenBrdf;
+  vec3 sheen = irr * sheenColour * sheenBrdf;
   // Emissive 1 shows as full scale whatever the exposure (a lamp reads as white).
-  vec3 radiance = (diffuse + specular) * ao + emissive / uExposureSeconds;
+  vec3 radiance = ((diffuse + specular) * sheenScaling + sheen) * ao + emissive / uExposureSeconds;
+  // KHR_materials_clearcoat: a dielectric coat (F0 0.04, F90 1) with its own roughness and
+  // normal over everything below, emission included (the extension's layering:
+  // coated = base (1 - c Fc) + c coat).
+  float clearcoat = clamp(uClearcoatFactor * slotTexel(SLOT_CLEARCOAT, vec4(1.0)).r, 0.0, 1.0);
+  if (clearcoat > 0.0) {
+    float coatRoughness = clamp(uClearcoatRoughnessFactor * slotTexel(SLOT_CLEARCOAT_ROUGHNESS, vec4(1.0)).g, 0.03, 1.0);
+    vec3 nc = geometricNormal;
+    if (hasSlot(SLOT_CLEARCOAT_NORMAL)) {
+      vec3 tn = slotTexel(SLOT_CLEARCOAT_NORMAL, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
+      tn.xy *= uClearcoatNormalScale;
+      nc = normalize(tbn * tn);
+    }
+    float NoVc = clamp(dot(nc, v), 1e-4, 1.0);
+    vec3 rc = reflect(-v, nc);
+    vec3 coatA = readSpecular(uMirrorA, uSpecularA, uSpecularLevels, rc, coatRoughness) * uRadianceScale.x;
+    vec3 coatB = readSpecular(uMirrorB, uSpecularB, uSpecularLevels, rc, coatRoughness) * uRadianceScale.y;
+    vec2 abc = texture(uBrdfLut, vec2(NoVc, coatRoughness)).rg;
+    vec3 coat = mix(coatA, coatB, uMixB) * environmentBrdf(abc, vec3(0.04), 1.0);
+    float fc = 0.04 + 0.96 * pow(1.0 - NoVc, 5.0);
+    radiance = radiance * (1.0 - clearcoat * fc) + clearcoat * coat * ao;
+  }
   // Camera output transform: exposure, saturation, the camera's response.
   vec3 x = clamp(radiance * uExposureSeconds, 0.0, 1.0);
   vec3 y = vec3(texture(uForwardResponse, vec2(x.r * (1023.0 / 1024.0) + 0.5 / 1024.0, 0.5)).r,

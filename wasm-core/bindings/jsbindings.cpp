@@ -597,6 +597,16 @@ val loadGltfJs(const val& mainBytes, bool binary, const val& names, const val& f
     o.set("specularStrengthTexture", textureRefJs(m.specularStrengthTexture));
     o.set("specularColorFactor", val::array(std::vector<float>(m.specularColorFactor.begin(), m.specularColorFactor.end())));
     o.set("specularColorTexture", textureRefJs(m.specularColorTexture));
+    o.set("clearcoatFactor", m.clearcoatFactor);
+    o.set("clearcoatTexture", textureRefJs(m.clearcoatTexture));
+    o.set("clearcoatRoughnessFactor", m.clearcoatRoughnessFactor);
+    o.set("clearcoatRoughnessTexture", textureRefJs(m.clearcoatRoughnessTexture));
+    o.set("clearcoatNormalTexture", textureRefJs(m.clearcoatNormalTexture));
+    o.set("clearcoatNormalScale", m.clearcoatNormalScale);
+    o.set("sheenColorFactor", val::array(std::vector<float>(m.sheenColorFactor.begin(), m.sheenColorFactor.end())));
+    o.set("sheenColorTexture", textureRefJs(m.sheenColorTexture));
+    o.set("sheenRoughnessFactor", m.sheenRoughnessFactor);
+    o.set("sheenRoughnessTexture", textureRefJs(m.sheenRoughnessTexture));
     o.set("unlit", m.unlit);
     o.set("specularGlossiness", m.specularGlossiness);
     o.set("specularFactor", val::array(std::vector<float>(m.specularFactor.begin(), m.specularFactor.end())));

@@ -56,6 +56,21 @@ struct GltfMaterial {
   bool specularGlossiness = false;
   std::array<float, 3> specularFactor{1, 1, 1};
   float glossinessFactor = 1;
+  // KHR_materials_clearcoat: a dielectric coat (F0 0.04) over the material; strength =
+  // clearcoatFactor x texture R, roughness = clearcoatRoughnessFactor x texture G, its own
+  // normal map (or the geometric normal).
+  float clearcoatFactor = 0;
+  GltfTextureRef clearcoatTexture;
+  float clearcoatRoughnessFactor = 0;
+  GltfTextureRef clearcoatRoughnessTexture;
+  GltfTextureRef clearcoatNormalTexture;
+  float clearcoatNormalScale = 1;
+  // KHR_materials_sheen: colour = sheenColorFactor x texture RGB (sRGB), roughness =
+  // sheenRoughnessFactor x texture A.
+  std::array<float, 3> sheenColorFactor{0, 0, 0};
+  GltfTextureRef sheenColorTexture;
+  float sheenRoughnessFactor = 0;
+  GltfTextureRef sheenRoughnessTexture;
   bool unlit = false;          // KHR_materials_unlit: base colour as shown, no lighting
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;

@@ -522,7 +522,7 @@ void readAnimationData(const tinygltf::Model& m, GltfScene& scene, const GltfLim
 
 }  // namespace
 
-const char* const kSupportedGltfExtensions[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness", "KHR_draco_mesh_compression", "EXT_meshopt_compression"};
+const char* const kSupportedGltfExtensions[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness", "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_materials_clearcoat", "KHR_materials_sheen"};
 const std::size_t kSupportedGltfExtensionCount = sizeof(kSupportedGltfExtensions) / sizeof(kSupportedGltfExtensions[0]);
 
 std::size_t GltfScene::vertexCount() const {
@@ -625,6 +625,21 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
         extensionNumbers(e->second, "specularColorFactor", g.specularColorFactor.data(), 3, mat.name);
         g.specularStrengthTexture = extensionTextureRef(m, e->second, "specularTexture", "specular", scene.warnings);
         g.specularColorTexture = extensionTextureRef(m, e->second, "specularColorTexture", "specular colour", scene.warnings);
+      }
+      if (const auto e = mat.extensions.find("KHR_materials_clearcoat"); e != mat.extensions.end()) {
+        extensionNumbers(e->second, "clearcoatFactor", &g.clearcoatFactor, 1, mat.name);
+        extensionNumbers(e->second, "clearcoatRoughnessFactor", &g.clearcoatRoughnessFactor, 1, mat.name);
+        g.clearcoatTexture = extensionTextureRef(m, e->second, "clearcoatTexture", "clearcoat", scene.warnings);
+        g.clearcoatRoughnessTexture = extensionTextureRef(m, e->second, "clearcoatRoughnessTexture", "clearcoat roughness", scene.warnings);
+        g.clearcoatNormalTexture = extensionTextureRef(m, e->second, "clearcoatNormalTexture", "clearcoat normal", scene.warnings);
+        if (e->second.Has("clearcoatNormalTexture") && e->second.Get("clearcoatNormalTexture").IsObject())
+          extensionNumbers(e->second.Get("clearcoatNormalTexture"), "scale", &g.clearcoatNormalScale, 1, mat.name);
+      }
+      if (const auto e = mat.extensions.find("KHR_materials_sheen"); e != mat.extensions.end()) {
+        extensionNumbers(e->second, "sheenColorFactor", g.sheenColorFactor.data(), 3, mat.name);
+        extensionNumbers(e->second, "sheenRoughnessFactor", &g.sheenRoughnessFactor, 1, mat.name);
+        g.sheenColorTexture = extensionTextureRef(m, e->second, "sheenColorTexture", "sheen colour", scene.warnings);
+        g.sheenRoughnessTexture = extensionTextureRef(m, e->second, "sheenRoughnessTexture", "sheen roughness", scene.warnings);
       }
       if (const auto e = mat.extensions.find("KHR_materials_pbrSpecularGlossiness"); e != mat.extensions.end()) {
         const auto& sg = e->second;

@@ -225,6 +225,18 @@ export interface GltfMaterialData {
   specularStrengthTexture: GltfTextureRef;
   specularColorFactor: [number, number, number];
   specularColorTexture: GltfTextureRef;
+  /** KHR_materials_clearcoat (0 when absent): strength x texture R, roughness x texture G, the coat's own normal map. */
+  clearcoatFactor: number;
+  clearcoatTexture: GltfTextureRef;
+  clearcoatRoughnessFactor: number;
+  clearcoatRoughnessTexture: GltfTextureRef;
+  clearcoatNormalTexture: GltfTextureRef;
+  clearcoatNormalScale: number;
+  /** KHR_materials_sheen (colour 0 when absent): colour x texture RGB (sRGB), roughness x texture A. */
+  sheenColorFactor: [number, number, number];
+  sheenColorTexture: GltfTextureRef;
+  sheenRoughnessFactor: number;
+  sheenRoughnessTexture: GltfTextureRef;
   /** KHR_materials_unlit: the base colour shown as is, no lighting. */
   unlit: boolean;
   /**

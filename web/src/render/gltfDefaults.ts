@@ -12,6 +12,8 @@ export const DEFAULT_MATERIAL: GltfMaterialData = {
   emissiveTexture: NO_TEXTURE, emissiveFactor: [0, 0, 0], emissiveStrength: 1, ior: 1.5, unlit: false,
   specularStrength: 1, specularStrengthTexture: NO_TEXTURE, specularColorFactor: [1, 1, 1], specularColorTexture: NO_TEXTURE,
   specularGlossiness: false, specularFactor: [1, 1, 1], glossinessFactor: 1, alphaMode: 'OPAQUE', alphaCutoff: 0.5, doubleSided: false,
+  clearcoatFactor: 0, clearcoatTexture: NO_TEXTURE, clearcoatRoughnessFactor: 0, clearcoatRoughnessTexture: NO_TEXTURE, clearcoatNormalTexture: NO_TEXTURE, clearcoatNormalScale: 1,
+  sheenColorFactor: [0, 0, 0], sheenColorTexture: NO_TEXTURE, sheenRoughnessFactor: 0, sheenRoughnessTexture: NO_TEXTURE,
 };
 
 /** A primitive made in code: placed by its own matrix, no skin, no morph targets. */

@@ -45,13 +45,38 @@ export interface PrimitivePose {
   tangents: Array<Float32Array | null>;
 }
 
-/** The material texture slots in the shader's order (uUvSet / uUvTransform index = unit). */
-const SLOTS = ['baseColorTexture', 'metallicRoughnessTexture', 'normalTexture', 'occlusionTexture', 'emissiveTexture', 'specularStrengthTexture', 'specularColorTexture'] as const;
-const SLOT_SAMPLERS = ['uBaseColorTexture', 'uMetallicRoughnessTexture', 'uNormalTexture', 'uOcclusionTexture', 'uEmissiveTexture', 'uSpecularStrengthTexture', 'uSpecularColorTexture'] as const;
+/**
+ * The material texture slots, in the shader's order (SLOT_* defines; uUvSet, uUvTransform
+ * and uSlotTexture are indexed by slot).
+ */
+const SLOTS = [
+  'baseColorTexture', 'metallicRoughnessTexture', 'normalTexture', 'occlusionTexture', 'emissiveTexture', 'specularStrengthTexture', 'specularColorTexture',
+  'clearcoatTexture', 'clearcoatRoughnessTexture', 'clearcoatNormalTexture', 'sheenColorTexture', 'sheenRoughnessTexture',
+] as const;
+type Slot = (typeof SLOTS)[number];
+const SLOT_DEFINES = Object.fromEntries(SLOTS.map((slot, i) => [`SLOT_${slot.replace(/Texture$/, '').replace(/[A-Z]/g, (c) => `_${c}`).toUpperCase()}`, i]));
+
+/**
+ * The texture units a material's textures are bound to: a fragment shader has 16, and the
+ * lighting takes 8 (units 7-14). A material's distinct textures (image, colour space and
+ * sampler) are packed into these; each slot names the one it reads (uSlotTexture), so 12
+ * slots share 8 units. A material with more distinct textures than units draws its last
+ * slots without theirs, with a warning (setModel).
+ */
+const MATERIAL_UNITS = [0, 1, 2, 3, 4, 5, 6, 15] as const;
 
 /** Whether a slot's image holds colour (decoded from sRGB on sampling) rather than data. */
-function slotIsSrgb(m: GltfMaterialData, slot: (typeof SLOTS)[number]): boolean {
-  return slot === 'baseColorTexture' || slot === 'emissiveTexture' || slot === 'specularColorTexture' || (slot === 'metallicRoughnessTexture' && m.specularGlossiness);
+function slotIsSrgb(m: GltfMaterialData, slot: Slot): boolean {
+  return slot === 'baseColorTexture' || slot === 'emissiveTexture' || slot === 'specularColorTexture' || slot === 'sheenColorTexture' || (slot === 'metallicRoughnessTexture' && m.specularGlossiness);
+}
+
+/** A material's texture bindings and per-slot uniforms, made once per material. */
+interface MaterialBindings {
+  sets: Int32Array;
+  transforms: Float32Array;
+  /** Per slot: the index into `units` it samples, -1 for none. */
+  slotTexture: Int32Array;
+  units: Array<{ texture: WebGLTexture; sampler: WebGLSampler }>;
 }
 
 export type DiffuseSource = 'irradiance-cube' | 'sh9';
@@ -89,7 +114,7 @@ const ALPHA_MODE: Record<GltfAlphaMode, number> = { OPAQUE: 0, MASK: 1, BLEND: 2
  * diffuse, mirror) and the lookups; 15 is the scratch unit uploads use. A fragment shader
  * may have only 16 (WebGL2's minimum), so the diffuse source is a program variant.
  */
-const TEXTURE_UNITS = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14] as const;
+const TEXTURE_UNITS = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15] as const;
 
 
 export class ObjectRenderer {
@@ -100,8 +125,8 @@ export class ObjectRenderer {
   private primitives: GpuPrimitive[] = [];
   private materials: GltfMaterialData[] = [];
   private textures = new Map<string, WebGLTexture>(); // `${image}:${srgb}`
-  /** Per material: its slots' UV sets and transforms as the shader's uniform arrays (made once, not per draw). */
-  private uvUniforms = new Map<number, { sets: Int32Array; transforms: Float32Array }>();
+  /** Per material: its texture units and its slots' uniform arrays (made once, not per draw). */
+  private bindings = new Map<number, MaterialBindings>();
   /** WebGL2 sampler objects by glTF sampler state (`${wrapS}:${wrapT}:${min}:${mag}`). */
   private samplers = new Map<string, WebGLSampler>();
   private images: Array<ImageBitmap | null> = [];
@@ -117,8 +142,8 @@ export class ObjectRenderer {
     this.gpu = gpu;
     const defines = Object.fromEntries(Object.entries(ALPHA_MODE).map(([name, value]) => [`ALPHA_MODE_${name}`, value]));
     this.programs = {
-      'irradiance-cube': gpu.program('pbrObject', frag, { ...defines, DIFFUSE_FROM_CUBE: 1 }, vert),
-      sh9: gpu.program('pbrObject', frag, { ...defines, DIFFUSE_FROM_CUBE: 0 }, vert),
+      'irradiance-cube': gpu.program('pbrObject', frag, { ...defines, ...SLOT_DEFINES, SLOT_COUNT: SLOTS.length, MATERIAL_TEXTURE_COUNT: MATERIAL_UNITS.length, DIFFUSE_FROM_CUBE: 1 }, vert),
+      sh9: gpu.program('pbrObject', frag, { ...defines, ...SLOT_DEFINES, SLOT_COUNT: SLOTS.length, MATERIAL_TEXTURE_COUNT: MATERIAL_UNITS.length, DIFFUSE_FROM_CUBE: 0 }, vert),
     };
     // Blending (for BLEND materials) and culling are switched per material inside draw();
     // the helper restores them and the blend factors afterwards.
@@ -188,7 +213,11 @@ export class ObjectRenderer {
     // Upload every texture now, on a scratch unit: creating one lazily inside draw()
     // would rebind whatever unit happened to be active (we lost the response lookup so).
     gl.activeTexture(gl.TEXTURE15);
-    for (const m of this.materials) for (const slot of SLOTS) this.texture(m[slot].image, slotIsSrgb(m, slot));
+    this.materials.forEach((m, i) => {
+      const dropped = this.materialBindings(i, m).dropped;
+      const warning = `material '${m.name}' has more distinct textures than the ${MATERIAL_UNITS.length} units a material gets: drawn without its ${dropped.join(', ')}`;
+      if (dropped.length > 0 && !scene.warnings.includes(warning)) scene.warnings.push(warning);
+    });
     gl.bindTexture(gl.TEXTURE_2D, null);
     gl.activeTexture(gl.TEXTURE0);
   }
@@ -212,13 +241,33 @@ export class ObjectRenderer {
     return t;
   }
 
-  private slotUvs(material: number, m: GltfMaterialData): { sets: Int32Array; transforms: Float32Array } {
-    let u = this.uvUniforms.get(material);
-    if (!u) {
-      u = { sets: Int32Array.from(SLOTS, (slot) => m[slot].texCoord), transforms: Float32Array.from(SLOTS.flatMap((slot) => m[slot].uvFromTexcoord)) };
-      this.uvUniforms.set(material, u);
-    }
-    return u;
+  // Packs a material's textures into MATERIAL_UNITS: slots with the same image, colour space
+  // and sampler share a unit. Textures are uploaded here (setModel calls it for each material).
+  private materialBindings(material: number, m: GltfMaterialData): MaterialBindings & { dropped: string[] } {
+    const cached = this.bindings.get(material);
+    if (cached) return { ...cached, dropped: [] };
+    const units: MaterialBindings['units'] = [];
+    const keys: string[] = [];
+    const dropped: string[] = [];
+    const slotTexture = Int32Array.from(SLOTS, (slot) => {
+      const ref = m[slot];
+      if (ref.image < 0 || !this.images[ref.image]) return -1;
+      const srgb = slotIsSrgb(m, slot);
+      const key = `${ref.image}:${srgb}:${ref.wrapS}:${ref.wrapT}:${ref.minFilter}:${ref.magFilter}`;
+      let i = keys.indexOf(key);
+      if (i < 0) {
+        if (units.length === MATERIAL_UNITS.length) {
+          dropped.push(slot.replace(/Texture$/, ' texture'));
+          return -1;
+        }
+        i = units.push({ texture: this.texture(ref.image, srgb), sampler: this.sampler(ref) }) - 1;
+        keys.push(key);
+      }
+      return i;
+    });
+    const b: MaterialBindings = { sets: Int32Array.from(SLOTS, (slot) => m[slot].texCoord), transforms: Float32Array.from(SLOTS.flatMap((slot) => m[slot].uvFromTexcoord)), slotTexture, units };
+    this.bindings.set(material, b);
+    return { ...b, dropped };
   }
 
   /**
@@ -271,7 +320,7 @@ export class ObjectRenderer {
     withPassState(this.gl, this.state, () => {
       this.drawPrimitives(d);
       // Sampler objects override texture parameters: leave none bound for other passes.
-      for (let unit = 0; unit < SLOTS.length; unit++) this.gl.bindSampler(unit, null);
+      for (const unit of MATERIAL_UNITS) this.gl.bindSampler(unit, null);
     });
   }
 
@@ -288,6 +337,7 @@ export class ObjectRenderer {
       gl.bindTexture(target, tex);
       gl.uniform1i(p.uniform(name), unit);
     };
+    gl.uniform1iv(p.uniform('uMaterialTexture[0]'), Int32Array.from(MATERIAL_UNITS));
     bindTex(7, 'uSpecularA', gl.TEXTURE_CUBE_MAP, d.a.lighting.specular);
     bindTex(8, 'uSpecularB', gl.TEXTURE_CUBE_MAP, d.b.lighting.specular);
     bindTex(9, 'uBrdfLut', gl.TEXTURE_2D, d.brdfLut);
@@ -320,23 +370,26 @@ export class ObjectRenderer {
       gl.uniform1f(p.uniform('uOcclusionStrength'), m.occlusionStrength);
       gl.uniform1i(p.uniform('uAlphaMode'), ALPHA_MODE[m.alphaMode]);
       gl.uniform1f(p.uniform('uAlphaCutoff'), m.alphaCutoff);
-      const has = (t: { image: number }) => (t.image >= 0 && this.images[t.image] ? 1 : 0);
       gl.uniform1i(p.uniform('uUnlit'), m.unlit ? 1 : 0);
       gl.uniform1f(p.uniform('uDielectricF0'), ((m.ior - 1) / (m.ior + 1)) ** 2);
       gl.uniform1f(p.uniform('uSpecularStrength'), m.specularStrength);
       gl.uniform3fv(p.uniform('uSpecularColorFactor'), m.specularColorFactor);
-      gl.uniform2i(p.uniform('uHasSpecularTexture'), has(m.specularStrengthTexture), has(m.specularColorTexture));
       gl.uniform1i(p.uniform('uSpecularGlossiness'), m.specularGlossiness ? 1 : 0);
       gl.uniform3fv(p.uniform('uSpecularFactor'), m.specularFactor);
       gl.uniform1f(p.uniform('uGlossinessFactor'), m.glossinessFactor);
-      gl.uniform4i(p.uniform('uHasTexture'), has(m.baseColorTexture), has(m.metallicRoughnessTexture), has(m.normalTexture), has(m.occlusionTexture));
-      gl.uniform1i(p.uniform('uHasEmissiveTexture'), has(m.emissiveTexture));
-      const uv = this.slotUvs(prim.material, m);
-      gl.uniform1iv(p.uniform('uUvSet[0]'), uv.sets);
-      gl.uniformMatrix3fv(p.uniform('uUvTransform[0]'), false, uv.transforms);
-      SLOTS.forEach((slot, unit) => {
-        bindTex(unit, SLOT_SAMPLERS[unit]!, gl.TEXTURE_2D, this.texture(m[slot].image, slotIsSrgb(m, slot)));
-        gl.bindSampler(unit, this.sampler(m[slot]));
+      gl.uniform1f(p.uniform('uClearcoatFactor'), m.clearcoatFactor);
+      gl.uniform1f(p.uniform('uClearcoatRoughnessFactor'), m.clearcoatRoughnessFactor);
+      gl.uniform1f(p.uniform('uClearcoatNormalScale'), m.clearcoatNormalScale);
+      gl.uniform3fv(p.uniform('uSheenColorFactor'), m.sheenColorFactor);
+      gl.uniform1f(p.uniform('uSheenRoughnessFactor'), m.sheenRoughnessFactor);
+      const b = this.materialBindings(prim.material, m);
+      gl.uniform1iv(p.uniform('uUvSet[0]'), b.sets);
+      gl.uniformMatrix3fv(p.uniform('uUvTransform[0]'), false, b.transforms);
+      gl.uniform1iv(p.uniform('uSlotTexture[0]'), b.slotTexture);
+      MATERIAL_UNITS.forEach((unit, i) => {
+        gl.activeTexture(gl.TEXTURE0 + unit);
+        gl.bindTexture(gl.TEXTURE_2D, b.units[i]?.texture ?? this.white);
+        gl.bindSampler(unit, b.units[i]?.sampler ?? null);
       });
       if (!prim.hasColors) gl.vertexAttrib4f(ATTRIBUTE.color, 1, 1, 1, 1); // the constant COLOR_0 (context state, not the VAO's)
       if (m.doubleSided) gl.disable(gl.CULL_FACE);
@@ -407,7 +460,7 @@ export class ObjectRenderer {
     this.textures.clear();
     for (const sm of this.samplers.values()) gl.deleteSampler(sm);
     this.samplers.clear();
-    this.uvUniforms.clear();
+    this.bindings.clear();
     for (const b of this.images) b?.close();
     this.images = [];
   }
