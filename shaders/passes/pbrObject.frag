@@ -52,6 +52,12 @@ uniform float uClearcoatRoughnessFactor;
 uniform float uClearcoatNormalScale;
 uniform vec3 uSheenColorFactor;            // KHR_materials_sheen (0 when absent)
 uniform float uSheenRoughnessFactor;
+uniform float uTransmissionFactor;         // KHR_materials_transmission (0 when absent)
+uniform float uThicknessFactor;            // KHR_materials_volume: mesh units, 0 thin-walled
+uniform float uAttenuationDistance;        // world units; 0: infinite (no attenuation)
+uniform vec3 uAttenuationColor;
+uniform float uIor;
+uniform vec3 uModelScale;                  // world length of the mesh's unit axes
 
 uniform samplerCube uSpecularA;
 uniform samplerCube uSpecularB;
@@ -217,6 +223,36 @@ void main() {
   } else {
     specular = prefiltered * (f0 * ab.x + f90 * ab.y);
     diffuse = diffuseColour * irr;
+  }
+  // KHR_materials_transmission (+ _volume): light through the surface, from the prefiltered
+  // environment rather than a screen-space copy of the scene (what lies behind an AR object
+  // is the captured surroundings, which the environment holds). Thin-walled (no volume):
+  // straight through. A volume refracts it in, travels `thickness` (three.js's path length),
+  // and refracts out through the far side of a sphere (Filament's "solid" refraction
+  // model: exit normal normalize(NoR r - n / 2)); only the exit direction matters for a
+  // distant environment. Beer-Lambert over the path: attenuationColor^(d / attenuationDistance).
+  // Roughness widens with ior as three.js's applyIorToRoughness; tinted by the base colour,
+  // minus what the surface reflects (the extension: the transmission BTDF replaces the
+  // diffuse lobe).
+  float transmission = clamp(uTransmissionFactor * slotTexel(SLOT_TRANSMISSION, vec4(1.0)).r, 0.0, 1.0);
+  if (transmission > 0.0) {
+    float thickness = uThicknessFactor * slotTexel(SLOT_THICKNESS, vec4(1.0)).g;
+    vec3 through = -v;
+    vec3 path = vec3(0.0);
+    if (thickness > 0.0 && uIor > 0.0) {
+      vec3 inside = normalize(refract(-v, n, 1.0 / uIor));  // entering: never total internal reflection
+      vec3 exitNormal = normalize(dot(n, inside) * inside - 0.5 * n);
+      vec3 exiting = refract(inside, exitNormal, uIor);
+      through = dot(exiting, exiting) > 0.0 ? normalize(exiting) : inside;  // total internal reflection: keep the inner ray
+      path = inside * thickness * uModelScale;
+    }
+    float throughRoughness = clamp(perceptualRoughness * clamp(uIor * 2.0 - 2.0, 0.0, 1.0), 0.0, 1.0);
+    vec3 throughA = readSpecular(uMirrorA, uSpecularA, uSpecularLevels, through, throughRoughness) * uRadianceScale.x;
+    vec3 throughB = readSpecular(uMirrorB, uSpecularB, uSpecularLevels, through, throughRoughness) * uRadianceScale.y;
+    vec3 attenuation = uAttenuationDistance > 0.0 ? pow(uAttenuationColor, vec3(length(path) / uAttenuationDistance)) : vec3(1.0);
+    vec3 reflected = f0 * ab.x + f90 * ab.y;
+    vec3 transmitted = (1.0 - reflected) * mix(throughA, throughB, uMixB) * attenuation * diffuseColour;
+    diffuse = mix(diffuse, transmitted, transmission);
   }
   vec3 emissive = uEmissiveFactor;
   emissive *= slotTexel(SLOT_EMISSIVE, vec4(1.0)).rgb;

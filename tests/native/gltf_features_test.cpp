@@ -445,5 +445,37 @@ TEST(GltfFeatures, BrokenAnimationDataIsRefusedByName) {
   expectRefused([](auto& j) { j["animations"][0]["samplers"][0]["input"] = j["animations"][0]["samplers"][0]["output"]; }, "animation input accessor");
 }
 
+// Clearcoat, sheen, transmission and volume on an edited Duck: each factor and texture
+// slot read as written; a volume with a non-positive attenuationDistance refused.
+TEST(GltfFeatures, LayeredMaterialExtensionsAreRead) {
+  auto m = readModel("KhronosSampleModels/Duck/glTF/Duck.gltf");
+  m.json["materials"][0]["extensions"] = {
+      {"KHR_materials_clearcoat", {{"clearcoatFactor", 0.7}, {"clearcoatRoughnessFactor", 0.2}, {"clearcoatNormalTexture", {{"index", 0}, {"scale", 0.5}}}}},
+      {"KHR_materials_sheen", {{"sheenColorFactor", {0.1, 0.2, 0.3}}, {"sheenRoughnessFactor", 0.4}, {"sheenColorTexture", {{"index", 0}}}}},
+      {"KHR_materials_transmission", {{"transmissionFactor", 0.9}, {"transmissionTexture", {{"index", 0}}}}},
+      {"KHR_materials_volume", {{"thicknessFactor", 0.25}, {"attenuationDistance", 2.0}, {"attenuationColor", {0.5, 0.6, 0.7}}}},
+  };
+  m.json["extensionsRequired"] = {"KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_transmission", "KHR_materials_volume"};
+  m.json["extensionsUsed"] = m.json["extensionsRequired"];
+  const auto s = load(m);
+  ASSERT_EQ(s.error, "");
+  const auto& g = s.materials[0];
+  EXPECT_FLOAT_EQ(g.clearcoatFactor, 0.7f);
+  EXPECT_FLOAT_EQ(g.clearcoatRoughnessFactor, 0.2f);
+  EXPECT_EQ(g.clearcoatNormalTexture.image, 0);
+  EXPECT_FLOAT_EQ(g.clearcoatNormalScale, 0.5f);
+  EXPECT_EQ(g.clearcoatTexture.image, -1);
+  EXPECT_EQ(g.sheenColorFactor, (std::array<float, 3>{0.1f, 0.2f, 0.3f}));
+  EXPECT_FLOAT_EQ(g.sheenRoughnessFactor, 0.4f);
+  EXPECT_EQ(g.sheenColorTexture.image, 0);
+  EXPECT_FLOAT_EQ(g.transmissionFactor, 0.9f);
+  EXPECT_EQ(g.transmissionTexture.image, 0);
+  EXPECT_FLOAT_EQ(g.thicknessFactor, 0.25f);
+  EXPECT_FLOAT_EQ(g.attenuationDistance, 2.0f);
+  EXPECT_EQ(g.attenuationColor, (std::array<float, 3>{0.5f, 0.6f, 0.7f}));
+  m.json["materials"][0]["extensions"]["KHR_materials_volume"]["attenuationDistance"] = 0;
+  EXPECT_TRUE(startsWith(load(m).error, "material 'blinn3-fx' has a negative thickness or an attenuationDistance that is not positive")) << load(m).error;
+}
+
 }  // namespace
 }  // namespace lumicap

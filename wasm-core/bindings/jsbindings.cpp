@@ -607,6 +607,12 @@ val loadGltfJs(const val& mainBytes, bool binary, const val& names, const val& f
     o.set("sheenColorTexture", textureRefJs(m.sheenColorTexture));
     o.set("sheenRoughnessFactor", m.sheenRoughnessFactor);
     o.set("sheenRoughnessTexture", textureRefJs(m.sheenRoughnessTexture));
+    o.set("transmissionFactor", m.transmissionFactor);
+    o.set("transmissionTexture", textureRefJs(m.transmissionTexture));
+    o.set("thicknessFactor", m.thicknessFactor);
+    o.set("thicknessTexture", textureRefJs(m.thicknessTexture));
+    o.set("attenuationDistance", m.attenuationDistance);
+    o.set("attenuationColor", val::array(std::vector<float>(m.attenuationColor.begin(), m.attenuationColor.end())));
     o.set("unlit", m.unlit);
     o.set("specularGlossiness", m.specularGlossiness);
     o.set("specularFactor", val::array(std::vector<float>(m.specularFactor.begin(), m.specularFactor.end())));

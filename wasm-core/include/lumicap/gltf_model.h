@@ -71,6 +71,17 @@ struct GltfMaterial {
   GltfTextureRef sheenColorTexture;
   float sheenRoughnessFactor = 0;
   GltfTextureRef sheenRoughnessTexture;
+  // KHR_materials_transmission: the share of light passing through the surface =
+  // transmissionFactor x texture R. KHR_materials_volume: thickness = thicknessFactor x
+  // texture G (the mesh's units; 0: thin-walled), Beer-Lambert attenuation to
+  // attenuationColor after attenuationDistance (world units; 0 here: infinite, the
+  // extension's default).
+  float transmissionFactor = 0;
+  GltfTextureRef transmissionTexture;
+  float thicknessFactor = 0;
+  GltfTextureRef thicknessTexture;
+  float attenuationDistance = 0;
+  std::array<float, 3> attenuationColor{1, 1, 1};
   bool unlit = false;          // KHR_materials_unlit: base colour as shown, no lighting
   AlphaMode alphaMode = AlphaMode::Opaque;
   float alphaCutoff = 0.5f;

@@ -522,7 +522,7 @@ void readAnimationData(const tinygltf::Model& m, GltfScene& scene, const GltfLim
 
 }  // namespace
 
-const char* const kSupportedGltfExtensions[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness", "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_materials_clearcoat", "KHR_materials_sheen"};
+const char* const kSupportedGltfExtensions[] = {"KHR_texture_transform", "KHR_mesh_quantization", "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_pbrSpecularGlossiness", "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_transmission", "KHR_materials_volume"};
 const std::size_t kSupportedGltfExtensionCount = sizeof(kSupportedGltfExtensions) / sizeof(kSupportedGltfExtensions[0]);
 
 std::size_t GltfScene::vertexCount() const {
@@ -640,6 +640,17 @@ GltfScene loadGltf(const std::uint8_t* bytes, std::size_t size, bool binary, con
         extensionNumbers(e->second, "sheenRoughnessFactor", &g.sheenRoughnessFactor, 1, mat.name);
         g.sheenColorTexture = extensionTextureRef(m, e->second, "sheenColorTexture", "sheen colour", scene.warnings);
         g.sheenRoughnessTexture = extensionTextureRef(m, e->second, "sheenRoughnessTexture", "sheen roughness", scene.warnings);
+      }
+      if (const auto e = mat.extensions.find("KHR_materials_transmission"); e != mat.extensions.end()) {
+        extensionNumbers(e->second, "transmissionFactor", &g.transmissionFactor, 1, mat.name);
+        g.transmissionTexture = extensionTextureRef(m, e->second, "transmissionTexture", "transmission", scene.warnings);
+      }
+      if (const auto e = mat.extensions.find("KHR_materials_volume"); e != mat.extensions.end()) {
+        extensionNumbers(e->second, "thicknessFactor", &g.thicknessFactor, 1, mat.name);
+        extensionNumbers(e->second, "attenuationDistance", &g.attenuationDistance, 1, mat.name);
+        extensionNumbers(e->second, "attenuationColor", g.attenuationColor.data(), 3, mat.name);
+        g.thicknessTexture = extensionTextureRef(m, e->second, "thicknessTexture", "thickness", scene.warnings);
+        if (g.thicknessFactor < 0 || (e->second.Has("attenuationDistance") && !(g.attenuationDistance > 0))) fail("material '" + clip(mat.name, kMaxNameChars) + "' has a negative thickness or an attenuationDistance that is not positive");
       }
       if (const auto e = mat.extensions.find("KHR_materials_pbrSpecularGlossiness"); e != mat.extensions.end()) {
         const auto& sg = e->second;

@@ -237,6 +237,14 @@ export interface GltfMaterialData {
   sheenColorTexture: GltfTextureRef;
   sheenRoughnessFactor: number;
   sheenRoughnessTexture: GltfTextureRef;
+  /** KHR_materials_transmission (0 when absent): factor x texture R. */
+  transmissionFactor: number;
+  transmissionTexture: GltfTextureRef;
+  /** KHR_materials_volume: thickness (mesh units, 0: thin-walled) = factor x texture G; attenuation to the colour after the distance (world units, 0: infinite). */
+  thicknessFactor: number;
+  thicknessTexture: GltfTextureRef;
+  attenuationDistance: number;
+  attenuationColor: [number, number, number];
   /** KHR_materials_unlit: the base colour shown as is, no lighting. */
   unlit: boolean;
   /**

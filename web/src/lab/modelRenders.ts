@@ -29,28 +29,23 @@ import { GltfAnimator } from '../render/gltfAnimation';
 import { standingTransform } from '../render/placement';
 import { THREE_DRACO_PATH } from './threeDraco';
 
-export interface ModelView {
-  /** Image side, pixels. */
-  size: number;
-  /** Radiance x exposure = linear pixel value (the camera's exposure, seconds). */
-  exposureSeconds: number;
-}
+import { DEFAULT_MODEL_VIEW, FOCAL_PX, type ModelView, POSE } from './modelView';
 
-export const DEFAULT_MODEL_VIEW: ModelView = { size: 256, exposureSeconds: 0.25 };
-
-const POSE = { position: [0, 0.175, 1] as [number, number, number], orientation: [0, 0, 0, 1] as [number, number, number, number] };
-const FOCAL_PX = 500;
+export { DEFAULT_MODEL_VIEW, type ModelView } from './modelView';
 /** The probe's face size (the golden images' references were made at 64). */
 const PROBE_SIZE = 64;
 
-/** lumicap's render; the loader's error (a refusal) rejects with its message. */
 /** A pose to draw instead of the rest pose: `seconds` into animation `clip`. */
 export interface AnimationTime {
   clip: number;
   seconds: number;
 }
 
-export async function renderWithLumicap(gl: WebGL2RenderingContext, gpu: GpuContext, core: LumicapCoreModule, url: string, panorama: Panorama, view: ModelView = DEFAULT_MODEL_VIEW, at?: AnimationTime): Promise<{ rgba: Uint8Array; warnings: string[] }> {
+/**
+ * lumicap's render; the loader's error (a refusal) rejects with its message. `scale`: the
+ * placement's (world metres per model unit).
+ */
+export async function renderWithLumicap(gl: WebGL2RenderingContext, gpu: GpuContext, core: LumicapCoreModule, url: string, panorama: Panorama, view: ModelView = DEFAULT_MODEL_VIEW, at?: AnimationTime): Promise<{ rgba: Uint8Array; warnings: string[]; scale: number }> {
   const size = view.size;
   const model = await loadGltfAsset(core, url);
   const cube = createCubeTarget(gl, PROBE_SIZE, gl.RGBA16F, 'model render probe', Math.log2(PROBE_SIZE) + 1);
@@ -78,7 +73,7 @@ export async function renderWithLumicap(gl: WebGL2RenderingContext, gpu: GpuCont
   ibl.dispose();
   gl.deleteTexture(forward);
   gl.deleteTexture(cube.texture);
-  return { rgba, warnings: model.warnings };
+  return { rgba, warnings: model.warnings, scale: Math.hypot(worldFromObject[0]!, worldFromObject[1]!, worldFromObject[2]!) };
 }
 
 /**

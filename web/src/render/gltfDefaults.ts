@@ -14,6 +14,7 @@ export const DEFAULT_MATERIAL: GltfMaterialData = {
   specularGlossiness: false, specularFactor: [1, 1, 1], glossinessFactor: 1, alphaMode: 'OPAQUE', alphaCutoff: 0.5, doubleSided: false,
   clearcoatFactor: 0, clearcoatTexture: NO_TEXTURE, clearcoatRoughnessFactor: 0, clearcoatRoughnessTexture: NO_TEXTURE, clearcoatNormalTexture: NO_TEXTURE, clearcoatNormalScale: 1,
   sheenColorFactor: [0, 0, 0], sheenColorTexture: NO_TEXTURE, sheenRoughnessFactor: 0, sheenRoughnessTexture: NO_TEXTURE,
+  transmissionFactor: 0, transmissionTexture: NO_TEXTURE, thicknessFactor: 0, thicknessTexture: NO_TEXTURE, attenuationDistance: 0, attenuationColor: [1, 1, 1],
 };
 
 /** A primitive made in code: placed by its own matrix, no skin, no morph targets. */

@@ -52,6 +52,7 @@ export interface PrimitivePose {
 const SLOTS = [
   'baseColorTexture', 'metallicRoughnessTexture', 'normalTexture', 'occlusionTexture', 'emissiveTexture', 'specularStrengthTexture', 'specularColorTexture',
   'clearcoatTexture', 'clearcoatRoughnessTexture', 'clearcoatNormalTexture', 'sheenColorTexture', 'sheenRoughnessTexture',
+  'transmissionTexture', 'thicknessTexture',
 ] as const;
 type Slot = (typeof SLOTS)[number];
 const SLOT_DEFINES = Object.fromEntries(SLOTS.map((slot, i) => [`SLOT_${slot.replace(/Texture$/, '').replace(/[A-Z]/g, (c) => `_${c}`).toUpperCase()}`, i]));
@@ -59,7 +60,7 @@ const SLOT_DEFINES = Object.fromEntries(SLOTS.map((slot, i) => [`SLOT_${slot.rep
 /**
  * The texture units a material's textures are bound to: a fragment shader has 16, and the
  * lighting takes 8 (units 7-14). A material's distinct textures (image, colour space and
- * sampler) are packed into these; each slot names the one it reads (uSlotTexture), so 12
+ * sampler) are packed into these; each slot names the one it reads (uSlotTexture), so 14
  * slots share 8 units. A material with more distinct textures than units draws its last
  * slots without theirs, with a warning (setModel).
  */
@@ -382,6 +383,13 @@ export class ObjectRenderer {
       gl.uniform1f(p.uniform('uClearcoatNormalScale'), m.clearcoatNormalScale);
       gl.uniform3fv(p.uniform('uSheenColorFactor'), m.sheenColorFactor);
       gl.uniform1f(p.uniform('uSheenRoughnessFactor'), m.sheenRoughnessFactor);
+      gl.uniform1f(p.uniform('uTransmissionFactor'), m.transmissionFactor);
+      gl.uniform1f(p.uniform('uThicknessFactor'), m.thicknessFactor);
+      gl.uniform1f(p.uniform('uAttenuationDistance'), m.attenuationDistance);
+      gl.uniform3fv(p.uniform('uAttenuationColor'), m.attenuationColor);
+      gl.uniform1f(p.uniform('uIor'), m.ior);
+      // The model's scale per axis (world lengths of its basis): a volume's thickness is in mesh units.
+      gl.uniform3f(p.uniform('uModelScale'), Math.hypot(world[0]!, world[1]!, world[2]!), Math.hypot(world[4]!, world[5]!, world[6]!), Math.hypot(world[8]!, world[9]!, world[10]!));
       const b = this.materialBindings(prim.material, m);
       gl.uniform1iv(p.uniform('uUvSet[0]'), b.sets);
       gl.uniformMatrix3fv(p.uniform('uUvTransform[0]'), false, b.transforms);
