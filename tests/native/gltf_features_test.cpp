@@ -437,7 +437,8 @@ TEST(GltfFeatures, BrokenAnimationDataIsRefusedByName) {
     EXPECT_TRUE(startsWith(s.error, message)) << s.error;
     EXPECT_TRUE(s.primitives.empty());
   };
-  expectRefused([](auto& j) { j["skins"][0]["joints"] = {j["skins"][0]["joints"][0]}; j["skins"][0].erase("inverseBindMatrices"); }, "a JOINTS_0 value (");
+  // (json::array: a braced single element is an array under gcc but the element itself under clang.)
+  expectRefused([](auto& j) { j["skins"][0]["joints"] = nlohmann::json::array({j["skins"][0]["joints"][0]}); j["skins"][0].erase("inverseBindMatrices"); }, "a JOINTS_0 value (");
   expectRefused([](auto& j) { j["skins"][0]["joints"][0] = 999; }, "skin 0 refers to missing joint node 999");
   expectRefused([](auto& j) { j["animations"][0]["channels"][0]["target"]["node"] = 999; }, "animation 0 targets missing node 999");
   expectRefused([](auto& j) { j["animations"][0]["channels"][0]["target"]["path"] = "colour"; }, "animation 0 has target path 'colour', not a glTF 2.0 one");
