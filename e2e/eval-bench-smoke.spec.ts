@@ -58,6 +58,12 @@ test('eval smoke: every method and metric, the report, and the same figures on a
   for (const v of [calibrated.exposureErrorMedian, calibrated.exposureErrorP90, ...calibrated.responseLogRmse]) expect(Number.isFinite(v)).toBe(true);
   expect(calibrated.exposureErrorMedian).toBeLessThan(uncalibrated.exposureErrorMedian);
   expect(Math.max(...calibrated.responseLogRmse)).toBeLessThan(Math.min(...uncalibrated.responseLogRmse));
+  // The drift rows: kept images' orientation errors against the truth; the engine fed the
+  // true poses has none, the one without the correction registers nothing.
+  expect(phone['hdr-lumicap-phone']!.orientation!.images).toBeGreaterThan(0);
+  expect(phone['hdr-lumicap-phone-drift-off']!.orientation!.registered).toBe(0);
+  expect(phone['hdr-lumicap-phone-drift-off']!.orientation!.usedMedian).toBe(phone['hdr-lumicap-phone-drift-off']!.orientation!.reportedMedian);
+  expect(phone['hdr-lumicap-phone-clean-poses']!.orientation!.reportedMedian).toBeLessThan(1e-3);
   // Reproducible: the same seed gives the same figures (wall time aside).
   expect(JSON.stringify(reproducibleFigures(second))).toBe(JSON.stringify(reproducibleFigures(first)));
   // The report: JSON, Markdown with every method, the plot and the images.
@@ -91,6 +97,8 @@ test('bench smoke: every figure measured, both sides decide and align alike, the
   expect(r.replay.on.frames).toBe(60);
   expect(r.replay.off.frames).toBe(60);
   expect(r.replay.onSyncReadback.frames).toBe(60);
+  expect(r.replay.onDriftOff.frames).toBe(60);
+  expect(r.replay.onDriftOff.registered).toBe(0);
   expect(r.rebuild.images).toBeGreaterThan(0);
   expect(r.core.keptWasm).toBe(r.core.keptNative); // the same C++ decides the same
   expect(r.ecc.warpDifferencePx).toBeLessThan(0.01);

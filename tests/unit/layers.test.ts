@@ -65,3 +65,24 @@ describe('layers', () => {
     expect(found).toContain('common/__layer_probe__.ts (common) imports render/sceneRenderer.ts (render)');
   });
 });
+
+/** Files that call one of the core's OpenCV image-alignment entry points (`.registerRotation(`, `.alignEcc(`). */
+export function eccCallers(extra: Record<string, string> = {}): string[] {
+  const texts = new Map<string, string>(sourceFiles(SRC).map((f) => [f, fs.readFileSync(f, 'utf8')]));
+  for (const [f, text] of Object.entries(extra)) texts.set(f, text);
+  return [...texts].filter(([f, text]) => !f.endsWith('.d.ts') && /\.(registerRotation|alignEcc)\(/.test(text)).map(([f]) => path.relative(SRC, f)).sort();
+}
+
+describe('the core worker (issue #16)', () => {
+  it("ECC runs in the core's worker only, besides the page's one start-up self-check and the lab", () => {
+    // The capture reaches registration through core/coreWorker.ts (a message), never the
+    // main thread's core: the only calls of the entry points are the worker's own, the
+    // self-check's one alignEcc when the page starts, and the lab's measurements.
+    expect(eccCallers().filter((f) => !f.startsWith('lab/'))).toEqual(['core/core.worker.ts', 'core/selfCheck.ts']);
+  });
+
+  it('the check finds a main-thread call (it can fail)', () => {
+    const probe = path.join(SRC, 'capture', '__ecc_probe__.ts');
+    expect(eccCallers({ [probe]: 'export const f = (core: { registerRotation(): void }) => core.registerRotation();\n' })).toContain('capture/__ecc_probe__.ts');
+  });
+});

@@ -37,6 +37,9 @@ export function benchLines(r: BenchResult): string[] {
   const { on, off } = r.replay;
   lines.push(`| replay frame time, capture on vs off (mean) | ${on.meanFrameMs.toFixed(2)} ms | ${off.meanFrameMs.toFixed(2)} ms | ${r.replay.meanRatio.toFixed(2)}x |`);
   lines.push(`| replay frame time, capture on vs off (median) | ${on.medianFrameMs.toFixed(2)} ms | ${off.medianFrameMs.toFixed(2)} ms | ${r.replay.medianRatio.toFixed(2)}x |`);
+  const noDrift = r.replay.onDriftOff;
+  lines.push(`| replay frame time, capture on: drift correction on (${on.registered} images registered in the worker, ${on.refused} refused) vs off (mean) | ${on.meanFrameMs.toFixed(2)} ms | ${noDrift.meanFrameMs.toFixed(2)} ms | ${(on.meanFrameMs / noDrift.meanFrameMs).toFixed(2)}x |`);
+  lines.push(`| replay frame time, capture on: drift correction on vs off (median) | ${on.medianFrameMs.toFixed(2)} ms | ${noDrift.medianFrameMs.toFixed(2)} ms | ${(on.medianFrameMs / noDrift.medianFrameMs).toFixed(2)}x |`);
   const sync = r.replay.onSyncReadback;
   lines.push(`| replay longest frame, capture on: asynchronous vs synchronous map copies | ${on.longestFrameMs.toFixed(1)} ms (p99 ${on.p99FrameMs.toFixed(1)}) | ${sync.longestFrameMs.toFixed(1)} ms (p99 ${sync.p99FrameMs.toFixed(1)}) | ${(on.longestFrameMs / sync.longestFrameMs).toFixed(2)}x |`);
   lines.push(`| replay, capture on: the longest a frame spent copying built maps to the CPU, asynchronous vs synchronous | ${on.longestCopyMs.toFixed(2)} ms | ${sync.longestCopyMs.toFixed(2)} ms | ${(on.longestCopyMs / Math.max(sync.longestCopyMs, 1e-9)).toFixed(3)}x |`);
@@ -72,7 +75,7 @@ export function writeBenchReport(outDir: string, r: BenchResult, options: BenchO
     '',
     '- Prefilter: the same page, each method in its own WebGL2 context; median of the runs after one warm-up; every run ends with gl.finish() and a one-texel readback of the last level. Ours = the solid-angle mip chain + 6 specular levels x 6 faces (filtered importance sampling for r < 0.4, integration over the 16-px mip above; a 128-px specular cube at most, the mirror read from the radiance cube). PMREM = `PMREMGenerator.fromCubemap` of a float CubeTexture holding the same values (its output is at least 256 px: three\'s minimum). The source cube of both is made from the panorama by area integration.',
     '- Longest frame: the capture-on replay twice, built maps copied to the CPU asynchronously (the app) and with synchronous readPixels (`readback=sync`, the first version).',
-    '- Replay: the app playing the session at `speed=max` with the Lantern drawn, `capture=off` vs `capture=hdr`; frame times from the app\'s per-frame clock (includes decoding, drawing and, with capture on, core decisions, image storage and builds spread over frames). The player yields with setTimeout(0) between frames in both runs.',
+    '- Replay: the app playing the session at `speed=max` with the Lantern drawn, `capture=off` vs `capture=hdr` (and `capture=hdr&drift=off`: the pose-drift correction, whose registrations run in a worker, off); frame times from the app\'s per-frame clock (includes decoding, drawing and, with capture on, core decisions, image storage and builds spread over frames). The player yields with setTimeout(0) between frames in both runs.',
     '- Rebuild: after the capture-on replay, `buildNow` of the probe with the most kept images (everything a rebuild does, in one go), gl.finish() and a readback; median.',
     '- Core and ECC: Node (wasm through the real bindings) and the same C++ built natively (CMake Release), same inputs.',
     '- Download: the browser build of the core (web/generated/lumicap_core.wasm + .mjs), gzip level 9, against opencv.js of @techstark/opencv-js@4.5.2.',

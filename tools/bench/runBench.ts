@@ -65,6 +65,10 @@ export interface PrefilterRow {
 
 export interface ReplayRow {
   capture: 'off' | 'hdr';
+  /** The pose-drift correction (capture on): 'on' (the app's default) or 'off'; with its registrations. */
+  drift: 'on' | 'off';
+  registered: number;
+  refused: number;
   /** How built maps were copied to the CPU (capture on): 'async' or 'sync' (the app's default). */
   readback: 'async' | 'sync';
   /** The longest frame of the replay and the 99th percentile (builds, IBL steps and copies land on some frames). */
@@ -83,7 +87,7 @@ export interface ReplayRow {
 
 export interface BenchResult {
   prefilter: PrefilterRow[];
-  replay: { off: ReplayRow; on: ReplayRow; onSyncReadback: ReplayRow; meanRatio: number; medianRatio: number };
+  replay: { off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow; onSyncReadback: ReplayRow; meanRatio: number; medianRatio: number };
   rebuild: { faceSize: number; images: number; fill: string; medianMs: number; samplesMs: number[]; flatFillMedianMs: number; ratioToPmrem: number | null };
   core: { frames: number; wasmNsPerFrame: number; nativeNsPerFrame: number; ratio: number; keptWasm: number; keptNative: number };
   ecc: { size: number; repetitions: number; wasmMs: number; nativeMs: number; ratio: number; warpDifferencePx: number; correlation: number };
@@ -160,21 +164,22 @@ const RECORD_FRAME_TIMES = `(() => {
 })();`;
 
 /** The app replays the session as fast as it can, capture off or on; frame times from its 'frame' events. */
-async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', readback: 'async' | 'sync' = 'async'): Promise<ReplayRow> {
+async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', readback: 'async' | 'sync' = 'async', drift: 'on' | 'off' = 'on'): Promise<ReplayRow> {
   await page.addInitScript({ content: RECORD_FRAME_TIMES });
-  await page.goto(`/?${o.replayQuery}&speed=max&model=lantern&capture=${capture}&readback=${readback}`);
+  await page.goto(`/?${o.replayQuery}&speed=max&model=lantern&capture=${capture}&readback=${readback}&drift=${drift}`);
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended' || !!document.body.dataset.error, null, { timeout: 600000 });
   const r = await page.evaluate(() => {
     const s = window.lumicap!.state().source!;
-    return { error: document.body.dataset.error ?? '', longestCopyMs: window.lumicap!.state().capture?.longestCopyMs ?? 0, clock: (window as unknown as { __frameTimes: number[] }).__frameTimes, label: s.label };
+    const d = window.lumicap!.state().capture?.drift ?? null;
+    return { error: document.body.dataset.error ?? '', longestCopyMs: window.lumicap!.state().capture?.longestCopyMs ?? 0, clock: (window as unknown as { __frameTimes: number[] }).__frameTimes, label: s.label, registered: d?.registered ?? 0, refused: d?.refused ?? 0 };
   });
   if (r.error) throw new Error(`replay failed: ${r.error}`);
   if (r.clock.length < 2) throw new Error(`replay recorded ${r.clock.length} frame events (the frame-time recorder did not run)`);
   const session = await sessionSpan(page, o.replayQuery);
   const intervals = r.clock.slice(1).map((t, i) => t - r.clock[i]!).sort((a, b) => a - b);
   const wall = (r.clock[r.clock.length - 1]! - r.clock[0]!) / 1000;
-  return { capture, readback, longestCopyMs: r.longestCopyMs, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
+  return { capture, drift: capture === 'off' ? 'off' : drift, registered: r.registered, refused: r.refused, readback, longestCopyMs: r.longestCopyMs, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
 }
 
 /** First to last frame time of the session in `query` (in the lab). */
@@ -291,6 +296,8 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   log(`replay, capture off: ${off.meanFrameMs.toFixed(1)} ms/frame`);
   const on = await replay(page, o, 'hdr');
   log(`replay, capture on: ${on.meanFrameMs.toFixed(1)} ms/frame, longest ${on.longestFrameMs.toFixed(0)} ms`);
+  const onDriftOff = await replay(page, o, 'hdr', 'async', 'off');
+  log(`replay, capture on, drift correction off: ${onDriftOff.meanFrameMs.toFixed(1)} ms/frame (on: ${on.meanFrameMs.toFixed(1)} ms/frame, ${on.registered} images registered in the worker, ${on.refused} refused)`);
   const onSyncReadback = await replay(page, o, 'hdr', 'sync');
   log(`replay, capture on, synchronous map copies: longest frame ${onSyncReadback.longestFrameMs.toFixed(0)} ms; map copies at most ${onSyncReadback.longestCopyMs.toFixed(1)} ms of a frame (async: ${on.longestCopyMs.toFixed(1)} ms)`);
   const rb = await rebuild(page, o);
@@ -303,7 +310,7 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   const download = downloadSizes(o.download);
   return {
     prefilter,
-    replay: { off, on, onSyncReadback, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
+    replay: { off, on, onDriftOff, onSyncReadback, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
     rebuild: { ...rb, ratioToPmrem: pmremAtSize ? rb.medianMs / pmremAtSize.pmremMs : null },
     core, ecc, download,
   };

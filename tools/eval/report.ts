@@ -75,6 +75,9 @@ function otherProbes(r: SceneResult): string {
 }
 
 /** Mean of each metric per method over the scenes where the method produced a map (probe -1: a mean has none). */
+/** The scenes the means are over: the drift stress scene is reported on its own (its 10 deg/min is not a typical tracker). */
+const headline = (results: SceneResult[]) => results.filter((r) => r.spec.driftDegreesPerMinute === undefined);
+
 export function summarise(results: SceneResult[]): MethodResult[] {
   const byMethod = new Map<string, MethodResult[]>();
   for (const r of results) for (const m of r.methods) byMethod.set(m.method, [...(byMethod.get(m.method) ?? []), m]);
@@ -97,6 +100,16 @@ export function summarise(results: SceneResult[]): MethodResult[] {
 }
 
 /** The figures that must repeat exactly with the same seeds (everything but wall time and images). */
+/** The drift correction's table: per scene and HDR engine, the kept images' true orientation error, reported and as used. */
+function orientationRows(results: SceneResult[]): string[] {
+  const rows = ['| scene | method | images | reported median | reported p90 | used median | used p90 | registered | refused |', '|---|---|---|---|---|---|---|---|---|'];
+  for (const r of results) for (const m of r.methods) {
+    const o = m.orientation;
+    if (o && !m.method.includes('/')) rows.push(`| ${r.spec.id} | ${m.method} | ${o.images} | ${f(o.reportedMedian)} | ${f(o.reportedP90)} | ${f(o.usedMedian)} | ${f(o.usedP90)} | ${o.registered} | ${o.refused} |`);
+  }
+  return rows;
+}
+
 export function reproducibleFigures(results: SceneResult[]): unknown {
   return results.map(({ images: _images, wallSeconds: _wall, ...rest }) => rest);
 }
@@ -134,7 +147,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
   for (const r of results) {
     for (const [name, url] of Object.entries(r.images)) fs.writeFileSync(path.join(outDir, 'images', imageFile(r.spec.id, name)), Buffer.from(url.slice(url.indexOf(',') + 1), 'base64'));
   }
-  const summary = summarise(results);
+  const summary = summarise(headline(results));
   const json = path.join(outDir, 'eval.json');
   fs.writeFileSync(json, `${JSON.stringify({ command, machine, summary, scenes: results.map(({ images, ...rest }) => ({ ...rest, images: Object.keys(images).map((n) => `images/${imageFile(rest.spec.id, n)}`) })) }, null, 1)}\n`);
   fs.writeFileSync(path.join(outDir, 'coverage.svg'), coverageSvg(results));
@@ -143,7 +156,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     '# lumicap capture quality against ground truth',
     '',
     `Command: \`${command}\`. Machine: ${machine.cpu} (${machine.cores} cores), ${machine.os}, ${machine.browser}, WebGL on ${machine.glRenderer}, Node ${machine.node}.`,
-    s ? `Sessions: synthetic, ${s.durationSeconds} s at ${s.fps} frames/s, ${s.width}x${s.height} JPEG, noise, 3 deg/min yaw drift with jitter and position noise, a response curve per panorama (scene headings); cube face ${s.faceSize}.` : '',
+    s ? `Sessions: synthetic, ${s.durationSeconds} s at ${s.fps} frames/s, ${s.width}x${s.height} JPEG, noise, 3 deg/min yaw drift (10 in the -drift10 scene) with 0.15 deg jitter and 5 mm position noise, a response curve per panorama (scene headings); cube face ${s.faceSize}.` : '',
     '',
     'Methods: **static** (the app\'s neutral fallback room), **ambient** (one colour: the ground truth\'s solid-angle mean), **oracle-16-srgb8** (the truth at 16 texels per face, exposed like the camera, clipped to [0, 1], sRGB8: the best map in WebXR\'s default reflection format), **sdr-thesis** (thesis 4.4), **hdr-thesis** (thesis 4.5 as written), **hdr-lumicap** (the thesis\'s HDR method with our corrections: per-channel weights, clipped values distrusted, border falloff in the weights, coverage gain; frames outside the capture radius kept as far-field images; the whole-sphere fill: previous map, other probes\' maps, pull-push over an up/down prior). The thesis engines use its strict capture radius and flat ambient fill. **/fill-** rows: the same engine\'s probe re-extracted from its kept images with each fill, without its previous map: **ambient** (the thesis\'s flat colour), **pull-push** (over the up/down prior fitted to the data), **shared** (other probes\' maps, then pull-push).',
     '',
@@ -152,7 +165,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     'The same frames through every engine: the **-phone** engines get pixels and poses only (no exposure time, no response), as a phone browser gives them; the others get the exposure times and the response (the metadata camera: an upper bound). **sdr-thesis-phone** and **hdr-t1-phone**: t = 1 and sRGB (what live capture did before); **hdr-lumicap-phone-srgb-prior**: exposures and response from the pixels, the response\'s exponent from the sRGB prior (no calibration); **hdr-lumicap-phone**: exposures from the pixels, the response from a device calibration (the thesis\'s method, once per device: seven exposures of a still view, AlignMTB and Debevec and Malik), held as calibrated (CaptureOptions.resolveCalibratedResponse re-solves it).',
     '',
     HEADER,
-    ...summarise(results.filter((r) => r.spec.exposure === 'auto')).map(methodRow),
+    ...summarise(headline(results).filter((r) => r.spec.exposure === 'auto')).map(methodRow),
     '',
     '## Mean over all scenes',
     '',
@@ -162,6 +175,12 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     '## Exposures and response recovered from the pixels (phone engines)',
     '',
     ...radiometryRows(results),
+    '',
+    '## Orientation of the kept images (drift correction)',
+    '',
+    "Degrees between each kept image's orientation and the synthetic camera's truth, over the images each engine holds at the end: as the tracker reported it, and as the builds use it (lumicap's engines register each kept image to the probe's map in a worker and filter the drift, capture/driftCorrection.ts; **-drift-off** takes the tracker's poses; **-clean-poses** is fed the true poses).",
+    '',
+    ...orientationRows(results),
     '',
     '## Metrics',
     METRIC_DEFINITIONS,
@@ -199,13 +218,17 @@ export function printTable(results: SceneResult[], log: (s: string) => void = co
     for (const m of ms) log(`${pad(id, 44)}${pad(m.method, 30)}${[f(m.coverage), f(m.radianceLogRmse), f(m.radianceLogRmseSphere), f(m.irradianceRelRmse), f(m.specularRelRmse.r025), f(m.specularRelRmse.r050), f(m.renderDb.spheres, 1), f(m.renderDb.lantern, 1), f(m.peakRatio)].map((x) => x.padStart(8)).join('')}`);
   };
   for (const r of results) rows(r.spec.id, r.methods);
-  rows('MEAN', summarise(results));
-  rows('MEAN auto (phone)', summarise(results.filter((r) => r.spec.exposure === 'auto')));
+  rows('MEAN', summarise(headline(results)));
+  rows('MEAN auto (phone)', summarise(headline(results).filter((r) => r.spec.exposure === 'auto')));
   for (const r of results) log(`${pad(r.spec.id, 44)}first build ${f(r.firstBuildSeconds, 1)} s, 80% coverage ${f(r.coverage80Seconds, 1)} s, ${r.keptImages} kept, ${r.probesBuilt}/${r.probesCreated} probes built; clipped ${r.clippedSources ? `${r.clippedSources.clippedTexels} texels, ${r.clippedSources.regions} regions, ${r.clippedSources.modelled} modelled, main ${f(r.clippedSources.mainDirectionErrorDegrees)} deg [${r.clippedSources.notes.join('; ')}]` : '-'}`);
   for (const r of results) {
     for (const m of r.methods) {
       const a = m.radiometry;
       if (a) log(`${pad(r.spec.id, 44)}${pad(m.method, 30)} exposures median ${(100 * a.exposureErrorMedian).toFixed(1)}% p90 ${(100 * a.exposureErrorP90).toFixed(1)}% over ${a.images}; response log RMSE ${a.responseLogRmse.map((x) => f(x)).join('/')}${a.responseSolved ? '' : ` (response held as calibrated${a.message ? `; ${a.message}` : ''})`}`);
+    }
+    for (const m of r.methods) {
+      const o = m.orientation;
+      if (o && !m.method.includes('/')) log(`${pad(r.spec.id, 44)}${pad(m.method, 30)} orientation error of ${o.images} kept images: reported median ${f(o.reportedMedian)} p90 ${f(o.reportedP90)} deg, used median ${f(o.usedMedian)} p90 ${f(o.usedP90)} deg; ${o.registered} registered, ${o.refused} refused${o.lastRefusal ? ` (last: ${o.lastRefusal})` : ''}`);
     }
     if (r.calibration) log(`${pad(r.spec.id, 44)}bracket calibration ${r.calibration.ok ? `log RMSE ${r.calibration.responseLogRmse.map((x) => f(x)).join('/')}` : `failed: ${r.calibration.message}`}`);
   }

@@ -25,9 +25,11 @@ const scenes: Array<Omit<EvalSceneSpec, 'id' | 'exposure'>> = [
  * same frames, without exposure times or response, to the phone engines (the headline:
  * what a phone browser gives).
  */
-export const EVAL_SCENES: EvalSceneSpec[] = scenes.flatMap((s) =>
-  (['bracketed', 'auto'] as const).map((exposure) => ({ ...s, exposure, id: `${s.panorama.replace(/_1k\.hdr$/, '')}-${s.trajectory}-${exposure}` })),
-);
+export const EVAL_SCENES: EvalSceneSpec[] = [
+  ...scenes.flatMap((s) => (['bracketed', 'auto'] as const).map((exposure) => ({ ...s, exposure, id: `${s.panorama.replace(/_1k\.hdr$/, '')}-${s.trajectory}-${exposure}` }))),
+  // The drift correction's stress scene (#16): a tracker drifting 10 degrees per minute, the phone's camera.
+  { panorama: 'st_fagans_interior_1k.hdr', kind: 'indoor', trajectory: 'ar-user', seed: 18, response: 'lumicap-rgb-s-curves', exposure: 'auto', driftDegreesPerMinute: 10, id: 'st_fagans_interior-ar-user-auto-drift10' },
+];
 
 /** The issue's settings: 60 s at 10 frames/s, 640x480, face size 128. */
 export const FULL_SETTINGS: EvalSettings = { durationSeconds: 60, fps: 10, width: 640, height: 480, faceSize: 128, renderSize: 96, thumbnails: true };

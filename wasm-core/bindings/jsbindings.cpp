@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "lumicap/alignment.h"
+#include "lumicap/rotation_registration.h"
 #include "lumicap/bracket_calibration.h"
 #include "lumicap/build_info.h"
 #include "lumicap/capture_scheduler.h"
@@ -86,6 +87,30 @@ val alignEccJs(const val& templatePixels, const val& inputPixels, int width, int
   out.set("correlation", r.correlation);
   out.set("warp", val::array(std::vector<double>(r.warp.begin(), r.warp.end())));
   out.set("error", r.error);
+  return out;
+}
+
+// Camera grey, map grey (same size), map mask (bytes, nonzero = data), OpenCV-convention
+// intrinsics: the rotation from the rendered view to the camera's (rotation_registration.h).
+val registerRotationJs(const val& cameraPixels, const val& mapPixels, const val& maskBytes, int width, int height, double fx, double fy,
+                       double cx, double cy) {
+  const auto camera = emscripten::convertJSArrayToNumberVector<float>(cameraPixels);
+  const auto map = emscripten::convertJSArrayToNumberVector<float>(mapPixels);
+  const auto mask = emscripten::convertJSArrayToNumberVector<std::uint8_t>(maskBytes);
+  const std::size_t expected = width > 0 && height > 0 ? static_cast<std::size_t>(width) * static_cast<std::size_t>(height) : 0;
+  lumicap::RotationRegistration r;
+  if (expected == 0 || camera.size() != expected || map.size() != expected || mask.size() != expected)
+    r.error = "camera, map and mask must hold width*height values each";
+  else
+    r = lumicap::registerRotation({camera.data(), width, height}, {map.data(), width, height}, mask.data(), {fx, fy, cx, cy});
+  val out = val::object();
+  out.set("ok", r.ok);
+  out.set("error", r.error);
+  out.set("rotation", val::array(std::vector<double>(r.rotation.begin(), r.rotation.end())));
+  out.set("angleDegrees", r.angleDegrees);
+  out.set("correlation", r.correlation);
+  out.set("overlap", r.overlap);
+  out.set("greyPerDegree", r.greyPerDegree);
   return out;
 }
 
@@ -728,6 +753,7 @@ EMSCRIPTEN_BINDINGS(lumicap_core) {
       .field("target", &lumicap::BuildInfo::target);
   emscripten::function("buildInfo", &lumicap::buildInfo);
   emscripten::function("alignEcc", &alignEccJs);
+  emscripten::function("registerRotation", &registerRotationJs);
   emscripten::function("estimateClippedSources", &estimateClippedSourcesJs);
 
   emscripten::function("responseModelSrgb", &responseModelSrgbJs);

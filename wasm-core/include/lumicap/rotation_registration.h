@@ -29,7 +29,7 @@ struct RotationRegistrationOptions {
   int borderMarginPx = 4;       // template border left out, at full resolution
   // Rejection: a wrong correction is worse than none (the drift filter keeps going).
   double minCorrelation = 0.85;     // ECC's final enhanced correlation coefficient
-  double minOverlap = 0.5;          // fraction of the camera image that lands on map data
+  double minOverlap = 0.3;          // fraction of the camera image that lands on map data
   // RMS grey change for 1 degree of rotation about the worst-observed axis (the smallest
   // eigenvalue of the Gauss-Newton matrix of the rotation, on the camera image): below
   // it the view has too little texture to fix all three angles.

@@ -38,6 +38,8 @@ export interface AppSnapshot {
     /** The probe being built now (over several frames), and the one whose IBL is being processed; null: none. */
     building: number | null;
     processingIbl: number | null;
+    /** The pose-drift correction (null: off): registrations accepted and refused, the yaw estimate (degrees), a worker failure. */
+    drift: { registered: number; refused: number; yawDegrees: number; workerFailure: string | null; description: string } | null;
   } | null;
   /** The placed object: its name, the loader's warnings and its animation (the clip played, playing or paused); null when none is loaded. */
   model: { name: string; warnings: string[]; animation: { clip: string; playing: boolean } | null } | null;
@@ -136,6 +138,9 @@ export function automationApi(
               keptImages: capture.imageCount,
               building: capture.work.building,
               processingIbl: capture.work.processingIbl,
+              drift: capture.driftState
+                ? { registered: capture.driftState.registered, refused: capture.driftState.refused, yawDegrees: capture.driftState.offsetDegrees[0], workerFailure: capture.driftState.workerFailure, description: capture.driftDescription }
+                : null,
             }
           : null,
         model: app.modelInfo ? { name: app.modelInfo.name, warnings: [...app.modelInfo.warnings], animation: app.modelInfo.animation } : null,

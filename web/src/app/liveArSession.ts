@@ -46,6 +46,8 @@ export interface LiveStatus {
   lighting: string;
   /** What fills the directions the capture has not seen. */
   fill: string;
+  /** The pose-drift correction's state. */
+  drift: string;
   /** Where the object's probe lacks data (guidance.ts). */
   hint: string;
   recording: RecorderStats | null;
@@ -105,7 +107,7 @@ export class LiveArSession {
     this.unsubscribe = app.on('gpu-restored', this.onGpuRestored);
     this.status = {
       frames: 0, cameraFrames: 0, kept: 0, rejected: 0, lastDecision: null, probe: -1, readyCones: 0, builtProbes: 0, placed: false, hit: false,
-      lighting: 'static neutral environment', fill: pipeline.capture.fillDescription, hint: 'place the object first', recording: null, user: [0, 0], object: null, probes: [], referenceSpace: spaceType,
+      lighting: 'static neutral environment', fill: pipeline.capture.fillDescription, drift: pipeline.capture.driftDescription, hint: 'place the object first', recording: null, user: [0, 0], object: null, probes: [], referenceSpace: spaceType,
       spacingMetres: pipeline.capture.scheduler.config.spacingMetres,
       paused: false,
     };
@@ -395,6 +397,7 @@ export class LiveArSession {
     });
     this.status.recording = this.recorder?.stats ?? null;
     this.status.fill = pipeline.capture.fillDescription;
+    this.status.drift = pipeline.capture.driftDescription;
     const object = this.status.object;
     this.status.hint = objectProbeHint(pipeline, object ? [object[0], 0, object[1]] : null, this.viewOrientation);
     this.view.status({ ...this.status });

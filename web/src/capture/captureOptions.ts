@@ -69,6 +69,12 @@ export interface CaptureOptions {
    * surround (clippedSources.ts); 'off' keeps the clip level, a lower bound (the thesis).
    */
   clippedSources: ClippedSourceMode;
+  /**
+   * Pose-drift correction (HDR; driftCorrection.ts): each kept image registered to its
+   * probe's map in a worker, a filtered drift applied to every image and frame (ours);
+   * false takes the tracker's poses as they come (the thesis).
+   */
+  driftCorrection: boolean;
   scheduler: Partial<SchedulerConfig>;
 }
 
@@ -90,6 +96,7 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   resolveCalibratedResponse: false,
   cpuCopyReadback: 'sync',
   clippedSources: 'estimate',
+  driftCorrection: true,
   scheduler: {},
 };
 
@@ -97,10 +104,10 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
 const THESIS_SCHEDULER: Partial<SchedulerConfig> = { farFieldFrames: false, firstBuildSeconds: Number.POSITIVE_INFINITY };
 
 /** The thesis's HDR method as written (3.3.2, 4.5.2-4.5.3), selectable for comparison: strict capture radius, N ready cones, flat ambient fill. */
-export const THESIS_HDR: Partial<CaptureOptions> = { falloffInWeights: false, perChannelWeights: false, distrustClipped: false, coverageGain: 1, fill: 'ambient', clippedSources: 'off', scheduler: THESIS_SCHEDULER };
+export const THESIS_HDR: Partial<CaptureOptions> = { falloffInWeights: false, perChannelWeights: false, distrustClipped: false, coverageGain: 1, fill: 'ambient', clippedSources: 'off', driftCorrection: false, scheduler: THESIS_SCHEDULER };
 
 /** The thesis's SDR baseline as written (4.4): strict capture radius, N ready cones, flat ambient fill. */
-export const THESIS_SDR: Partial<CaptureOptions> = { mode: 'sdr', fill: 'ambient', scheduler: THESIS_SCHEDULER };
+export const THESIS_SDR: Partial<CaptureOptions> = { mode: 'sdr', fill: 'ambient', driftCorrection: false, scheduler: THESIS_SCHEDULER };
 
 export function resolveCaptureOptions(options: Partial<CaptureOptions>): CaptureOptions {
   const o = { ...DEFAULT_CAPTURE, ...options };

@@ -19,11 +19,14 @@ import type { GpuContext } from '../gpu/gpuContext';
 import type { LayeredTarget } from '../gpu/targets';
 import type { Frame, SourceCapabilities } from '../sources/frame';
 import type { CameraResponse } from '../sources/sessionSchema';
+import { CoreWorker } from '../core/coreWorker';
 import { BuildQueue, type PostBuildWork } from './buildQueue';
 import { type CaptureOptions, resolveCaptureOptions } from './captureOptions';
 import { applyClippedPatch } from './clippedSources';
 import type { FillMethod } from './holeFill';
 import type { CaptureStrategy } from './captureStrategy';
+import { DriftCorrection, type DriftStats, REBUILD_AFTER_DEGREES } from './driftCorrection';
+import { angleBetweenDegrees } from './driftFilter';
 import { MAX_SHARE_DISTANCE_METRES, neighbourWeight } from './farField';
 import { HdrCapture } from './hdrCapture';
 import { ImageStore, type StoredImage } from './imageStore';
@@ -55,6 +58,9 @@ export interface PersistedCapture {
   copies: number;
 }
 
+/** A probe is rebuilt for moved images at most this often (session seconds); finishPendingWork rebuilds every one. */
+export const STALE_REBUILD_SECONDS = 5;
+
 export interface CompletedBuild {
   probe: number;
   images: number;
@@ -81,6 +87,8 @@ export class CaptureSession {
   private clock = 0;
   private buildStarted = 0;
   private buildImages = 0;
+  /** The images of the build in progress (the drift filter's new map version is made from them). */
+  private buildImageList: readonly StoredImage[] = [];
   /** Exposure and response from the pixels, made on the first frame without an exposure time. */
   private radiometry: PixelRadiometry | null = null;
   private lastProbe = 0;
@@ -98,6 +106,16 @@ export class CaptureSession {
   private refillCount = 0;
   /** Where the object stands (world x, z, metres): the probes nearest it are evicted last. */
   private focus: readonly [number, number] | null = null;
+  /** The pose-drift correction (HDR with options.driftCorrection), its worker made on first use. */
+  private drift: DriftCorrection | null = null;
+  private readonly worker: CoreWorker | null = null;
+  /** When each probe was last rebuilt for moved images (session seconds): at most one such rebuild per STALE_REBUILD_SECONDS. */
+  private readonly staleBuiltAt = new Map<number, number>();
+  private sessionSeconds = 0;
+  /** Every stale probe is due (finishPendingWork), not only those past their interval. */
+  private allStaleDue = false;
+  /** Each built probe's map version in the drift filter (a new one per build: its bias is estimated). */
+  private readonly mapVersions = new Map<number, number>();
 
   constructor(
     gpu: GpuContext,
@@ -112,12 +130,17 @@ export class CaptureSession {
     this.images = new ImageStore(gpu.gl, this.options.imageMaxWidth);
     this.probes = new ProbeStore(gpu.gl, this.options.faceSize);
     this.probes.readback = this.options.cpuCopyReadback;
+    if (this.options.mode === 'hdr' && this.options.driftCorrection) {
+      this.worker = new CoreWorker();
+      this.drift = new DriftCorrection(gpu, this.worker);
+    }
     this.createMethod();
     this.queue = new BuildQueue(
       {
         pendingBuilds: () => {
           const due = this.scheduler.pendingBuilds();
-          return [...due, ...[...this.refills].filter((p) => !due.includes(p))];
+          const more = [...this.refills, ...this.staleDue()];
+          return [...due, ...more.filter((p, i) => !due.includes(p) && more.indexOf(p) === i)];
         },
         begin: (probe) => this.beginBuild(probe),
         step: (n) => this.strategy.stepBuild(n),
@@ -156,6 +179,7 @@ export class CaptureSession {
     this.images = new ImageStore(gpu.gl, this.options.imageMaxWidth);
     if (this.options.fill !== 'ambient') for (let p = 0; p < this.scheduler.probeCount(); p++) for (const id of this.scheduler.forgetImages(p)) this.radiometry?.remove(id);
     this.createMethod();
+    this.drift?.restoreGpu(gpu);
     this.radiometry?.restoreGpu(gpu);
     if (this.radiometry) updateInverseResponseTexture(gpu.gl, this.inverseResponse, this.cameraResponse);
     for (const probe of this.probes.restoreGpu(gpu.gl)) this.dependents?.restored(probe, this.probes.get(probe)!.radiance!);
@@ -199,6 +223,8 @@ export class CaptureSession {
     for (const m of saved.maps) {
       if (m.probe < 0 || m.probe >= this.scheduler.probeCount()) continue;
       const target = this.probes.adoptSaved(m.probe, m.builds, m.faces, this.clock);
+      // A kept map's bias is unknown to this session's filter: a version of its own.
+      if (this.drift) this.mapVersions.set(m.probe, this.drift.filter.newMapVersion(0, new Map(), 1));
       this.dependents?.restored(m.probe, target);
       restored.push(m.probe);
     }
@@ -225,7 +251,13 @@ export class CaptureSession {
   /** One frame through the core and the GPU capture; also advances the build queue. */
   onFrame(frame: Frame, capabilities: SourceCapabilities): FrameDecision {
     this.clock++;
+    this.sessionSeconds = frame.timestampSeconds;
     this.probes.poll();
+    this.pollDrift();
+    // The drift correction's current estimate applies to the frame from here on (the
+    // core's cone, the kept image); the tracker's orientation stays with the image.
+    const reported = frame.worldFromCamera.orientation;
+    if (this.drift) frame = { ...frame, worldFromCamera: { position: frame.worldFromCamera.position, orientation: this.drift.orientationFor(reported, frame.timestampSeconds) } };
     const s = this.schedulerFrame;
     s.timestampSeconds = frame.timestampSeconds;
     s.imageId = frame.index;
@@ -243,14 +275,74 @@ export class CaptureSession {
     if (d.replacedImageId >= 0) this.releaseImage(d.replacedImageId);
     this.strategy.onDecision(frame, d);
     const kept = d.keep ? this.images.get(frame.index) : undefined;
+    if (kept) kept.reportedOrientation = [...reported];
     if (kept && this.radiometry) {
       if (estimated !== null) kept.exposureSeconds = estimated;
       this.radiometry.addKept(kept);
       if (this.radiometry.solveDue && this.queue.inProgress === null) this.solveRadiometry();
     }
     this.enforceBudget();
+    if (kept && this.drift) this.registerKept(kept);
     this.queue.advance();
     return d;
+  }
+
+  /**
+   * A kept image registered against its probe's map as it is now, or (its probe not built
+   * yet) the nearest built probe's within sharing distance: under the distant-light
+   * assumption the projection makes, any map shows the same directions (the far-field
+   * sharing's parallax risk; a poor match is refused). Registered to the map it helped
+   * build, an image mostly finds itself, so one kept before any map keeps the filter's.
+   */
+  private registerKept(kept: StoredImage): void {
+    const site = this.scheduler.probeInfo(kept.probe);
+    const candidates = [kept.probe, ...(site ? this.sharingProbes(kept.probe).map((n) => n.probe) : [])];
+    const probe = candidates.find((p) => this.probes.get(p)?.radiance && this.mapVersions.has(p));
+    if (probe === undefined) return;
+    this.drift!.request(kept, this.probes.get(probe)!.radiance!, this.mapVersions.get(probe)!, this.inverseResponse);
+  }
+
+  /** Applies the registrations that came back; probes whose images moved far enough become due a rebuild. */
+  private pollDrift(): void {
+    if (this.drift?.poll((id) => this.images.get(id), () => this.images.all())) this.markMoved();
+  }
+
+  /** Probes whose images moved by more than REBUILD_AFTER_DEGREES since they were last accumulated are due a rebuild. */
+  private markMoved(): void {
+    for (const img of this.images.all()) {
+      if (img.builtOrientation && angleBetweenDegrees(img.builtOrientation, img.worldFromCamera.orientation) > REBUILD_AFTER_DEGREES && this.probes.get(img.probe)?.radiance) this.drift!.markStale(img.probe);
+    }
+  }
+
+  /** Stale probes due a rebuild now: at most one per probe per STALE_REBUILD_SECONDS of session time. */
+  private staleDue(): number[] {
+    if (!this.drift) return [];
+    return [...this.drift.stale].filter((p) => this.allStaleDue || this.sessionSeconds - (this.staleBuiltAt.get(p) ?? Number.NEGATIVE_INFINITY) >= STALE_REBUILD_SECONDS);
+  }
+
+  /**
+   * Waits for every registration in flight and applies it (the eval and tests call this
+   * after each frame, so their results do not depend on the worker's timing).
+   */
+  async settleDrift(): Promise<void> {
+    if (!this.drift) return;
+    if (await this.drift.settle((id) => this.images.get(id), () => this.images.all())) this.markMoved();
+  }
+
+  /** The drift correction's figures (null when off): registrations, refusals, the filter's offset now, a worker failure. */
+  get driftState(): (DriftStats & { offsetDegrees: [number, number, number]; pending: number }) | null {
+    if (!this.drift) return null;
+    return { ...this.drift.stats, offsetDegrees: this.drift.offsetDegreesAt(this.sessionSeconds), pending: this.drift.pendingCount };
+  }
+
+  /** The kept images' orientations: the tracker's and the one the builds use (the eval's orientation errors). */
+  keptOrientations(): Array<{ imageId: number; probe: number; reported: readonly number[]; used: readonly number[]; registration: string }> {
+    return this.images.all().map((img) => ({ imageId: img.imageId, probe: img.probe, reported: img.reportedOrientation, used: [...img.worldFromCamera.orientation], registration: img.registration }));
+  }
+
+  /** Makes the drift correction's worker throw (tests of the failure path). */
+  crashDriftWorkerForTest(): Promise<unknown> {
+    return this.worker ? this.worker.crashForTest().catch((e: Error) => e.message) : Promise.resolve('no worker');
   }
 
   /**
@@ -334,9 +426,14 @@ export class CaptureSession {
     this.strategy.extract(probe, output, { previous: null, neighbours: this.neighbours(probe), platformSh: this.priorSh }, fill);
   }
 
-  /** Runs every due build and its IBL to completion now (end of a session, eval). */
+  /** Runs every due build and its IBL to completion now (end of a session, eval); every probe whose images moved is rebuilt. */
   finishPendingWork(): void {
-    this.queue.finishPending();
+    this.allStaleDue = true;
+    try {
+      this.queue.finishPending();
+    } finally {
+      this.allStaleDue = false;
+    }
     this.probes.flushCpuCopies();
   }
 
@@ -376,12 +473,18 @@ export class CaptureSession {
     if (this.radiometry?.stale) this.solveRadiometry();
     const plan = this.scheduler.buildPlan(probe);
     const images = plan.map((p) => this.images.get(p.imageId)).filter((img): img is StoredImage => img !== undefined);
+    if (this.drift?.stale.has(probe)) this.staleBuiltAt.set(probe, this.sessionSeconds);
+    this.drift?.built(probe);
     if (!this.strategy.mayRebuildFrom(images.length, plan.length) && this.probes.get(probe)?.radiance) {
       // Rebuilding from what is left would throw away data the built map holds: keep it.
       this.scheduler.markBuilt(probe);
       return false;
     }
+    // The filter's latest estimate for the images it corrects; what each is accumulated with.
+    this.drift?.refresh(images);
+    for (const img of images) img.builtOrientation = [...img.worldFromCamera.orientation];
     this.buildImages = images.length;
+    this.buildImageList = images;
     this.strategy.beginBuild(probe, images);
     return true;
   }
@@ -398,6 +501,18 @@ export class CaptureSession {
     }
     this.probes.get(probe)!.builds++;
     this.scheduler.markBuilt(probe);
+    // A new map version: its bias (the remaining mean error of the images it was built from) is the filter's to estimate.
+    if (this.drift) {
+      const registered = new Map<number, number>();
+      let filtered = 0;
+      let filteredTime = 0;
+      for (const img of this.buildImageList) {
+        if (img.registration === 'registered') registered.set(img.registeredVersion, (registered.get(img.registeredVersion) ?? 0) + 1);
+        else (filtered++, (filteredTime += img.timestampSeconds));
+      }
+      this.mapVersions.set(probe, this.drift.filter.newMapVersion(this.sessionSeconds, registered, filtered, filtered > 0 ? filteredTime / filtered : this.sessionSeconds));
+    }
+    this.buildImageList = [];
     this.completedBuilds.push({ probe, images: this.buildImages, milliseconds: performance.now() - this.buildStarted });
     // The probes that share this one's map fill their holes from it again (not from a refill: no ping-pong).
     if (this.options.fill === 'shared') for (const n of this.sharingProbes(probe)) this.refills.add(n.probe);
@@ -450,6 +565,14 @@ export class CaptureSession {
     if (this.options.fill === 'ambient') return 'holes: flat ambient colour (thesis)';
     const prior = this.priorSh ? "platform light estimate at the capture's scale" : 'up/down fit to the data';
     return `holes: ${this.options.fill === 'shared' ? "previous map, other probes' maps, then " : 'previous map, then '}pull-push over ${prior}`;
+  }
+
+  /** The drift correction for the overlay: off, or its yaw estimate and registrations (and a worker failure, named). */
+  get driftDescription(): string {
+    const d = this.driftState;
+    if (!d) return this.options.mode === 'hdr' ? "drift: tracker's poses (correction off)" : "drift: tracker's poses";
+    const state = `yaw ${d.offsetDegrees[0] >= 0 ? '+' : ''}${d.offsetDegrees[0].toFixed(2)} deg, ${d.registered} images registered, ${d.refused} refused`;
+    return d.workerFailure ? `drift: held at ${state}; ${d.workerFailure}` : `drift: ${state}`;
   }
 
   /** Built probes within sharing distance of `probe`, nearest first, itself excluded. */
@@ -527,6 +650,8 @@ export class CaptureSession {
   }
 
   dispose(): void {
+    this.drift?.dispose();
+    this.worker?.dispose();
     this.scheduler.dispose();
     this.images.dispose();
     this.probes.dispose();

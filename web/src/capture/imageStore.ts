@@ -1,8 +1,10 @@
 // Kept camera images on the GPU, one RGBA8 texture each, downscaled (default to at
 // most 320 px wide: 640x480 -> 320x240, 300 KB) with their pose, intrinsics and
 // exposure. An image dropped by the core's slot policy releases its texture at once.
+import type { Quat } from '../common/vec';
 import type { ProjectedImage } from '../gpu/passes/projectedImage';
 import type { Frame } from '../sources/frame';
+import type { RegistrationState } from './driftCorrection';
 
 /** A kept image: what the projection passes read (intrinsics of the stored, downscaled
  * image; exposure 1 when the source does not know it: relative radiance only), and whose it is. */
@@ -13,6 +15,15 @@ export interface StoredImage extends ProjectedImage {
   /** Horizontal distance from the probe's centre when kept (metres; > capture radius: a far-field image). */
   distanceMetres: number;
   bytes: number;
+  /** The tracker's orientation (worldFromCamera.orientation is the corrected one the builds use; driftCorrection.ts). */
+  reportedOrientation: Quat;
+  timestampSeconds: number;
+  registration: RegistrationState;
+  /** An accepted registration: the offset measured in its map's frame (radians, world axes) and that map's version (driftFilter.ts). */
+  registeredOffset: [number, number, number] | null;
+  registeredVersion: number;
+  /** worldFromCamera.orientation when the image was last accumulated (null: never). */
+  builtOrientation: Quat | null;
 }
 
 export class ImageStore {
@@ -41,6 +52,10 @@ export class ImageStore {
   }
   get(imageId: number): StoredImage | undefined {
     return this.images.get(imageId);
+  }
+  /** Every kept image (the drift correction's refresh, the eval's orientation errors). */
+  all(): StoredImage[] {
+    return [...this.images.values()];
   }
   probeBytes(probe: number): number {
     let n = 0;
@@ -92,6 +107,12 @@ export class ImageStore {
       intrinsics: { fx: k.fx * sx, fy: k.fy * sy, cx: k.cx * sx, cy: k.cy * sy, width: w, height: h },
       exposureSeconds: frame.exposure.source === 'unknown' || !(frame.exposure.seconds > 0) ? 1 : frame.exposure.seconds,
       bytes: w * h * 4,
+      reportedOrientation: [...frame.worldFromCamera.orientation],
+      timestampSeconds: frame.timestampSeconds,
+      registration: 'waiting',
+      registeredOffset: null,
+      registeredVersion: 0,
+      builtOrientation: null,
     };
     this.release(imageId);
     this.images.set(imageId, image);

@@ -8,6 +8,7 @@ import type { LumicapCoreFactory, LumicapCoreModule } from './lumicap_core';
 const CORE_API = {
   buildInfo: true,
   alignEcc: true,
+  registerRotation: true,
   enumValues: true,
   defaultSchedulerConfig: true,
   validateSchedulerConfig: true,

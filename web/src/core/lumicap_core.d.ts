@@ -14,6 +14,21 @@ export interface BuildInfo {
 /** OpenCV's MOTION_TRANSLATION (0), EUCLIDEAN (1), AFFINE (2), HOMOGRAPHY (3); see motionModel.ts. */
 export type MotionModelValue = 0 | 1 | 2 | 3;
 
+/** wasm-core/include/lumicap/rotation_registration.h */
+export interface RotationRegistrationResult {
+  /** False: rejected (textureless, no match, too little map data) or bad input; see error. */
+  ok: boolean;
+  error: string;
+  /** Quaternion x, y, z, w in OpenCV camera axes: worldFromCamera = worldFromRendered * rotation. */
+  rotation: [number, number, number, number];
+  angleDegrees: number;
+  correlation: number;
+  /** Fraction of the camera image on map data. */
+  overlap: number;
+  /** RMS grey change per degree about the worst-observed axis (texture). */
+  greyPerDegree: number;
+}
+
 export interface EccResult {
   ok: boolean;
   correlation: number;
@@ -30,6 +45,8 @@ export interface LumicapCoreModule {
   /** Grey images in [0, 1], row-major width*height floats each. */
   /** Clipped light sources of a cube map (wasm-core/include/lumicap/clipped_sources.h). */
   estimateClippedSources(rgba: Float32Array, clipped: Uint8Array, faceSize: number, options: ClippedSourceOptions): ClippedSourcesResult;
+  /** Camera and map grey (width*height each), map mask (nonzero = data), OpenCV-convention intrinsics (pixel centres at integers). */
+  registerRotation(camera: Float32Array, map: Float32Array, mask: Uint8Array, width: number, height: number, fx: number, fy: number, cx: number, cy: number): RotationRegistrationResult;
   alignEcc(
     templatePixels: Float32Array,
     inputPixels: Float32Array,

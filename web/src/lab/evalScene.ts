@@ -48,6 +48,8 @@ export interface EvalSceneSpec {
   /** The synthetic camera's response curve (common/cameraResponse.ts). */
   response: ResponseName;
   seed: number;
+  /** The tracker's yaw drift (degrees per minute; REALISTIC_POSES' 3 when absent): a stress scene has 10. */
+  driftDegreesPerMinute?: number;
 }
 
 export interface EvalSettings {
@@ -93,6 +95,25 @@ export interface MethodResult {
   probe: number;
   /** Phone engines with exposures from the pixels: what they recovered. */
   radiometry?: RadiometryAccuracy;
+  /** Captured HDR methods: the true orientation error of the kept images (degrees). */
+  orientation?: OrientationAccuracy;
+}
+
+/**
+ * The kept images' true orientation error (degrees, the angle between the orientation
+ * and the synthetic camera's truth) as the tracker reported it and as the builds use it
+ * (after the drift correction), over every image the engine holds at the end.
+ */
+export interface OrientationAccuracy {
+  images: number;
+  reportedMedian: number;
+  reportedP90: number;
+  usedMedian: number;
+  usedP90: number;
+  /** Registrations accepted and refused (drift correction on), else 0. */
+  registered: number;
+  refused: number;
+  lastRefusal: string;
 }
 
 export interface SceneResult {
@@ -333,7 +354,8 @@ function sessionConfig(spec: EvalSceneSpec, settings: EvalSettings): SyntheticCo
   return {
     ...DEFAULT_SYNTHETIC,
     panoramaName: spec.panorama, seed: spec.seed, durationSeconds: settings.durationSeconds, fps: settings.fps,
-    width: settings.width, height: settings.height, exposure: spec.exposure, noise: true, encoding: 'jpeg', poseError: REALISTIC_POSES,
+    width: settings.width, height: settings.height, exposure: spec.exposure, noise: true, encoding: 'jpeg',
+    poseError: { ...REALISTIC_POSES, yawDriftDegreesPerMinute: spec.driftDegreesPerMinute ?? REALISTIC_POSES.yawDriftDegreesPerMinute },
     response: spec.response,
   };
 }
@@ -348,6 +370,24 @@ const isPhone = (m: string) => (PHONE_METHODS as readonly string[]).includes(m);
 
 /** A phone's view of a frame: the same pixels and pose, no exposure time. */
 const phoneFrame = (f: Frame): Frame => ({ ...f, exposure: { seconds: 0, iso: 0, source: 'unknown' } });
+/** The same with the true pose: a tracker without drift (the drift correction's ceiling). */
+const cleanPoseFrame = (f: Frame): Frame => ({ ...phoneFrame(f), worldFromCamera: f.groundTruth!.worldFromCamera });
+
+const quantile = (sorted: number[], q: number) => sorted[Math.min(sorted.length - 1, Math.floor(sorted.length * q))] ?? Number.NaN;
+
+/** The engine's kept images against the synthetic camera's true orientations. */
+function orientationAccuracy(engine: ProbePipeline, source: SyntheticSource): OrientationAccuracy | undefined {
+  const kept = engine.capture.keptOrientations().filter((k) => source.plan[k.imageId]);
+  if (kept.length === 0) return undefined;
+  const angle = (a: readonly number[], b: readonly number[]) => (2 * Math.acos(Math.min(1, Math.abs(a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]! + a[3]! * b[3]!))) * 180) / Math.PI;
+  const reported = kept.map((k) => angle(k.reported, source.plan[k.imageId]!.truePose.orientation)).sort((a, b) => a - b);
+  const used = kept.map((k) => angle(k.used, source.plan[k.imageId]!.truePose.orientation)).sort((a, b) => a - b);
+  const d = engine.capture.driftState;
+  return {
+    images: kept.length, reportedMedian: quantile(reported, 0.5), reportedP90: quantile(reported, 0.9), usedMedian: quantile(used, 0.5), usedP90: quantile(used, 0.9),
+    registered: d?.registered ?? 0, refused: d?.refused ?? 0, lastRefusal: d?.lastRefusal ?? '',
+  };
+}
 
 /** RMSE of log f^-1 over codes 16..240, per channel. */
 function responseLogRmse(table: { r: number[]; g: number[]; b: number[] }, truth: ResponseName): [number, number, number] {
@@ -394,7 +434,10 @@ async function captureSession(source: SyntheticSource, engines: Engines, anchor:
     const frame = await source.frame(i);
     const phone = phoneFrame(frame);
     for (const [name, engine] of Object.entries(engines)) {
-      const d = isPhone(name) ? engine.onFrame(phone, PHONE_CAPABILITIES) : engine.onFrame(frame, source.capabilities);
+      const input = name === 'hdr-lumicap-phone-clean-poses' ? cleanPoseFrame(frame) : isPhone(name) ? phone : frame;
+      const d = engine.onFrame(input, isPhone(name) ? PHONE_CAPABILITIES : source.capabilities);
+      // Each registration applied before the next frame: the figures do not depend on the worker's timing.
+      await engine.capture.settleDrift();
       if (engine === ours && d.keep) run.kept++;
       if (d.keep) keptBy[name] = (keptBy[name] ?? 0) + 1;
     }
@@ -467,6 +510,8 @@ function methodMaps(gpu: GpuContext, engines: Engines, anchor: readonly number[]
     'hdr-t1-phone': captured('hdr-t1-phone'),
     'hdr-lumicap-phone-srgb-prior': captured('hdr-lumicap-phone-srgb-prior'),
     'hdr-lumicap-phone': captured('hdr-lumicap-phone'),
+    'hdr-lumicap-phone-drift-off': captured('hdr-lumicap-phone-drift-off'),
+    'hdr-lumicap-phone-clean-poses': captured('hdr-lumicap-phone-clean-poses'),
   };
 }
 
@@ -610,6 +655,8 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
     engines['hdr-t1-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'none' });
     engines['hdr-lumicap-phone-srgb-prior'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: null });
     engines['hdr-lumicap-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null });
+    engines['hdr-lumicap-phone-drift-off'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null, driftCorrection: false });
+    engines['hdr-lumicap-phone-clean-poses'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null, driftCorrection: false });
   }
   const ours = engines['hdr-lumicap'];
   // The object's place, as the app chooses it: on the floor, 1 m ahead of the first pose.
@@ -649,6 +696,8 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
       const accuracy = radiometryAccuracy(core, engine, source, spec.response);
       if (accuracy) result.radiometry = accuracy;
     }
+    const orientation = engine && engine.capture.options.mode === 'hdr' ? orientationAccuracy(engine, source) : undefined;
+    if (orientation) result.orientation = orientation;
     methods.push(result);
     thumbnails(method, m.faces, result.scale, lit);
   }

@@ -13,6 +13,8 @@ export interface OverlayStatus {
   lighting: string;
   /** What fills the directions the capture has not seen (CaptureSession.fillDescription). */
   fill: string;
+  /** The pose-drift correction's state (CaptureSession.driftDescription). */
+  drift: string;
   /** Where the object's probe lacks data, as a hint (app/guidance.ts). */
   hint: string;
   recording: { frames: number; writtenBytes: number } | null;
@@ -27,7 +29,7 @@ export function progressText(s: OverlayStatus, method: string): string {
 }
 
 export function lightingText(s: OverlayStatus): string {
-  return `lighting: ${s.lighting} · ${s.fill} · hint: ${s.hint}${s.recording ? ` · recording ${s.recording.frames} frames, ${(s.recording.writtenBytes / 1e6).toFixed(1)} MB` : ''}`;
+  return `lighting: ${s.lighting} · ${s.fill} · ${s.drift} · hint: ${s.hint}${s.recording ? ` · recording ${s.recording.frames} frames, ${(s.recording.writtenBytes / 1e6).toFixed(1)} MB` : ''}`;
 }
 
 export function drawProbeMap(canvas: HTMLCanvasElement, s: OverlayStatus): void {

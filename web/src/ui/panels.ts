@@ -47,6 +47,7 @@ export function showCapture(dl: HTMLElement, engine: CaptureSession, d: FrameDec
     ['GPU memory', `${(mem.images / 1e6).toFixed(1)} MB images, ${(mem.maps / 1e6).toFixed(1)} MB maps`],
     ['exposure', radiometryText(engine)],
     ['unseen', engine.fillDescription],
+    ['pose drift', engine.driftDescription],
     ['hint', hint],
   ]);
   dl.dataset.builds = String(engine.completedBuilds.length);

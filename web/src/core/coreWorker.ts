@@ -1,0 +1,104 @@
+// The core's heavy work off the main thread (issue #16): one module worker per capture
+// session with its own instance of the wasm core (OpenCV inside), kept for the session
+// (starting a core costs a wasm compile). Requests carry their pixels as transferred
+// buffers and answer asynchronously, in order. A worker that throws, cannot start or
+// dies ends every request in flight with a message and refuses the later ones (the
+// capture goes on uncorrected); the next session makes a new worker.
+import type { RotationRegistrationResult } from './lumicap_core';
+import { clipText } from '../common/untrustedText';
+
+/** A registration's inputs: rotation_registration.h (OpenCV-convention intrinsics). */
+export interface RegistrationRequest {
+  camera: Float32Array;
+  map: Float32Array;
+  mask: Uint8Array;
+  width: number;
+  height: number;
+  fx: number;
+  fy: number;
+  cx: number;
+  cy: number;
+}
+
+export type CoreWorkerRequest = { id: number; kind: 'registerRotation'; args: RegistrationRequest } | { id: number; kind: 'crash' };
+export type CoreWorkerReply = { id: number; ok: true; result: RotationRegistrationResult } | { id: number; ok: false; message: string };
+
+export class CoreWorkerError extends Error {
+  override name = 'CoreWorkerError';
+}
+
+/** A silent worker after this long is taken for dead (a registration takes tens of ms). */
+export const CORE_WORKER_TIMEOUT_MS = 30_000;
+
+export class CoreWorker {
+  private worker: Worker | null = null;
+  private nextId = 1;
+  private readonly pending = new Map<number, { resolve: (r: RotationRegistrationResult) => void; reject: (e: Error) => void; timer: ReturnType<typeof setTimeout> }>();
+  /** Why the worker is gone (null while it works): every later request is refused with it. */
+  failure: string | null = null;
+
+  constructor(private readonly create: () => Worker = () => new Worker(new URL('./core.worker.ts', import.meta.url), { type: 'module', name: 'lumicap core' })) {}
+
+  get inFlight(): number {
+    return this.pending.size;
+  }
+
+  /** Posts a registration to the worker (rotation_registration.h runs there). */
+  requestRegistration(args: RegistrationRequest): Promise<RotationRegistrationResult> {
+    return this.send({ id: this.nextId++, kind: 'registerRotation', args }, [args.camera.buffer as ArrayBuffer, args.map.buffer as ArrayBuffer, args.mask.buffer as ArrayBuffer]);
+  }
+
+  /** Makes the worker throw (tests of the failure path). */
+  crashForTest(): Promise<RotationRegistrationResult> {
+    return this.send({ id: this.nextId++, kind: 'crash' }, []);
+  }
+
+  private send(request: CoreWorkerRequest, transfer: Transferable[]): Promise<RotationRegistrationResult> {
+    if (this.failure) return Promise.reject(new CoreWorkerError(this.failure));
+    if (!this.worker) {
+      try {
+        this.worker = this.create();
+      } catch (e) {
+        this.fail(`the core's worker could not start (${clipText((e as Error).message, 160)})`);
+        return Promise.reject(new CoreWorkerError(this.failure!));
+      }
+      this.worker.onmessage = (e: MessageEvent<CoreWorkerReply>) => this.answer(e.data);
+      this.worker.onmessageerror = () => this.fail("the core's worker sent an answer that could not be read");
+      this.worker.onerror = (e: ErrorEvent) => {
+        e.preventDefault();
+        this.fail(`the core's worker failed (${clipText(e.message || 'no message', 160)})`);
+      };
+    }
+    return new Promise((resolve, reject) => {
+      const timer = setTimeout(() => this.fail(`the core's worker stopped answering after ${CORE_WORKER_TIMEOUT_MS / 1000} s`), CORE_WORKER_TIMEOUT_MS);
+      this.pending.set(request.id, { resolve, reject, timer });
+      this.worker!.postMessage(request, transfer);
+    });
+  }
+
+  private answer(reply: CoreWorkerReply): void {
+    const p = this.pending.get(reply.id);
+    if (!p) return;
+    clearTimeout(p.timer);
+    this.pending.delete(reply.id);
+    if (reply.ok) p.resolve(reply.result);
+    else p.reject(new CoreWorkerError(reply.message));
+  }
+
+  /** The worker is gone: every request in flight and every later one gets `message`. */
+  private fail(message: string): void {
+    if (this.failure) return;
+    this.failure = message;
+    this.worker?.terminate();
+    this.worker = null;
+    for (const p of this.pending.values()) {
+      clearTimeout(p.timer);
+      p.reject(new CoreWorkerError(message));
+    }
+    this.pending.clear();
+  }
+
+  dispose(): void {
+    this.fail('the capture session ended');
+  }
+}

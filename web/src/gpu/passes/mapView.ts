@@ -1,0 +1,123 @@
+// GPU pass: a probe's map rendered into a kept image's view beside the image's own grey
+// (shaders/passes/mapView.frag), for the drift correction's registration, and read back
+// asynchronously (pixel buffer + fence, collected on a later frame: no GPU wait on the
+// frame that asks). RGBA32F registration image, 160 x 120 by default: 307 KB per read.
+import frag from '../../../../shaders/passes/mapView.frag?raw';
+import type { Intrinsics, Pose } from '../../common/camera';
+import { FullscreenPass } from '../fullscreenPass';
+import type { GpuContext } from '../gpuContext';
+
+/** What the pass renders from: the map, the kept image, its pose, its intrinsics at the registration size. */
+export interface MapViewInput {
+  radiance: WebGLTexture;
+  image: WebGLTexture;
+  inverseResponse: WebGLTexture;
+  worldFromCamera: Pose;
+  /** Of the registration image (the kept image's, scaled to `width` x `height`). */
+  intrinsics: Intrinsics;
+  exposureSeconds: number;
+}
+
+/** A read in flight: collect() it on a later frame. */
+export interface PendingMapView {
+  readonly width: number;
+  readonly height: number;
+  buffer: WebGLBuffer;
+  fence: WebGLSync;
+}
+
+/** Per pixel (row 0 = top): camera grey, map grey, map coverage, 1. */
+export type MapViewPixels = Float32Array;
+
+export class MapViewPass extends FullscreenPass {
+  private target: { texture: WebGLTexture; framebuffer: WebGLFramebuffer; width: number; height: number } | null = null;
+
+  constructor(gpu: GpuContext) {
+    super(gpu, 'mapView', frag, { blend: null, textureUnits: [0, 1, 2] });
+  }
+
+  /** Renders the view and starts its read-back. */
+  render(input: MapViewInput): PendingMapView {
+    const gl = this.gl;
+    const { width, height } = input.intrinsics;
+    const t = this.targetOf(width, height);
+    this.withState((p) => {
+      this.bindTexture(0, gl.TEXTURE_CUBE_MAP, input.radiance, 'uRadiance');
+      this.bindTexture(1, gl.TEXTURE_2D, input.image, 'uImage');
+      this.bindTexture(2, gl.TEXTURE_2D, input.inverseResponse, 'uInverseResponse');
+      const q = input.worldFromCamera.orientation;
+      gl.uniform4f(p.uniform('uWorldFromCamera'), q[0], q[1], q[2], q[3]);
+      const k = input.intrinsics;
+      gl.uniform4f(p.uniform('uIntrinsics'), k.fx, k.fy, k.cx, k.cy);
+      gl.uniform2f(p.uniform('uSize'), width, height);
+      gl.uniform1f(p.uniform('uExposureSeconds'), input.exposureSeconds);
+      this.drawInto(t.framebuffer, [0, 0, width, height]);
+    });
+    const previousRead = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+    const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
+    const buffer = gl.createBuffer()!;
+    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, buffer);
+    gl.bufferData(gl.PIXEL_PACK_BUFFER, width * height * 16, gl.STREAM_READ);
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.framebuffer);
+    gl.readPixels(0, 0, width, height, gl.RGBA, gl.FLOAT, 0);
+    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previousRead);
+    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
+    const fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0)!;
+    gl.flush(); // so the fence can signal without waiting for the next frame's commands
+    return { width, height, buffer, fence };
+  }
+
+  /**
+   * The pixels once the GPU has them (rows top-down), else null; wait: block until then
+   * (tests and the eval, which settle every registration deterministically).
+   */
+  collect(p: PendingMapView, wait = false): MapViewPixels | null {
+    const gl = this.gl;
+    if (!wait && gl.getSyncParameter(p.fence, gl.SYNC_STATUS) !== gl.SIGNALED) return null;
+    const bottomUp = new Float32Array(p.width * p.height * 4);
+    const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
+    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, p.buffer);
+    gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, 0, bottomUp);
+    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
+    this.release(p);
+    const row = p.width * 4;
+    const out = new Float32Array(bottomUp.length);
+    for (let y = 0; y < p.height; y++) out.set(bottomUp.subarray((p.height - 1 - y) * row, (p.height - y) * row), y * row);
+    return out;
+  }
+
+  release(p: PendingMapView): void {
+    this.gl.deleteSync(p.fence);
+    this.gl.deleteBuffer(p.buffer);
+  }
+
+  private targetOf(width: number, height: number): { texture: WebGLTexture; framebuffer: WebGLFramebuffer; width: number; height: number } {
+    const gl = this.gl;
+    if (this.target && this.target.width === width && this.target.height === height) return this.target;
+    this.disposeTarget();
+    const texture = gl.createTexture()!;
+    const previous = gl.getParameter(gl.TEXTURE_BINDING_2D) as WebGLTexture | null;
+    gl.bindTexture(gl.TEXTURE_2D, texture);
+    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, width, height);
+    gl.bindTexture(gl.TEXTURE_2D, previous);
+    const framebuffer = gl.createFramebuffer()!;
+    const previousFb = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, previousFb);
+    this.target = { texture, framebuffer, width, height };
+    return this.target;
+  }
+
+  private disposeTarget(): void {
+    if (!this.target) return;
+    this.gl.deleteTexture(this.target.texture);
+    this.gl.deleteFramebuffer(this.target.framebuffer);
+    this.target = null;
+  }
+
+  override dispose(): void {
+    this.disposeTarget();
+    super.dispose();
+  }
+}
