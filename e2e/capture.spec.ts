@@ -17,7 +17,9 @@ async function capturedAndTruth(page: import('@playwright/test').Page, mode: 'hd
     const { gl, gpu, core, blocks: lab } = window.lumicapLab!;
     const ibl = new lab.IblProcessor(gpu);
     const source = await lab.syntheticSourceFromQuery(gpu, query);
-    const pipeline = await lab.captureSource(gpu, core, ibl, source, { mode, faceSize: face, clippedSources });
+    // Clean poses: nothing for the drift correction to correct (its registrations would
+    // only add their own 0.03-0.07 degrees; e2e/drift.spec.ts and the eval measure it).
+    const pipeline = await lab.captureSource(gpu, core, ibl, source, { mode, faceSize: face, clippedSources, driftCorrection: false });
     const engine = pipeline.capture;
     engine.buildNow(0);
     const maps = engine.probeMaps(0)!;

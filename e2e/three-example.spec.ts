@@ -74,7 +74,11 @@ test("each export reads back through three.js's loaders as the probe's maps", as
     for (let c = 0; c < 3; c++) worstHdr = Math.max(worstHdr, Math.abs((hd[p * 4 + c]! * 255) / 256 - panorama[p * 4 + c]!) / Math.max(max, 1e-30));
   }
   console.log(`hdr: worst error ${worstHdr.toExponential(3)} of the pixel's largest channel`);
-  expect(worstHdr).toBeLessThanOrEqual(2 ** -8 * (1 + 1e-5));
+  // Half a mantissa step, 2^(e-9), over the largest channel v > 2^(e-1): 2^-8. Where
+  // rounding carries the largest channel to 256 (v just under 2^(e-1), so e steps up) v
+  // can be as low as 2^(e-1) (1 - 2^-9): the bound is 2^-8 / (1 - 2^-9) (a map of this
+  // session hit 2^-8 x 1.0019 there).
+  expect(worstHdr).toBeLessThanOrEqual((2 ** -8 / (1 - 2 ** -9)) * (1 + 1e-6));
 
   const exr = await page.evaluate(() => (window.lumicapExample as Example).readBack('exr'));
   expect([exr.width, exr.height]).toEqual([w, h]);

@@ -84,6 +84,24 @@ describe('drift filter', () => {
     expect(f.update(50, [0, 0.001, 0], first)).toBe(true); // still usable as a measurement
   });
 
+  it("a session whose clock starts late (a live page's XR time) gives the same estimates once told its start", () => {
+    const run = (t0: number) => {
+      const f = new DriftFilter();
+      f.startAt(t0);
+      const v = f.newMapVersion(t0 + 2, new Map(), 5, t0 + 1);
+      for (let t = 2.5; t <= 20; t += 0.5) f.update(t0 + t, [0, 0.001 * t - 0.001, 0], v);
+      return [f.offsetAt(t0 + 20)[1], f.biasOf(v)[1]];
+    };
+    const [a, b] = [run(0), run(3600)];
+    expect(b[0]).toBeCloseTo(a[0]!, 9);
+    expect(b[1]).toBeCloseTo(a[1]!, 9);
+    // Not told, the prior would be predicted over the hour: a different (wrong) answer.
+    const f = new DriftFilter();
+    const v = f.newMapVersion(3602, new Map(), 5, 3601);
+    for (let t = 2.5; t <= 20; t += 0.5) f.update(3600 + t, [0, 0.001 * t - 0.001, 0], v);
+    expect(Math.abs(f.offsetAt(3620)[1] - a[0]!)).toBeGreaterThan(1e-4);
+  });
+
   it('rotation vectors and quaternions round-trip, and angles are in degrees', () => {
     for (const v of [[0.01, -0.02, 0.03], [1, 0, 0], [0, 2.5, 0.1], [0, 0, 0]]) {
       const back = quatToRotationVector(rotationVectorToQuat(v));

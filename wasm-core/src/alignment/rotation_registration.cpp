@@ -21,6 +21,30 @@ std::string checkImage(const GrayImageView& image, const char* name) {
   return {};
 }
 
+// Zeroes a border `width` pixels wide (cv::rectangle would link OpenCV's drawing code).
+void clearBorder(cv::Mat& mask, int width) {
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x)
+      if (x < width || y < width || x >= mask.cols - width || y >= mask.rows - width) mask.at<std::uint8_t>(y, x) = 0;
+}
+
+// A mask at half resolution (cv::pyrDown's grid): valid where every pixel of its 2 x 2
+// block (those inside the image) is.
+cv::Mat halveMask(const cv::Mat& mask, cv::Size size) {
+  cv::Mat out(size, CV_8U, cv::Scalar(0));
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      bool all = true;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const int sx = 2 * x + dx, sy = 2 * y + dy;
+          if (sx < mask.cols && sy < mask.rows && mask.at<std::uint8_t>(sy, sx) == 0) all = false;
+        }
+      out.at<std::uint8_t>(y, x) = all ? 255 : 0;
+    }
+  return out;
+}
+
 // exp([w]x) by Rodrigues' formula (calib3d's cv::Rodrigues is not in the wasm build).
 cv::Matx33d rotationExp(const cv::Vec3d& w) {
   const double theta = cv::norm(w);
@@ -82,7 +106,7 @@ RotationRegistration registerRotation(const GrayImageView& camera, const GrayIma
   // The blur (and each pyrDown) reflects at the image border, where the camera sees real
   // content beyond: the map's border is not data either (it cost 0.1-0.2 degrees at 2-3).
   const int reach = o.gaussianFilterSize / 2 + 1;
-  cv::rectangle(mask, cv::Rect(0, 0, w, h), cv::Scalar(0), 2 * reach);
+  clearBorder(mask, reach);
   cv::erode(mask, mask, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
 
   r.greyPerDegree = greyPerDegree(camSmooth, k, std::max(o.borderMarginPx, 2));
@@ -93,15 +117,14 @@ RotationRegistration registerRotation(const GrayImageView& camera, const GrayIma
 
   std::vector<cv::Mat> cams{camSmooth}, maps{mapSmooth}, masks{mask};
   for (int l = 1; l < levels; ++l) {
-    cv::Mat c, m, k8;
+    cv::Mat c, m;
     cv::pyrDown(cams.back(), c);
     cv::pyrDown(maps.back(), m);
-    cv::resize(masks.back(), k8, m.size(), 0, 0, cv::INTER_AREA);
     cams.push_back(c);
     maps.push_back(m);
-    cv::Mat valid = k8 == 255;  // only where every source pixel was, less pyrDown's reach
+    cv::Mat valid = halveMask(masks.back(), m.size());  // less pyrDown's reach:
     cv::erode(valid, valid, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-    cv::rectangle(valid, cv::Rect(0, 0, valid.cols, valid.rows), cv::Scalar(0), 2);
+    clearBorder(valid, 1);
     masks.push_back(valid);
   }
 

@@ -257,6 +257,7 @@ export class CaptureSession {
     // The drift correction's current estimate applies to the frame from here on (the
     // core's cone, the kept image); the tracker's orientation stays with the image.
     const reported = frame.worldFromCamera.orientation;
+    this.drift?.filter.startAt(frame.timestampSeconds);
     if (this.drift) frame = { ...frame, worldFromCamera: { position: frame.worldFromCamera.position, orientation: this.drift.orientationFor(reported, frame.timestampSeconds) } };
     const s = this.schedulerFrame;
     s.timestampSeconds = frame.timestampSeconds;

@@ -217,9 +217,18 @@ export class DriftFilter {
     return true;
   }
 
+  /**
+   * The session's first frame time (seconds, on the frames' own clock): the prior
+   * (theta = 0) holds then. Later calls change nothing. A live session's clock does not
+   * start at 0; without this the prior would be predicted over the whole page's age.
+   */
+  startAt(t: number): void {
+    if (this.time === null && Number.isFinite(t)) this.time = t;
+  }
+
   private advanceTo(t: number): void {
     if (this.time !== null && t <= this.time) return;
-    const dt = this.time === null ? t : t - this.time; // the prior holds at t = 0
+    const dt = this.time === null ? t : t - this.time; // without startAt, the prior holds at t = 0
     const q = this.parameters.rateRandomWalk ** 2;
     for (const a of this.axes) a.predict(dt, q);
     this.time = t;

@@ -23,6 +23,9 @@ export async function captureSource(gpu: GpuContext, core: LumicapCoreModule, ib
     const frame = await source.frame(i);
     pipeline.onFrame(frame, source.capabilities);
     releaseFrame(frame);
+    // Each drift registration applied before the next frame, as the eval does: the
+    // result does not depend on the worker's timing.
+    await pipeline.capture.settleDrift();
   }
   pipeline.capture.finishPendingWork();
   return pipeline;
