@@ -1,4 +1,4 @@
-// npm run bench [-- --smoke] [--out DIR] [--only prefilter] [--scenes a.hdr,b.hdr] [--sizes 128,256] [--mip-chain generate-mipmap|box|tent]
+// npm run bench [-- --smoke] [--out DIR] [--only prefilter|replay] [--scenes a.hdr,b.hdr] [--sizes 128,256] [--mip-chain generate-mipmap|box|tent]
 // Speed, side by side in one run (tools/bench/runBench.ts says what each figure is):
 // prints a table and writes bench.json and bench.md (default build/reports/bench).
 // `npm run bench` builds first.
@@ -9,11 +9,11 @@ import { openLab } from '../lib/chromium.mjs';
 import { serveStatic } from '../lib/static-server.mjs';
 import { machineInfo } from '../eval/runEval';
 import { benchLines, prefilterErrorTable, prefilterLines, writeBenchReport } from './report';
-import { FULL_BENCH, SMOKE_BENCH, comparePrefilters, runBench } from './runBench';
+import { FULL_BENCH, SMOKE_BENCH, comparePrefilters, compareReplays, runBench } from './runBench';
 
 const root = path.resolve(import.meta.dirname, '..', '..');
 const { values } = parseArgs({ options: { smoke: { type: 'boolean', default: false }, out: { type: 'string' }, only: { type: 'string' }, 'mip-chain': { type: 'string' }, scenes: { type: 'string' }, sizes: { type: 'string' } } });
-if (values.only !== undefined && values.only !== 'prefilter') throw new Error(`--only: the one part that runs alone is 'prefilter', not '${values.only}'`);
+if (values.only !== undefined && values.only !== 'prefilter' && values.only !== 'replay') throw new Error(`--only: the parts that run alone are 'prefilter' and 'replay', not '${values.only}'`);
 const options = { ...(values.smoke ? SMOKE_BENCH : FULL_BENCH) };
 // Overrides for working on the prefilter (the report states the options it ran with).
 if (values['mip-chain']) options.mipChain = values['mip-chain'] as typeof options.mipChain;
@@ -34,6 +34,14 @@ try {
     // working on the IBL.
     const rows = await comparePrefilters(page, options, (s) => console.log(`  ${s}`));
     for (const line of [...prefilterLines(rows), '', ...prefilterErrorTable(rows)]) console.log(line);
+  } else if (values.only === 'replay') {
+    // The replay's frame times alone, printed: capture off, on, and on without the drift correction.
+    const r = await compareReplays(page, options);
+    const row = (name: string, x: typeof r.on) => console.log(`${name}: mean ${x.meanFrameMs.toFixed(2)} ms, median ${x.medianFrameMs.toFixed(2)} ms, longest ${x.longestFrameMs.toFixed(1)} ms over ${x.frames} frames; ${x.registered} images registered, ${x.refused} refused`);
+    row('capture off', r.off);
+    row('capture on, drift correction on', r.on);
+    row('capture on, drift correction off', r.onDriftOff);
+    console.log(`ratios: on / off mean ${(r.on.meanFrameMs / r.off.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.off.medianFrameMs).toFixed(2)}x; drift on / off mean ${(r.on.meanFrameMs / r.onDriftOff.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.onDriftOff.medianFrameMs).toFixed(2)}x`);
   } else {
     await fullBench(page, machine);
   }

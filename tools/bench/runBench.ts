@@ -289,6 +289,14 @@ export async function comparePrefilters(page: Page, o: BenchOptions, log: (s: st
   return rows;
 }
 
+/** The replay with capture off, on, and on without the drift correction (`npm run bench -- --only replay`). */
+export async function compareReplays(page: Page, o: BenchOptions): Promise<{ off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow }> {
+  const off = await replay(page, o, 'off');
+  const on = await replay(page, o, 'hdr');
+  const onDriftOff = await replay(page, o, 'hdr', 'async', 'off');
+  return { off, on, onDriftOff };
+}
+
 export async function runBench(page: Page, o: BenchOptions, log: (s: string) => void = console.log): Promise<BenchResult> {
   await openLabPage(page);
   const prefilter = await comparePrefilters(page, o, log);

@@ -13,7 +13,7 @@
 // Images kept before their probe had a map keep the filter's correction: registered to
 // the map they make up, they mostly found themselves (in the eval their yaw stayed 0.25-0.3
 // degrees off, and every later image registered to that map inherited it). The main
-// thread does no OpenCV work: it renders, reads back and posts.
+// thread does no registration: it renders, reads back and posts.
 import type { CoreWorker } from '../core/coreWorker';
 import { quatConjugate, quatMultiply, quatNormalize } from '../common/quat';
 import type { Quat } from '../common/vec';
@@ -61,7 +61,7 @@ export class DriftCorrection {
   readonly filter = new DriftFilter();
   private pass: MapViewPass;
   private readonly inFlight: InFlight[] = [];
-  /** Answers in request order, applied on the next poll (never inside a promise callback mid-frame). */
+  /** Answers as they came back (the worker answers in request order), applied on the next poll, never inside a promise callback mid-frame. */
   private readonly answers: Array<{ flight: InFlight; rotation: Quat | null; reason: string }> = [];
   private readonly staleProbes = new Set<number>();
   readonly stats: DriftStats = { requested: 0, registered: 0, refused: 0, lastRefusal: '', workerFailure: null };
