@@ -14,13 +14,23 @@ test('context loss during capture: rendering resumes and the built probe is stil
   // Paused from here to the restore: with a hole fill a later build or refill may rewrite
   // the map (the restored map is a previous map like any other), so the comparison is of
   // the map lost against the map restored, with no frame in between.
-  const before = await page.evaluate(() => {
-    const l = window.lumicap!;
-    l.player.pause();
-    l.flushCpuCopies(); // copies are asynchronous: the one of the map shown may be in flight
-    const probe = l.state().capture!.litProbes[0]!;
-    return { probe, faces: l.probeMap(probe)!, frames: l.state().framesShown };
-  });
+  // Paused between builds: a map being rebuilt (its IBL steps spread over frames) has no
+  // CPU copy of its new content yet, and the drift correction's rebuilds for moved images
+  // make that likelier, so pause only when no build or IBL is in flight.
+  let before: { probe: number; faces: string[]; frames: number } | null = null;
+  for (let attempt = 0; attempt < 2000 && !before; attempt++) {
+    before = await page.evaluate(() => {
+      const l = window.lumicap!;
+      const c = l.state().capture!;
+      if (c.building !== null || c.processingIbl !== null) return null;
+      l.player.pause();
+      l.flushCpuCopies(); // copies are asynchronous: the one of the map shown may be in flight
+      const probe = l.state().capture!.litProbes[0]!;
+      return { probe, faces: l.probeMap(probe)!, frames: l.state().framesShown };
+    });
+    if (!before) await page.waitForTimeout(20);
+  }
+  if (!before) throw new Error('the capture never paused between builds');
   // Lose the context while playing (capture running), then let the browser restore it.
   const canvas = page.locator('#view');
   await canvas.evaluate((c: HTMLCanvasElement) => {
