@@ -20,7 +20,7 @@ import type { Quat } from '../common/vec';
 import type { GpuContext } from '../gpu/gpuContext';
 import { MapViewPass, type PendingMapView } from '../gpu/passes/mapView';
 import type { LayeredTarget } from '../gpu/targets';
-import { DriftFilter, angleBetweenDegrees, applyCorrection, quatToRotationVector, rotationVectorToQuat } from './driftFilter';
+import { DriftFilter, angleBetweenDegrees, quatToRotationVector, rotationVectorToQuat } from './driftFilter';
 import type { StoredImage } from './imageStore';
 
 /** The registration image's width (pixels): half the kept image's 320, about 0.4 degrees per pixel at 64 degrees. */
@@ -75,7 +75,7 @@ export class DriftCorrection {
 
   /** The orientation to use for a frame reported at time t: C(t) * reported. */
   orientationFor(reported: Quat, t: number): Quat {
-    return quatNormalize(applyCorrection(this.filter.correctionAt(t), reported));
+    return quatNormalize(quatMultiply(this.filter.correctionAt(t), reported));
   }
 
   /** Starts the registration of a kept image to its probe's map (next polls carry it on). */
@@ -172,11 +172,6 @@ export class DriftCorrection {
     this.staleProbes.delete(probe);
   }
 
-  /** Is the map worth registering against: its share of data texels (the caller's estimate). */
-  static worthRegistering(coverage: number): boolean {
-    return coverage >= MIN_MAP_COVERAGE;
-  }
-
   /** Registrations not yet applied. */
   get pendingCount(): number {
     return this.inFlight.length + this.answers.length;
@@ -215,7 +210,7 @@ export class DriftCorrection {
       this.answers.push({ flight: f, rotation, reason });
       this.inFlight.splice(this.inFlight.indexOf(f), 1);
     };
-    if (!DriftCorrection.worthRegistering(covered / n)) {
+    if (covered / n < MIN_MAP_COVERAGE) {
       f.answer = Promise.resolve().then(() => done(null, `the map has data under only ${Math.round((100 * covered) / n)}% of the view`));
       return;
     }

@@ -17,7 +17,7 @@
 // noise. The bias cancels between registrations to one map, which fixes the rate, and the
 // rate with theta(0) = 0 fixes theta: without b_v, the first map's error (the drift and
 // jitter of its first images, 0.25-0.3 degrees in the eval) passed to every later image.
-import { quatFromAxisAngle, quatMultiply } from '../common/quat';
+import { quatFromAxisAngle } from '../common/quat';
 import type { Quat } from '../common/vec';
 
 const DEG = Math.PI / 180;
@@ -120,8 +120,6 @@ export class DriftFilter {
   private readonly live = new Map<number, number>();
   private readonly frozen = new Map<number, [number, number, number]>();
   private nextVersion = 1;
-  accepted = 0;
-  refused = 0;
 
   constructor(readonly parameters: DriftFilterParameters = DEFAULT_DRIFT_FILTER) {
     this.axes = [new AxisKalman(parameters.initialOffsetSigma, parameters.initialRateSigma)];
@@ -137,16 +135,6 @@ export class DriftFilter {
   /** C(t): the world-frame correction, trueOrientation ~ C(t) * reported. */
   correctionAt(t: number): Quat {
     return rotationVectorToQuat(this.offsetAt(t));
-  }
-
-  /** The yaw's standard deviation now (radians). */
-  get offsetSigma(): number {
-    return Math.sqrt(this.axes[0]!.p[0]![0]!);
-  }
-
-  /** The yaw rate (radians / s). */
-  get rate(): number {
-    return this.axes[0]!.x[1]!;
   }
 
   /**
@@ -209,11 +197,9 @@ export class DriftFilter {
     const yaw = z[1]! + frozen - a.x[1]! * lag;
     const { y, s } = a.innovation(yaw, k, r);
     if (y * y > this.parameters.gateSigmas ** 2 * s) {
-      this.refused++;
       return false;
     }
     a.update(yaw, k, r);
-    this.accepted++;
     return true;
   }
 
@@ -256,9 +242,4 @@ export function quatToRotationVector(q: readonly number[]): [number, number, num
 export function angleBetweenDegrees(a: readonly number[], b: readonly number[]): number {
   const d = Math.abs(a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]! + a[3]! * b[3]!);
   return (2 * Math.acos(Math.min(1, d))) / DEG;
-}
-
-/** C * reported: a world-frame correction applied to an orientation. */
-export function applyCorrection(correction: readonly number[], reported: readonly number[]): Quat {
-  return quatMultiply(correction, reported);
 }

@@ -26,6 +26,7 @@ import { sphereScene } from '../render/sphereScene';
 import { type Frame, type SourceCapabilities, releaseFrame } from '../sources/frame';
 import type { TrajectoryKind } from '../sources/synthetic/configFromParams';
 import { type ResponseName, inverseResponseTables, srgbEncode } from '../common/cameraResponse';
+import { angleBetweenDegrees } from '../capture/driftFilter';
 import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig } from '../sources/synthetic/plan';
 import { SyntheticSource } from '../sources/synthetic/syntheticSource';
 import { calibrateBracketCurve } from '../app/calibration';
@@ -379,9 +380,8 @@ const quantile = (sorted: number[], q: number) => sorted[Math.min(sorted.length 
 function orientationAccuracy(engine: ProbePipeline, source: SyntheticSource): OrientationAccuracy | undefined {
   const kept = engine.capture.keptOrientations().filter((k) => source.plan[k.imageId]);
   if (kept.length === 0) return undefined;
-  const angle = (a: readonly number[], b: readonly number[]) => (2 * Math.acos(Math.min(1, Math.abs(a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]! + a[3]! * b[3]!))) * 180) / Math.PI;
-  const reported = kept.map((k) => angle(k.reported, source.plan[k.imageId]!.truePose.orientation)).sort((a, b) => a - b);
-  const used = kept.map((k) => angle(k.used, source.plan[k.imageId]!.truePose.orientation)).sort((a, b) => a - b);
+  const reported = kept.map((k) => angleBetweenDegrees(k.reported, source.plan[k.imageId]!.truePose.orientation)).sort((a, b) => a - b);
+  const used = kept.map((k) => angleBetweenDegrees(k.used, source.plan[k.imageId]!.truePose.orientation)).sort((a, b) => a - b);
   const d = engine.capture.driftState;
   return {
     images: kept.length, reportedMedian: quantile(reported, 0.5), reportedP90: quantile(reported, 0.9), usedMedian: quantile(used, 0.5), usedP90: quantile(used, 0.9),

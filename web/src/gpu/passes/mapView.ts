@@ -6,6 +6,7 @@ import frag from '../../../../shaders/passes/mapView.frag?raw';
 import type { Intrinsics, Pose } from '../../common/camera';
 import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
+import { createRenderbufferTarget } from '../targets';
 
 /** What the pass renders from: the map, the kept image, its pose, its intrinsics at the registration size. */
 export interface MapViewInput {
@@ -30,7 +31,7 @@ export interface PendingMapView {
 export type MapViewPixels = Float32Array;
 
 export class MapViewPass extends FullscreenPass {
-  private target: { texture: WebGLTexture; framebuffer: WebGLFramebuffer; width: number; height: number } | null = null;
+  private target: { renderbuffer: WebGLRenderbuffer; framebuffer: WebGLFramebuffer; width: number; height: number } | null = null;
 
   constructor(gpu: GpuContext) {
     super(gpu, 'mapView', frag, { blend: null, textureUnits: [0, 1, 2] });
@@ -91,27 +92,16 @@ export class MapViewPass extends FullscreenPass {
     this.gl.deleteBuffer(p.buffer);
   }
 
-  private targetOf(width: number, height: number): { texture: WebGLTexture; framebuffer: WebGLFramebuffer; width: number; height: number } {
-    const gl = this.gl;
+  private targetOf(width: number, height: number): { renderbuffer: WebGLRenderbuffer; framebuffer: WebGLFramebuffer; width: number; height: number } {
     if (this.target && this.target.width === width && this.target.height === height) return this.target;
     this.disposeTarget();
-    const texture = gl.createTexture()!;
-    const previous = gl.getParameter(gl.TEXTURE_BINDING_2D) as WebGLTexture | null;
-    gl.bindTexture(gl.TEXTURE_2D, texture);
-    gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, width, height);
-    gl.bindTexture(gl.TEXTURE_2D, previous);
-    const framebuffer = gl.createFramebuffer()!;
-    const previousFb = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
-    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0);
-    gl.bindFramebuffer(gl.FRAMEBUFFER, previousFb);
-    this.target = { texture, framebuffer, width, height };
+    this.target = { ...createRenderbufferTarget(this.gl, width, height, this.gl.RGBA32F), width, height };
     return this.target;
   }
 
   private disposeTarget(): void {
     if (!this.target) return;
-    this.gl.deleteTexture(this.target.texture);
+    this.gl.deleteRenderbuffer(this.target.renderbuffer);
     this.gl.deleteFramebuffer(this.target.framebuffer);
     this.target = null;
   }
