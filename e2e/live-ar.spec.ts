@@ -38,7 +38,11 @@ async function enterAr(page: Page): Promise<void> {
 
 test('live AR under IWER: camera frames are captured, a probe is built, the placed object is lit by it, and the recording replays to the same map', async ({ page }) => {
   test.setTimeout(480000);
-  await openWithXr(page, `face=${FACE}`);
+  // Without the drift correction on both sides: live, its registrations land on whichever
+  // frame the worker answers by (the replay settles each frame's), so with it the two maps
+  // differed by 0.04-0.16 log RMSE from timing alone; this test is about what the file
+  // holds. The correction in live AR is exercised by the other live tests (default on).
+  await openWithXr(page, `face=${FACE}&drift=off`);
   await page.waitForFunction(() => (window as unknown as { __xrTest: { ready: boolean } }).__xrTest.ready);
   // Recording from the first frame: every frame the core keeps is in the file.
   await page.check('#ar-record-start');
@@ -94,7 +98,7 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
     const source = await b.replaySourceFromBytes(bytes);
     const m = source.reader.manifest;
     const ibl = new b.IblProcessor(gpu);
-    const pipeline = await b.captureSource(gpu, core, ibl, source, { faceSize: face });
+    const pipeline = await b.captureSource(gpu, core, ibl, source, { faceSize: face, driftCorrection: false });
     const built = pipeline.capture.builtProbes().map((x) => x.probe);
     const target = built.includes(probe) ? probe : built[0]!;
     const faces = b.readFaces(gl, pipeline.capture.probeMaps(target)!.radiance!).map(b.floatsToBase64);
