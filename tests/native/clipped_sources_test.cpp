@@ -144,9 +144,12 @@ TEST(ClippedSources, RecoversADiscWithItsAureoleClippedAtAKnownLevel) {
 }
 
 TEST(ClippedSources, FindsOneRegionAcrossACubeCorner) {
-  // The sun on the corner of +X, +Y and +Z: its clipped texels lie on three faces.
+  // The sun on the corner of +X, +Y and +Z: its clipped texels lie on three faces. (As
+  // bright as the sun above: one ten times dimmer, clipped at 200, clips only its disc,
+  // and its aureole is down to the sky's level half a texel out, which the aureole gate
+  // refuses; real suns are 1e5 times their sky.)
   const glm::dvec3 sunDir = glm::normalize(glm::dvec3(1.0, 1.0, 1.0));
-  TestMap m = sunMap(sunDir, {1.2e4, 1.2e4, 1.2e4}, {2, 2, 2}, 200.0, 0.05);
+  TestMap m = sunMap(sunDir, {1.2e5, 1.2e5, 1.2e5}, {2, 2, 2}, 200.0, 0.05);
   const auto sources = estimateClippedSources({kN, m.rgba.data(), m.clipped.data()});
   ASSERT_EQ(sources.size(), 1u);
   EXPECT_LT(angleDegrees(sources[0].direction, sunDir), 0.05);
@@ -183,6 +186,60 @@ TEST(ClippedSources, AClippedSpotWithoutAnAureoleIsNotMadeASun) {
   ASSERT_EQ(sources.size(), 1u);
   EXPECT_FALSE(sources[0].modelled) << sources[0].note;
   EXPECT_NE(sources[0].note.find("no aureole"), std::string::npos) << sources[0].note;  // rejected by the gate, not by size
+  EXPECT_EQ(before, m.rgba);
+}
+
+TEST(ClippedSources, APatchyClippedRegionIsNotMadeASun) {
+  // The eval's false suns (npm run eval: lebombo, kiara's dawn): a bright area whose
+  // texels were clipped only where no short exposure reached, interleaved with texels
+  // measured unclipped. Here a Buie sun clipped low (a region several texels wide, which
+  // the estimator models when solid: checked first), then every other texel of it seen
+  // unclipped (a checkerboard): one region (gaps of one texel are bridged) of solidity
+  // about one half, refused by that gate and left as measured.
+  const glm::dvec3 sunDir = glm::normalize(glm::dvec3(0.37, 0.42, -0.83));
+  const glm::dvec3 disc(1.2e6, 1.0e6, 0.8e6), floor(2.0, 2.2, 2.6);
+  const double clip = 100.0;  // clipped out to about 2.2 degrees (Buie, chi 0.05)
+  TestMap solid = sunMap(sunDir, disc, floor, clip, 0.05);
+  TestMap truth = sunMap(sunDir, disc, floor, 1e30, 0.05);
+  const auto solidSources = estimateClippedSources({kN, solid.rgba.data(), solid.clipped.data()});
+  ASSERT_EQ(solidSources.size(), 1u);
+  ASSERT_TRUE(solidSources[0].modelled) << solidSources[0].note;
+  EXPECT_GT(solidSources[0].solidity, 0.8);
+  TestMap m = sunMap(sunDir, disc, floor, clip, 0.05);
+  int clippedTexels = 0;
+  for (std::size_t k = 0; k < m.omega.size(); ++k) {
+    if (!m.clipped[k]) continue;
+    const std::size_t t = k % (kN * kN);
+    if ((t % kN + t / kN) % 2 == 1) {
+      m.clipped[k] = 0;
+      for (int c = 0; c < 3; ++c) m.rgba[k * 4 + static_cast<std::size_t>(c)] = truth.rgba[k * 4 + static_cast<std::size_t>(c)];
+    } else {
+      ++clippedTexels;
+    }
+  }
+  ASSERT_GE(clippedTexels, 4);  // a region, not a texel: solidity can tell
+  const std::vector<float> before = m.rgba;
+  const auto sources = estimateClippedSources({kN, m.rgba.data(), m.clipped.data()});
+  ASSERT_EQ(sources.size(), 1u);
+  EXPECT_FALSE(sources[0].modelled);
+  EXPECT_LT(sources[0].solidity, 0.6);
+  EXPECT_NE(sources[0].note.find("patchy"), std::string::npos) << sources[0].note;
+  EXPECT_EQ(before, m.rgba);
+}
+
+TEST(ClippedSources, AClippedSpotWhoseEdgeIsMostlySkyIsNotMadeASun) {
+  // A faint disc over a bright sky, clipped at 1.4 times the sky: at the region's edge
+  // the aureole is under half of what is measured there (the rest is sky). A clipped sun
+  // shows the opposite: at the clip boundary its aureole dwarfs the sky (rooitou_park in
+  // npm run eval: 0.84-0.94 of the first ring; the false sources 0.25-0.5).
+  const glm::dvec3 sunDir = glm::normalize(glm::dvec3(-0.5, 0.3, 0.81));
+  TestMap m = sunMap(sunDir, {3e3, 3e3, 3e3}, {10, 10, 10}, 14.0, 0.05);
+  const std::vector<float> before = m.rgba;
+  const auto sources = estimateClippedSources({kN, m.rgba.data(), m.clipped.data()});
+  ASSERT_EQ(sources.size(), 1u);
+  EXPECT_FALSE(sources[0].modelled) << sources[0].note;
+  EXPECT_LT(sources[0].aureoleShare, 0.6);
+  EXPECT_NE(sources[0].note.find("no aureole"), std::string::npos) << sources[0].note;
   EXPECT_EQ(before, m.rgba);
 }
 

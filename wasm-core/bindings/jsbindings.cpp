@@ -49,6 +49,7 @@ val estimateClippedSourcesJs(const val& rgba, const val& clipped, int faceSize, 
     x.set("direction", vec3(s.direction));
     x.set("regionSolidAngle", s.regionSolidAngle);
     x.set("equivalentRadiusDegrees", s.equivalentRadiusDegrees);
+    x.set("solidity", s.solidity);
     x.set("modelled", s.modelled);
     x.set("clipLevel", vec3(s.clipLevel));
     x.set("discRadiance", vec3(s.discRadiance));

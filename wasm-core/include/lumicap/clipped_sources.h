@@ -14,7 +14,15 @@
 // Method, per connected region of texels with any channel clipped (connectivity crosses
 // face edges and bridges one-texel gaps):
 //   1. direction: the solid-angle-weighted centroid of the region; its size: its solid
-//      angle and equivalent radius rho = acos(1 - Omega / 2pi).
+//      angle and equivalent radius rho = acos(1 - Omega / 2pi); its solidity: its share
+//      of the seen texels within its reach (the farthest of its texel centres from the
+//      centroid). A clipped sun or lamp is one solid patch (everything brighter than the
+//      clip level around a monotone peak); a bright extended area seen clipped only in
+//      some places (sky through a window, a dawn glow: the texels only long exposures
+//      reached) makes a patchy region, interleaved with unclipped texels that are often
+//      brighter than its own lower bound. npm run eval: the true suns of rooitou_park
+//      0.92-1.0 (of the texels within rho), the false ones on lebombo, kiara and rooitou
+//      0.04-0.47. Patchy regions keep their lower bound.
 //   2. compact regions (rho <= compactRadiusDegrees) are modelled as a disc source with
 //      a circumsolar aureole, the sunshape of Buie, Monger and Dey 2003 ("Sunshape
 //      distributions for terrestrial solar simulations", Solar Energy 74(2)), theta in
@@ -35,8 +43,12 @@
 //      So the disc's radiance is whatever makes the aureole continue the measured
 //      falloff (the surround's excess over the floor), bounded below by the clip level.
 //      A region is modelled only when its surround shows an aureole: a fit within
-//      maxFitRelativeRms and a first ring at least minAureoleShare aureole (a clipped
-//      cloud or a glint has neither, and a disc there would invent light).
+//      maxFitRelativeRms, and the fitted profile at the region's edge at least
+//      minAureoleShare aureole. At a clipped sun's boundary the aureole crosses the
+//      clip level, far above its sky (a real sun is ~1e5 times its sky); where the floor
+//      is as bright as the aureole there, the clipped spot barely stands out of a bright
+//      surround (a clipped cloud, a glint, a dawn glow) and a disc would invent light.
+//      npm run eval: rooitou_park's sun 0.85-0.95, the false ones on kiara 0.35-0.57.
 //   3. extended regions (a window of clipped sky, a softbox) have no such model: their
 //      texels keep the clip level, a lower bound, and the result says so.
 // The estimate replaces, in clipped channels only, texel values below the model's mean
@@ -70,7 +82,8 @@ struct ClippedSourceOptions {
   double minCoverage = 0.5;            // surround texels need at least this data coverage
   int minRings = 3;                    // fewer usable rings: lower bound only
   double maxFitRelativeRms = 0.05;     // a worse fit of the surround: no source, lower bound only
-  double minAureoleShare = 0.25;       // the first ring must be at least this much aureole (not sky)
+  double minAureoleShare = 0.75;       // the profile at the region's edge must be mostly aureole (see above)
+  double minSolidity = 0.6;            // a region patchier than this is not one compact source
   double maxTexelRadiance = 60000.0;   // half-float headroom (65504)
 };
 
@@ -78,6 +91,7 @@ struct ClippedSource {
   glm::dvec3 direction{0.0};        // unit, the region's centroid
   double regionSolidAngle = 0.0;    // sr, of the clipped texels
   double equivalentRadiusDegrees = 0.0;
+  double solidity = 0.0;            // region texels / seen texels within its reach (1: one solid patch)
   bool modelled = false;            // false: lower bound kept (extended or no surround)
   glm::dvec3 clipLevel{0.0};        // mean measured value of the clipped texels (per channel; 0 where unclipped)
   glm::dvec3 discRadiance{0.0};     // estimated radiance at the disc centre, per channel
@@ -85,7 +99,7 @@ struct ClippedSource {
   glm::dvec3 energy{0.0};           // measuredEnergy plus what the estimate added (spread texels included)
   int rings = 0;                    // surround rings used in the fit
   double fitRelativeRms = 0.0;      // of the profile fit over the rings
-  double aureoleShare = 0.0;        // of the first ring's luminance, the fitted aureole's share
+  double aureoleShare = 0.0;        // of the fitted profile at the region's edge, the aureole's share
   int texelsChanged = 0;
   std::string note;                 // why not modelled, or the bound that applied
 };

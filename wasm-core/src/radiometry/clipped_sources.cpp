@@ -210,7 +210,10 @@ bool fitProfile(const Geometry& g, const ShapeTable& shape, SubSamples& sub, con
     for (std::size_t r = 0; r < y.size(); ++r) residual2 += std::pow((F + S * ringPhi[r] - y[r]) / std::max(y[r], 1e-30), 2);
   }
   src.fitRelativeRms = std::sqrt(residual2 / (3.0 * src.rings));
-  const double aureole = luminance(scale) * ringPhi.front();
+  // The aureole's share of the fitted profile at the region's edge, where a clipped sun's
+  // aureole crosses the clip level (the first ring's own share depends on how far out a
+  // texel reaches: at 64 px a true sun's first ring was 0.43 aureole, at 128 px 0.84-0.94).
+  const double aureole = luminance(scale) * shape(edge * 1e3);
   src.aureoleShare = aureole > 0 ? aureole / (luminance(floor) + aureole) : 0.0;
   return true;
 }
@@ -282,6 +285,22 @@ std::vector<ClippedSource> estimateClippedSources(CubeMapView map, const Clipped
       out.push_back(src);
       continue;
     }
+    // Solidity: the region's share of the seen texels within its reach from the centroid.
+    {
+      double reachCos = 1.0;
+      for (const std::size_t k : region) reachCos = std::min(reachCos, glm::dot(g.direction[k], src.direction));
+      std::size_t within = 0;
+      for (std::size_t k = 0; k < count; ++k)
+        if (value(k, 3) > 0.0f && glm::dot(g.direction[k], src.direction) >= reachCos - 1e-12) ++within;
+      src.solidity = within > 0 ? static_cast<double>(region.size()) / static_cast<double>(within) : 1.0;
+    }
+    if (src.solidity < o.minSolidity) {
+      char why[160];
+      std::snprintf(why, sizeof why, "patchy region (%.2f of the texels within its reach clipped): not one compact source, clip level kept (a lower bound)", src.solidity);
+      src.note = why;
+      out.push_back(src);
+      continue;
+    }
     // 2. The surround's profile fitted around a centre: twice, the second time around
     // the centroid of the excess over the floor near the region (the aureole is brighter
     // on the side of the true centre, which the clipped texels alone cannot show).
@@ -339,7 +358,7 @@ std::vector<ClippedSource> estimateClippedSources(CubeMapView map, const Clipped
     // bright glow with no disc) the lower bound stays.
     if (src.fitRelativeRms > o.maxFitRelativeRms || src.aureoleShare < o.minAureoleShare) {
       char why[160];
-      std::snprintf(why, sizeof why, "no aureole in the surround (fit %.3f, aureole %.2f of the first ring): clip level kept (a lower bound)", src.fitRelativeRms, src.aureoleShare);
+      std::snprintf(why, sizeof why, "no aureole in the surround (fit %.3f, aureole %.2f of the profile at its edge): clip level kept (a lower bound)", src.fitRelativeRms, src.aureoleShare);
       src.note = why;
       out.push_back(src);
       continue;

@@ -22,7 +22,7 @@ import type { CameraResponse } from '../sources/sessionSchema';
 import { CoreWorker } from '../core/coreWorker';
 import { BuildQueue, type PostBuildWork } from './buildQueue';
 import { type CaptureOptions, resolveCaptureOptions } from './captureOptions';
-import { applyClippedPatch } from './clippedSources';
+import { applyClippedPatch, carryClippedSources } from './clippedSources';
 import type { FillMethod } from './holeFill';
 import type { CaptureStrategy } from './captureStrategy';
 import { DriftCorrection, type DriftStats, REBUILD_AFTER_DEGREES } from './driftCorrection';
@@ -520,20 +520,14 @@ export class CaptureSession {
     return { probe, radiance };
   }
 
-  /**
-   * The probe's clipped sources after an extraction: a new estimate replaces the kept one;
-   * an extraction that made none (a refill, a rebuild whose images no longer hold the
-   * source) writes the kept estimate into the map again, since estimated texels are not
-   * data for the fill (clippedSources.ts).
-   */
+  /** The probe's clipped sources after an extraction (carryClippedSources says which estimate stands where). */
   private keepClippedSources(probe: number, radiance: LayeredTarget): void {
     const maps = this.probes.get(probe)!;
     const now = this.strategy.lastClipped;
-    if (now?.patch || !maps.clipped?.patch) {
-      if (now) maps.clipped = now;
-      return;
-    }
-    applyClippedPatch(this.gpu.gl, radiance, maps.clipped.patch);
+    if (!now) return;
+    const { record, reapply } = carryClippedSources(maps.clipped, now);
+    maps.clipped = record;
+    if (reapply) applyClippedPatch(this.gpu.gl, radiance, reapply);
   }
 
   /**

@@ -18,6 +18,8 @@ export interface ClippedSourcesOfBuild {
   flags: Uint8Array;
   /** Texels with any channel clipped. */
   clippedTexels: number;
+  /** Per texel, 1 where at least one image of this build saw it (its judgement of the texel stands). */
+  seen: Uint8Array;
   /** The regions and their estimates, largest first (empty when nothing is clipped or mode 'off'). */
   sources: ClippedSource[];
   /**
@@ -30,21 +32,23 @@ export interface ClippedSourcesOfBuild {
 }
 
 /** Clip flags from the six faces of unclipped counts (RGB per channel, A images). */
-export function clipFlags(counts: readonly Float32Array[], faceSize: number): { flags: Uint8Array; clippedTexels: number } {
+export function clipFlags(counts: readonly Float32Array[], faceSize: number): { flags: Uint8Array; clippedTexels: number; seen: Uint8Array } {
   const texels = faceSize * faceSize;
   const flags = new Uint8Array(6 * texels);
+  const seen = new Uint8Array(6 * texels);
   let clippedTexels = 0;
   for (let f = 0; f < 6; f++) {
     const c = counts[f]!;
     for (let t = 0; t < texels; t++) {
       const k = t * 4;
       if (!(c[k + 3]! > 0)) continue;
+      seen[f * texels + t] = 1;
       const bits = (c[k]! < 0.5 ? 1 : 0) | (c[k + 1]! < 0.5 ? 2 : 0) | (c[k + 2]! < 0.5 ? 4 : 0);
       flags[f * texels + t] = bits;
       if (bits) clippedTexels++;
     }
   }
-  return { flags, clippedTexels };
+  return { flags, clippedTexels, seen };
 }
 
 /**
@@ -54,8 +58,8 @@ export function clipFlags(counts: readonly Float32Array[], faceSize: number): { 
  */
 export function estimateClippedSources(gl: WebGL2RenderingContext, core: LumicapCoreModule, unclippedCounts: LayeredTarget, radiance: LayeredTarget, mode: ClippedSourceMode): ClippedSourcesOfBuild {
   const n = radiance.size;
-  const { flags, clippedTexels } = clipFlags(readFaces(gl, unclippedCounts), n);
-  if (mode === 'off' || clippedTexels === 0) return { flags, clippedTexels, sources: [], patch: null };
+  const { flags, clippedTexels, seen } = clipFlags(readFaces(gl, unclippedCounts), n);
+  if (mode === 'off' || clippedTexels === 0) return { flags, clippedTexels, seen, sources: [], patch: null };
   const faces = readFaces(gl, radiance);
   const rgba = new Float32Array(6 * n * n * 4);
   faces.forEach((face, f) => rgba.set(face, f * n * n * 4));
@@ -68,9 +72,34 @@ export function estimateClippedSources(gl: WebGL2RenderingContext, core: Lumicap
     const q = k * 4;
     if (out[q] !== rgba[q] || out[q + 1] !== rgba[q + 1] || out[q + 2] !== rgba[q + 2]) texels.push(k), rgb.push(out[q]!, out[q + 1]!, out[q + 2]!);
   }
-  if (texels.length === 0) return { flags, clippedTexels, sources: r.sources, patch: null };
+  if (texels.length === 0) return { flags, clippedTexels, seen, sources: r.sources, patch: null };
   uploadCubeFaces(gl, radiance, faces.map((_, f) => out.subarray(f * n * n * 4, (f + 1) * n * n * 4)));
-  return { flags, clippedTexels, sources: r.sources, patch: { texels: Uint32Array.from(texels), rgb: Float32Array.from(rgb) } };
+  return { flags, clippedTexels, seen, sources: r.sources, patch: { texels: Uint32Array.from(texels), rgb: Float32Array.from(rgb) } };
+}
+
+/**
+ * What a probe keeps after an extraction, given the estimate it kept from earlier builds
+ * (`kept`) and this extraction's (`now`): a new estimate replaces the kept one. Without
+ * one, the kept estimate survives only on texels no image of this build saw (a refill,
+ * a rebuild after its images were evicted): where this build's images looked, their
+ * judgement stands, whether unclipped data or a region the estimator now refuses with
+ * more images than the earlier build had. (Rewriting the kept patch everywhere, as
+ * before, let one early false source outlive every later build that saw through it.)
+ * `reapply` is the part of the kept patch to write into the new map, or null.
+ */
+export function carryClippedSources(kept: ClippedSourcesOfBuild | null, now: ClippedSourcesOfBuild): { record: ClippedSourcesOfBuild; reapply: NonNullable<ClippedSourcesOfBuild['patch']> | null } {
+  if (now.patch || !kept?.patch) return { record: now, reapply: null };
+  const texels: number[] = [];
+  const rgb: number[] = [];
+  kept.patch.texels.forEach((k, q) => {
+    if (now.seen[k]) return;
+    texels.push(k);
+    rgb.push(kept.patch!.rgb[q * 3]!, kept.patch!.rgb[q * 3 + 1]!, kept.patch!.rgb[q * 3 + 2]!);
+  });
+  if (texels.length === 0) return { record: now, reapply: null };
+  const reapply = { texels: Uint32Array.from(texels), rgb: Float32Array.from(rgb) };
+  // The flags and sources shown stay the kept build's (this one saw none of the region's estimate).
+  return { record: { ...kept, patch: reapply }, reapply };
 }
 
 /** Writes an earlier estimate's texels into level 0 of `radiance` again (RGB, coverage 0). */

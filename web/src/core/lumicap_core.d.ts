@@ -68,6 +68,8 @@ export interface ClippedSource {
   direction: [number, number, number];
   regionSolidAngle: number;
   equivalentRadiusDegrees: number;
+  /** The region's texels over the seen texels within its reach (1: one solid patch; patchy regions are not modelled). */
+  solidity: number;
   /** false: the clip level (a lower bound) was kept; note says why. */
   modelled: boolean;
   clipLevel: [number, number, number];
