@@ -74,6 +74,12 @@ function otherProbes(r: SceneResult): string {
   return other.length ? `; each method is scored on its own nearest built probe: ${other.join(', ')}` : '';
 }
 
+/** The mean view ceiling (SceneResult.viewCeiling) of the scenes a table is over: its coverage column's ceiling. */
+function ceilingLine(results: SceneResult[]): string {
+  const mean = results.reduce((a, r) => a + r.viewCeiling, 0) / Math.max(results.length, 1);
+  return `View ceiling over these scenes: ${f(mean)} on the mean (the sphere's share inside any frame's image at its true orientation; no map holds more data than its session saw).`;
+}
+
 /** Mean of each metric per method over the scenes where the method produced a map (probe -1: a mean has none). */
 /** The scenes the means are over: the drift stress scene is reported on its own (its 10 deg/min is not a typical tracker). */
 const headline = (results: SceneResult[]) => results.filter((r) => r.spec.driftDegreesPerMinute === undefined);
@@ -167,10 +173,14 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     HEADER,
     ...summarise(headline(results).filter((r) => r.spec.exposure === 'auto')).map(methodRow),
     '',
+    ceilingLine(headline(results).filter((r) => r.spec.exposure === 'auto')),
+    '',
     '## Mean over all scenes',
     '',
     HEADER,
     ...summary.map(methodRow),
+    '',
+    ceilingLine(headline(results)),
     '',
     '## Exposures and response recovered from the pixels (phone engines)',
     '',
@@ -191,7 +201,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
   ];
   for (const r of results) {
     md.push(`## ${r.spec.id}`, '');
-    md.push(`${r.spec.panorama} (${r.spec.kind}), ${r.spec.trajectory} trajectory, ${r.spec.exposure} exposure, ${r.spec.response} response, seed ${r.spec.seed}: ${r.frames} frames, ${r.keptImages} kept, ${r.probesCreated} probe(s) created, ${r.probesBuilt} built (${r.builds} builds); evaluated probe ${r.evaluatedProbe} (lumicap's nearest built probe to the object${otherProbes(r)}). First build at ${f(r.firstBuildSeconds, 1)} s, 80% coverage at ${f(r.coverage80Seconds, 1)} s. Wall time ${r.wallSeconds.toFixed(0)} s.`, '');
+    md.push(`${r.spec.panorama} (${r.spec.kind}), ${r.spec.trajectory} trajectory, ${r.spec.exposure} exposure, ${r.spec.response} response, seed ${r.spec.seed}: ${r.frames} frames, ${r.keptImages} kept, ${r.probesCreated} probe(s) created, ${r.probesBuilt} built (${r.builds} builds); evaluated probe ${r.evaluatedProbe} (lumicap's nearest built probe to the object${otherProbes(r)}). First build at ${f(r.firstBuildSeconds, 1)} s, 80% coverage at ${f(r.coverage80Seconds, 1)} s. View ceiling ${f(r.viewCeiling)} (the sphere's share inside any frame's image at its true orientation: no map of this session can hold more data). Wall time ${r.wallSeconds.toFixed(0)} s.`, '');
     const cs = r.clippedSources;
     if (cs) md.push(`Clipped sources (lumicap, last build of the evaluated probe): ${cs.clippedTexels} texels clipped in every image, ${cs.regions} region(s), ${cs.modelled} modelled; main source ${cs.mainDirectionErrorDegrees === null ? 'none modelled' : `${cs.mainDirectionErrorDegrees.toFixed(2)} deg from the truth's brightest texel`}${cs.notes.length ? `; ${cs.notes.join('; ')}` : ''}.`, '');
     md.push(HEADER, ...r.methods.map(methodRow), '');
@@ -220,7 +230,7 @@ export function printTable(results: SceneResult[], log: (s: string) => void = co
   for (const r of results) rows(r.spec.id, r.methods);
   rows('MEAN', summarise(headline(results)));
   rows('MEAN auto (phone)', summarise(headline(results).filter((r) => r.spec.exposure === 'auto')));
-  for (const r of results) log(`${pad(r.spec.id, 44)}first build ${f(r.firstBuildSeconds, 1)} s, 80% coverage ${f(r.coverage80Seconds, 1)} s, ${r.keptImages} kept, ${r.probesBuilt}/${r.probesCreated} probes built; clipped ${r.clippedSources ? `${r.clippedSources.clippedTexels} texels, ${r.clippedSources.regions} regions, ${r.clippedSources.modelled} modelled, main ${f(r.clippedSources.mainDirectionErrorDegrees)} deg [${r.clippedSources.notes.join('; ')}]` : '-'}`);
+  for (const r of results) log(`${pad(r.spec.id, 44)}first build ${f(r.firstBuildSeconds, 1)} s, 80% coverage ${f(r.coverage80Seconds, 1)} s, view ceiling ${f(r.viewCeiling)}, ${r.keptImages} kept, ${r.probesBuilt}/${r.probesCreated} probes built; clipped ${r.clippedSources ? `${r.clippedSources.clippedTexels} texels, ${r.clippedSources.regions} regions, ${r.clippedSources.modelled} modelled, main ${f(r.clippedSources.mainDirectionErrorDegrees)} deg [${r.clippedSources.notes.join('; ')}]` : '-'}`);
   for (const r of results) {
     for (const m of r.methods) {
       const a = m.radiometry;

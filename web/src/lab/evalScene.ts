@@ -27,7 +27,7 @@ import { type Frame, type SourceCapabilities, releaseFrame } from '../sources/fr
 import type { TrajectoryKind } from '../sources/synthetic/configFromParams';
 import { type ResponseName, inverseResponseTables, srgbEncode } from '../common/cameraResponse';
 import { angleBetweenDegrees } from '../capture/driftFilter';
-import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig } from '../sources/synthetic/plan';
+import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig, intrinsicsOf } from '../sources/synthetic/plan';
 import { SyntheticSource } from '../sources/synthetic/syntheticSource';
 import { calibrateBracketCurve } from '../app/calibration';
 import { type CapturedMethod, FILL_ROWS, FILL_ROW_ENGINES, METHODS, type MethodName, PHONE_METHODS } from './evalMethods';
@@ -38,6 +38,7 @@ import { probeFiles } from '../export/probeExport';
 import { snapshotProbe } from '../export/probeSnapshot';
 import { encodeRadianceHdr } from '../export/radianceHdr';
 import { objectRmsDb } from './imageMetrics';
+import { viewCeiling } from './viewCeiling';
 
 export interface EvalSceneSpec {
   id: string;
@@ -128,6 +129,8 @@ export interface SceneResult {
   builds: number;
   firstBuildSeconds: number | null;
   coverage80Seconds: number | null;
+  /** Solid-angle fraction of the sphere inside any frame's image at its true orientation (lab/viewCeiling.ts): what the trajectory saw, effective coverage's ceiling. */
+  viewCeiling: number;
   /** [session seconds, core coverage estimate of the probe nearest the object]. */
   timeline: Array<[number, number]>;
   /** The device calibration the phone engine got (a bracket of a still view through Debevec and Malik): its f^-1 against the truth. */
@@ -705,7 +708,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   const result: SceneResult = {
     exports,
     spec, settings, frames: source.frameCount, keptImages: run.kept, probesCreated: ours.capture.scheduler.probeCount(), probesBuilt: built.size, evaluatedProbe,
-    builds: ours.capture.completedBuilds.length, firstBuildSeconds: run.firstBuildSeconds, coverage80Seconds: run.coverage80Seconds, timeline: run.timeline, calibration, methods,
+    builds: ours.capture.completedBuilds.length, firstBuildSeconds: run.firstBuildSeconds, coverage80Seconds: run.coverage80Seconds, viewCeiling: viewCeiling(source.plan.map((p) => p.truePose), intrinsicsOf(source.config)), timeline: run.timeline, calibration, methods,
     clippedSources: clippedSummary(ours.capture.probeMaps(evaluatedProbe)?.clipped ?? null, truth, n), images,
     wallSeconds: (performance.now() - started) / 1000,
   };
