@@ -466,6 +466,26 @@ TEST(SchedulerFirstBuildByTime, OneReadyConeMakesTheFirstBuildDueAfterFirstBuild
   }
 }
 
+TEST(SchedulerFirstBuildByTime, AProbeTheUserWalkedOutOfIsDueByTheClockFromFramesElsewhere) {
+  // Cone 4 of probe 0 fills at 0.5-1.7 s, then every frame is in another cell (probe 1,
+  // 2.1 m away). Probe 0 is due 4 s after its first kept image all the same; probe 1,
+  // with no ready cone of its own, is not; the frame's decision reports its own probe.
+  CaptureScheduler s;
+  for (double t : {0.5, 1.1, 1.7}) ASSERT_TRUE(s.onFrame(frameAt(t, kHere, coneDir(4))).keep);
+  const glm::dvec3 there = kHere + glm::dvec3(2.1, 0, 0);
+  for (double t : {2.0, 3.0, 4.4}) {
+    const auto d = s.onFrame(frameAt(t, there, coneDir(9 + static_cast<int>(t))));
+    ASSERT_EQ(d.probe, 1);
+    EXPECT_FALSE(d.buildNeeded);
+  }
+  EXPECT_TRUE(s.pendingBuilds().empty()) << "3.9 s after probe 0's first kept image";
+  const auto d = s.onFrame(frameAt(4.5, there, coneDir(20)));
+  EXPECT_EQ(d.probe, 1);
+  EXPECT_FALSE(d.buildNeeded) << "the frame's own probe has no ready cone";
+  EXPECT_EQ(s.pendingBuilds(), std::vector<int>{0}) << "4 s after probe 0's first kept image, from a frame in probe 1's cell";
+  EXPECT_FALSE(s.stats(1).needsBuild);
+}
+
 TEST(SchedulerFirstBuildByTime, NotWithoutAReadyConeThenAtOnceWhenOneBecomesReady) {
   CaptureScheduler s;
   double t = 0;

@@ -116,6 +116,15 @@ function orientationRows(results: SceneResult[]): string[] {
   return rows;
 }
 
+/** Coverage against what the session saw: the view ceiling, the kept images' views, the map's coverage (lumicap's engines). */
+function coverageRows(results: SceneResult[]): string[] {
+  const rows = ['| scene | view ceiling (every frame) | method | kept images\' views | coverage |', '|---|---|---|---|---|'];
+  for (const r of results) for (const m of r.methods) {
+    if (m.keptViewCoverage !== undefined && (m.method === 'hdr-lumicap' || m.method === 'hdr-lumicap-phone')) rows.push(`| ${r.spec.id} | ${f(r.viewCeiling)} | ${m.method} | ${f(m.keptViewCoverage)} | ${f(m.coverage)} |`);
+  }
+  return rows;
+}
+
 export function reproducibleFigures(results: SceneResult[]): unknown {
   return results.map(({ images: _images, wallSeconds: _wall, ...rest }) => rest);
 }
@@ -185,6 +194,12 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     '## Exposures and response recovered from the pixels (phone engines)',
     '',
     ...radiometryRows(results),
+    '',
+    '## Coverage against what the session saw',
+    '',
+    "**View ceiling**: the sphere's share (directions 2.8 degrees apart) inside at least one frame's image at its true orientation: no map of the session can hold data of more. **Kept images' views**: the same over the images the engine holds at the end (images evicted by the memory budget earlier are not counted, though their data may live on in the map). **Coverage**: the evaluated probe's map, as in the tables above.",
+    '',
+    ...coverageRows(results),
     '',
     '## Orientation of the kept images (drift correction)',
     '',

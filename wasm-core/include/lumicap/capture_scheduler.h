@@ -20,10 +20,14 @@
 // cones, so N alone delayed the first light by 30-45 s in the eval; the extraction now
 // fills the unseen sphere (pull-push over a prior and other probes' maps), so a map from
 // one or two cones is already usable within seconds. 4 s: after a second or two of
-// looking around, one cone holds three images 0.5 s apart. It is checked on every frame
-// located in the probe's cell (kept or not, in radius or far, even one the strict radius
-// drops), not only when a cone becomes ready, and only until the first build: rebuilds
-// follow M alone. Infinity: off (the thesis-like rule, N only). Forgetting a never-built
+// looking around, one cone holds three images 0.5 s apart. It is checked for every
+// never-built probe on every valid frame, wherever the frame is (kept or not, in radius or
+// far, in another cell, even one the strict radius drops), not only when a cone becomes
+// ready, and only until the first build: rebuilds follow M alone. (Checking only the
+// frame's own cell left a probe the user walked out of unbuilt: rooitou_park's walk in
+// the eval left its first cell at 2.5 s with three ready cones, and the first light came
+// from the next cell at 10.1 s.) FrameDecision::buildNeeded reports the frame's own
+// probe; pendingBuilds() lists every due probe. Infinity: off (the thesis-like rule, N only). Forgetting a never-built
 // probe's images restarts its clock from the next kept image.
 //
 // Far frames (SchedulerParams::farFieldFrames, the default): a frame outside the

@@ -220,8 +220,13 @@ FrameDecision CaptureScheduler::onFrame(const FrameInput& f) {
   if (d.status != FrameStatus::Ok) return d;
   place(f, d);
   // After the slot decision, whatever it was: the time rule depends on the clock, not
-  // only on a cone becoming ready.
+  // only on a cone becoming ready, and not on where this frame is: a probe the user
+  // walked out of before its 4 s had passed is due all the same (its images are there,
+  // and it may be the one nearest the object). The frame's own probe reports it in d.
   checkFirstBuildByTime(d.probe, f.timestampSeconds, d);
+  FrameDecision elsewhere;
+  for (int probe = 0; probe < static_cast<int>(mProbes.size()); ++probe)
+    if (probe != d.probe) checkFirstBuildByTime(probe, f.timestampSeconds, elsewhere);
   return d;
 }
 

@@ -99,6 +99,8 @@ export interface MethodResult {
   radiometry?: RadiometryAccuracy;
   /** Captured HDR methods: the true orientation error of the kept images (degrees). */
   orientation?: OrientationAccuracy;
+  /** Captured methods: the sphere's share inside any image the engine holds at the end, at its true orientation (images evicted earlier not counted). */
+  keptViewCoverage?: number;
 }
 
 /**
@@ -390,6 +392,12 @@ function orientationAccuracy(engine: ProbePipeline, source: SyntheticSource): Or
     images: kept.length, reportedMedian: quantile(reported, 0.5), reportedP90: quantile(reported, 0.9), usedMedian: quantile(used, 0.5), usedP90: quantile(used, 0.9),
     registered: d?.registered ?? 0, refused: d?.refused ?? 0, lastRefusal: d?.lastRefusal ?? '',
   };
+}
+
+/** The sphere's share inside any image the engine holds at the end, at its true orientation (lab/viewCeiling.ts). */
+function keptViewCoverage(engine: ProbePipeline, source: SyntheticSource): number {
+  const poses = engine.capture.keptOrientations().flatMap((k) => (source.plan[k.imageId] ? [source.plan[k.imageId]!.truePose] : []));
+  return viewCeiling(poses, intrinsicsOf(source.config));
 }
 
 /** RMSE of log f^-1 over codes 16..240, per channel. */
@@ -701,6 +709,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
     }
     const orientation = engine && engine.capture.options.mode === 'hdr' ? orientationAccuracy(engine, source) : undefined;
     if (orientation) result.orientation = orientation;
+    if (engine && !method.includes('/')) result.keptViewCoverage = keptViewCoverage(engine, source);
     methods.push(result);
     thumbnails(method, m.faces, result.scale, lit);
   }
