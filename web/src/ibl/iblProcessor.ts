@@ -4,11 +4,11 @@
 // the BRDF lookup once per context.
 import type { GpuContext } from '../gpu/gpuContext';
 import { type BrdfLut, BrdfLutPass } from '../gpu/passes/brdfLut';
-import { GgxPrefilterPass, prefilterFaceReads } from '../gpu/passes/ggxPrefilter';
-import { IrradianceConvolvePass, irradianceFaceReads } from '../gpu/passes/irradianceConvolve';
+import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
+import { IrradianceConvolvePass } from '../gpu/passes/irradianceConvolve';
 import { ShProjectPass, type ShTarget } from '../gpu/passes/shProject';
 import { CubeDownsamplePass, type DownsampleKernel } from '../gpu/passes/cubeDownsample';
-import { CUBE_FACES, type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips } from '../gpu/targets';
+import { type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips } from '../gpu/targets';
 
 export interface ProbeLighting {
   /**
@@ -53,47 +53,11 @@ export function createSpecularCube(gl: WebGL2RenderingContext, size: number, lev
   return specular;
 }
 
-/** One draw of a job: a face of the irradiance cube, or a face of one prefilter level. */
-export type IblDraw = { kind: 'irradiance'; face: number } | { kind: 'prefilter'; level: number; face: number };
-
 export interface IblJob {
   radiance: LayeredTarget;
   lighting: ProbeLighting;
-  /** The job's draws grouped into steps (one step per frame; see IBL_STEP_READS). */
-  steps: IblDraw[][];
-  /** Next step. */
+  /** Next unit: level * 6 + face. */
   next: number;
-}
-
-/**
- * Source texels a step may read: one face of the irradiance cube (16 x 16 outputs, each
- * summing the 32-px mip's 6144 texels), the job's largest single draw. Steps group draws
- * in order up to this: at a 128-px cube 13 steps (six irradiance faces, three of two
- * faces of the sharpest prefilter level, then the smaller levels several faces at a time)
- * instead of one prefilter face per frame (36) after a frame that also made the whole
- * irradiance cube: the lighting of a build arrives in about a third of the frames, and
- * no frame reads more than one irradiance face's texels.
- */
-export const IBL_STEP_READS = irradianceFaceReads(IRRADIANCE_SIZE, 128);
-
-/** The draws of a job on a radiance cube of `radianceSize`, grouped into steps of at most IBL_STEP_READS (at least one draw each). */
-export function iblSteps(radianceSize: number, specularSize: number, levels: number): IblDraw[][] {
-  const draws: Array<{ draw: IblDraw; reads: number }> = [];
-  for (let face = 0; face < CUBE_FACES; face++) draws.push({ draw: { kind: 'irradiance', face }, reads: irradianceFaceReads(IRRADIANCE_SIZE, radianceSize) });
-  for (let level = 0; level < levels; level++) {
-    for (let face = 0; face < CUBE_FACES; face++) draws.push({ draw: { kind: 'prefilter', level, face }, reads: prefilterFaceReads(level, levels, specularSize, radianceSize) });
-  }
-  const steps: IblDraw[][] = [];
-  let reads = Number.POSITIVE_INFINITY;
-  for (const d of draws) {
-    if (reads + d.reads > IBL_STEP_READS) {
-      steps.push([]);
-      reads = 0;
-    }
-    steps[steps.length - 1]!.push(d.draw);
-    reads += d.reads;
-  }
-  return steps;
 }
 
 /**
@@ -143,10 +107,9 @@ export class IblProcessor {
 
   /**
    * Starts a (re)computation to run in steps (step() per frame), so a rebuild never
-   * stalls rendering: the mips and SH9 now, then the irradiance cube and the prefilter
-   * levels a few faces per step (iblSteps). The irradiance and specular cubes are updated
-   * in place, so for those few frames the object sees a mix of the old and new faces and
-   * levels; SH9 is new at once.
+   * stalls rendering: the mips and SH9 first, then one face of one prefilter level per
+   * step. The specular cube is updated in place, so for those few frames the object
+   * sees a mix of the old and new prefiltered levels; SH9 is new at once.
    */
   start(radiance: LayeredTarget, previous: ProbeLighting | null): IblJob {
     const gl = this.gl;
@@ -167,7 +130,8 @@ export class IblProcessor {
     // (up to 2.8 degrees) shifted rooitou_park's band-2 coefficients by 7% of the DC term,
     // 1.6% at 32 px (e2e/ibl.spec.ts); 54 outputs, so the larger mip costs little.
     this.sh.run(radiance, Math.max(0, Math.log2(size) - 6), lighting.sh9);
-    return { radiance, lighting, steps: iblSteps(radiance.size, size, levels), next: 0 };
+    this.irradiancePass.run(radiance, lighting.irradiance);
+    return { radiance, lighting, next: 0 };
   }
 
   /** The radiance cube's mip chain (every level; the cube has log2(size) + 1). */
@@ -179,13 +143,12 @@ export class IblProcessor {
   /** Runs one unit of the job; true when the job is complete. */
   step(job: IblJob): boolean {
     const { levels, size } = job.lighting;
-    if (job.next >= job.steps.length) return true;
-    for (const d of job.steps[job.next]!) {
-      if (d.kind === 'irradiance') this.irradiancePass.runFace(job.radiance, job.lighting.irradiance, d.face);
-      else this.prefilter.runFace(job.radiance, job.lighting.specular, size, levels, d.level, d.face);
-    }
+    const total = levels * 6;
+    if (job.next >= total) return true;
+    const level = Math.floor(job.next / 6);
+    this.prefilter.runFace(job.radiance, job.lighting.specular, size, levels, level, job.next % 6);
     job.next++;
-    return job.next >= job.steps.length;
+    return job.next >= total;
   }
 
   readSh9(lighting: ProbeLighting): number[][] {

@@ -1,7 +1,7 @@
 // The split-sum lighting of every captured probe of a session (specular cube, SH9,
 // irradiance cube), made by the context's IblProcessor after each build. The capture
 // session's build queue drives it (it is the session's PostBuildWork): a build starts
-// the IBL job, which runs one step per frame (iblSteps); a first build publishes its
+// the IBL job, which runs one prefilter face per frame; a first build publishes its
 // lighting only when complete, so nobody samples unfilled levels, while a rebuild
 // refreshes the published lighting in place.
 import type { ProbeDependents } from '../capture/captureSession';

@@ -1,6 +1,6 @@
 // A capture session and the split-sum lighting of its probes, together: what every
 // source feeds (replay, synthetic, live AR, the eval's engines). The session's build
-// queue runs the lighting's IBL work after each build (iblSteps: a few faces per frame).
+// queue runs the lighting's IBL work after each build (one prefilter face per frame).
 import type { CaptureOptions } from '../capture/captureOptions';
 import { CaptureSession } from '../capture/captureSession';
 import type { FrameDecision } from '../core/captureScheduler';

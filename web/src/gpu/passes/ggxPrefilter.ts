@@ -1,7 +1,7 @@
 // GPU pass: the GGX-prefiltered specular cube (split-sum, Karis 2013;
 // shaders/passes/ggxPrefilter.frag): radiance cube (with mips) -> one GGX roughness per
-// mip of the output, one face of one level at a time (the draws IblProcessor groups into
-// its per-frame steps).
+// mip of the output, one face of one level at a time (the unit a rebuild spreads over
+// frames).
 import frag from '../../../../shaders/passes/ggxPrefilter.frag?raw';
 import { levelRoughness } from '../../common/specularLod';
 import { FullscreenPass } from '../fullscreenPass';
@@ -35,18 +35,6 @@ export function prefilterSampleCount(r: number): number {
  */
 export function prefilterIntegrationSize(r: number, sourceSize: number): number {
   return r >= 0.4 && sourceSize >= 16 ? 16 : 0;
-}
-
-/**
- * Source texels read to make one face of `level` (its texels times the samples or the
- * integrated texels per output texel): the cost model IblProcessor groups its per-frame
- * steps by.
- */
-export function prefilterFaceReads(level: number, levels: number, outputSize: number, sourceSize: number): number {
-  const size = Math.max(1, outputSize >> level);
-  const r = levelRoughness(level, levels);
-  const integrate = prefilterIntegrationSize(r, sourceSize);
-  return size * size * (integrate > 0 ? 6 * integrate * integrate : prefilterSampleCount(r));
 }
 
 export class GgxPrefilterPass extends FullscreenPass {
