@@ -78,15 +78,20 @@ function gridError(samples: Float32Array, reference: Float32Array[], grid: numbe
 
 // Bounds per scene. Energy: the issue's 0.5%. Irradiance cube: the issue's 1%. Prefilter:
 // the issue asks every roughness within 3% (no sun) and 8% (a sun). Measured here
-// (SwiftShader): lebombo 0.9-2.1% (meets it), kiara 1.2-3.2% (3.2% at r = 0.8, between
-// the 8-px and 4-px levels), rooitou_park 4.9-35% and venice_sunset 1.0-20% (the sun's
-// highlight at r <= 0.1, and rooitou at 0.3-0.5). Those two are not met; the bounds below
-// are this measurement plus about a fifth for sample noise, so a regression fails.
+// (SwiftShader), with the compact sources shaded as lights (common/compactSources.ts):
+// lebombo 0.9-2.1% (meets it); kiara 1.2-3.2% (3.2% at r = 0.8, between the 8-px and
+// 4-px levels: not met, bound 4%); rooitou_park 0.3-1.1% and venice_sunset 0.5-4.6% from
+// r = 0.1 to 1 (met; before the lights 4.9-35% and 1.0-20%). At r = 0.05 the sun scenes
+// are 25.9% and 9.1% off (not met; the same as before the lights): that lobe is 0.3 deg
+// wide, under half a texel, and the reference's sum over texel centres is then a coarse
+// quadrature of it (a single-texel sun evaluated exactly disagrees with it by 2.5-18%,
+// depending on where it falls on the grid); bounds there are this measurement plus about
+// a fifth, so a regression fails.
 const SCENES = [
-  { file: 'lebombo_1k.hdr', sun: false, prefilter: 0.03 },
-  { file: 'kiara_1_dawn_1k.hdr', sun: false, prefilter: 0.04 },
-  { file: 'rooitou_park_1k.hdr', sun: true, prefilter: 0.42 },
-  { file: 'venice_sunset_1k.hdr', sun: true, prefilter: 0.24 },
+  { file: 'lebombo_1k.hdr', sun: false, prefilter: 0.03, sharpest: 0.03 },
+  { file: 'kiara_1_dawn_1k.hdr', sun: false, prefilter: 0.04, sharpest: 0.04 },
+  { file: 'rooitou_park_1k.hdr', sun: true, prefilter: 0.08, sharpest: 0.31 },
+  { file: 'venice_sunset_1k.hdr', sun: true, prefilter: 0.08, sharpest: 0.11 },
 ];
 
 for (const scene of SCENES) {
@@ -110,7 +115,7 @@ for (const scene of SCENES) {
     // brute-force GGX convolution of the same half-float cube (every texel, n = v = r).
     const errors = ROUGHNESS.map((rough, k) => gridError(decodeFaces([r.specular[k]!])[0]!, prefilterReference(source, SIZE, GRID, rough * rough), GRID));
     console.log(`${scene.file}: prefilter relative RMSE by roughness [${errors.map((e, k) => `${ROUGHNESS[k]}: ${(100 * e).toFixed(2)}%`).join(', ')}]`);
-    for (const e of errors) expect(e).toBeLessThan(scene.prefilter);
+    errors.forEach((e, k) => expect(e).toBeLessThan(ROUGHNESS[k] === 0.05 ? scene.sharpest : scene.prefilter));
     // The irradiance cube (the app's diffuse source): texels of its 16-texel faces against
     // brute-force integration over level 0 at the texel's normal; the issue's 1%.
     const irr = decodeFaces(r.irradianceFaces);

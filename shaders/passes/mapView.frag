@@ -23,7 +23,7 @@ uniform float uExposureSeconds;
 
 out vec4 outGrey;
 
-const vec3 kLuminance = vec3(0.2126, 0.7152, 0.0722);
+const vec3 kLuminance = LUMINANCE_WEIGHTS;
 
 float encodeGrey(float linear) { return linear >= 1.0 ? 1.0 : pow(max(linear, 0.0), 1.0 / 2.2); }
 

@@ -13,8 +13,10 @@
 precision highp float;
 precision highp int;
 
+#include "cubeFace.glsl"
 #include "ggx.glsl"
 #include "sh9.glsl"
+#include "compactSources.glsl"
 #include "specularRead.glsl"
 
 in vec3 vWorldPosition;
@@ -61,8 +63,11 @@ uniform vec3 uModelScale;                  // world length of the mesh's unit ax
 
 uniform samplerCube uSpecularA;
 uniform samplerCube uSpecularB;
-uniform samplerCube uMirrorA;  // the radiance cubes: roughness 0 (specularRead.glsl)
+uniform samplerCube uMirrorA;  // the residual radiance cubes: roughness 0 (specularRead.glsl)
 uniform samplerCube uMirrorB;
+// Each set's compact sources (compactSources.glsl), added to its specular light.
+layout(std140) uniform CompactSourcesA { vec4 uSourcesA[2 * COMPACT_SOURCE_COUNT]; };
+layout(std140) uniform CompactSourcesB { vec4 uSourcesB[2 * COMPACT_SOURCE_COUNT]; };
 // The diffuse source is a compile-time choice (DIFFUSE_FROM_CUBE, objectRenderer.ts), so
 // only its two textures take units: the material textures need the others.
 #if DIFFUSE_FROM_CUBE
@@ -195,8 +200,8 @@ void main() {
     diffuseColour = base.rgb * (1.0 - max(max(specularColour.r, specularColour.g), specularColour.b));
   }
   vec2 ab = texture(uBrdfLut, vec2(NoV, perceptualRoughness)).rg;
-  vec3 specA = readSpecular(uMirrorA, uSpecularA, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.x;
-  vec3 specB = readSpecular(uMirrorB, uSpecularB, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.y;
+  vec3 specA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.x;
+  vec3 specB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.y;
 #if DIFFUSE_FROM_CUBE
   vec3 irrA = PI * texture(uIrradianceA, n).rgb * uRadianceScale.x;
   vec3 irrB = PI * texture(uIrradianceB, n).rgb * uRadianceScale.y;
@@ -247,8 +252,8 @@ void main() {
       path = inside * thickness * uModelScale;
     }
     float throughRoughness = clamp(perceptualRoughness * clamp(uIor * 2.0 - 2.0, 0.0, 1.0), 0.0, 1.0);
-    vec3 throughA = readSpecular(uMirrorA, uSpecularA, uSpecularLevels, through, throughRoughness) * uRadianceScale.x;
-    vec3 throughB = readSpecular(uMirrorB, uSpecularB, uSpecularLevels, through, throughRoughness) * uRadianceScale.y;
+    vec3 throughA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, through, throughRoughness) * uRadianceScale.x;
+    vec3 throughB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, through, throughRoughness) * uRadianceScale.y;
     vec3 attenuation = uAttenuationDistance > 0.0 ? pow(uAttenuationColor, vec3(length(path) / uAttenuationDistance)) : vec3(1.0);
     vec3 reflected = f0 * ab.x + f90 * ab.y;
     vec3 transmitted = (1.0 - reflected) * mix(throughA, throughB, uMixB) * attenuation * diffuseColour;
@@ -279,8 +284,8 @@ void main() {
     }
     float NoVc = clamp(dot(nc, v), 1e-4, 1.0);
     vec3 rc = reflect(-v, nc);
-    vec3 coatA = readSpecular(uMirrorA, uSpecularA, uSpecularLevels, rc, coatRoughness) * uRadianceScale.x;
-    vec3 coatB = readSpecular(uMirrorB, uSpecularB, uSpecularLevels, rc, coatRoughness) * uRadianceScale.y;
+    vec3 coatA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, rc, coatRoughness) * uRadianceScale.x;
+    vec3 coatB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, rc, coatRoughness) * uRadianceScale.y;
     vec2 abc = texture(uBrdfLut, vec2(NoVc, coatRoughness)).rg;
     vec3 coat = mix(coatA, coatB, uMixB) * environmentBrdf(abc, vec3(0.04), 1.0);
     float fc = 0.04 + 0.96 * pow(1.0 - NoVc, 5.0);

@@ -1,4 +1,4 @@
-// npm run bench [-- --smoke] [--out DIR] [--only prefilter|replay] [--scenes a.hdr,b.hdr] [--sizes 128,256] [--mip-chain generate-mipmap|box|tent]
+// npm run bench [-- --smoke] [--out DIR] [--only prefilter|replay] [--scenes a.hdr,b.hdr] [--sizes 128,256] [--mip-chain generate-mipmap|box|tent] [--compact-sources lights|off]
 // Speed, side by side in one run (tools/bench/runBench.ts says what each figure is):
 // prints a table and writes bench.json and bench.md (default build/reports/bench).
 // `npm run bench` builds first.
@@ -12,11 +12,12 @@ import { benchLines, prefilterErrorTable, prefilterLines, writeBenchReport } fro
 import { FULL_BENCH, SMOKE_BENCH, comparePrefilters, compareReplays, runBench } from './runBench';
 
 const root = path.resolve(import.meta.dirname, '..', '..');
-const { values } = parseArgs({ options: { smoke: { type: 'boolean', default: false }, out: { type: 'string' }, only: { type: 'string' }, 'mip-chain': { type: 'string' }, scenes: { type: 'string' }, sizes: { type: 'string' } } });
+const { values } = parseArgs({ options: { smoke: { type: 'boolean', default: false }, out: { type: 'string' }, only: { type: 'string' }, 'mip-chain': { type: 'string' }, 'compact-sources': { type: 'string' }, scenes: { type: 'string' }, sizes: { type: 'string' } } });
 if (values.only !== undefined && values.only !== 'prefilter' && values.only !== 'replay') throw new Error(`--only: the parts that run alone are 'prefilter' and 'replay', not '${values.only}'`);
 const options = { ...(values.smoke ? SMOKE_BENCH : FULL_BENCH) };
 // Overrides for working on the prefilter (the report states the options it ran with).
 if (values['mip-chain']) options.mipChain = values['mip-chain'] as typeof options.mipChain;
+if (values['compact-sources']) options.compactSources = values['compact-sources'] as typeof options.compactSources;
 if (values.scenes) options.prefilterScenes = values.scenes.split(',');
 if (values.sizes) options.prefilterSizes = values.sizes.split(',').map(Number);
 const outDir = path.resolve(values.out ?? path.join(root, 'build', 'reports', values.smoke ? 'bench-smoke' : 'bench'));

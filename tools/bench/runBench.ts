@@ -32,6 +32,8 @@ export interface BenchOptions {
   download: boolean;
   /** The radiance cube's mip chain for ours (`--mip-chain`; default the app's, DEFAULT_MIP_CHAIN). */
   mipChain?: 'generate-mipmap' | 'box' | 'tent';
+  /** 'off': everything prefiltered, no compact sources as lights (the first versions'). */
+  compactSources?: 'lights' | 'off';
 }
 
 // kiara: dawn sky, no sun; rooitou_park: a clear-sky sun; studio_small_03: softboxes. A
@@ -119,11 +121,11 @@ function gridError(samples: Float32Array, reference: Float32Array[], grid: numbe
 
 export async function measurePrefilter(page: Page, o: BenchOptions, scene: string, size: number, log: (s: string) => void): Promise<PrefilterRow> {
   const r = await page.evaluate(
-    async ({ panorama, size, repetitions, grid, mipChain }) => {
+    async ({ panorama, size, repetitions, grid, mipChain, compactSources }) => {
       const { gpu, blocks: lab } = window.lumicapLab!;
       const m = await lab.loadPrefilterBench();
       const pano = lab.decodeHdr(new Uint8Array(await (await fetch(`data/hdri/${panorama}`)).arrayBuffer()));
-      const b = m.benchPrefilter(gpu, pano, size, repetitions, grid, mipChain ?? undefined);
+      const b = m.benchPrefilter(gpu, pano, size, repetitions, grid, mipChain ?? undefined, compactSources ?? undefined);
       const enc = lab.floatsToBase64;
       return {
         roughness: m.BENCH_ROUGHNESS, source: b.sourceFaces.map(enc),
@@ -131,7 +133,7 @@ export async function measurePrefilter(page: Page, o: BenchOptions, scene: strin
         pmrem: { ms: b.pmrem.medianMs, samples: b.pmrem.samples.map(enc), outputSize: b.pmrem.outputSize },
       };
     },
-    { panorama: scene, size, repetitions: o.repetitions, grid: o.grid, mipChain: o.mipChain ?? null },
+    { panorama: scene, size, repetitions: o.repetitions, grid: o.grid, mipChain: o.mipChain ?? null, compactSources: o.compactSources ?? null },
   );
   const source = r.source.map(decode);
   const oursError: number[] = [];

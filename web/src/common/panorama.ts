@@ -76,6 +76,4 @@ export function panoramaMeanRadiance(p: Panorama): [number, number, number] {
   return [sum[0]! / (4 * Math.PI), sum[1]! / (4 * Math.PI), sum[2]! / (4 * Math.PI)];
 }
 
-export function luminance(r: number, g: number, b: number): number {
-  return 0.2126 * r + 0.7152 * g + 0.0722 * b;
-}
+export { luminance } from './luminance';

@@ -5,7 +5,7 @@
 // after a rebuild or on request, never per frame.
 import { faceSolidAngles } from '../common/cubeMath';
 import { levelRoughness } from '../common/specularLod';
-import { readCubeLevel, readFaces } from '../gpu/targets';
+import { readFaces } from '../gpu/targets';
 import type { ProbePipeline } from '../ibl/probePipeline';
 import type { CubeLevel } from './ktx2Cube';
 
@@ -27,7 +27,7 @@ export interface ProbeSnapshot {
   faceSize: number;
   /** Six faceSize^2 RGBA float faces (GL order and orientation): RGB radiance, A data coverage 0..1. */
   radiance: Float32Array[];
-  /** The GGX-prefiltered specular cube's mips (mip k at roughness specularRoughness[k]). */
+  /** The GGX-prefiltered specular cube's mips (mip k at roughness specularRoughness[k]), compact sources included. */
   specular: CubeLevel[];
   specularRoughness: number[];
   /** Solid-angle fraction of the sphere with any data (coverage > 0), and the solid-angle mean of coverage. */
@@ -72,13 +72,9 @@ export function snapshotProbe(gl: WebGL2RenderingContext, pipeline: ProbePipelin
   if (!maps?.radiance || !lighting) throw new Error(`probe ${probe} has no lighting yet (it is built and prefiltered first)`);
   const n = maps.radiance.size;
   const radiance = readFaces(gl, maps.radiance);
-  const specular: CubeLevel[] = [];
-  const specularRoughness: number[] = [];
-  for (let level = 0; level < lighting.levels; level++) {
-    const size = Math.max(1, lighting.size >> level);
-    specular.push({ size, faces: Array.from({ length: 6 }, (_, f) => readCubeLevel(gl, lighting.specular, f, level, size)) });
-    specularRoughness.push(levelRoughness(level, lighting.levels));
-  }
+  // The compact sources (a sun) baked back into each level: a reader has no lights.
+  const specular: CubeLevel[] = pipeline.readSpecularLevels(probe) ?? [];
+  const specularRoughness = specular.map((_, level) => levelRoughness(level, lighting.levels));
   const info = pipeline.capture.scheduler.probeInfo(probe);
   const c = coverageOf(radiance, n);
   return {

@@ -47,6 +47,12 @@ export class Program {
     this.handle = program;
   }
 
+  /** Points uniform block `name` at binding point `binding` (a no-op if the program lacks it). */
+  bindUniformBlock(name: string, binding: number): void {
+    const index = this.gl.getUniformBlockIndex(this.handle, name);
+    if (index !== this.gl.INVALID_INDEX) this.gl.uniformBlockBinding(this.handle, index, binding);
+  }
+
   uniform(name: string): WebGLUniformLocation {
     let loc = this.locations.get(name);
     if (!loc) {

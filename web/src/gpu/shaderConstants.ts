@@ -2,6 +2,8 @@
 // shader as #defines by the program loader (shaderSource.ts). A program can add its
 // own (for example the core's enum values: the object renderer passes AlphaMode).
 import { CUBE_FACE_AXES } from '../common/cubeFaces';
+import { COMPACT_SOURCE_COUNT, COMPACT_SOURCE_MAX_SPREAD_TEXELS, COMPACT_SOURCE_SPREAD_WIDENING, COMPACT_SOURCE_THRESHOLD_OVER_MEAN, COMPACT_SOURCE_TILES, LOBE_NORMALISATION_SAMPLES, LOBE_NORMALISATION_TABLE } from '../common/compactSources';
+import { LUMINANCE_WEIGHTS } from '../common/luminance';
 import { LOBE_SPREAD_SAMPLES, LOBE_SPREAD_TABLE } from '../common/specularLod';
 
 /** Vertex attribute locations of the object renderer (pbrObject.vert uses the defines). */
@@ -24,4 +26,12 @@ export const SHADER_CONSTANTS: ShaderDefines = {
   ATTRIBUTE_COLOR: ATTRIBUTE.color,
   LOBE_SPREAD_SAMPLES,
   LOBE_SPREAD_TABLE: `float[${LOBE_SPREAD_SAMPLES}](${LOBE_SPREAD_TABLE.map((v) => v.toExponential(8)).join(', ')})`,
+  LUMINANCE_WEIGHTS: `vec3(${LUMINANCE_WEIGHTS.join(', ')})`,
+  COMPACT_SOURCE_COUNT,
+  COMPACT_SOURCE_TILES,
+  COMPACT_SOURCE_THRESHOLD_OVER_MEAN: COMPACT_SOURCE_THRESHOLD_OVER_MEAN.toFixed(1),
+  COMPACT_SOURCE_MAX_SPREAD_TEXELS: COMPACT_SOURCE_MAX_SPREAD_TEXELS.toFixed(2),
+  COMPACT_SOURCE_SPREAD_WIDENING: COMPACT_SOURCE_SPREAD_WIDENING.toFixed(4),
+  LOBE_NORMALISATION_SAMPLES,
+  LOBE_NORMALISATION_TABLE: `float[${LOBE_NORMALISATION_SAMPLES}](${LOBE_NORMALISATION_TABLE.map((v) => v.toExponential(8)).join(', ')})`,
 };

@@ -4,6 +4,7 @@
 // (not globbed) so any bundler that reads `?raw` can build a pass (the e2e camera shim
 // is bundled by esbuild).
 import camera from '../../../shaders/chunks/camera.glsl?raw';
+import compactSources from '../../../shaders/chunks/compactSources.glsl?raw';
 import cubeFace from '../../../shaders/chunks/cubeFace.glsl?raw';
 import equirect from '../../../shaders/chunks/equirect.glsl?raw';
 import fillPrior from '../../../shaders/chunks/fillPrior.glsl?raw';
@@ -17,7 +18,7 @@ import specularRead from '../../../shaders/chunks/specularRead.glsl?raw';
 import { SHADER_CONSTANTS, type ShaderDefines } from './shaderConstants';
 
 const CHUNKS: ReadonlyMap<string, string> = new Map(
-  Object.entries({ camera, cubeFace, equirect, fillPrior, ggx, hash, quat, radiometry, response, sh9, specularRead }).map(([name, src]) => [`${name}.glsl`, src]),
+  Object.entries({ camera, compactSources, cubeFace, equirect, fillPrior, ggx, hash, quat, radiometry, response, sh9, specularRead }).map(([name, src]) => [`${name}.glsl`, src]),
 );
 
 export function expandIncludes(source: string, depth = 0): string {

@@ -1,22 +1,33 @@
 // IBL processing after every probe build (thesis 3.3.5, split-sum after Karis 2013):
-// the radiance cube's mip chain, the GGX-prefiltered specular cube (one roughness per
-// mip) and the SH9 irradiance coefficients, all on the GPU (no readback, no stall);
-// the BRDF lookup once per context.
+// the radiance cube's mip chain, its compact bright sources taken out as lights
+// (common/compactSources.ts), the GGX-prefiltered specular cube of the rest (one roughness
+// per mip) and the SH9 and irradiance-cube diffuse light of the whole, all on the GPU (no
+// readback, no stall); the BRDF lookup once per context.
 import type { GpuContext } from '../gpu/gpuContext';
 import { type BrdfLut, BrdfLutPass } from '../gpu/passes/brdfLut';
 import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
 import { IrradianceConvolvePass } from '../gpu/passes/irradianceConvolve';
 import { ShProjectPass, type ShTarget } from '../gpu/passes/shProject';
 import { CubeDownsamplePass, type DownsampleKernel } from '../gpu/passes/cubeDownsample';
-import { type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips } from '../gpu/targets';
+import { CompactSourceResidualPass } from '../gpu/passes/compactSourceResidual';
+import { COMPACT_SOURCES_BYTES, type CompactSources, CompactSourceSelectPass, clearCompactSources, createCompactSources, disposeCompactSources } from '../gpu/passes/compactSourceSelect';
+import { CompactSourceTilesPass } from '../gpu/passes/compactSourceTiles';
+import { SpecularBakePass } from '../gpu/passes/specularBake';
+import { levelRoughness } from '../common/specularLod';
+import { type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips, readFaces } from '../gpu/targets';
 
 export interface ProbeLighting {
   /**
-   * The mirror (roughness 0): the radiance cube the lighting was made from, not owned here
-   * (whoever made the lighting keeps it alive as long as the lighting).
+   * The mirror (roughness 0) of the specular read: the residual radiance (`residual`) when
+   * sources are taken out, else the radiance cube the lighting was made from, which is not
+   * owned here (whoever made the lighting keeps it alive as long as the lighting).
    */
   mirror: WebGLTexture;
-  /** Prefiltered specular cube: mip l at perceptual roughness levelRoughness(l, levels) (common/specularLod.ts). */
+  /** The radiance less its compact sources, with its mip chain (owned); null with sources off. */
+  residual: LayeredTarget | null;
+  /** The compact sources as lights (shaders/chunks/compactSources.glsl; none with sources off). */
+  sources: CompactSources;
+  /** Prefiltered specular cube of the residual: mip l at perceptual roughness levelRoughness(l, levels) (common/specularLod.ts). */
   specular: WebGLTexture;
   levels: number;
   size: number;
@@ -54,6 +65,7 @@ export function createSpecularCube(gl: WebGL2RenderingContext, size: number, lev
 }
 
 export interface IblJob {
+  /** What the prefilter reads: the residual, or the radiance with sources off. */
   radiance: LayeredTarget;
   lighting: ProbeLighting;
   /** Next unit: level * 6 + face. */
@@ -68,9 +80,19 @@ export type MipChain = 'generate-mipmap' | DownsampleKernel;
 
 export const DEFAULT_MIP_CHAIN: MipChain = 'box';
 
+/**
+ * 'lights': compact bright sources become lights and the prefilter sees the rest (the
+ * default); 'off': everything is prefiltered (the thesis's and the first versions').
+ */
+export type CompactSourceMode = 'lights' | 'off';
+
 /** One per GPU context: every probe, the static room, the platform estimate and the ground truth share it. */
 export class IblProcessor {
   private readonly gl: WebGL2RenderingContext;
+  private readonly tiles: CompactSourceTilesPass;
+  private readonly select: CompactSourceSelectPass;
+  private readonly residualPass: CompactSourceResidualPass;
+  private readonly bake: SpecularBakePass;
   private readonly prefilter: GgxPrefilterPass;
   private readonly sh: ShProjectPass;
   private readonly lutPass: BrdfLutPass;
@@ -81,8 +103,13 @@ export class IblProcessor {
   constructor(
     gpu: GpuContext,
     readonly mipChain: MipChain = DEFAULT_MIP_CHAIN,
+    readonly compactSources: CompactSourceMode = 'lights',
   ) {
     this.gl = gpu.gl;
+    this.tiles = new CompactSourceTilesPass(gpu);
+    this.select = new CompactSourceSelectPass(gpu);
+    this.residualPass = new CompactSourceResidualPass(gpu);
+    this.bake = new SpecularBakePass(gpu);
     this.downsample = new CubeDownsamplePass(gpu);
     this.prefilter = new GgxPrefilterPass(gpu);
     this.sh = new ShProjectPass(gpu);
@@ -116,22 +143,55 @@ export class IblProcessor {
     this.makeMips(radiance);
     const size = specularCubeSize(radiance.size);
     const levels = Math.min(SPECULAR_LEVELS, Math.log2(size) + 1);
+    const withSources = this.compactSources === 'lights';
     let lighting = previous;
-    if (!lighting || lighting.size !== size) {
+    if (!lighting || lighting.size !== size || (lighting.residual?.size ?? radiance.size) !== radiance.size || (lighting.residual !== null) !== withSources) {
       if (lighting) this.release(lighting);
       const specular = createSpecularCube(gl, size, levels);
-      let bytes = 9 * 6 * 16 + IRRADIANCE_SIZE * IRRADIANCE_SIZE * 6 * 8;
+      let bytes = 9 * 6 * 16 + IRRADIANCE_SIZE * IRRADIANCE_SIZE * 6 * 8 + COMPACT_SOURCES_BYTES;
       for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * 6 * 8;
       const irradiance = createCubeTarget(gl, IRRADIANCE_SIZE, gl.RGBA16F, 'irradiance');
-      lighting = { mirror: radiance.texture, specular, levels, size, sh9: this.sh.createTarget(), irradiance, bytes };
+      const residual = withSources ? createCubeTarget(gl, radiance.size, gl.RGBA16F, 'residual radiance', Math.log2(radiance.size) + 1) : null;
+      if (residual) bytes += residual.bytes;
+      lighting = { mirror: radiance.texture, residual, sources: createCompactSources(gl), specular, levels, size, sh9: this.sh.createTarget(), irradiance, bytes };
     }
-    lighting.mirror = radiance.texture;
+    const prefilterSource = this.takeSources(radiance, lighting);
     // SH9 from the 64-texel (or smaller) mip: a sun moved to the centre of a 16-px texel
     // (up to 2.8 degrees) shifted rooitou_park's band-2 coefficients by 7% of the DC term,
     // 1.6% at 32 px (e2e/ibl.spec.ts); 54 outputs, so the larger mip costs little.
     this.sh.run(radiance, Math.max(0, Math.log2(size) - 6), lighting.sh9);
     this.irradiancePass.run(radiance, lighting.irradiance);
-    return { radiance, lighting, next: 0 };
+    return { radiance: prefilterSource, lighting, next: 0 };
+  }
+
+  /**
+   * The compact sources of `radiance` (its mips made) into the lighting's lights and the
+   * rest into its residual with the residual's mip chain (no readback: the lights stay on
+   * the GPU); returns what the prefilter reads (the residual, or the radiance itself with
+   * sources off).
+   */
+  private takeSources(radiance: LayeredTarget, lighting: ProbeLighting): LayeredTarget {
+    let source = radiance;
+    if (lighting.residual) {
+      this.select.run(this.tiles.run(radiance), radiance.size, lighting.sources);
+      this.residualPass.run(radiance, lighting.sources, lighting.residual);
+      this.makeMips(lighting.residual);
+      source = lighting.residual;
+    } else {
+      clearCompactSources(this.gl, lighting.sources);
+    }
+    lighting.mirror = source.texture;
+    return source;
+  }
+
+  /**
+   * The specular part alone, all at once, into a lighting start() made for this radiance
+   * (the bench's prefilter timing): mips, sources, every prefilter level.
+   */
+  specularOnly(radiance: LayeredTarget, lighting: ProbeLighting): void {
+    this.makeMips(radiance);
+    const source = this.takeSources(radiance, lighting);
+    this.prefilter.run(source, lighting.specular, lighting.size, lighting.levels);
   }
 
   /** The radiance cube's mip chain (every level; the cube has log2(size) + 1). */
@@ -151,6 +211,23 @@ export class IblProcessor {
     return job.next >= total;
   }
 
+  /**
+   * The specular cube's levels as float faces with the compact sources added back at each
+   * level's roughness (the exports: a prefiltered cube for renderers without the lights).
+   * Reads back, so it stalls: on request only, never per frame.
+   */
+  readSpecularLevels(lighting: ProbeLighting): Array<{ size: number; faces: Float32Array[] }> {
+    const gl = this.gl;
+    return Array.from({ length: lighting.levels }, (_, level) => {
+      const size = Math.max(1, lighting.size >> level);
+      const out = createCubeTarget(gl, size, gl.RGBA16F, 'baked specular level'); // the specular cube's own format
+      this.bake.run(lighting.specular, level, levelRoughness(level, lighting.levels), lighting.sources, out);
+      const faces = readFaces(gl, out);
+      disposeTarget(gl, out);
+      return { size, faces };
+    });
+  }
+
   readSh9(lighting: ProbeLighting): number[][] {
     return this.sh.readCoefficients(lighting.sh9);
   }
@@ -160,9 +237,15 @@ export class IblProcessor {
     this.gl.deleteTexture(lighting.sh9.texture);
     this.gl.deleteFramebuffer(lighting.sh9.framebuffer);
     disposeTarget(this.gl, lighting.irradiance);
+    if (lighting.residual) disposeTarget(this.gl, lighting.residual);
+    disposeCompactSources(this.gl, lighting.sources);
   }
 
   dispose(): void {
+    this.tiles.dispose();
+    this.select.dispose();
+    this.residualPass.dispose();
+    this.bake.dispose();
     this.prefilter.dispose();
     this.sh.dispose();
     this.lutPass.dispose();

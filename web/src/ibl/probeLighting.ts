@@ -44,6 +44,12 @@ export class ProbeLightingSet implements ProbeDependents {
     return true;
   }
 
+  /** A lit probe's specular levels with its compact sources baked in (exports; stalls). */
+  readSpecularLevels(probe: number): Array<{ size: number; faces: Float32Array[] }> | null {
+    const l = this.published.get(probe);
+    return l ? this.ibl.readSpecularLevels(l) : null;
+  }
+
   bytes(probe: number): number {
     return this.published.get(probe)?.bytes ?? 0;
   }

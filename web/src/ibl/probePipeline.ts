@@ -34,6 +34,11 @@ export class ProbePipeline {
     this.lighting.onPublished = listener;
   }
 
+  /** A lit probe's prefiltered specular levels with its compact sources baked in, read back (exports only: it stalls). */
+  readSpecularLevels(probe: number): Array<{ size: number; faces: Float32Array[] }> | null {
+    return this.lighting.readSpecularLevels(probe);
+  }
+
   /** Probes whose lighting is published. */
   litProbes(): number[] {
     return this.lighting.litProbes();

@@ -39,6 +39,10 @@ export class CubeFaceProbePass extends FullscreenPass {
 
 const SPECULAR_LOD_FRAG = `#version 300 es
 precision highp float;
+precision highp int;
+#include "cubeFace.glsl"
+#include "ggx.glsl"
+#include "compactSources.glsl"
 #include "specularRead.glsl"
 uniform float uLevels;
 uniform float uCount;

@@ -14,7 +14,7 @@ import { sampleSpecularGrid } from './gridSample';
 import { type LayeredTarget, createCubeTarget, disposeTarget, readFaces, uploadCubeFaces } from '../gpu/targets';
 import { directionToTexel, faceSolidAngles, texelDirection } from '../common/cubeMath';
 import type { Pose } from '../common/camera';
-import { IblProcessor, type ProbeLighting } from '../ibl/iblProcessor';
+import { type CompactSourceMode, IblProcessor, type ProbeLighting } from '../ibl/iblProcessor';
 import { ProbePipeline } from '../ibl/probePipeline';
 import { sh9Irradiance } from '../ibl/sh9';
 import { type Mat4, clipFromCamera, cameraFromWorld, multiply } from '../render/cameraMatrices';
@@ -65,6 +65,8 @@ export interface EvalSettings {
   thumbnails: boolean;
   /** Also return the evaluated probe of lumicap's engines as export files, and the truth as .hdr (npm run eval -- --export). */
   exportProbes?: boolean;
+  /** The IBL of every engine and of the truth: compact sources as lights (default) or all prefiltered (npm run eval -- --compact-sources off). */
+  compactSources?: CompactSourceMode;
 }
 
 /** What the phone engines recovered against the truth (their last radiometry solve). */
@@ -648,7 +650,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   const started = performance.now();
   const n = settings.faceSize;
   const source = await SyntheticSource.create(gpu, sessionConfig(spec, settings), spec.trajectory);
-  const ibl = new IblProcessor(gpu);
+  const ibl = new IblProcessor(gpu, undefined, settings.compactSources ?? 'lights');
   const engines: Engines = {
     'hdr-lumicap': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n }),
     'hdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, ...THESIS_HDR }),

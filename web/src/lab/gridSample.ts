@@ -19,20 +19,26 @@ vec3 gridDirection(vec2 fragCoord, float grid) {
 
 const SPECULAR_SAMPLE_FRAG = `#version 300 es
 precision highp float;
-#include "specularRead.glsl"
+precision highp int;
+#include "ggx.glsl"
 uniform highp samplerCube uMirror;
 uniform highp samplerCube uSpecular;
+layout(std140) uniform CompactSources { vec4 uSources[2 * COMPACT_SOURCE_COUNT]; };
 uniform float uLevels;
 uniform float uGrid;
 uniform float uRoughness;
 out vec4 outColour;
 ${GRID_DIRECTION}
-void main() { outColour = vec4(readSpecular(uMirror, uSpecular, uLevels, gridDirection(gl_FragCoord.xy, uGrid), uRoughness), 1.0); }`;
+#include "compactSources.glsl"
+#include "specularRead.glsl"
+void main() { outColour = vec4(readSpecularLight(uMirror, uSpecular, uSources, uLevels, gridDirection(gl_FragCoord.xy, uGrid), uRoughness), 1.0); }`;
 
 /** What shading reads specular light from (a ProbeLighting has these). */
 export interface SpecularSource {
   mirror: WebGLTexture;
   specular: WebGLTexture;
+  /** The compact sources' lights (shaders/chunks/compactSources.glsl), in a uniform buffer. */
+  sources: { buffer: WebGLBuffer };
   levels: number;
 }
 
@@ -48,11 +54,14 @@ export class GridSamplePass extends FullscreenPass {
     this.withState((p) => {
       this.bindTexture(0, gl.TEXTURE_CUBE_MAP, source.mirror, 'uMirror');
       this.bindTexture(1, gl.TEXTURE_CUBE_MAP, source.specular, 'uSpecular');
+      p.bindUniformBlock('CompactSources', 0);
+      gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, source.sources.buffer);
       gl.uniform1f(p.uniform('uLevels'), source.levels);
       gl.uniform1f(p.uniform('uGrid'), grid);
       gl.uniform1f(p.uniform('uRoughness'), roughness);
       this.drawInto(target.framebuffer, [0, 0, 6 * grid, grid]);
       gl.readPixels(0, 0, 6 * grid, grid, gl.RGBA, gl.FLOAT, out);
+      gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, null);
     });
     return out;
   }

@@ -14,10 +14,9 @@ import {
 import type { Panorama } from '../common/panorama';
 import type { GpuContext } from '../gpu/gpuContext';
 import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
-import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
 import { shaderBody } from '../gpu/shaderSource';
 import { createCubeTarget, disposeTarget, readFace } from '../gpu/targets';
-import { DEFAULT_MIP_CHAIN, IblProcessor, type MipChain, SPECULAR_LEVELS, createSpecularCube, specularCubeSize } from '../ibl/iblProcessor';
+import { type CompactSourceMode, DEFAULT_MIP_CHAIN, IblProcessor, type MipChain, SPECULAR_LEVELS, specularCubeSize } from '../ibl/iblProcessor';
 import { finishWithReadback } from './benchPage';
 import { GRID_DIRECTION, sampleSpecularGrid } from './gridSample';
 
@@ -70,7 +69,7 @@ function timeRuns(repetitions: number, run: () => void): PrefilterTiming {
   return { medianMs: median(samplesMs), samplesMs };
 }
 
-export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number, repetitions: number, grid: number, mipChain: MipChain = DEFAULT_MIP_CHAIN): PrefilterBenchResult {
+export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number, repetitions: number, grid: number, mipChain: MipChain = DEFAULT_MIP_CHAIN, compactSources: CompactSourceMode = 'lights'): PrefilterBenchResult {
   const gl = gpu.gl;
   // The source: a half-float cube from the panorama, as a probe's radiance map is.
   const radiance = createCubeTarget(gl, size, gl.RGBA16F, 'bench radiance', Math.log2(size) + 1);
@@ -82,27 +81,23 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   // Ours: the mip chain plus every prefilter level, as after a build.
   const outputSize = specularCubeSize(size);
   const levels = Math.min(SPECULAR_LEVELS, Math.log2(outputSize) + 1);
-  const specular = createSpecularCube(gl, outputSize, levels);
-  const prefilter = new GgxPrefilterPass(gpu);
   const finishOurs = (texture: WebGLTexture) => finishWithReadback(gl, texture, levels - 1);
-  const ibl = new IblProcessor(gpu, mipChain);
+  const ibl = new IblProcessor(gpu, mipChain, compactSources);
+  let lighting = ibl.process(radiance, null);
+  // Ours: the mip chain, the compact sources and every prefilter level, as after a build.
   const ours = timeRuns(repetitions, () => {
-    ibl.makeMips(radiance);
-    prefilter.run(radiance, specular, outputSize, levels);
-    finishOurs(specular);
+    ibl.specularOnly(radiance, lighting);
+    finishOurs(lighting.specular);
   });
   // All of our IBL after a build (mips, SH9, irradiance cube, prefilter), for reference.
-  let lighting = ibl.process(radiance, null);
   const oursIbl = timeRuns(repetitions, () => {
     lighting = ibl.process(radiance, lighting);
     finishOurs(lighting.specular);
   });
+  // Sample ours at the grid directions, as shading reads each roughness.
+  const oursSamples = sampleSpecularGrid(gpu, lighting, grid, BENCH_ROUGHNESS);
   ibl.release(lighting);
   ibl.dispose();
-  // Sample ours at the grid directions, as shading reads each roughness.
-  const oursSamples = sampleSpecularGrid(gpu, { mirror: radiance.texture, specular, levels }, grid, BENCH_ROUGHNESS);
-  prefilter.dispose();
-  gl.deleteTexture(specular);
   disposeTarget(gl, radiance);
 
   // three.js: the same values as a float CubeTexture, in its own renderer and context.

@@ -352,6 +352,10 @@ export class ObjectRenderer {
     }
     bindTex(13, 'uMirrorA', gl.TEXTURE_CUBE_MAP, d.a.lighting.mirror);
     bindTex(14, 'uMirrorB', gl.TEXTURE_CUBE_MAP, d.b.lighting.mirror);
+    p.bindUniformBlock('CompactSourcesA', 0);
+    p.bindUniformBlock('CompactSourcesB', 1);
+    gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, d.a.lighting.sources.buffer);
+    gl.bindBufferBase(gl.UNIFORM_BUFFER, 1, d.b.lighting.sources.buffer);
     gl.uniform2f(p.uniform('uRadianceScale'), d.a.scale, d.b.scale);
     gl.uniform1f(p.uniform('uSpecularLevels'), d.a.lighting.levels);
     gl.uniform1f(p.uniform('uMixB'), d.mixB);
@@ -407,6 +411,8 @@ export class ObjectRenderer {
       gl.bindVertexArray(prim.vao);
       gl.drawElements(gl.TRIANGLES, prim.count, gl.UNSIGNED_INT, 0);
     }
+    gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, null);
+    gl.bindBufferBase(gl.UNIFORM_BUFFER, 1, null);
   }
 
   /**

@@ -1,0 +1,53 @@
+// Compact bright sources (a sun, a bare lamp) taken out of the radiance before the GGX
+// prefilter and added back at shading, at the exact roughness, as small lights. Why: a
+// sun holds 65% of rooitou_park's energy in 19 of 98304 texels; a prefiltered level mixes
+// two stored lobes to make the one in between, and with a point-like source that mix IS
+// the highlight's shape (35% off brute force at r = 0.1, 15% at 0.3-0.5: e2e/ibl.spec.ts).
+// The residual is as smooth as a sunless sky, where the same mix is within 1-3%.
+// One definition for TypeScript and GLSL (injected by gpu/shaderConstants.ts).
+
+/** Lights kept per probe (the brightest compact tiles); each costs shading a few ALU ops. */
+export const COMPACT_SOURCE_COUNT = 8;
+
+/** The cube's faces are cut into TILES x TILES tiles; each tile's excess is one candidate light. */
+export const COMPACT_SOURCE_TILES = 8;
+
+/**
+ * A texel is a source where its luminance exceeds this multiple of the cube's mean
+ * (the excess over it goes to the light). Sunless panoramas peak at 20x (lebombo) and
+ * 52x (kiara_1_dawn): untouched. rooitou_park's sun is 42630x, venice_sunset's 1653x.
+ */
+export const COMPACT_SOURCE_THRESHOLD_OVER_MEAN = 64;
+
+/**
+ * A tile's excess is taken out only if its rms angular spread about its centroid is at
+ * most this many texels of the cube (a sun: 0.4-0.6). A softbox or a window (studio_small_03:
+ * 2.7 texels) stays in the residual: one widened lobe cannot draw its shape (it was 19%
+ * off at r = 0.1 as a light, against 6-10% prefiltered).
+ */
+export const COMPACT_SOURCE_MAX_SPREAD_TEXELS = 1.5;
+
+/**
+ * A light with rms spread sigma (radians) is shaded as a GGX lobe widened to
+ * alpha'^2 = alpha^2 + k sigma^2. k = 1/4 fits the sun's texels best against the brute
+ * force (k = 0, 1/4, 1/2, 1 gave 5.0, 1.2, 5.6, 14% at r = 0.1 on rooitou_park).
+ */
+export const COMPACT_SOURCE_SPREAD_WIDENING = 0.25;
+
+/**
+ * The GGX lobe's normalisation with n = v, W(alpha) = integral over l of D(h) (n.l) dl,
+ * in closed form (u = cos^2 theta_h, b = 1 - alpha^2):
+ *   W = 4 / b^2 [ (1 + a2) + a2 (2 ln a2 - 2 - 2 ln((1 + a2) / 2)) ],  a2 = alpha^2,
+ * 4 at alpha -> 0 and 1 at alpha = 1. The prefilter divides by the same sum, so a light of
+ * power P adds P D(h) (n.l) / W to the prefiltered radiance.
+ */
+export function lobeNormalisation(alpha: number): number {
+  const a2 = Math.max(alpha * alpha, 1e-12);
+  if (a2 > 0.999) return 1;
+  const b = 1 - a2;
+  return (4 / (b * b)) * (1 + a2 + a2 * (2 * Math.log(a2) - 2 - 2 * Math.log((1 + a2) / 2)));
+}
+
+/** W at perceptual roughness i / (samples - 1), i.e. alpha = r^2 (linear between samples in shading). */
+export const LOBE_NORMALISATION_SAMPLES = 65;
+export const LOBE_NORMALISATION_TABLE: readonly number[] = Array.from({ length: LOBE_NORMALISATION_SAMPLES }, (_, i) => lobeNormalisation((i / (LOBE_NORMALISATION_SAMPLES - 1)) ** 2));
