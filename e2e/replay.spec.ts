@@ -112,6 +112,9 @@ test('sessions are read in a worker, a new one per session, ended when done', as
   const readers = (made: string[]) => made.filter((n) => n === 'lumicap session reader').length;
   expect(readers((await counts()).made)).toBe(1); // the page's own session (the demo)
   for (const f of ['valid.zip', 'valid.zip']) {
+    // The previous session's 'ended' stays until the new source is shown: clear it, or the
+    // wait below can return before the second file's worker exists (it did, once, in CI).
+    await page.evaluate(() => delete document.body.dataset.playback);
     await page.locator('#session-file').setInputFiles(path.join(corpus, f));
     await page.waitForFunction(() => document.body.dataset.playback === 'ended');
   }
