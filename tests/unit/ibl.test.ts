@@ -3,6 +3,7 @@
 import { describe, expect, it } from 'vitest';
 import { brdfScaleBias } from '../../web/src/ibl/reference/brdfLutReference';
 import { texelDirection } from '../../web/src/common/cubeMath';
+import { sampleCubeSeamless } from '../../web/src/ibl/reference/cubeBilinear';
 import { prefilterReference } from '../../web/src/ibl/reference/prefilterReference';
 import { bruteForceIrradiance, projectSh9 } from '../../web/src/ibl/reference/shReference';
 import { sh9Irradiance } from '../../web/src/ibl/sh9';
@@ -79,11 +80,41 @@ describe('split-sum BRDF lookup', () => {
 });
 
 describe('brute-force prefilter', () => {
-  it('keeps a constant environment constant and the radiance itself at a tiny roughness', () => {
-    const flat = prefilterReference(constantCube(3, 8), 8, 4, 0.5);
-    for (const f of flat) for (let k = 0; k < f.length; k += 4) expect(f[k]).toBeCloseTo(3, 10);
+  it('keeps a constant environment constant', () => {
+    for (const alpha of [0.5, 0.01]) {
+      const flat = prefilterReference(constantCube(3, 8), 8, 4, alpha);
+      for (const f of flat) for (let k = 0; k < f.length; k += 4) expect(f[k]).toBeCloseTo(3, 10);
+    }
+  });
+
+  it('under a texel-wide lobe it returns the bilinear read between texel centres, not the nearest texel', () => {
+    // A 16-px cube (1 added: no channel near 0) read at 6-px directions (off the source's
+    // centres) at alpha = 0.005, the lobe a tenth of a texel wide: the split texels'
+    // quadrature must give the seamless bilinear radiance. 2e-3: the bilinear surface's
+    // kinks under the lobe and the 32-part split's spacing (measured 1e-3). A sum over
+    // texel centres misses it by up to half a texel's difference (measured 3.3%).
+    const cube = smoothCube(16).map((f) => f.map((v, k) => (k % 4 === 3 ? v : v + 1)));
+    const sharp = prefilterReference(cube, 16, 6, 0.005);
+    const want = new Float64Array(3);
+    let worst = 0;
+    for (let f = 0; f < 6; f++) for (let j = 0; j < 6; j++) for (let i = 0; i < 6; i++) {
+      sampleCubeSeamless(cube, 16, texelDirection(f, i, j, 6), want);
+      for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(sharp[f]![(j * 6 + i) * 4 + c]! / want[c]! - 1));
+    }
+    console.log(`split reference against the bilinear read: worst ${worst.toExponential(2)}`);
+    expect(worst).toBeLessThan(2e-3);
+  });
+
+  it('the seamless bilinear read is continuous across a face edge and exact at texel centres', () => {
     const cube = smoothCube(8);
-    const sharp = prefilterReference(cube, 8, 8, 0.001);
-    for (let f = 0; f < 6; f++) for (let k = 0; k < 8 * 8 * 4; k += 4) expect(sharp[f]![k]!).toBeCloseTo(cube[f]![k]!, 4);
+    const a = new Float64Array(3);
+    const b = new Float64Array(3);
+    sampleCubeSeamless(cube, 8, texelDirection(2, 3, 5, 8), a);
+    expect(a[0]).toBeCloseTo(cube[2]![(5 * 8 + 3) * 4]!, 6);
+    // Either side of the +X / +Y edge (x = y), 1e-6 rad apart.
+    const e = 1e-6;
+    sampleCubeSeamless(cube, 8, [0.7, 0.7 - e, 0.14], a);
+    sampleCubeSeamless(cube, 8, [0.7, 0.7 + e, 0.14], b);
+    for (let c = 0; c < 3; c++) expect(Math.abs(a[c]! - b[c]!)).toBeLessThan(1e-4);
   });
 });
