@@ -96,11 +96,15 @@ function gridError(samples: Float32Array, reference: Float32Array[], grid: numbe
 // there is this measurement plus about a fifth, so a regression fails.
 // Between two nodes (r = 0.15, 0.25, 0.35, not on the list) the sunless maps are
 // further off: lebombo 2.4-3.8%, kiara 3.4-6.3% (the sun scenes 0.9-1.8%; their light is
-// shaded at the exact roughness). Mixing the two exact brute-force lobes by the spread-
-// matched weight is itself 4-7% off there; the weight that fits each map best is larger
-// (0.64-0.69 for 0.48 at r = 0.15), close to the least-squares weight under natural
-// illumination's SH power spectrum ~ l^-2 (Dror, Willsky and Adelson 2004): that is the
-// next step. Bounds there: the measurement plus about a fifth.
+// shaded at the exact roughness). Mixing two exact brute-force lobes by the spread-
+// matched weight is itself 4-7% off there, and the weight that fits each map best is
+// larger (0.64-0.69 for 0.48 at r = 0.15). Weights matching the log moment E[ln theta]
+// (what an l^-2 SH power spectrum of real illumination suggests; Dror, Willsky and
+// Adelson 2004) fit those exact lobes within 0.03, but on the stored levels they lost
+// more than they gained (kiara r = 0.15 6.3 -> 4.9%, r = 0.1 2.0 -> 3.1%, r = 0.8 3.2 ->
+// 3.4%): each stored level reads 0-5% rougher than its node, so mixing weights must be
+// fitted to the stored levels, not to exact lobes. Bounds there: the measurement plus
+// about a fifth.
 const SCENES = [
   { file: 'lebombo_1k.hdr', between: 0.045, sun: false, prefilter: 0.03, sharpest: 0.03 },
   { file: 'kiara_1_dawn_1k.hdr', between: 0.076, sun: false, prefilter: 0.04, sharpest: 0.04 },
