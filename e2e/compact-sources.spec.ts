@@ -5,7 +5,7 @@
 // nothing above the threshold, or only an extended bright region, is left unchanged
 // exactly. The accuracy of shading with the lights is e2e/ibl.spec.ts's prefilter check.
 import { expect, test } from '@playwright/test';
-import { COMPACT_SOURCE_COUNT, COMPACT_SOURCE_THRESHOLD_OVER_MEAN } from '../web/src/common/compactSources';
+import { COMPACT_SOURCE_COUNT, COMPACT_SOURCE_THRESHOLD_OVER_MEAN, shadingSpread } from '../web/src/common/compactSources';
 import { faceSolidAngles, texelDirection } from '../web/src/common/cubeMath';
 import { luminance } from '../web/src/common/luminance';
 import { compactSourcesReference } from '../web/src/ibl/reference/compactSourcesReference';
@@ -158,9 +158,14 @@ test('a known compact source on a uniform sky is recovered; an extended one is l
   expect(lights.length).toBe(1);
   for (let q = 0; q < 3; q++) expect(Math.abs(lights[0]!.power[q]! / want[q]! - 1)).toBeLessThan(2e-3);
   expect(angleDeg(lights[0]!.direction, centroid.map((v) => v / n))).toBeLessThan(0.01);
-  // Four texels 2.8 mrad apart at the face's middle: rms spread sqrt(2) x half the spacing.
-  expect(lights[0]!.spread).toBeGreaterThan(0.5 * (2 / SIZE));
-  expect(lights[0]!.spread).toBeLessThan(1.0 * (2 / SIZE));
+  // Four texels about 15 mrad apart near the face's middle: over the centres an rms spread
+  // of sqrt(2) x half the spacing (0.71 texel); shading's adds the bilinear footprint, a
+  // third of a texel's solid angle (common/compactSources.ts, shadingSpread): 0.88 texel.
+  const weightSum = texels.reduce((a, [i, j]) => a + omega[j * SIZE + i]!, 0);
+  const centreSpread = Math.sqrt(2 * (1 - n / weightSum));
+  const shading = shadingSpread(centreSpread, centroid.map((v) => v / n), SIZE);
+  console.log(`known source: spread ${((lights[0]!.spread * SIZE) / 2).toFixed(3)} texel (over centres ${((centreSpread * SIZE) / 2).toFixed(3)}, with the footprint ${((shading * SIZE) / 2).toFixed(3)})`);
+  expect(Math.abs(lights[0]!.spread / shading - 1)).toBeLessThan(2e-3);
   const residual = decodeFaces(r.residual!);
   for (const [i, j] of texels) {
     const k = (j * SIZE + i) * 4;

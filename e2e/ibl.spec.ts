@@ -86,16 +86,16 @@ function gridError(samples: Float32Array, reference: Float32Array[], grid: numbe
 // texels under a lobe narrower than two texels and reads them bilinearly, as the mirror
 // is read (prefilterReference.ts; a sum over texel centres put a one-texel sun 2.5-18%
 // off by where it fell on the grid). Measured here (SwiftShader), with the compact
-// sources shaded as lights (common/compactSources.ts): lebombo 0.7-2.1% (meets it); kiara
-// 0.8-3.2% (3.2% at r = 0.8, between the nodes r = 0.59 and 1: interpolating the two
-// exact brute-force lobes is itself 3.5% off there, so more nodes at the rough end would
-// reach it, not a finer level; not met, bound 4%); venice_sunset 0.5-6.5% (met; 3.8% at
-// r = 0.05); rooitou_park 0.3-4.8% from r = 0.1 (met) and 51% at r = 0.05 (not met: a
-// sun as a point light with a widened lobe puts the wrong share of it 1-4 degrees out
-// when the lobe, 0.3 degrees, is narrower than the sun as the cube shows it); its bound
-// there is this measurement plus about a fifth, so a regression fails.
+// sources shaded as lights (common/compactSources.ts; under a lobe narrower than the
+// light, its five sigma points): lebombo 0.7-2.1% (meets it); kiara 0.8-3.2% (3.2% at
+// r = 0.8, between the nodes r = 0.59 and 1: interpolating the two exact brute-force
+// lobes is itself 3.5% off there, so more nodes at the rough end would reach it, not a
+// finer level; not met, bound 4%); rooitou_park 0.3-3.5% and venice_sunset 0.5-3.2%
+// (met; 3.5% and 3.2% at r = 0.05, where one widened lobe per light had been 51% and
+// 3.8% off: widening puts too much of a sun in the lobe's tail); bound 5% there, inside
+// the 8%, so a regression of the sigma points fails.
 // Between two nodes (r = 0.15, 0.25, 0.35, not on the list) the sunless maps are
-// further off: lebombo 2.4-3.8%, kiara 3.4-6.3% (the sun scenes 0.9-1.8%; their light is
+// further off: lebombo 2.4-3.8%, kiara 3.4-6.3% (the sun scenes 0.6-1.8%; their light is
 // shaded at the exact roughness). Mixing two exact brute-force lobes by the spread-
 // matched weight is itself 4-7% off there, and the weight that fits each map best is
 // larger (0.64-0.69 for 0.48 at r = 0.15). Weights matching the log moment E[ln theta]
@@ -108,8 +108,8 @@ function gridError(samples: Float32Array, reference: Float32Array[], grid: numbe
 const SCENES = [
   { file: 'lebombo_1k.hdr', between: 0.045, sun: false, prefilter: 0.03, sharpest: 0.03 },
   { file: 'kiara_1_dawn_1k.hdr', between: 0.076, sun: false, prefilter: 0.04, sharpest: 0.04 },
-  { file: 'rooitou_park_1k.hdr', between: 0.021, sun: true, prefilter: 0.08, sharpest: 0.62 },
-  { file: 'venice_sunset_1k.hdr', between: 0.022, sun: true, prefilter: 0.08, sharpest: 0.08 },
+  { file: 'rooitou_park_1k.hdr', between: 0.021, sun: true, prefilter: 0.05, sharpest: 0.05 },
+  { file: 'venice_sunset_1k.hdr', between: 0.022, sun: true, prefilter: 0.05, sharpest: 0.05 },
 ];
 
 for (const scene of SCENES) {

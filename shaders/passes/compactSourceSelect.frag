@@ -3,12 +3,15 @@
 // as lights (the layout of compactSources.glsl). A tile is compact when the rms angle of
 // its excess about the centroid, sqrt(2 (1 - |sum w l| / sum w)) for small angles, is at
 // most COMPACT_SOURCE_MAX_SPREAD_TEXELS texels. Column k finds the tile of rank k (ties by
-// index), so the list needs no readback and no sort on the CPU.
+// index), so the list needs no readback and no sort on the CPU. The spread stored is the
+// shading spread (common/compactSources.ts, shadingSpread): the centres' plus the bilinear
+// read's footprint.
 precision highp float;
 precision highp int;
 
 uniform highp sampler2D uTiles;  // compactSourceTiles.frag's output
 uniform float uMaxSpread;        // radians
+uniform float uTexelAngle;       // radians: a texel's width at a face's centre, 2 / size
 
 out vec4 outColor;
 
@@ -43,7 +46,12 @@ void main() {
     if (rank != p.x) continue;
     vec4 power = powerOf(t);
     if (p.y == 0) outColor = vec4(power.rgb, float(t));
-    else outColor = vec4(normalize(momentOf(t).xyz), spreadOf(t, power.a));
+    else {
+      vec3 dir = normalize(momentOf(t).xyz);
+      float spread = spreadOf(t, power.a);
+      float ma = max(abs(dir.x), max(abs(dir.y), abs(dir.z)));
+      outColor = vec4(dir, sqrt(spread * spread + uTexelAngle * uTexelAngle * ma * ma * ma / 3.0));
+    }
     return;
   }
 }

@@ -28,11 +28,37 @@ export const COMPACT_SOURCE_THRESHOLD_OVER_MEAN = 64;
 export const COMPACT_SOURCE_MAX_SPREAD_TEXELS = 1.5;
 
 /**
- * A light with rms spread sigma (radians) is shaded as a GGX lobe widened to
- * alpha'^2 = alpha^2 + k sigma^2. k = 1/4 fits the sun's texels best against the brute
- * force (k = 0, 1/4, 1/2, 1 gave 5.0, 1.2, 5.6, 14% at r = 0.1 on rooitou_park).
+ * A light's spread as shading uses it: the rms angle of its excess about the centroid
+ * over texel centres, plus the footprint of the bilinear read every shading path sees
+ * (a tent of one texel per axis: variance texel^2 / 6 per axis, a third of a texel's
+ * solid angle in all): sigma^2 = sigma_centres^2 + Omega_texel / 3. On rooitou_park's sun
+ * 0.53 degrees against 0.38 over the centres.
+ *
+ * A light with spread sigma under a lobe wider than itself (alpha^2 >= LIMIT sigma^2) is
+ * shaded as one GGX lobe widened to alpha'^2 = alpha^2 + k sigma^2, k = 1/4: within 0.5%
+ * there. Under a narrower lobe, widening puts alpha'^2 / alpha^2 times too much light in
+ * the lobe's tail (GGX falls as alpha^2 / theta^4): 2.7x at 2 degrees from rooitou's sun
+ * at r = 0.05, which is that scene's whole error. There the light is five points, the
+ * sigma points of its footprint (Julier and Uhlmann's unscented transform in two
+ * dimensions, kappa = 1: the centre with weight 1/3, four at +-sqrt(3) s along two
+ * tangent axes, s^2 = sigma^2 / 2 per axis, 1/6 each), which keep its mean and covariance
+ * and so its far field to second order. Each point's lobe is widened by s^2 / 4 so the
+ * five merge, with the asked-for GGX tail kept and the widening's extra energy in a core
+ * that falls as theta^-6 (compactSources.glsl, compactSourcePoint). On a CPU model with
+ * the residual prefiltered exactly, at the 1536 test directions: rooitou_park r = 0.05
+ * 3.9% (one widened lobe: 50%), r = 0.1 0.4% (4.9%), venice_sunset 1.2% and 0.3%;
+ * within 6 degrees of rooitou's sun r = 0.05 19% (62%), r = 0.1 2.6% (18%), the rest
+ * the five points' shape inside the sun's own half-degree.
  */
 export const COMPACT_SOURCE_SPREAD_WIDENING = 0.25;
+export const COMPACT_SOURCE_SIGMA_POINT_LIMIT = 16;
+
+/** A light's shading spread (radians) from its spread over texel centres and its direction, on a cube of face `size`. */
+export function shadingSpread(centreSpread: number, direction: readonly number[], size: number): number {
+  const ma = Math.max(Math.abs(direction[0]!), Math.abs(direction[1]!), Math.abs(direction[2]!));
+  const texelSolidAngle = (2 / size) ** 2 * ma ** 3; // (2/N)^2 / (1 + s^2 + t^2)^(3/2)
+  return Math.sqrt(centreSpread * centreSpread + texelSolidAngle / 3);
+}
 
 /**
  * The GGX lobe's normalisation with n = v, W(alpha) = integral over l of D(h) (n.l) dl,

@@ -66,6 +66,7 @@ export class CompactSourceSelectPass extends FullscreenPass {
       this.bindTexture(0, gl.TEXTURE_2D, tiles, 'uTiles');
       // A texel at the face centre subtends 2 / size radians.
       gl.uniform1f(p.uniform('uMaxSpread'), (COMPACT_SOURCE_MAX_SPREAD_TEXELS * 2) / size);
+      gl.uniform1f(p.uniform('uTexelAngle'), 2 / size);
       this.drawInto(out.framebuffer, [0, 0, COMPACT_SOURCE_COUNT, 2]);
     });
     copyToBuffer(gl, out);

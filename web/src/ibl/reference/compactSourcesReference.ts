@@ -2,7 +2,7 @@
 // (shaders/passes/compactSource*.frag), with the rules of common/compactSources.ts: the
 // threshold over the cube's mean luminance, each tile's excess (power, weight,
 // weighted direction), the compact tiles brightest first, and the residual.
-import { COMPACT_SOURCE_COUNT, COMPACT_SOURCE_MAX_SPREAD_TEXELS, COMPACT_SOURCE_THRESHOLD_OVER_MEAN, COMPACT_SOURCE_TILES } from '../../common/compactSources';
+import { COMPACT_SOURCE_COUNT, COMPACT_SOURCE_MAX_SPREAD_TEXELS, COMPACT_SOURCE_THRESHOLD_OVER_MEAN, COMPACT_SOURCE_TILES, shadingSpread } from '../../common/compactSources';
 import { faceSolidAngles, texelDirection } from '../../common/cubeMath';
 import { luminance } from '../../common/luminance';
 
@@ -10,7 +10,7 @@ export interface ReferenceLight {
   /** Radiance x sr, RGB. */
   power: [number, number, number];
   direction: [number, number, number];
-  /** rms angle about the direction, radians. */
+  /** Shading spread, radians: the rms angle about the direction over texel centres plus the bilinear footprint (shadingSpread). */
   spread: number;
   tile: number;
   /** Luminance excess x sr: the rank. */
@@ -57,7 +57,8 @@ export function compactSourcesReference(faces: readonly Float32Array[], size: nu
     const m = Math.hypot(t.moment[0]!, t.moment[1]!, t.moment[2]!);
     const spread = Math.sqrt(Math.max(0, 2 * (1 - m / t.weight)));
     if (spread > maxSpread) continue;
-    lights.push({ power: [t.power[0]!, t.power[1]!, t.power[2]!], direction: [t.moment[0]! / m, t.moment[1]! / m, t.moment[2]! / m], spread, tile, weight: t.weight });
+    const direction: [number, number, number] = [t.moment[0]! / m, t.moment[1]! / m, t.moment[2]! / m];
+    lights.push({ power: [t.power[0]!, t.power[1]!, t.power[2]!], direction, spread: shadingSpread(spread, direction, size), tile, weight: t.weight });
   }
   lights.sort((a, b) => b.weight - a.weight || a.tile - b.tile);
   lights.length = Math.min(lights.length, COMPACT_SOURCE_COUNT);
