@@ -75,7 +75,7 @@ vec3 compactSourcesSpecular(vec4 lights[2 * COMPACT_SOURCE_COUNT], vec3 R, float
     vec3 t1 = normalize(cross(l, abs(l.x) < 0.9 ? vec3(1.0, 0.0, 0.0) : vec3(0.0, 1.0, 0.0)));
     vec3 t2 = cross(l, t1);
     float offset = sqrt(1.5 * s2); // sqrt(3) s, s^2 = sigma^2 / 2 per axis
-    float a = sqrt(alpha * alpha + 0.125 * s2);
+    float a = sqrt(alpha * alpha + COMPACT_SOURCE_POINT_WIDENING * s2);
     vec3 c = compactSourcePoint(power.rgb, R, l, alpha, a) / 3.0;
     c += (compactSourcePoint(power.rgb, R, normalize(l + offset * t1), alpha, a) + compactSourcePoint(power.rgb, R, normalize(l - offset * t1), alpha, a) +
           compactSourcePoint(power.rgb, R, normalize(l + offset * t2), alpha, a) + compactSourcePoint(power.rgb, R, normalize(l - offset * t2), alpha, a)) / 6.0;

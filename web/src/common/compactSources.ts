@@ -52,6 +52,8 @@ export const COMPACT_SOURCE_MAX_SPREAD_TEXELS = 1.5;
  */
 export const COMPACT_SOURCE_SPREAD_WIDENING = 0.25;
 export const COMPACT_SOURCE_SIGMA_POINT_LIMIT = 16;
+/** Each sigma point's lobe: alpha'^2 = alpha^2 + this x sigma^2 (s^2 / 4, s^2 = sigma^2 / 2 per axis). */
+export const COMPACT_SOURCE_POINT_WIDENING = 0.125;
 
 /** A light's shading spread (radians) from its spread over texel centres and its direction, on a cube of face `size`. */
 export function shadingSpread(centreSpread: number, direction: readonly number[], size: number): number {
