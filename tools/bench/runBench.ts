@@ -53,6 +53,8 @@ export interface PrefilterRow {
   scene: string;
   size: number;
   oursMs: number;
+  /** Ours stage by stage (mips, sources, level 0, ..), each finished before the next. */
+  oursStagesMs: Record<string, number>;
   oursIblMs: number;
   pmremMs: number;
   /** pmrem / ours: how many times faster ours is. */
@@ -129,7 +131,7 @@ export async function measurePrefilter(page: Page, o: BenchOptions, scene: strin
       const enc = lab.floatsToBase64;
       return {
         roughness: m.BENCH_ROUGHNESS, source: b.sourceFaces.map(enc),
-        ours: { ms: b.ours.medianMs, samples: b.ours.samples.map(enc), outputSize: b.ours.outputSize }, oursIblMs: b.oursIbl.medianMs,
+        ours: { ms: b.ours.medianMs, samples: b.ours.samples.map(enc), outputSize: b.ours.outputSize, stagesMs: b.ours.stagesMs }, oursIblMs: b.oursIbl.medianMs,
         pmrem: { ms: b.pmrem.medianMs, samples: b.pmrem.samples.map(enc), outputSize: b.pmrem.outputSize },
       };
     },
@@ -146,7 +148,8 @@ export async function measurePrefilter(page: Page, o: BenchOptions, scene: strin
   });
   const pct = (v: number[]) => v.map((x) => (100 * x).toFixed(1)).join(' ');
   log(`prefilter ${scene} ${size}: ours ${r.ours.ms.toFixed(1)} ms, PMREM ${r.pmrem.ms.toFixed(1)} ms; error % ours [${pct(oursError)}], PMREM [${pct(pmremError)}]`);
-  return { scene, size, oursMs: r.ours.ms, oursIblMs: r.oursIblMs, pmremMs: r.pmrem.ms, speedup: r.pmrem.ms / r.ours.ms, oursOutputSize: r.ours.outputSize, pmremOutputSize: r.pmrem.outputSize, oursError, pmremError, roughness: r.roughness };
+  log(`  ours by stage (ms, each finished before the next): ${Object.entries(r.ours.stagesMs).map(([k, v]) => `${k} ${v.toFixed(0)}`).join(', ')}`);
+  return { scene, size, oursMs: r.ours.ms, oursStagesMs: r.ours.stagesMs, oursIblMs: r.oursIblMs, pmremMs: r.pmrem.ms, speedup: r.pmrem.ms / r.ours.ms, oursOutputSize: r.ours.outputSize, pmremOutputSize: r.pmrem.outputSize, oursError, pmremError, roughness: r.roughness };
 }
 
 /**

@@ -14,7 +14,7 @@ import { COMPACT_SOURCES_BYTES, type CompactSources, CompactSourceSelectPass, cl
 import { CompactSourceTilesPass } from '../gpu/passes/compactSourceTiles';
 import { SpecularBakePass } from '../gpu/passes/specularBake';
 import { levelRoughness } from '../common/specularLod';
-import { type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips, readFaces } from '../gpu/targets';
+import { CUBE_FACES, type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips, readFaces } from '../gpu/targets';
 
 export interface ProbeLighting {
   /**
@@ -170,12 +170,17 @@ export class IblProcessor {
    * the GPU); returns what the prefilter reads (the residual, or the radiance itself with
    * sources off).
    */
-  private takeSources(radiance: LayeredTarget, lighting: ProbeLighting): LayeredTarget {
+  private takeSources(radiance: LayeredTarget, lighting: ProbeLighting, stageDone?: (stage: string) => void): LayeredTarget {
     let source = radiance;
     if (lighting.residual) {
-      this.select.run(this.tiles.run(radiance), radiance.size, lighting.sources);
+      const tiles = this.tiles.run(radiance);
+      stageDone?.('tiles');
+      this.select.run(tiles, radiance.size, lighting.sources);
+      stageDone?.('select');
       this.residualPass.run(radiance, lighting.sources, lighting.residual);
+      stageDone?.('residual');
       this.makeMips(lighting.residual);
+      stageDone?.('residual mips');
       source = lighting.residual;
     } else {
       clearCompactSources(this.gl, lighting.sources);
@@ -186,12 +191,18 @@ export class IblProcessor {
 
   /**
    * The specular part alone, all at once, into a lighting start() made for this radiance
-   * (the bench's prefilter timing): mips, sources, every prefilter level.
+   * (the bench's prefilter timing): mips, sources, every prefilter level. `stageDone`
+   * (the bench's breakdown) is called after each stage: mips, then with sources on tiles,
+   * select, residual and residual mips, then level 0, 1, ..
    */
-  specularOnly(radiance: LayeredTarget, lighting: ProbeLighting): void {
+  specularOnly(radiance: LayeredTarget, lighting: ProbeLighting, stageDone?: (stage: string) => void): void {
     this.makeMips(radiance);
-    const source = this.takeSources(radiance, lighting);
-    this.prefilter.run(source, lighting.specular, lighting.size, lighting.levels);
+    stageDone?.('mips');
+    const source = this.takeSources(radiance, lighting, stageDone);
+    for (let level = 0; level < lighting.levels; level++) {
+      for (let face = 0; face < CUBE_FACES; face++) this.prefilter.runFace(source, lighting.specular, lighting.size, lighting.levels, level, face);
+      stageDone?.(`level ${level}`);
+    }
   }
 
   /** The radiance cube's mip chain (every level; the cube has log2(size) + 1). */

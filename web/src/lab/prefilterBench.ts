@@ -3,8 +3,9 @@
 // same HDR cube map, each in its own WebGL2 context of the same page. Loaded on demand
 // (a separate chunk) so three's renderer never weighs on the app.
 //
-// Timing: median of `repetitions` runs after one warm-up; each run ends with gl.finish()
-// and a one-texel readback of the result, so the GPU work is complete when the clock stops.
+// Timing: median of `repetitions` runs after one warm-up, ours and PMREM's interleaved;
+// each run ends with gl.finish() and a one-texel readback of the result, so the GPU work is
+// complete when the clock stops.
 // Quality: both results sampled at the same directions (a stratified `grid` x `grid` per
 // face) at roughness 0.2 .. 1.0, for the caller to compare with the brute-force reference.
 import {
@@ -48,7 +49,8 @@ export interface PrefilterBenchResult {
   /** The source cube map's faces (float RGBA; the half-float values both methods get). */
   sourceFaces: Float32Array[];
   grid: number;
-  ours: PrefilterTiming & { samples: Float32Array[]; outputSize: number };
+  /** stagesMs: median time of each stage of ours (mips, sources, level 0, ..), run one at a time. */
+  ours: PrefilterTiming & { samples: Float32Array[]; outputSize: number; stagesMs: Record<string, number> };
   oursIbl: PrefilterTiming;
   pmrem: PrefilterTiming & { samples: Float32Array[]; outputSize: number };
 }
@@ -58,15 +60,23 @@ function median(v: number[]): number {
   return s[Math.floor(s.length / 2)]!;
 }
 
-function timeRuns(repetitions: number, run: () => void): PrefilterTiming {
-  run(); // warm-up: shader compilation, allocation
-  const samplesMs: number[] = [];
+/**
+ * Times each run function `repetitions` times, interleaved (a, b, c, a, b, c, ..) after
+ * one warm-up each (shader compilation, allocation), so a slow spell of the machine
+ * (SwiftShader shares 2 cores with the page) weighs on every method alike: run one after
+ * the other, medians of the same code varied by up to 40% between runs.
+ */
+function timeInterleaved(repetitions: number, runs: Array<() => void>): PrefilterTiming[] {
+  for (const run of runs) run();
+  const samples = runs.map(() => [] as number[]);
   for (let k = 0; k < repetitions; k++) {
-    const t0 = performance.now();
-    run();
-    samplesMs.push(performance.now() - t0);
+    runs.forEach((run, i) => {
+      const t0 = performance.now();
+      run();
+      samples[i]!.push(performance.now() - t0);
+    });
   }
-  return { medianMs: median(samplesMs), samplesMs };
+  return samples.map((samplesMs) => ({ medianMs: median(samplesMs), samplesMs }));
 }
 
 export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number, repetitions: number, grid: number, mipChain: MipChain = DEFAULT_MIP_CHAIN, compactSources: CompactSourceMode = 'lights'): PrefilterBenchResult {
@@ -85,20 +95,28 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   const ibl = new IblProcessor(gpu, mipChain, compactSources);
   let lighting = ibl.process(radiance, null);
   // Ours: the mip chain, the compact sources and every prefilter level, as after a build.
-  const ours = timeRuns(repetitions, () => {
+  const runOurs = () => {
     ibl.specularOnly(radiance, lighting);
     finishOurs(lighting.specular);
-  });
+  };
   // All of our IBL after a build (mips, SH9, irradiance cube, prefilter), for reference.
-  const oursIbl = timeRuns(repetitions, () => {
+  const runOursIbl = () => {
     lighting = ibl.process(radiance, lighting);
     finishOurs(lighting.specular);
-  });
-  // Sample ours at the grid directions, as shading reads each roughness.
-  const oursSamples = sampleSpecularGrid(gpu, lighting, grid, BENCH_ROUGHNESS);
-  ibl.release(lighting);
-  ibl.dispose();
-  disposeTarget(gl, radiance);
+  };
+  // Where our time goes: each stage finished before the next starts (so the stages sum to
+  // a little more than the run above, which lets the GPU overlap them).
+  const stageSamples = new Map<string, number[]>();
+  const runOursByStage = () => {
+    let t0 = performance.now();
+    ibl.specularOnly(radiance, lighting, (stage) => {
+      finishOurs(lighting.specular); // a readback waits for the GPU (gl.finish alone does not in Chromium)
+      const t1 = performance.now();
+      stageSamples.set(stage, [...(stageSamples.get(stage) ?? []), t1 - t0]);
+      t0 = t1;
+    });
+    finishOurs(lighting.specular);
+  };
 
   // three.js: the same values as a float CubeTexture, in its own renderer and context.
   const canvas = document.createElement('canvas');
@@ -121,12 +139,22 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   const three = renderer.getContext() as WebGL2RenderingContext;
   const half = new Uint16Array(4);
   let result: WebGLCubeRenderTarget | null = null;
-  const pmrem = timeRuns(repetitions, () => {
+  const runPmrem = () => {
     result?.dispose();
     result = pmremGenerator.fromCubemap(cube);
     three.finish();
     renderer.readRenderTargetPixels(result as never, 0, 0, 1, 1, half, 0); // face 0 of the cube target
-  });
+  };
+
+  const [ours, oursIbl, pmrem] = timeInterleaved(repetitions, [runOurs, runOursIbl, runPmrem, runOursByStage]) as [PrefilterTiming, PrefilterTiming, PrefilterTiming];
+  const oursStagesMs = Object.fromEntries([...stageSamples].map(([stage, v]) => [stage, median(v)]));
+
+  // Sample ours at the grid directions, as shading reads each roughness.
+  const oursSamples = sampleSpecularGrid(gpu, lighting, grid, BENCH_ROUGHNESS);
+  ibl.release(lighting);
+  ibl.dispose();
+  disposeTarget(gl, radiance);
+
   const pmremTarget = result as unknown as WebGLCubeRenderTarget;
   const maxLod = pmremTarget.texture.mipmaps.length - 1;
   const material = new ShaderMaterial({ uniforms: { envMap: { value: pmremTarget.texture }, grid: { value: grid }, lod: { value: 0 } }, vertexShader: 'void main() { gl_Position = vec4(position.xy, 0.0, 1.0); }', fragmentShader: PMREM_SAMPLE_FRAG });
@@ -154,7 +182,7 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   renderer.forceContextLoss();
   return {
     size, sourceFaces, grid,
-    ours: { ...ours, samples: oursSamples, outputSize },
+    ours: { ...ours, samples: oursSamples, outputSize, stagesMs: oursStagesMs },
     oursIbl,
     pmrem: { ...pmrem, samples: pmremSamples, outputSize: pmremSize },
   };

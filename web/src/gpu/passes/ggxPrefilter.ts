@@ -16,11 +16,16 @@ import { ggxSampleTable } from './ggxSamples';
  * is the cube's full size); with filtered importance sampling a narrow lobe reads a
  * sharp, low-variance mip and needs few samples. Measured with `npm run bench -- --only
  * prefilter` (three scenes, 128 and 256 px, SwiftShader): 64 / 128 samples for the levels
- * below r = 0.15 / 0.3 took 350 ms for error means 0.65-0.79x PMREM's; 48 / 96 take
- * 320-365 ms for 0.38-0.76x (32 / 64: 200 ms, but 1.02x on kiara).
+ * below r = 0.15 / 0.3 took 350 ms for error means 0.65-0.79x PMREM's; 48 / 96 took
+ * 320-365 ms for 0.38-0.76x (32 / 64: 200 ms, but 1.02x on kiara). Since the compact
+ * sources left the residual (no sun in the sampled cube), 24 samples at level 0 and 48 at
+ * level 1 (r = 0.184) keep every row's error (kiara, rooitou, studio: r <= 0.2 within
+ * 0.4 points of 48 / 96) and take 3.4-4.9x less time than PMREM at 256 px, against
+ * 2.4-3.0x; 48 at level 2 (r = 0.29) raised the error at r = 0.3 from 7.7% to 13% on
+ * studio_small_03, so it keeps 96.
  */
 export function prefilterSampleCount(r: number): number {
-  return r < 0.15 ? 48 : r < 0.3 ? 96 : r < 0.5 ? 256 : 512;
+  return r < 0.15 ? 24 : r < 0.25 ? 48 : r < 0.3 ? 96 : r < 0.5 ? 256 : 512;
 }
 
 /**
