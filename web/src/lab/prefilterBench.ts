@@ -147,7 +147,7 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   };
 
   const [ours, oursIbl, pmrem] = timeInterleaved(repetitions, [runOurs, runOursIbl, runPmrem, runOursByStage]) as [PrefilterTiming, PrefilterTiming, PrefilterTiming];
-  const oursStagesMs = Object.fromEntries([...stageSamples].map(([stage, v]) => [stage, median(v)]));
+  const oursStagesMs = Object.fromEntries([...stageSamples].map(([stage, v]) => [stage, median(v.slice(1))])); // less the warm-up
 
   // Sample ours at the grid directions, as shading reads each roughness.
   const oursSamples = sampleSpecularGrid(gpu, lighting, grid, BENCH_ROUGHNESS);
