@@ -11,12 +11,15 @@ const scene = (file: string) => file.replace(/_1k\.hdr$/, '');
 const worst = (v: number[]) => Math.max(...v);
 const mean = (v: number[]) => v.reduce((x, y) => x + y, 0) / v.length;
 
+/** Ours stage by stage, as one line: "mips 94, tiles 33, .." (ms). */
+export const stagesText = (stagesMs: Record<string, number>) => Object.entries(stagesMs).map(([k, v]) => `${k} ${v.toFixed(0)}`).join(', ');
+
 /** The headline rows of the prefilter comparison: time and error summary per scene and size. */
 export function prefilterLines(rows: PrefilterRow[]): string[] {
   const lines: string[] = [];
   for (const p of rows) {
     lines.push(`| prefilter, ${scene(p.scene)}, ${p.size}px cube (median) | ${p.oursMs.toFixed(1)} ms (output ${p.oursOutputSize}px; error mean ${pct(mean(p.oursError))}, max ${pct(worst(p.oursError))}) | three.js PMREM ${p.pmremMs.toFixed(1)} ms (output ${p.pmremOutputSize}px; error mean ${pct(mean(p.pmremError))}, max ${pct(worst(p.pmremError))}) | ours ${p.speedup.toFixed(2)}x faster; error mean ${(mean(p.oursError) / mean(p.pmremError)).toFixed(2)}x, max ${(worst(p.oursError) / worst(p.pmremError)).toFixed(2)}x PMREM's |`);
-    lines.push(`| ours by stage, ${scene(p.scene)}, ${p.size}px (each finished before the next) | ${Object.entries(p.oursStagesMs).map(([k, v]) => `${k} ${v.toFixed(0)}`).join(', ')} ms | | |`);
+    lines.push(`| ours by stage, ${scene(p.scene)}, ${p.size}px (each finished before the next) | ${stagesText(p.oursStagesMs)} ms | | |`);
     lines.push(`| all IBL after a build, ${scene(p.scene)}, ${p.size}px (mips, SH9, irradiance cube, prefilter) | ${p.oursIblMs.toFixed(1)} ms | PMREM ${p.pmremMs.toFixed(1)} ms | ${(p.pmremMs / p.oursIblMs).toFixed(2)}x |`);
   }
   return lines;

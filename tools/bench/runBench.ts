@@ -12,6 +12,7 @@ import { gzipSync } from 'node:zlib';
 import type { Page } from '@playwright/test';
 import { knownHomography, makeTexture, renderWarped } from '../../web/src/core/selfCheck';
 import { maxCornerDistance } from '../../web/src/core/warp';
+import { stagesText } from './report';
 import { prefilterReference } from '../../web/src/ibl/reference/prefilterReference';
 
 const root = path.resolve(import.meta.dirname, '..', '..');
@@ -148,7 +149,7 @@ export async function measurePrefilter(page: Page, o: BenchOptions, scene: strin
   });
   const pct = (v: number[]) => v.map((x) => (100 * x).toFixed(1)).join(' ');
   log(`prefilter ${scene} ${size}: ours ${r.ours.ms.toFixed(1)} ms, PMREM ${r.pmrem.ms.toFixed(1)} ms; error % ours [${pct(oursError)}], PMREM [${pct(pmremError)}]`);
-  log(`  ours by stage (ms, each finished before the next): ${Object.entries(r.ours.stagesMs).map(([k, v]) => `${k} ${v.toFixed(0)}`).join(', ')}`);
+  log(`  ours by stage (ms, each finished before the next): ${stagesText(r.ours.stagesMs)}`);
   return { scene, size, oursMs: r.ours.ms, oursStagesMs: r.ours.stagesMs, oursIblMs: r.oursIblMs, pmremMs: r.pmrem.ms, speedup: r.pmrem.ms / r.ours.ms, oursOutputSize: r.ours.outputSize, pmremOutputSize: r.pmrem.outputSize, oursError, pmremError, roughness: r.roughness };
 }
 

@@ -14,7 +14,7 @@ import { COMPACT_SOURCES_BYTES, type CompactSources, CompactSourceSelectPass, cl
 import { CompactSourceTilesPass } from '../gpu/passes/compactSourceTiles';
 import { SpecularBakePass } from '../gpu/passes/specularBake';
 import { levelRoughness } from '../common/specularLod';
-import { CUBE_FACES, type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips, readFaces } from '../gpu/targets';
+import { type LayeredTarget, createCubeTarget, disposeTarget, generateCubeMips, readFaces } from '../gpu/targets';
 
 export interface ProbeLighting {
   /**
@@ -200,7 +200,7 @@ export class IblProcessor {
     stageDone?.('mips');
     const source = this.takeSources(radiance, lighting, stageDone);
     for (let level = 0; level < lighting.levels; level++) {
-      for (let face = 0; face < CUBE_FACES; face++) this.prefilter.runFace(source, lighting.specular, lighting.size, lighting.levels, level, face);
+      this.prefilter.runLevel(source, lighting.specular, lighting.size, lighting.levels, level);
       stageDone?.(`level ${level}`);
     }
   }

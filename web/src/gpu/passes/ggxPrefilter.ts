@@ -58,7 +58,12 @@ export class GgxPrefilterPass extends FullscreenPass {
    * sampleCount: per level by default (prefilterSampleCount); a number forces one count.
    */
   run(source: LayeredTarget, output: WebGLTexture, outputSize: number, levels: number, sampleCount?: number, lodBias = 0.5): void {
-    for (let level = 0; level < levels; level++) for (let face = 0; face < CUBE_FACES; face++) this.runFace(source, output, outputSize, levels, level, face, sampleCount, lodBias);
+    for (let level = 0; level < levels; level++) this.runLevel(source, output, outputSize, levels, level, sampleCount, lodBias);
+  }
+
+  /** Every face of one level. */
+  runLevel(source: LayeredTarget, output: WebGLTexture, outputSize: number, levels: number, level: number, sampleCount?: number, lodBias = 0.5): void {
+    for (let face = 0; face < CUBE_FACES; face++) this.runFace(source, output, outputSize, levels, level, face, sampleCount, lodBias);
   }
 
   /** One face of one level: the unit of work a rebuild spreads over frames. */
