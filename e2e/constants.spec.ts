@@ -74,8 +74,8 @@ test('the roughness-to-LOD mapping is the same in GLSL and TypeScript', async ({
   // float32 on the GPU against float64, and the spread table's linear interpolation in both: 1e-4 of a level.
   expect(worst).toBeLessThan(1e-4);
   expect(worstShifted).toBeGreaterThan(0.1);
-  // The mapping's ends and its inverse: r = 0 reads the mirror (-1), r = 1 the last mip, each level's roughness its own mip.
+  // The mapping's ends and its inverse: r = 0 reads the mirror (-1), r = 1 the irradiance cube (levels), each level's roughness its own mip.
   expect(specularLod(0, levels)).toBe(-1);
-  expect(Math.abs(specularLod(1, levels) - (levels - 1))).toBeLessThan(1e-12);
+  expect(Math.abs(specularLod(1, levels) - levels)).toBeLessThan(1e-12);
   for (let l = 0; l < levels; l++) expect(Math.abs(specularLod(levelRoughness(l, levels), levels) - l)).toBeLessThan(1e-9);
 });

@@ -87,12 +87,12 @@ function gridError(samples: Float32Array, reference: Float32Array[], grid: numbe
 // is read (prefilterReference.ts; a sum over texel centres put a one-texel sun 2.5-18%
 // off by where it fell on the grid). Measured here (SwiftShader), with the compact
 // sources shaded as lights (common/compactSources.ts; under a lobe narrower than the
-// light, its five sigma points): lebombo 0.7-2.1% (meets it); kiara 0.8-3.2% (3.2% at
-// r = 0.8, between the nodes r = 0.59 and 1: interpolating the two exact brute-force
-// lobes is itself 3.5% off there, so more nodes at the rough end would reach it, not a
-// finer level; not met, bound 4%); rooitou_park 0.3-3.5% and venice_sunset 0.5-3.2%
-// (met; 3.5% and 3.2% at r = 0.05, where one widened lobe per light had been 51% and
-// 3.8% off: widening puts too much of a sun in the lobe's tail); bound 5% there, inside
+// light, its five sigma points): lebombo 0.7-1.9% and kiara 0.9-2.5% (meet it; kiara had
+// been 3.2% at r = 0.8 while the last mip held r = 1 and r = 0.8 mixed it with r = 0.59:
+// mixing those two exact lobes is itself 3.5% off; now the last mip holds r = 0.76 and r = 1
+// is the irradiance cube, common/specularLod.ts); rooitou_park 0.3-3.4% and venice_sunset
+// 0.5-3.3% (met; 3.4% and 3.3% at r = 0.05, where one widened lobe per light had been 51%
+// and 3.8% off: widening puts too much of a sun in the lobe's tail); bound 5% there, inside
 // the 8%, so a regression of the sigma points fails.
 // Between two nodes (r = 0.15, 0.25, 0.35, not on the list) the sunless maps are
 // further off: lebombo 2.4-3.8%, kiara 3.4-6.3% (the sun scenes 0.6-1.8%; their light is
@@ -107,7 +107,7 @@ function gridError(samples: Float32Array, reference: Float32Array[], grid: numbe
 // about a fifth.
 const SCENES = [
   { file: 'lebombo_1k.hdr', between: 0.045, sun: false, prefilter: 0.03, sharpest: 0.03 },
-  { file: 'kiara_1_dawn_1k.hdr', between: 0.076, sun: false, prefilter: 0.04, sharpest: 0.04 },
+  { file: 'kiara_1_dawn_1k.hdr', between: 0.076, sun: false, prefilter: 0.03, sharpest: 0.03 },
   { file: 'rooitou_park_1k.hdr', between: 0.021, sun: true, prefilter: 0.05, sharpest: 0.05 },
   { file: 'venice_sunset_1k.hdr', between: 0.022, sun: true, prefilter: 0.05, sharpest: 0.05 },
 ];

@@ -7,13 +7,19 @@
 // energy there, and the cosine lobe is smooth enough that moving a sun by half a 32-px
 // texel changes little (the 16-px mip erred 3% on rooitou_park, the 32-px 0.7%; cosine
 // importance sampling with 1024 samples over the chain, as before, erred by 13% there,
-// a few samples hitting or missing the sun).
+// a few samples hitting or missing the sun). With compact sources taken out the sum runs
+// over the residual and each source adds its cosine lobe in closed form: the term
+// compactSourcesSpecular gives at roughness 1, which specularRead.glsl subtracts again to
+// read the residual's r = 1 node from this cube.
 precision highp float;
 precision highp int;
 
 #include "cubeFace.glsl"
+#include "ggx.glsl"
+#include "compactSources.glsl"
 
-uniform samplerCube uSource;  // radiance with a full mip chain
+uniform samplerCube uSource;  // radiance, or the residual with sources taken out; full mip chain
+layout(std140) uniform CompactSources { vec4 uSources[2 * COMPACT_SOURCE_COUNT]; };
 uniform int uFace;
 uniform float uFaceSize;
 uniform int uIntegrateSize;
@@ -42,5 +48,5 @@ void main() {
       }
     }
   }
-  outColor = vec4(sum / max(weight, 1e-12), 1.0);
+  outColor = vec4(sum / max(weight, 1e-12) + compactSourcesSpecular(uSources, N, 1.0), 1.0);
 }

@@ -99,11 +99,22 @@ vec3 shCoefficient(sampler2D sh, int k) {
   return sum * (4.0 * PI / omega);
 }
 
-vec3 irradiance(sampler2D sh, vec3 n) {
-  vec3 L[9];
-  for (int k = 0; k < 9; k++) L[k] = shCoefficient(sh, k);
-  return max(sh9Irradiance(L, n), vec3(0.0));
+// Each set's SH9 radiance coefficients, summed over the faces once per fragment (loadSh9).
+vec3 gShA[9];
+vec3 gShB[9];
+
+void loadSh9() {
+  for (int k = 0; k < 9; k++) {
+    gShA[k] = shCoefficient(uSh9A, k);
+    gShB[k] = shCoefficient(uSh9B, k);
+  }
 }
+
+vec3 irradianceOverPiA(vec3 d) { return max(sh9Irradiance(gShA, d), vec3(0.0)) / PI; }
+vec3 irradianceOverPiB(vec3 d) { return max(sh9Irradiance(gShB, d), vec3(0.0)) / PI; }
+#else
+vec3 irradianceOverPiA(vec3 d) { return textureLod(uIrradianceA, d, 0.0).rgb; }
+vec3 irradianceOverPiB(vec3 d) { return textureLod(uIrradianceB, d, 0.0).rgb; }
 #endif
 
 vec2 slotUv(int slot) {
@@ -151,6 +162,9 @@ vec3 srgbEncode(vec3 c) {
 }
 
 void main() {
+#if !DIFFUSE_FROM_CUBE
+  loadSh9();
+#endif
   vec4 base = uBaseColorFactor * vColor;
   base *= slotTexel(SLOT_BASE_COLOR, vec4(1.0));
   if (uAlphaMode == ALPHA_MODE_MASK && base.a < uAlphaCutoff) discard;
@@ -200,15 +214,10 @@ void main() {
     diffuseColour = base.rgb * (1.0 - max(max(specularColour.r, specularColour.g), specularColour.b));
   }
   vec2 ab = texture(uBrdfLut, vec2(NoV, perceptualRoughness)).rg;
-  vec3 specA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.x;
-  vec3 specB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, r, perceptualRoughness) * uRadianceScale.y;
-#if DIFFUSE_FROM_CUBE
-  vec3 irrA = PI * texture(uIrradianceA, n).rgb * uRadianceScale.x;
-  vec3 irrB = PI * texture(uIrradianceB, n).rgb * uRadianceScale.y;
-#else
-  vec3 irrA = irradiance(uSh9A, n) * uRadianceScale.x;
-  vec3 irrB = irradiance(uSh9B, n) * uRadianceScale.y;
-#endif
+  vec3 specA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, r, perceptualRoughness, irradianceOverPiA(r)) * uRadianceScale.x;
+  vec3 specB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, r, perceptualRoughness, irradianceOverPiB(r)) * uRadianceScale.y;
+  vec3 irrA = PI * irradianceOverPiA(n) * uRadianceScale.x;
+  vec3 irrB = PI * irradianceOverPiB(n) * uRadianceScale.y;
   vec3 prefiltered = mix(specA, specB, uMixB);
   vec3 irr = mix(irrA, irrB, uMixB) / PI;
   vec3 specular;
@@ -252,8 +261,8 @@ void main() {
       path = inside * thickness * uModelScale;
     }
     float throughRoughness = clamp(perceptualRoughness * clamp(uIor * 2.0 - 2.0, 0.0, 1.0), 0.0, 1.0);
-    vec3 throughA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, through, throughRoughness) * uRadianceScale.x;
-    vec3 throughB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, through, throughRoughness) * uRadianceScale.y;
+    vec3 throughA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, through, throughRoughness, irradianceOverPiA(through)) * uRadianceScale.x;
+    vec3 throughB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, through, throughRoughness, irradianceOverPiB(through)) * uRadianceScale.y;
     vec3 attenuation = uAttenuationDistance > 0.0 ? pow(uAttenuationColor, vec3(length(path) / uAttenuationDistance)) : vec3(1.0);
     vec3 reflected = f0 * ab.x + f90 * ab.y;
     vec3 transmitted = (1.0 - reflected) * mix(throughA, throughB, uMixB) * attenuation * diffuseColour;
@@ -284,8 +293,8 @@ void main() {
     }
     float NoVc = clamp(dot(nc, v), 1e-4, 1.0);
     vec3 rc = reflect(-v, nc);
-    vec3 coatA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, rc, coatRoughness) * uRadianceScale.x;
-    vec3 coatB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, rc, coatRoughness) * uRadianceScale.y;
+    vec3 coatA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, rc, coatRoughness, irradianceOverPiA(rc)) * uRadianceScale.x;
+    vec3 coatB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, rc, coatRoughness, irradianceOverPiB(rc)) * uRadianceScale.y;
     vec2 abc = texture(uBrdfLut, vec2(NoVc, coatRoughness)).rg;
     vec3 coat = mix(coatA, coatB, uMixB) * environmentBrdf(abc, vec3(0.04), 1.0);
     float fc = 0.04 + 0.96 * pow(1.0 - NoVc, 5.0);

@@ -27,18 +27,26 @@ export interface ProbeLighting {
   residual: LayeredTarget | null;
   /** The compact sources as lights (shaders/chunks/compactSources.glsl; none with sources off). */
   sources: CompactSources;
-  /** Prefiltered specular cube of the residual: mip l at perceptual roughness levelRoughness(l, levels) (common/specularLod.ts). */
+  /** Prefiltered specular cube of the residual: mip l at perceptual roughness levelRoughness(l, levels) (common/specularLod.ts; the last below 1). */
   specular: WebGLTexture;
   levels: number;
   size: number;
   /** SH9 radiance coefficients, 9 x 6 RGBA32F (per-face rows; see ShProjectPass). */
   sh9: ShTarget;
-  /** Irradiance / pi as a 16-texel cube (not band-limited; the alternative diffuse source). */
+  /** Irradiance / pi as a 16-texel cube (not band-limited; the alternative diffuse source, and the specular read's r = 1 node). */
   irradiance: LayeredTarget;
   bytes: number;
 }
 
 export const IRRADIANCE_SIZE = 16;
+
+/**
+ * The mip the irradiance pass sums over, texels a face: the radiance's 32-px mip (its
+ * 16-px mip erred 3% on rooitou_park's sun), or with the sources taken out as lights the
+ * residual's IRRADIANCE_RESIDUAL_SIZE-px mip (the lights' cosine lobes are added in closed form).
+ */
+export const IRRADIANCE_RADIANCE_SIZE = 32;
+export const IRRADIANCE_RESIDUAL_SIZE = 16;
 
 export const SPECULAR_LEVELS = 6;
 
@@ -160,7 +168,7 @@ export class IblProcessor {
     // (up to 2.8 degrees) shifted rooitou_park's band-2 coefficients by 7% of the DC term,
     // 1.6% at 32 px (e2e/ibl.spec.ts); 54 outputs, so the larger mip costs little.
     this.sh.run(radiance, Math.max(0, Math.log2(size) - 6), lighting.sh9);
-    this.irradiancePass.run(radiance, lighting.irradiance);
+    this.makeIrradiance(prefilterSource, lighting);
     return { radiance: prefilterSource, lighting, next: 0 };
   }
 
@@ -189,11 +197,18 @@ export class IblProcessor {
     return source;
   }
 
+  /** The irradiance / pi cube of `source` (takeSources' result) and the lighting's lights. */
+  private makeIrradiance(source: LayeredTarget, lighting: ProbeLighting): void {
+    const integrate = lighting.residual ? IRRADIANCE_RESIDUAL_SIZE : IRRADIANCE_RADIANCE_SIZE;
+    this.irradiancePass.run(source, lighting.sources, lighting.irradiance, integrate);
+  }
+
   /**
    * The specular part alone, all at once, into a lighting start() made for this radiance
-   * (the bench's prefilter timing): mips, sources, every prefilter level. `stageDone`
-   * (the bench's breakdown) is called after each stage: mips, then with sources on tiles,
-   * select, residual and residual mips, then level 0, 1, ..
+   * (the bench's prefilter timing): mips, sources, every prefilter level and the
+   * irradiance cube (the specular read's r = 1 node). `stageDone` (the bench's breakdown)
+   * is called after each stage: mips, then with sources on tiles, select, residual and
+   * residual mips, then level 0, 1, .., then irradiance.
    */
   specularOnly(radiance: LayeredTarget, lighting: ProbeLighting, stageDone?: (stage: string) => void): void {
     this.makeMips(radiance);
@@ -203,6 +218,8 @@ export class IblProcessor {
       this.prefilter.runLevel(source, lighting.specular, lighting.size, lighting.levels, level);
       stageDone?.(`level ${level}`);
     }
+    this.makeIrradiance(source, lighting);
+    stageDone?.('irradiance');
   }
 
   /** The radiance cube's mip chain (every level; the cube has log2(size) + 1). */

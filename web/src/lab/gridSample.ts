@@ -23,6 +23,7 @@ precision highp int;
 #include "ggx.glsl"
 uniform highp samplerCube uMirror;
 uniform highp samplerCube uSpecular;
+uniform highp samplerCube uIrradiance;
 layout(std140) uniform CompactSources { vec4 uSources[2 * COMPACT_SOURCE_COUNT]; };
 uniform float uLevels;
 uniform float uGrid;
@@ -31,12 +32,17 @@ out vec4 outColour;
 ${GRID_DIRECTION}
 #include "compactSources.glsl"
 #include "specularRead.glsl"
-void main() { outColour = vec4(readSpecularLight(uMirror, uSpecular, uSources, uLevels, gridDirection(gl_FragCoord.xy, uGrid), uRoughness), 1.0); }`;
+void main() {
+  vec3 dir = gridDirection(gl_FragCoord.xy, uGrid);
+  outColour = vec4(readSpecularLight(uMirror, uSpecular, uSources, uLevels, dir, uRoughness, textureLod(uIrradiance, dir, 0.0).rgb), 1.0);
+}`;
 
 /** What shading reads specular light from (a ProbeLighting has these). */
 export interface SpecularSource {
   mirror: WebGLTexture;
   specular: WebGLTexture;
+  /** The irradiance / pi cube: the read's r = 1 node (specularRead.glsl). */
+  irradiance: { texture: WebGLTexture };
   /** The compact sources' lights (shaders/chunks/compactSources.glsl), in a uniform buffer. */
   sources: { buffer: WebGLBuffer };
   levels: number;
@@ -45,7 +51,7 @@ export interface SpecularSource {
 /** Reads prefiltered specular light at the grid's directions at one roughness, as shading reads it (specularRead.glsl). */
 export class GridSamplePass extends FullscreenPass {
   constructor(gpu: GpuContext) {
-    super(gpu, 'specularGridSample', SPECULAR_SAMPLE_FRAG, { blend: null, textureUnits: [0, 1] });
+    super(gpu, 'specularGridSample', SPECULAR_SAMPLE_FRAG, { blend: null, textureUnits: [0, 1, 2] });
   }
 
   sample(source: SpecularSource, grid: number, roughness: number, target: { framebuffer: WebGLFramebuffer }): Float32Array {
@@ -54,6 +60,7 @@ export class GridSamplePass extends FullscreenPass {
     this.withState((p) => {
       this.bindTexture(0, gl.TEXTURE_CUBE_MAP, source.mirror, 'uMirror');
       this.bindTexture(1, gl.TEXTURE_CUBE_MAP, source.specular, 'uSpecular');
+      this.bindTexture(2, gl.TEXTURE_CUBE_MAP, source.irradiance.texture, 'uIrradiance');
       p.bindUniformBlock('CompactSources', 0);
       gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, source.sources.buffer);
       gl.uniform1f(p.uniform('uLevels'), source.levels);
