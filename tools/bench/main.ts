@@ -1,4 +1,4 @@
-// npm run bench [-- --smoke] [--out DIR] [--only prefilter|replay] [--scenes a.hdr,b.hdr] [--sizes 128,256] [--mip-chain generate-mipmap|box|tent] [--compact-sources lights|off]
+// npm run bench [-- --smoke] [--out DIR] [--only prefilter|replay|copies] [--scenes a.hdr,b.hdr] [--sizes 128,256] [--mip-chain generate-mipmap|box|tent] [--compact-sources lights|off]
 // Speed, side by side in one run (tools/bench/runBench.ts says what each figure is):
 // prints a table and writes bench.json and bench.md (default build/reports/bench).
 // `npm run bench` builds first.
@@ -9,11 +9,11 @@ import { openLab } from '../lib/chromium.mjs';
 import { serveStatic } from '../lib/static-server.mjs';
 import { machineInfo } from '../eval/runEval';
 import { benchLines, prefilterErrorTable, prefilterLines, writeBenchReport } from './report';
-import { FULL_BENCH, SMOKE_BENCH, comparePrefilters, compareReplays, runBench } from './runBench';
+import { FULL_BENCH, SMOKE_BENCH, comparePrefilters, compareCopies, compareReplays, runBench } from './runBench';
 
 const root = path.resolve(import.meta.dirname, '..', '..');
 const { values } = parseArgs({ options: { smoke: { type: 'boolean', default: false }, out: { type: 'string' }, only: { type: 'string' }, 'mip-chain': { type: 'string' }, 'compact-sources': { type: 'string' }, scenes: { type: 'string' }, sizes: { type: 'string' } } });
-if (values.only !== undefined && values.only !== 'prefilter' && values.only !== 'replay') throw new Error(`--only: the parts that run alone are 'prefilter' and 'replay', not '${values.only}'`);
+if (values.only !== undefined && values.only !== 'prefilter' && values.only !== 'replay' && values.only !== 'copies') throw new Error(`--only: the parts that run alone are 'prefilter', 'replay' and 'copies', not '${values.only}'`);
 const options = { ...(values.smoke ? SMOKE_BENCH : FULL_BENCH) };
 // Overrides for working on the prefilter (the report states the options it ran with).
 if (values['mip-chain']) options.mipChain = values['mip-chain'] as typeof options.mipChain;
@@ -43,6 +43,12 @@ try {
     row('capture on, drift correction on', r.on);
     row('capture on, drift correction off', r.onDriftOff);
     console.log(`ratios: on / off mean ${(r.on.meanFrameMs / r.off.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.off.medianFrameMs).toFixed(2)}x; drift on / off mean ${(r.on.meanFrameMs / r.onDriftOff.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.onDriftOff.medianFrameMs).toFixed(2)}x`);
+  } else if (values.only === 'copies') {
+    // The built maps' CPU copies alone: the capture-on replay with asynchronous and with synchronous copies.
+    const r = await compareCopies(page, options);
+    for (const [name, x] of [['asynchronous', r.async], ['synchronous', r.sync]] as const) {
+      console.log(`capture on, ${name} copies: longest frame ${x.longestFrameMs.toFixed(1)} ms (p99 ${x.p99FrameMs.toFixed(1)} ms) over ${x.frames} frames; copies at most ${x.longestCopyMs.toFixed(2)} ms of a frame`);
+    }
   } else {
     await fullBench(page, machine);
   }

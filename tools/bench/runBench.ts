@@ -303,6 +303,11 @@ export async function compareReplays(page: Page, o: BenchOptions): Promise<{ off
   return { off, on, onDriftOff };
 }
 
+/** The capture-on replay with asynchronous and with synchronous map copies (`npm run bench -- --only copies`). */
+export async function compareCopies(page: Page, o: BenchOptions): Promise<{ async: ReplayRow; sync: ReplayRow }> {
+  return { async: await replay(page, o, 'hdr', 'async'), sync: await replay(page, o, 'hdr', 'sync') };
+}
+
 export async function runBench(page: Page, o: BenchOptions, log: (s: string) => void = console.log): Promise<BenchResult> {
   await openLabPage(page);
   const prefilter = await comparePrefilters(page, o, log);

@@ -58,9 +58,9 @@ export interface CaptureOptions {
   /**
    * How each built map's CPU copy (for a lost context) is read back: 'sync' (six
    * readPixels on the frame the build's IBL completes; the default) or 'async' (a pixel
-   * buffer and a fence, collected one face per frame). `npm run bench` compares the two
-   * in one run: on SwiftShader the synchronous copy took at most 17.6 ms of a frame, the
-   * asynchronous one up to 378 ms on one frame, so it is not the default yet.
+   * buffer and a fence, read once the fence has passed). `npm run bench -- --only copies`
+   * compares the two in one run: on SwiftShader the synchronous copy took at most 41-87
+   * ms of a frame, the asynchronous one 38-196 ms (probeStore.ts), so it is not the default.
    */
   cpuCopyReadback: CpuCopyReadback;
   /**

@@ -2,10 +2,12 @@
 // (radiance RGB, coverage A, full mip chain for the prefilter), least-recently-used
 // order for the memory budget, and CPU copies of built maps (read back after each
 // build's dependent work completes) so a lost WebGL context loses no probe. Two ways:
-// 'sync', six readPixels on the frame a build's IBL completes (the default: at most 18 ms
-// of a frame in the bench's replay), and 'async', readPixels into a pixel buffer and a
-// fence, collected one face per frame by poll() (selectable: on SwiftShader one of its
-// frames still spent up to 378 ms in the copy's calls, not yet explained).
+// 'sync', six readPixels on the frame a build's IBL completes (the default), and 'async',
+// readPixels into a pixel buffer and a fence, collected by poll() (selectable). On
+// SwiftShader (`npm run bench -- --only copies`, three runs) the synchronous copy took at
+// most 41-87 ms of a frame, the asynchronous one 38-196 ms: its one read still waits for
+// the GPU work queued before it, though the same read in a lab page with 5 s of work
+// queued took 2.6 ms (a shadow hit, see poll()); why the app's reads miss is not known.
 import { type LayeredTarget, createCubeTarget, disposeTarget, readFaces, uploadCubeFaces } from '../gpu/targets';
 import { halfToFloat } from '../common/half';
 import type { ClippedSourcesOfBuild } from './clippedSources';
@@ -29,7 +31,9 @@ interface PendingCopy {
   fence: WebGLSync;
   /** The pixel type read into the buffer: the attachment's own (HALF_FLOAT for RGBA16F) when the implementation offers it. */
   type: number;
-  /** The copy as it arrives, one face per frame; faces read so far. */
+  /** The buffer's bytes once read (one getBufferSubData), null before. */
+  raw: Uint16Array | Float32Array | null;
+  /** The copy as floats, converted one face per frame; faces converted so far. */
   data: Float32Array | null;
   faces: number;
 }
@@ -45,7 +49,8 @@ export class ProbeStore {
   /** Keep CPU copies of built maps so a lost WebGL context loses no probe (1.5 MB per probe at face 128). */
   keepCpuCopies = true;
   readback: CpuCopyReadback = 'sync';
-  private readType: number | null = null;
+  /** The pixel type asynchronous copies read in (copyReadType; per context). */
+  private readType: number;
   /**
    * The longest a copy request or collection took on one frame (ms, wall clock; not the
    * deliberate waits of flushCpuCopies): what the bench compares.
@@ -55,7 +60,9 @@ export class ProbeStore {
   constructor(
     private gl: WebGL2RenderingContext,
     private readonly faceSize: number,
-  ) {}
+  ) {
+    this.readType = copyReadType(gl);
+  }
 
   get(probe: number): ProbeMaps | undefined {
     return this.maps.get(probe);
@@ -109,10 +116,6 @@ export class ProbeStore {
     const previousRead = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.framebuffers[0]!);
-    // Read in the attachment's own type where offered (half the bytes, and no half-to-
-    // float conversion for the driver to do before the copy can complete).
-    // Asked once per context (a synchronous query).
-    this.readType ??= gl.getParameter(gl.IMPLEMENTATION_COLOR_READ_FORMAT) === gl.RGBA && gl.getParameter(gl.IMPLEMENTATION_COLOR_READ_TYPE) === gl.HALF_FLOAT ? gl.HALF_FLOAT : gl.FLOAT;
     const type = this.readType;
     const half = type === gl.HALF_FLOAT;
     const faceBytes = t.size * t.size * 4 * (half ? 2 : 4);
@@ -127,20 +130,26 @@ export class ProbeStore {
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previousRead);
     const fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0)!;
     gl.flush(); // so the fence can signal without waiting for the next frame's commands
-    this.pending.set(probe, { buffer, fence, type, data: null, faces: 0 });
+    this.pending.set(probe, { buffer, fence, type, raw: null, data: null, faces: 0 });
     this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
   }
 
   /**
-   * Collects the copies the GPU has finished, one face of one copy per frame (never
-   * waits: a whole 1.5 MB copy in one getBufferSubData took as long on one frame as the
-   * synchronous readPixels on SwiftShader, where the transfer, not a GPU wait, is the cost).
+   * Collects the copies the GPU has finished, one step of one copy per frame: first the
+   * whole buffer in one getBufferSubData, then its half floats converted one face per
+   * frame. One read, not one per face: once a READ-usage buffer's fence has passed,
+   * Chromium can serve a read from a shared-memory shadow without a round trip to the
+   * GPU process, but the first read frees the shadow
+   * (gpu/command_buffer/client/readback_buffer_shadow_tracker.cc). Read by face, faces
+   * 1-5 each waited for all the GPU work queued before them: up to 340-364 ms of a frame
+   * against the synchronous copy's 47-78 ms in the same runs; read whole, 38-196 ms
+   * against 41-87 ms (`npm run bench -- --only copies`).
    */
   poll(): void {
     const gl = this.gl;
     for (const [probe, p] of this.pending) {
-      if (p.data === null && gl.getSyncParameter(p.fence, gl.SYNC_STATUS) !== gl.SIGNALED) continue;
-      this.readFace(probe, p);
+      if (p.raw === null && gl.getSyncParameter(p.fence, gl.SYNC_STATUS) !== gl.SIGNALED) continue;
+      this.collect(probe, p);
       return;
     }
   }
@@ -148,34 +157,39 @@ export class ProbeStore {
   /** Waits for every copy in flight (tests and the eval, before they lose a context on purpose). */
   flushCpuCopies(): void {
     // A deliberate wait, not a frame's work: not counted in longestCopyMs.
-    for (const [probe, p] of [...this.pending]) while (this.pending.has(probe)) this.readFace(probe, p, false);
+    for (const [probe, p] of [...this.pending]) while (this.pending.has(probe)) this.collect(probe, p, false);
   }
 
   get pendingCopyCount(): number {
     return this.pending.size;
   }
 
-  private readFace(probe: number, p: PendingCopy, onFrame = true): void {
+  /** One step of a copy whose fence has passed: the buffer's read, else one face's conversion. */
+  private collect(probe: number, p: PendingCopy, onFrame = true): void {
     const gl = this.gl;
     const started = performance.now();
     const m = this.maps.get(probe);
     const size = m?.radiance?.size ?? this.faceSize;
     const faceFloats = size * size * 4;
-    p.data ??= new Float32Array(6 * faceFloats);
-    const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
-    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, p.buffer);
-    if (p.type === gl.HALF_FLOAT) {
-      const halves = new Uint16Array(faceFloats);
-      gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, p.faces * faceFloats * 2, halves);
+    if (p.raw === null) {
+      p.raw = p.type === gl.HALF_FLOAT ? new Uint16Array(6 * faceFloats) : new Float32Array(6 * faceFloats);
+      const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
+      gl.bindBuffer(gl.PIXEL_PACK_BUFFER, p.buffer);
+      gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, 0, p.raw);
+      gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
+      if (p.raw instanceof Float32Array) {
+        p.data = p.raw; // nothing to convert
+        p.faces = 6;
+      }
+    } else {
+      p.data ??= new Float32Array(6 * faceFloats);
+      const halves = p.raw.subarray(p.faces * faceFloats, (p.faces + 1) * faceFloats);
       const out = p.data.subarray(p.faces * faceFloats, (p.faces + 1) * faceFloats);
       for (let k = 0; k < faceFloats; k++) out[k] = halfToFloat(halves[k]!);
-    } else {
-      gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, p.faces * faceFloats * 4, p.data, p.faces * faceFloats, faceFloats);
+      p.faces++;
     }
-    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
-    p.faces++;
     if (onFrame) this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
-    if (p.faces < 6) return;
+    if (p.faces < 6 || !p.data) return;
     const data = p.data;
     this.cancelCopy(probe);
     if (!m?.radiance) return; // dropped meanwhile
@@ -225,7 +239,7 @@ export class ProbeStore {
   restoreGpu(gl: WebGL2RenderingContext): number[] {
     this.gl = gl;
     this.pending.clear(); // their buffers and fences died with the old context
-    this.readType = null;
+    this.readType = copyReadType(gl);
     const restored: number[] = [];
     for (const m of this.maps.values()) {
       m.radiance = null;
@@ -277,4 +291,29 @@ export class ProbeStore {
     this.maps.clear();
     this.saved.clear();
   }
+}
+
+/**
+ * The type a copy reads an RGBA16F map in: the attachment's own (HALF_FLOAT: half the
+ * bytes, and no half-to-float conversion for the driver to do before the copy can
+ * complete) where the implementation offers it, else FLOAT. Asked when a store is made
+ * or its context restored, on a scratch 1x1 target: the query is synchronous, and asked
+ * on the frame of a copy (as the first version did) it waited for all the GPU work
+ * queued before it, a whole build's on SwiftShader.
+ */
+function copyReadType(gl: WebGL2RenderingContext): number {
+  const texture = gl.createTexture();
+  const framebuffer = gl.createFramebuffer();
+  const previousTexture = gl.getParameter(gl.TEXTURE_BINDING_2D) as WebGLTexture | null;
+  const previousRead = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+  gl.bindTexture(gl.TEXTURE_2D, texture);
+  gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA16F, 1, 1);
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, framebuffer);
+  gl.framebufferTexture2D(gl.READ_FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0);
+  const half = gl.getParameter(gl.IMPLEMENTATION_COLOR_READ_FORMAT) === gl.RGBA && gl.getParameter(gl.IMPLEMENTATION_COLOR_READ_TYPE) === gl.HALF_FLOAT;
+  gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previousRead);
+  gl.bindTexture(gl.TEXTURE_2D, previousTexture);
+  gl.deleteFramebuffer(framebuffer);
+  gl.deleteTexture(texture);
+  return half ? gl.HALF_FLOAT : gl.FLOAT;
 }
