@@ -16,17 +16,20 @@ import { openLab } from './helpers/lab';
 
 const SIZE = 128; // the app's face size
 const GRID = 16; // directions per face side at which the prefilter is compared (1536)
+// Directions per face side at which irradiance is read: not the 16-px irradiance cube's
+// texel centres, so its interpolation between texels is measured too.
+const IRRADIANCE_GRID = 12;
 const ISSUE_ROUGHNESS = [0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]; // the bench's list
 // The list's 0.2, 0.3, 0.4 and 0.6 fall within 0.02 of the stored nodes (r = 0.087, 0.184,
-// 0.29, 0.42, 0.59, 1: common/specularLod.ts), where shading reads one level; these fall
-// between two, where it mixes them.
+// 0.29, 0.42, 0.59, 0.76 and 1, the irradiance cube: common/specularLod.ts), where shading
+// reads one level; these fall between two, where it mixes them.
 const BETWEEN_NODES = [0.15, 0.25, 0.35];
 const ROUGHNESS = [...ISSUE_ROUGHNESS, ...BETWEEN_NODES];
 
 async function gpuIbl(page: import('@playwright/test').Page, panorama: string | null) {
   await openLab(page);
   return page.evaluate(
-    async ({ panorama, size, grid, roughness }) => {
+    async ({ panorama, size, grid, irradianceGrid, roughness }) => {
       const { gl, gpu, blocks: lab } = window.lumicapLab!;
       const enc = lab.floatsToBase64;
       const pano = panorama
@@ -48,15 +51,15 @@ async function gpuIbl(page: import('@playwright/test').Page, panorama: string | 
       const generateMipmapChain = readLevels(boxed.texture);
       const specular = lab.sampleSpecularGrid(gpu, lighting, grid, roughness).map(enc);
       const coefficients = ibl.readSh9(lighting);
-      const irradianceFaces = [0, 1, 2, 3, 4, 5].map((f) => enc(lab.readFace(gl, lighting.irradiance, f)));
+      const irradiance = enc(lab.sampleIrradianceGrid(gpu, lighting, irradianceGrid));
       const lut = new lab.BrdfLutPass(gpu).create(128, 1024);
       const lutPixels = new Float32Array(128 * 128 * 4);
       gl.bindFramebuffer(gl.FRAMEBUFFER, lut.framebuffer);
       gl.readPixels(0, 0, 128, 128, gl.RGBA, gl.FLOAT, lutPixels);
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-      return { panoramaMean: lab.panoramaMeanRadiance(pano), chain, generateMipmapChain, specular, coefficients, irradianceFaces, lut: enc(lutPixels) };
+      return { panoramaMean: lab.panoramaMeanRadiance(pano), chain, generateMipmapChain, specular, coefficients, irradiance, lut: enc(lutPixels) };
     },
-    { panorama, size: SIZE, grid: GRID, roughness: ROUGHNESS },
+    { panorama, size: SIZE, grid: GRID, irradianceGrid: IRRADIANCE_GRID, roughness: ROUGHNESS },
   );
 }
 
@@ -134,16 +137,18 @@ for (const scene of SCENES) {
     const errors = ROUGHNESS.map((rough, k) => gridError(decodeFaces([r.specular[k]!])[0]!, prefilterReference(source, SIZE, GRID, rough * rough), GRID));
     console.log(`${scene.file}: prefilter relative RMSE by roughness [${errors.map((e, k) => `${ROUGHNESS[k]}: ${(100 * e).toFixed(2)}%`).join(', ')}]`);
     errors.forEach((e, k) => expect(e).toBeLessThan(ROUGHNESS[k] === 0.05 ? scene.sharpest : k >= ISSUE_ROUGHNESS.length ? scene.between : scene.prefilter));
-    // The irradiance cube (the app's diffuse source): texels of its 16-texel faces against
-    // brute-force integration over level 0 at the texel's normal; the issue's 1%.
-    const irr = decodeFaces(r.irradianceFaces);
+    // Irradiance as the app's default diffuse read gives it (the residual's irradiance cube
+    // plus the compact sources' cosine lobes) at directions off the cube's texel centres,
+    // against brute-force integration over level 0; the issue's 1%.
+    const irr = decodeFaces([r.irradiance])[0]!;
+    const g = IRRADIANCE_GRID;
     let sq = 0;
     let ref = 0;
-    for (let f = 0; f < 6; f++) for (let j = 0; j < 16; j += 3) for (let i = 0; i < 16; i += 3) {
-      const b = bruteForceIrradiance(source, SIZE, texelDirection(f, i, j, 16));
-      for (let c = 0; c < 3; c++) (sq += (Math.PI * irr[f]![(j * 16 + i) * 4 + c]! - b[c]!) ** 2), (ref += b[c]! ** 2);
+    for (let f = 0; f < 6; f++) for (let j = 0; j < g; j += 2) for (let i = 0; i < g; i += 2) {
+      const b = bruteForceIrradiance(source, SIZE, texelDirection(f, i, j, g));
+      for (let c = 0; c < 3; c++) (sq += (Math.PI * irr[(j * 6 * g + f * g + i) * 4 + c]! - b[c]!) ** 2), (ref += b[c]! ** 2);
     }
-    console.log(`${scene.file}: irradiance cube vs brute force: relative RMSE ${(100 * Math.sqrt(sq / ref)).toFixed(3)}%`);
+    console.log(`${scene.file}: irradiance (cube + sources) vs brute force: relative RMSE ${(100 * Math.sqrt(sq / ref)).toFixed(3)}%`);
     expect(Math.sqrt(sq / ref)).toBeLessThan(0.01);
     // SH9 as the app projects it (from the 64-px mip) against the CPU projection of level
     // 0: the solid-angle chain keeps the band-2 coefficients (generateMipmap's chain moved

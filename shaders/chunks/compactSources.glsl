@@ -83,3 +83,10 @@ vec3 compactSourcesSpecular(vec4 lights[2 * COMPACT_SOURCE_COUNT], vec3 R, float
   }
   return sum;
 }
+
+// The sources' share of irradiance / pi at normal n: their term at roughness 1 (with n =
+// v, GGX at alpha = 1 weighted by n.l is the cosine lobe). Shading adds it to the
+// irradiance cube, which holds the residual's (irradianceConvolve.frag).
+vec3 compactSourcesIrradianceOverPi(vec4 lights[2 * COMPACT_SOURCE_COUNT], vec3 n) {
+  return compactSourcesSpecular(lights, n, 1.0);
+}

@@ -32,12 +32,11 @@ float specularLod(float perceptualRoughness, float levels) {
 }
 
 // Specular light as shading reads it: the residual's prefilter plus the compact sources
-// taken out of it (compactSources.glsl), at the roughness asked for. `irradianceOverPi` is
-// the irradiance / pi cube read at dir, sources included (the irradiance pass adds the
-// sources' cosine lobes, irradianceConvolve.frag): past the last mip the residual's r = 1
-// node is that less the sources' term at r = 1. A value, not a sampler, so a shading path
-// may give its diffuse source's (pbrObject.frag's SH9 path has no unit for the cube).
-vec3 readSpecularLight(samplerCube mirror, samplerCube specular, vec4 lights[2 * COMPACT_SOURCE_COUNT], float levels, vec3 dir, float perceptualRoughness, vec3 irradianceOverPi) {
+// taken out of it (compactSources.glsl), at the roughness asked for. Past the last mip the
+// residual's r = 1 node is `residualIrradianceOverPi`, the residual's irradiance / pi at
+// dir (the irradiance cube read there). A value, not a sampler, so a shading path may give
+// its diffuse source's (pbrObject.frag's SH9 path has no unit for the cube).
+vec3 readSpecularLight(samplerCube mirror, samplerCube specular, vec4 lights[2 * COMPACT_SOURCE_COUNT], float levels, vec3 dir, float perceptualRoughness, vec3 residualIrradianceOverPi) {
   float u = specularLod(perceptualRoughness, levels);
   vec3 residual;
   if (u < 0.0) {
@@ -45,8 +44,7 @@ vec3 readSpecularLight(samplerCube mirror, samplerCube specular, vec4 lights[2 *
   } else if (u <= levels - 1.0) {
     residual = textureLod(specular, dir, u).rgb;
   } else {
-    vec3 one = irradianceOverPi - compactSourcesSpecular(lights, dir, 1.0);
-    residual = mix(textureLod(specular, dir, levels - 1.0).rgb, one, u - levels + 1.0);
+    residual = mix(textureLod(specular, dir, levels - 1.0).rgb, residualIrradianceOverPi, u - levels + 1.0);
   }
   return residual + compactSourcesSpecular(lights, dir, perceptualRoughness);
 }

@@ -2,24 +2,21 @@
 // Diffuse irradiance as a small cube map, the thesis's own alternative to SH (3.3.5): E(n)
 // / pi, the cosine-weighted mean of the radiance over the hemisphere around n,
 //   E(n) / pi = sum_l L(l) max(n.l, 0) dOmega / sum_l max(n.l, 0) dOmega,
-// summed over every texel of a small mip of the radiance (uIntegrateSize texels a face,
-// 32: 6144 texels). Exact at that resolution: the solid-angle mip chain keeps a sun's
+// summed over every texel of a small mip of the radiance (uIntegrateSize texels a face;
+// with sources off 32: 6144 texels). Exact at that resolution: the solid-angle mip chain keeps a sun's
 // energy there, and the cosine lobe is smooth enough that moving a sun by half a 32-px
 // texel changes little (the 16-px mip erred 3% on rooitou_park, the 32-px 0.7%; cosine
 // importance sampling with 1024 samples over the chain, as before, erred by 13% there,
 // a few samples hitting or missing the sun). With compact sources taken out the sum runs
-// over the residual and each source adds its cosine lobe in closed form: the term
-// compactSourcesSpecular gives at roughness 1, which specularRead.glsl subtracts again to
-// read the residual's r = 1 node from this cube.
+// over the residual's 16-px mip (1536 texels) and shading adds each source's cosine lobe
+// in closed form where it reads this cube (compactSourcesIrradianceOverPi): a sun kept in
+// a 16-px cube would be interpolated across its terminator, up to h / 4 of its peak.
 precision highp float;
 precision highp int;
 
 #include "cubeFace.glsl"
-#include "ggx.glsl"
-#include "compactSources.glsl"
 
 uniform samplerCube uSource;  // radiance, or the residual with sources taken out; full mip chain
-layout(std140) uniform CompactSources { vec4 uSources[2 * COMPACT_SOURCE_COUNT]; };
 uniform int uFace;
 uniform float uFaceSize;
 uniform int uIntegrateSize;
@@ -48,5 +45,5 @@ void main() {
       }
     }
   }
-  outColor = vec4(sum / max(weight, 1e-12) + compactSourcesSpecular(uSources, N, 1.0), 1.0);
+  outColor = vec4(sum / max(weight, 1e-12), 1.0);
 }

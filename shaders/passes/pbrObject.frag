@@ -110,11 +110,20 @@ void loadSh9() {
   }
 }
 
+// Irradiance / pi at normal d, and the residual's (without the compact sources): SH9 holds
+// the whole map, so its residual is that less the sources' cosine lobes (band-limited: a
+// sun's SH9 share is a few percent off, hence the clamp).
 vec3 irradianceOverPiA(vec3 d) { return max(sh9Irradiance(gShA, d), vec3(0.0)) / PI; }
 vec3 irradianceOverPiB(vec3 d) { return max(sh9Irradiance(gShB, d), vec3(0.0)) / PI; }
+vec3 residualIrradianceOverPiA(vec3 d) { return max(irradianceOverPiA(d) - compactSourcesIrradianceOverPi(uSourcesA, d), vec3(0.0)); }
+vec3 residualIrradianceOverPiB(vec3 d) { return max(irradianceOverPiB(d) - compactSourcesIrradianceOverPi(uSourcesB, d), vec3(0.0)); }
 #else
-vec3 irradianceOverPiA(vec3 d) { return textureLod(uIrradianceA, d, 0.0).rgb; }
-vec3 irradianceOverPiB(vec3 d) { return textureLod(uIrradianceB, d, 0.0).rgb; }
+// The cubes hold the residual's irradiance / pi; the sources' cosine lobes are added in
+// closed form (exact at every direction, not interpolated between 16-px texels).
+vec3 residualIrradianceOverPiA(vec3 d) { return textureLod(uIrradianceA, d, 0.0).rgb; }
+vec3 residualIrradianceOverPiB(vec3 d) { return textureLod(uIrradianceB, d, 0.0).rgb; }
+vec3 irradianceOverPiA(vec3 d) { return residualIrradianceOverPiA(d) + compactSourcesIrradianceOverPi(uSourcesA, d); }
+vec3 irradianceOverPiB(vec3 d) { return residualIrradianceOverPiB(d) + compactSourcesIrradianceOverPi(uSourcesB, d); }
 #endif
 
 vec2 slotUv(int slot) {
@@ -214,8 +223,8 @@ void main() {
     diffuseColour = base.rgb * (1.0 - max(max(specularColour.r, specularColour.g), specularColour.b));
   }
   vec2 ab = texture(uBrdfLut, vec2(NoV, perceptualRoughness)).rg;
-  vec3 specA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, r, perceptualRoughness, irradianceOverPiA(r)) * uRadianceScale.x;
-  vec3 specB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, r, perceptualRoughness, irradianceOverPiB(r)) * uRadianceScale.y;
+  vec3 specA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, r, perceptualRoughness, residualIrradianceOverPiA(r)) * uRadianceScale.x;
+  vec3 specB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, r, perceptualRoughness, residualIrradianceOverPiB(r)) * uRadianceScale.y;
   vec3 irrA = PI * irradianceOverPiA(n) * uRadianceScale.x;
   vec3 irrB = PI * irradianceOverPiB(n) * uRadianceScale.y;
   vec3 prefiltered = mix(specA, specB, uMixB);
@@ -261,8 +270,8 @@ void main() {
       path = inside * thickness * uModelScale;
     }
     float throughRoughness = clamp(perceptualRoughness * clamp(uIor * 2.0 - 2.0, 0.0, 1.0), 0.0, 1.0);
-    vec3 throughA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, through, throughRoughness, irradianceOverPiA(through)) * uRadianceScale.x;
-    vec3 throughB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, through, throughRoughness, irradianceOverPiB(through)) * uRadianceScale.y;
+    vec3 throughA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, through, throughRoughness, residualIrradianceOverPiA(through)) * uRadianceScale.x;
+    vec3 throughB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, through, throughRoughness, residualIrradianceOverPiB(through)) * uRadianceScale.y;
     vec3 attenuation = uAttenuationDistance > 0.0 ? pow(uAttenuationColor, vec3(length(path) / uAttenuationDistance)) : vec3(1.0);
     vec3 reflected = f0 * ab.x + f90 * ab.y;
     vec3 transmitted = (1.0 - reflected) * mix(throughA, throughB, uMixB) * attenuation * diffuseColour;
@@ -293,8 +302,8 @@ void main() {
     }
     float NoVc = clamp(dot(nc, v), 1e-4, 1.0);
     vec3 rc = reflect(-v, nc);
-    vec3 coatA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, rc, coatRoughness, irradianceOverPiA(rc)) * uRadianceScale.x;
-    vec3 coatB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, rc, coatRoughness, irradianceOverPiB(rc)) * uRadianceScale.y;
+    vec3 coatA = readSpecularLight(uMirrorA, uSpecularA, uSourcesA, uSpecularLevels, rc, coatRoughness, residualIrradianceOverPiA(rc)) * uRadianceScale.x;
+    vec3 coatB = readSpecularLight(uMirrorB, uSpecularB, uSourcesB, uSpecularLevels, rc, coatRoughness, residualIrradianceOverPiB(rc)) * uRadianceScale.y;
     vec2 abc = texture(uBrdfLut, vec2(NoVc, coatRoughness)).rg;
     vec3 coat = mix(coatA, coatB, uMixB) * environmentBrdf(abc, vec3(0.04), 1.0);
     float fc = 0.04 + 0.96 * pow(1.0 - NoVc, 5.0);

@@ -27,8 +27,9 @@ export interface ProbeMaps {
 export type CpuCopyReadback = 'async' | 'sync';
 
 interface PendingCopy {
-  buffer: WebGLBuffer;
-  fence: WebGLSync;
+  /** The pixel buffer and its fence until the bytes are read (then null). */
+  buffer: WebGLBuffer | null;
+  fence: WebGLSync | null;
   /** The pixel type read into the buffer: the attachment's own (HALF_FLOAT for RGBA16F) when the implementation offers it. */
   type: number;
   /** The buffer's bytes once read (one getBufferSubData), null before. */
@@ -48,9 +49,9 @@ export class ProbeStore {
   copiesMade = 0;
   /** Keep CPU copies of built maps so a lost WebGL context loses no probe (1.5 MB per probe at face 128). */
   keepCpuCopies = true;
-  readback: CpuCopyReadback = 'sync';
-  /** The pixel type asynchronous copies read in (copyReadType; per context). */
-  private readType: number;
+  private readbackMode: CpuCopyReadback = 'sync';
+  /** The pixel type asynchronous copies read in (copyReadType), asked when 'async' is chosen and after a restore. */
+  private readType: number | null = null;
   /**
    * The longest a copy request or collection took on one frame (ms, wall clock; not the
    * deliberate waits of flushCpuCopies): what the bench compares.
@@ -60,8 +61,16 @@ export class ProbeStore {
   constructor(
     private gl: WebGL2RenderingContext,
     private readonly faceSize: number,
-  ) {
-    this.readType = copyReadType(gl);
+  ) {}
+
+  get readback(): CpuCopyReadback {
+    return this.readbackMode;
+  }
+
+  /** Chosen when capture starts (CaptureOptions.cpuCopyReadback), not on a copy's frame: 'async' asks the read type then. */
+  set readback(mode: CpuCopyReadback) {
+    this.readbackMode = mode;
+    if (mode === 'async') this.readType ??= copyReadType(this.gl);
   }
 
   get(probe: number): ProbeMaps | undefined {
@@ -116,7 +125,7 @@ export class ProbeStore {
     const previousRead = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.framebuffers[0]!);
-    const type = this.readType;
+    const type = (this.readType ??= copyReadType(gl));
     const half = type === gl.HALF_FLOAT;
     const faceBytes = t.size * t.size * 4 * (half ? 2 : 4);
     const buffer = gl.createBuffer()!;
@@ -148,7 +157,7 @@ export class ProbeStore {
   poll(): void {
     const gl = this.gl;
     for (const [probe, p] of this.pending) {
-      if (p.raw === null && gl.getSyncParameter(p.fence, gl.SYNC_STATUS) !== gl.SIGNALED) continue;
+      if (p.raw === null && (!p.fence || gl.getSyncParameter(p.fence, gl.SYNC_STATUS) !== gl.SIGNALED)) continue;
       this.collect(probe, p);
       return;
     }
@@ -177,6 +186,7 @@ export class ProbeStore {
       gl.bindBuffer(gl.PIXEL_PACK_BUFFER, p.buffer);
       gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, 0, p.raw);
       gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
+      this.releaseGl(p); // the bytes are on the CPU now
       if (p.raw instanceof Float32Array) {
         p.data = p.raw; // nothing to convert
         p.faces = 6;
@@ -200,10 +210,17 @@ export class ProbeStore {
   private cancelCopy(probe: number): void {
     const p = this.pending.get(probe);
     if (!p) return;
-    this.gl.deleteSync(p.fence);
-    this.gl.deleteBuffer(p.buffer);
+    this.releaseGl(p);
     this.pending.delete(probe);
   }
+
+  private releaseGl(p: PendingCopy): void {
+    if (p.fence) this.gl.deleteSync(p.fence);
+    if (p.buffer) this.gl.deleteBuffer(p.buffer);
+    p.fence = null;
+    p.buffer = null;
+  }
+
 
   /** The CPU copies of built maps, with their build counts (what a page reload can keep). */
   savedCopies(): Array<{ probe: number; builds: number; faces: Float32Array[] }> {
@@ -238,8 +255,11 @@ export class ProbeStore {
    */
   restoreGpu(gl: WebGL2RenderingContext): number[] {
     this.gl = gl;
-    this.pending.clear(); // their buffers and fences died with the old context
-    this.readType = copyReadType(gl);
+    // Copies already read to the CPU are finished (only their conversion was left); the
+    // others' buffers and fences died with the old context.
+    for (const [probe, p] of [...this.pending]) while (p.raw !== null && this.pending.has(probe)) this.collect(probe, p, false);
+    this.pending.clear();
+    this.readType = this.readbackMode === 'async' ? copyReadType(gl) : null;
     const restored: number[] = [];
     for (const m of this.maps.values()) {
       m.radiance = null;

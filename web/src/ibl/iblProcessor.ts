@@ -1,8 +1,8 @@
 // IBL processing after every probe build (thesis 3.3.5, split-sum after Karis 2013):
 // the radiance cube's mip chain, its compact bright sources taken out as lights
 // (common/compactSources.ts), the GGX-prefiltered specular cube of the rest (one roughness
-// per mip) and the SH9 and irradiance-cube diffuse light of the whole, all on the GPU (no
-// readback, no stall); the BRDF lookup once per context.
+// per mip), the irradiance cube of the rest and the SH9 diffuse light of the whole, all
+// on the GPU (no readback, no stall); the BRDF lookup once per context.
 import type { GpuContext } from '../gpu/gpuContext';
 import { type BrdfLut, BrdfLutPass } from '../gpu/passes/brdfLut';
 import { GgxPrefilterPass } from '../gpu/passes/ggxPrefilter';
@@ -33,7 +33,11 @@ export interface ProbeLighting {
   size: number;
   /** SH9 radiance coefficients, 9 x 6 RGBA32F (per-face rows; see ShProjectPass). */
   sh9: ShTarget;
-  /** Irradiance / pi as a 16-texel cube (not band-limited; the alternative diffuse source, and the specular read's r = 1 node). */
+  /**
+   * Irradiance / pi of the residual (of the radiance with sources off) as a 16-texel cube
+   * (not band-limited): the default diffuse source and the specular read's r = 1 node.
+   * Readers add the sources' cosine lobes (compactSourcesIrradianceOverPi).
+   */
   irradiance: LayeredTarget;
   bytes: number;
 }
@@ -43,7 +47,7 @@ export const IRRADIANCE_SIZE = 16;
 /**
  * The mip the irradiance pass sums over, texels a face: the radiance's 32-px mip (its
  * 16-px mip erred 3% on rooitou_park's sun), or with the sources taken out as lights the
- * residual's IRRADIANCE_RESIDUAL_SIZE-px mip (the lights' cosine lobes are added in closed form).
+ * residual's IRRADIANCE_RESIDUAL_SIZE-px mip (shading adds the lights' cosine lobes in closed form).
  */
 export const IRRADIANCE_RADIANCE_SIZE = 32;
 export const IRRADIANCE_RESIDUAL_SIZE = 16;
@@ -197,10 +201,10 @@ export class IblProcessor {
     return source;
   }
 
-  /** The irradiance / pi cube of `source` (takeSources' result) and the lighting's lights. */
+  /** The irradiance / pi cube of `source` (takeSources' result: the residual, or the radiance with sources off). */
   private makeIrradiance(source: LayeredTarget, lighting: ProbeLighting): void {
     const integrate = lighting.residual ? IRRADIANCE_RESIDUAL_SIZE : IRRADIANCE_RADIANCE_SIZE;
-    this.irradiancePass.run(source, lighting.sources, lighting.irradiance, integrate);
+    this.irradiancePass.run(source, lighting.irradiance, integrate);
   }
 
   /**

@@ -53,7 +53,7 @@ export async function replaySourceFromBytes(bytes: Uint8Array) {
 export { captureSource, syntheticSourceFromQuery } from './sessions';
 export { sourceFromUrl } from '../sources/sourceFromUrl';
 export { CubeFaceProbePass, SpecularLodProbePass } from './cubeFaceProbe';
-export { sampleSpecularGrid } from './gridSample';
+export { sampleIrradianceGrid, sampleSpecularGrid } from './gridSample';
 export { CoreWorker } from '../core/coreWorker';
 export { DriftCorrection } from '../capture/driftCorrection';
 export { quatToRotationVector, rotationVectorToQuat, angleBetweenDegrees } from '../capture/driftFilter';

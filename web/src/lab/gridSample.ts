@@ -28,33 +28,43 @@ layout(std140) uniform CompactSources { vec4 uSources[2 * COMPACT_SOURCE_COUNT];
 uniform float uLevels;
 uniform float uGrid;
 uniform float uRoughness;
+uniform int uIrradianceRead;  // 1: irradiance / pi as the default diffuse read (pbrObject.frag), not specular
 out vec4 outColour;
 ${GRID_DIRECTION}
 #include "compactSources.glsl"
 #include "specularRead.glsl"
 void main() {
   vec3 dir = gridDirection(gl_FragCoord.xy, uGrid);
-  outColour = vec4(readSpecularLight(uMirror, uSpecular, uSources, uLevels, dir, uRoughness, textureLod(uIrradiance, dir, 0.0).rgb), 1.0);
+  vec3 residualIrradianceOverPi = textureLod(uIrradiance, dir, 0.0).rgb;
+  if (uIrradianceRead != 0) {
+    outColour = vec4(residualIrradianceOverPi + compactSourcesIrradianceOverPi(uSources, dir), 1.0);
+    return;
+  }
+  outColour = vec4(readSpecularLight(uMirror, uSpecular, uSources, uLevels, dir, uRoughness, residualIrradianceOverPi), 1.0);
 }`;
 
 /** What shading reads specular light from (a ProbeLighting has these). */
 export interface SpecularSource {
   mirror: WebGLTexture;
   specular: WebGLTexture;
-  /** The irradiance / pi cube: the read's r = 1 node (specularRead.glsl). */
+  /** The residual's irradiance / pi cube: the read's r = 1 node (specularRead.glsl). */
   irradiance: { texture: WebGLTexture };
   /** The compact sources' lights (shaders/chunks/compactSources.glsl), in a uniform buffer. */
   sources: { buffer: WebGLBuffer };
   levels: number;
 }
 
-/** Reads prefiltered specular light at the grid's directions at one roughness, as shading reads it (specularRead.glsl). */
+/**
+ * Reads prefiltered specular light at the grid's directions at one roughness, as shading
+ * reads it (specularRead.glsl), or (roughness null) irradiance / pi as the default diffuse
+ * read does: the irradiance cube plus the compact sources' cosine lobes.
+ */
 export class GridSamplePass extends FullscreenPass {
   constructor(gpu: GpuContext) {
     super(gpu, 'specularGridSample', SPECULAR_SAMPLE_FRAG, { blend: null, textureUnits: [0, 1, 2] });
   }
 
-  sample(source: SpecularSource, grid: number, roughness: number, target: { framebuffer: WebGLFramebuffer }): Float32Array {
+  sample(source: SpecularSource, grid: number, roughness: number | null, target: { framebuffer: WebGLFramebuffer }): Float32Array {
     const gl = this.gl;
     const out = new Float32Array(6 * grid * grid * 4);
     this.withState((p) => {
@@ -65,7 +75,8 @@ export class GridSamplePass extends FullscreenPass {
       gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, source.sources.buffer);
       gl.uniform1f(p.uniform('uLevels'), source.levels);
       gl.uniform1f(p.uniform('uGrid'), grid);
-      gl.uniform1f(p.uniform('uRoughness'), roughness);
+      gl.uniform1f(p.uniform('uRoughness'), roughness ?? 1);
+      gl.uniform1i(p.uniform('uIrradianceRead'), roughness === null ? 1 : 0);
       this.drawInto(target.framebuffer, [0, 0, 6 * grid, grid]);
       gl.readPixels(0, 0, 6 * grid, grid, gl.RGBA, gl.FLOAT, out);
       gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, null);
@@ -74,8 +85,8 @@ export class GridSamplePass extends FullscreenPass {
   }
 }
 
-/** Specular light read at the grid's directions at each roughness (one float RGBA (6 grid) x grid image each). */
-export function sampleSpecularGrid(gpu: GpuContext, source: SpecularSource, grid: number, roughness: readonly number[]): Float32Array[] {
+/** Light read at the grid's directions at each roughness (null: irradiance / pi, see GridSamplePass.sample): one float RGBA (6 grid) x grid image each. */
+export function sampleSpecularGrid(gpu: GpuContext, source: SpecularSource, grid: number, roughness: ReadonlyArray<number | null>): Float32Array[] {
   const gl = gpu.gl;
   const pass = new GridSamplePass(gpu);
   const target = createFloatTarget2D(gl, 6 * grid, grid);
@@ -84,4 +95,9 @@ export function sampleSpecularGrid(gpu: GpuContext, source: SpecularSource, grid
   gl.deleteTexture(target.texture);
   gl.deleteFramebuffer(target.framebuffer);
   return out;
+}
+
+/** Irradiance / pi at the grid's directions as the default diffuse read gives it (one float RGBA (6 grid) x grid image). */
+export function sampleIrradianceGrid(gpu: GpuContext, source: SpecularSource, grid: number): Float32Array {
+  return sampleSpecularGrid(gpu, source, grid, [null])[0]!;
 }

@@ -94,7 +94,7 @@ export function benchPrefilter(gpu: GpuContext, panorama: Panorama, size: number
   const finishOurs = (texture: WebGLTexture) => finishWithReadback(gl, texture, levels - 1);
   const ibl = new IblProcessor(gpu, mipChain, compactSources);
   let lighting = ibl.process(radiance, null);
-  // Ours: the mip chain, the compact sources and every prefilter level, as after a build.
+  // Ours: the mip chain, the compact sources, every prefilter level and the irradiance cube (the read's r = 1 node), as after a build.
   const runOurs = () => {
     ibl.specularOnly(radiance, lighting);
     finishOurs(lighting.specular);

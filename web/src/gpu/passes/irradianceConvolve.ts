@@ -1,12 +1,11 @@
 // GPU pass: diffuse irradiance / pi as a small cube map, summed over every texel of a small
-// mip of the radiance, or of the residual plus its compact sources' cosine lobes in closed
+// mip of the radiance, or of the residual, whose compact sources shading adds in closed
 // form (shaders/passes/irradianceConvolve.frag): the thesis's alternative to SH for
 // diffuse light (3.3.5), and the r = 1 node of the specular read (common/specularLod.ts).
 import frag from '../../../../shaders/passes/irradianceConvolve.frag?raw';
 import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
 import type { LayeredTarget } from '../targets';
-import type { CompactSources } from './compactSourceSelect';
 
 export class IrradianceConvolvePass extends FullscreenPass {
   constructor(gpu: GpuContext) {
@@ -14,23 +13,19 @@ export class IrradianceConvolvePass extends FullscreenPass {
   }
 
   /**
-   * source: radiance (or residual) cube with its mip chain; sources: the lights taken out
-   * of it (cleared: none); output: a size x size cube target. The sum runs over the
+   * source: radiance (or residual) cube with its mip chain; output: a size x size cube target. The sum runs over the
    * source's `integrateSize`-texel mip (or level 0 if smaller): 6 integrateSize^2 texels
    * per output.
    */
-  run(source: LayeredTarget, sources: CompactSources, output: LayeredTarget, integrateSize: number): void {
+  run(source: LayeredTarget, output: LayeredTarget, integrateSize: number): void {
     const gl = this.gl;
     const n = Math.min(integrateSize, source.size);
     this.withState((p) => {
       this.bindTexture(0, gl.TEXTURE_CUBE_MAP, source.texture, 'uSource');
-      p.bindUniformBlock('CompactSources', 0);
-      gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, sources.buffer);
       gl.uniform1i(p.uniform('uIntegrateSize'), n);
       gl.uniform1f(p.uniform('uIntegrateLod'), Math.log2(source.size / n));
       gl.uniform1f(p.uniform('uFaceSize'), output.size);
       this.drawFaces(output.framebuffers, output.size);
-      gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, null);
     });
   }
 }
