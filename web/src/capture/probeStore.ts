@@ -316,9 +316,9 @@ export class ProbeStore {
 /**
  * The type a copy reads an RGBA16F map in: the attachment's own (HALF_FLOAT: half the
  * bytes, and no half-to-float conversion for the driver to do before the copy can
- * complete) where the implementation offers it, else FLOAT. Asked when a store is made
- * or its context restored, on a scratch 1x1 target: the query is synchronous, and asked
- * on the frame of a copy (as the first version did) it waited for all the GPU work
+ * complete) where the implementation offers it, else FLOAT. Asked when 'async' is
+ * chosen and after a restore, on a scratch 1x1 target: the query is synchronous, and
+ * asked on the frame of a copy (as the first version did) it waited for all the GPU work
  * queued before it, a whole build's on SwiftShader.
  */
 function copyReadType(gl: WebGL2RenderingContext): number {

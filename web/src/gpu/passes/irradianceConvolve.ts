@@ -13,9 +13,9 @@ export class IrradianceConvolvePass extends FullscreenPass {
   }
 
   /**
-   * source: radiance (or residual) cube with its mip chain; output: a size x size cube target. The sum runs over the
-   * source's `integrateSize`-texel mip (or level 0 if smaller): 6 integrateSize^2 texels
-   * per output.
+   * source: radiance (or residual) cube with its mip chain; output: a size x size cube
+   * target. The sum runs over the source's `integrateSize`-texel mip (or level 0 if
+   * smaller): 6 integrateSize^2 texels per output.
    */
   run(source: LayeredTarget, output: LayeredTarget, integrateSize: number): void {
     const gl = this.gl;
