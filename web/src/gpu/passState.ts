@@ -7,15 +7,11 @@
 // current program, the vertex array, the active texture unit. Saved and restored when
 // the pass declares them: blending (enable, equations, factors), depth test and write,
 // face culling, and the 2D / cube / 2D-array bindings of the texture units it uses.
+// Every value is read without a round trip to the GPU process: the blend state and depth
+// function from glStateMirror.ts, the rest cached by the browser.
+import { type BlendState, mirroredState } from './glStateMirror';
 
-export interface BlendState {
-  equationRgb: number;
-  equationAlpha: number;
-  srcRgb: number;
-  dstRgb: number;
-  srcAlpha: number;
-  dstAlpha: number;
-}
+export type { BlendState };
 
 export interface PassState {
   /** null: blending off for the pass; a BlendState: on, with these equations and factors. */
@@ -57,18 +53,10 @@ function save(gl: WebGL2RenderingContext, s: PassState): SavedState {
     textures: [],
   };
   saved.blendEnabled = gl.isEnabled(gl.BLEND);
-  if (s.blend) {
-    saved.blend = {
-      equationRgb: gl.getParameter(gl.BLEND_EQUATION_RGB) as number,
-      equationAlpha: gl.getParameter(gl.BLEND_EQUATION_ALPHA) as number,
-      srcRgb: gl.getParameter(gl.BLEND_SRC_RGB) as number,
-      dstRgb: gl.getParameter(gl.BLEND_DST_RGB) as number,
-      srcAlpha: gl.getParameter(gl.BLEND_SRC_ALPHA) as number,
-      dstAlpha: gl.getParameter(gl.BLEND_DST_ALPHA) as number,
-    };
-  }
+  // From the client-side copy: getParameter of these waits for the GPU (glStateMirror.ts).
+  if (s.blend) saved.blend = { ...mirroredState(gl).blend };
   saved.depthTest = gl.isEnabled(gl.DEPTH_TEST);
-  if (s.depthTest) saved.depthFunc = gl.getParameter(gl.DEPTH_FUNC) as number;
+  if (s.depthTest) saved.depthFunc = mirroredState(gl).depthFunc;
   saved.cullFace = gl.isEnabled(gl.CULL_FACE);
   for (const unit of s.textureUnits) {
     gl.activeTexture(gl.TEXTURE0 + unit);

@@ -23,15 +23,28 @@ function bytesPerTexel(gl: WebGL2RenderingContext, internalFormat: number): numb
   }
 }
 
-function framebufferFor(gl: WebGL2RenderingContext, attach: () => void, label: string): WebGLFramebuffer {
+/**
+ * The attachment kinds (kind and internal format) found complete once per context:
+ * checkFramebufferStatus waits for the GPU process to run everything queued before it
+ * (a capture-on replay made 235 such waits, one per face and level of each new target),
+ * and whether a one-attachment framebuffer of a non-empty image is complete depends only
+ * on the format being colour-renderable (OpenGL ES 3.0, section 4.4.4). So each kind is
+ * checked on its first framebuffer, and a failed check is not remembered.
+ */
+const completeKinds = new WeakMap<WebGL2RenderingContext, Set<string>>();
+
+function framebufferFor(gl: WebGL2RenderingContext, attach: () => void, label: string, kind: string): WebGLFramebuffer {
   const fb = gl.createFramebuffer();
   if (!fb) throw new Error(`${label}: could not create a framebuffer (context lost?)`);
   const previous = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
   gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
   attach();
-  const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
+  let known = completeKinds.get(gl);
+  if (!known) completeKinds.set(gl, (known = new Set()));
+  const status = known.has(kind) ? gl.FRAMEBUFFER_COMPLETE : gl.checkFramebufferStatus(gl.FRAMEBUFFER);
   gl.bindFramebuffer(gl.FRAMEBUFFER, previous);
   if (status !== gl.FRAMEBUFFER_COMPLETE && !gl.isContextLost()) throw new Error(`${label}: framebuffer incomplete (0x${status.toString(16)})`);
+  if (status === gl.FRAMEBUFFER_COMPLETE && !gl.isContextLost()) known.add(kind);
   return fb;
 }
 
@@ -54,7 +67,7 @@ export function createFaceArray(gl: WebGL2RenderingContext, size: number, intern
     gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
   });
   const framebuffers = Array.from({ length: CUBE_FACES }, (_, face) =>
-    framebufferFor(gl, () => gl.framebufferTextureLayer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, texture, 0, face), `${label} face ${face}`),
+    framebufferFor(gl, () => gl.framebufferTextureLayer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, texture, 0, face), `${label} face ${face}`, `array layer ${internalFormat}`),
   );
   return { texture, framebuffers, size, internalFormat, bytes: size * size * CUBE_FACES * bytesPerTexel(gl, internalFormat) };
 }
@@ -70,7 +83,7 @@ export function createCubeTarget(gl: WebGL2RenderingContext, size: number, inter
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
   });
   const framebuffers = Array.from({ length: CUBE_FACES }, (_, face) =>
-    framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, texture, 0), `${label} face ${face}`),
+    framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, texture, 0), `${label} face ${face}`, `cube face ${internalFormat}`),
   );
   let bytes = 0;
   for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * CUBE_FACES * bytesPerTexel(gl, internalFormat);
@@ -136,7 +149,7 @@ export function createFloatTarget2D(gl: WebGL2RenderingContext, width: number, h
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
   });
-  const framebuffer = framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0), `float target ${width}x${height}`);
+  const framebuffer = framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0), `float target ${width}x${height}`, `2d ${gl.RGBA32F}`);
   return { texture, framebuffer };
 }
 
@@ -167,7 +180,7 @@ export function createCubeMipChain(gl: WebGL2RenderingContext, size: number, lev
   });
   const framebuffers = Array.from({ length: levels }, (_, level) =>
     Array.from({ length: CUBE_FACES }, (_, face) =>
-      framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, texture, level), `${label} level ${level} face ${face}`),
+      framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + face, texture, level), `${label} level ${level} face ${face}`, `cube face ${internalFormat}`),
     ),
   );
   let bytes = 0;
@@ -193,6 +206,6 @@ export function createRenderbufferTarget(gl: WebGL2RenderingContext, width: numb
   gl.bindRenderbuffer(gl.RENDERBUFFER, renderbuffer);
   gl.renderbufferStorage(gl.RENDERBUFFER, internalFormat, width, height);
   gl.bindRenderbuffer(gl.RENDERBUFFER, previousRb);
-  const framebuffer = framebufferFor(gl, () => gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, renderbuffer), `renderbuffer ${width}x${height}`);
+  const framebuffer = framebufferFor(gl, () => gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, renderbuffer), `renderbuffer ${width}x${height}`, `renderbuffer ${internalFormat}`);
   return { renderbuffer, framebuffer };
 }

@@ -11,6 +11,8 @@ export { decodeHdr, panoramaMeanRadiance } from '../common/panorama';
 export { texelDirection } from '../common/cubeMath';
 export { CameraReadback } from '../gpu/cameraReadback';
 export { GpuContext } from '../gpu/gpuContext';
+export { mirroredState } from '../gpu/glStateMirror';
+export { ADDITIVE_BLEND, withPassState } from '../gpu/passState';
 export { BrdfLutPass } from '../gpu/passes/brdfLut';
 export { CubePreviewPass } from '../gpu/passes/cubePreview';
 export { EquirectToCubePass } from '../gpu/passes/equirectToCube';

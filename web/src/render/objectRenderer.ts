@@ -5,6 +5,7 @@
 import frag from '../../../shaders/passes/pbrObject.frag?raw';
 import vert from '../../../shaders/passes/pbrObject.vert?raw';
 import type { GltfAlphaMode, GltfMaterialData, GltfSceneData, GltfTextureRef } from '../core/lumicap_core';
+import { mirroredState } from '../gpu/glStateMirror';
 import type { GpuContext } from '../gpu/gpuContext';
 import { type PassState, withPassState } from '../gpu/passState';
 import type { Program } from '../gpu/program';
@@ -433,7 +434,7 @@ export class ObjectRenderer {
     }
     const m = this.mask;
     const worldFromObject = standingTransform({ min: this.boundsMin, max: this.boundsMax }, anchor);
-    const clearColor = gl.getParameter(gl.COLOR_CLEAR_VALUE) as Float32Array;
+    const clearColor = [...mirroredState(gl).clearColor];
     withPassState(gl, { blend: null, depthTest: false, cullFace: false, textureUnits: [] }, () => {
       gl.bindFramebuffer(gl.FRAMEBUFFER, m.framebuffer);
       gl.viewport(0, 0, width, height);
