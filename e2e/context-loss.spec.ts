@@ -77,7 +77,8 @@ test('context loss during capture: rendering resumes and the built probe is stil
   let worst = 0;
   for (let f = 0; f < 6; f++) for (let k = 0; k < a[f]!.length; k++) worst = Math.max(worst, Math.abs(a[f]![k]! - b[f]![k]!));
   expect(worst).toBe(0);
-  expect(after.lighting).toContain(`probe ${before.probe}`);
+  // The object is lit by it ("probe 0", or with a neighbour "probes 0 and 1 by inverse distance").
+  expect(after.lighting).toMatch(new RegExp(`\\bprobes? (\\d+ and )?${before.probe}\\b|\\bprobes ${before.probe} and\\b`));
 });
 
 test('the asynchronous CPU copy of a map is the map, texel for texel, and waits for the GPU', async ({ page }) => {
@@ -130,19 +131,24 @@ for (const phase of ['building', 'processingIbl'] as const) {
     await page.goto('/?session=data/sessions/demo.zip&speed=max&face=64');
     await page.waitForFunction(() => document.body.dataset.ready === 'true');
     await page.evaluate(() => window.lumicap!.player.setLoop(true));
-    // Lost in the same turn as the work is seen in progress (checked every animation frame).
-    await page.waitForFunction(
-      (phase) => {
-        const c = window.lumicap!.state().capture;
-        if (c === null || c[phase] === null) return false;
-        const ext = (document.getElementById('view') as HTMLCanvasElement).getContext('webgl2')!.getExtension('WEBGL_lose_context')!;
-        (window as unknown as { loseExt: WEBGL_lose_context; lostDuring: number }).loseExt = ext;
-        (window as unknown as { lostDuring: number }).lostDuring = c[phase]!;
-        ext.loseContext();
-        return true;
-      },
+    // Lost in the same turn as the work is seen in progress, checked after every frame the
+    // app shows (its 'frame' event): a build's accumulation spans as few as two frames, a
+    // window that polling on animation frames can miss when frames are fast.
+    await page.evaluate(
+      (phase) =>
+        new Promise<void>((resolve) => {
+          const off = window.lumicap!.on('frame', () => {
+            const c = window.lumicap!.state().capture;
+            if (c === null || c[phase] === null) return;
+            off();
+            const ext = (document.getElementById('view') as HTMLCanvasElement).getContext('webgl2')!.getExtension('WEBGL_lose_context')!;
+            (window as unknown as { loseExt: WEBGL_lose_context; lostDuring: number }).loseExt = ext;
+            (window as unknown as { lostDuring: number }).lostDuring = c[phase]!;
+            ext.loseContext();
+            resolve();
+          });
+        }),
       phase,
-      { timeout: 240000, polling: 'raf' },
     );
     await page.waitForFunction(() => window.lumicap!.state().gpu.lost);
     await expect(page.locator('#message')).toContainText('GPU context was lost');

@@ -7,7 +7,7 @@ import { EXRLoader } from 'three/examples/jsm/loaders/EXRLoader.js';
 import { HDRLoader } from 'three/examples/jsm/loaders/HDRLoader.js';
 import { describe, expect, it } from 'vitest';
 import { texelDirection } from '../../web/src/common/cubeMath';
-import { floatToHalf, halfToFloat } from '../../web/src/common/half';
+import { floatToHalf, halfToFloat, halvesToFloats } from '../../web/src/common/half';
 import { cubeToEquirect } from '../../web/src/export/equirect';
 import { encodeExr } from '../../web/src/export/exrFile';
 import { encodeKtx2Cube } from '../../web/src/export/ktx2Cube';
@@ -155,5 +155,17 @@ describe('float to half', () => {
     }
     expect(floatToHalf(1e9)).toBe(0x7bff); // clamped to HALF_MAX, not infinity
     expect(halfToFloat(floatToHalf(2 ** -24))).toBe(2 ** -24);
+  });
+
+  it('converts every half by table exactly as halfToFloat does (all 65536 bit patterns)', () => {
+    const all = Uint16Array.from({ length: 65536 }, (_, h) => h);
+    const out = halvesToFloats(all, new Float32Array(65536));
+    let mismatches = 0;
+    for (let h = 0; h < 65536; h++) {
+      const want = halfToFloat(h);
+      if (!(Object.is(out[h], want) || (Number.isNaN(want) && Number.isNaN(out[h]!)))) mismatches++;
+    }
+    expect(mismatches).toBe(0); // -0 stays -0 (Object.is), NaN stays NaN
+    expect(() => halvesToFloats(all, new Float32Array(3))).toThrow(/65536 halves into 3 floats/);
   });
 });

@@ -47,7 +47,8 @@ try {
     // The built maps' CPU copies alone: the capture-on replay with asynchronous and with synchronous copies.
     const r = await compareCopies(page, options);
     for (const [name, x] of [['asynchronous', r.async], ['synchronous', r.sync]] as const) {
-      console.log(`capture on, ${name} copies: longest frame ${x.longestFrameMs.toFixed(1)} ms (p99 ${x.p99FrameMs.toFixed(1)} ms) over ${x.frames} frames; copies at most ${x.longestCopyMs.toFixed(2)} ms of a frame`);
+      const steps = x.longestCopyStepMs;
+      console.log(`capture on, ${name} copies: longest frame ${x.longestFrameMs.toFixed(1)} ms (p99 ${x.p99FrameMs.toFixed(1)} ms) over ${x.frames} frames; longest of the ${x.copyFrames} frames with copy work ${x.longestCopyFrameMs.toFixed(1)} ms; copies at most ${x.longestCopyMs.toFixed(2)} ms of a frame (request ${steps.request.toFixed(2)}, read ${steps.read.toFixed(2)}, one face's conversion ${steps.convert.toFixed(2)} ms)`);
     }
   } else {
     await fullBench(page, machine);

@@ -79,8 +79,12 @@ export interface ReplayRow {
   /** The longest frame of the replay and the 99th percentile (builds, IBL steps and copies land on some frames). */
   longestFrameMs: number;
   p99FrameMs: number;
-  /** The longest one frame spent copying built maps to the CPU (ms; 0 with capture off). */
+  /** The longest one frame spent copying built maps to the CPU (ms; 0 with capture off), and by step (request: readPixels; read and convert: 'async' only). */
   longestCopyMs: number;
+  longestCopyStepMs: { request: number; read: number; convert: number };
+  /** The frames that did copy work (a build's completion in 'sync'; its request, read and conversions in 'async'): how many, and the longest (ms, whole frame). */
+  copyFrames: number;
+  longestCopyFrameMs: number;
   frames: number;
   sessionSeconds: number;
   wallSeconds: number;
@@ -158,14 +162,17 @@ export async function measurePrefilter(page: Page, o: BenchOptions, scene: strin
  * script). A string, not a function: tsx (esbuild keepNames) wraps functions in __name()
  * calls that do not exist in the page.
  */
+// Each frame's time, and the map-copy steps done by then (a frame whose count grew did copy work).
 const RECORD_FRAME_TIMES = `(() => {
   const times = [];
+  const copySteps = [];
   let api;
   window.__frameTimes = times;
+  window.__copySteps = copySteps;
   Object.defineProperty(window, 'lumicap', {
     configurable: true,
     get: () => api,
-    set: (value) => { api = value; value.on('frame', () => times.push(performance.now())); },
+    set: (value) => { api = value; value.on('frame', () => { times.push(performance.now()); copySteps.push(value.debug.cpuCopySteps()); }); },
   });
 })();`;
 
@@ -178,14 +185,18 @@ async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', readb
   const r = await page.evaluate(() => {
     const s = window.lumicap!.state().source!;
     const d = window.lumicap!.state().capture?.drift ?? null;
-    return { error: document.body.dataset.error ?? '', longestCopyMs: window.lumicap!.state().capture?.longestCopyMs ?? 0, clock: (window as unknown as { __frameTimes: number[] }).__frameTimes, label: s.label, registered: d?.registered ?? 0, refused: d?.refused ?? 0 };
+    const c = window.lumicap!.state().capture;
+    const recorded = window as unknown as { __frameTimes: number[]; __copySteps: number[] };
+    return { error: document.body.dataset.error ?? '', longestCopyMs: c?.longestCopyMs ?? 0, longestCopyStepMs: c?.longestCopyStepMs ?? { request: 0, read: 0, convert: 0 }, clock: recorded.__frameTimes, copySteps: recorded.__copySteps, label: s.label, registered: d?.registered ?? 0, refused: d?.refused ?? 0 };
   });
   if (r.error) throw new Error(`replay failed: ${r.error}`);
   if (r.clock.length < 2) throw new Error(`replay recorded ${r.clock.length} frame events (the frame-time recorder did not run)`);
   const session = await sessionSpan(page, o.replayQuery);
-  const intervals = r.clock.slice(1).map((t, i) => t - r.clock[i]!).sort((a, b) => a - b);
+  const frameMs = r.clock.slice(1).map((t, i) => t - r.clock[i]!);
+  const copyFrameMs = frameMs.filter((_, i) => r.copySteps[i + 1]! > r.copySteps[i]!);
+  const intervals = [...frameMs].sort((a, b) => a - b);
   const wall = (r.clock[r.clock.length - 1]! - r.clock[0]!) / 1000;
-  return { capture, drift: capture === 'off' ? 'off' : drift, registered: r.registered, refused: r.refused, readback, longestCopyMs: r.longestCopyMs, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
+  return { capture, drift: capture === 'off' ? 'off' : drift, registered: r.registered, refused: r.refused, readback, longestCopyMs: r.longestCopyMs, longestCopyStepMs: r.longestCopyStepMs, copyFrames: copyFrameMs.length, longestCopyFrameMs: copyFrameMs.length ? Math.max(...copyFrameMs) : 0, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
 }
 
 /** First to last frame time of the session in `query` (in the lab). */

@@ -31,8 +31,10 @@ export interface AppSnapshot {
     keptCopies: number | null;
     /** CPU copies of built maps still on their way from the GPU (collected on later frames). */
     pendingCopies: number;
-    /** The longest one frame spent copying maps to the CPU (ms). */
+    /** The longest one frame spent copying maps to the CPU (ms), by step (request: readPixels; read and convert: 'async' only), and the copy steps done on frames. */
     longestCopyMs: number;
+    longestCopyStepMs: { request: number; read: number; convert: number };
+    copySteps: number;
     probeCount: number;
     keptImages: number;
     /** The probe being built now (over several frames), and the one whose IBL is being processed; null: none. */
@@ -103,6 +105,8 @@ export interface LumicapPageApi {
     recordObjectCoverage(on: boolean): void;
     /** Per shown frame since recording began: its index, time and the object's share of the view (0..1); null when not recording. */
     objectCoverage(): ObjectCoverageSample[] | null;
+    /** Map-copy steps done on frames so far (0 without capture): a frame during which it grows did copy work (the bench's copy frames). */
+    cpuCopySteps(): number;
   };
 }
 
@@ -133,7 +137,9 @@ export function automationApi(
               cpuCopies: capture.cpuCopiesMade,
               keptCopies: app.keptCopies,
               pendingCopies: capture.pendingCpuCopies,
-              longestCopyMs: capture.longestCpuCopyMs,
+              longestCopyMs: capture.cpuCopyTiming.longestMs,
+              longestCopyStepMs: capture.cpuCopyTiming.longestStepMs,
+              copySteps: capture.cpuCopyTiming.steps,
               probeCount: capture.scheduler.probeCount(),
               keptImages: capture.imageCount,
               building: capture.work.building,
@@ -189,6 +195,7 @@ export function automationApi(
     debug: {
       recordObjectCoverage: (on) => app.recordObjectCoverage(on),
       objectCoverage: () => (app.objectCoverage ? app.objectCoverage.map((s) => ({ ...s })) : null),
+      cpuCopySteps: () => app.capture?.capture.cpuCopyTiming.steps ?? 0,
     },
   };
 }

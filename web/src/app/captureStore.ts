@@ -6,7 +6,7 @@
 // half floats (the GPU's RGBA16F, bit for bit): 0.79 MB per probe at 128 px.
 // Record format version CAPTURE_RECORD_VERSION; a record of another version is refused
 // with a message and deleted (a capture is cheap to make again, unlike a calibration).
-import { halfToFloat, toHalves } from '../common/half';
+import { halvesToFloats, toHalves } from '../common/half';
 import type { CaptureOptions } from '../capture/captureOptions';
 import type { PersistedCapture } from '../capture/captureSession';
 import type { FrameSource } from '../sources/frameSource';
@@ -60,7 +60,7 @@ export async function loadCapture(key: string): Promise<KeptCapture | null> {
     throw new Error(`the probes kept from an earlier visit have record version ${r.version}, this app reads ${CAPTURE_RECORD_VERSION}; they were dropped and the session is captured again`);
   }
   const n = r.faceSize * r.faceSize * 4;
-  const maps = r.maps.map((m) => ({ probe: m.probe, builds: m.builds, faces: Array.from({ length: 6 }, (_, f) => Float32Array.from(m.halves.subarray(f * n, (f + 1) * n), halfToFloat)) }));
+  const maps = r.maps.map((m) => ({ probe: m.probe, builds: m.builds, faces: Array.from({ length: 6 }, (_, f) => halvesToFloats(m.halves.subarray(f * n, (f + 1) * n), new Float32Array(n))) }));
   return { capture: { mode: r.mode, faceSize: r.faceSize, core: r.core, maps, frameExposure: r.frameExposure, copies: 0 }, lastCapturedSeconds: r.lastCapturedSeconds, lastCapturedIndex: r.lastCapturedIndex, savedAt: r.savedAt };
 }
 

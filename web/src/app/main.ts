@@ -140,10 +140,10 @@ async function main(): Promise<void> {
   const radiometryParam = params.get('radiometry') ?? 'pixels';
   if (radiometryParam !== 'pixels' && radiometryParam !== 'none') showError(`URL parameter radiometry=${radiometryParam} must be pixels or none; using pixels`);
   const radiometry = radiometryParam === 'none' ? 'none' : 'pixels';
-  // How built maps are copied to the CPU: sync (default) or async (the bench's comparison).
-  const readbackParam = params.get('readback') ?? 'sync';
-  if (readbackParam !== 'async' && readbackParam !== 'sync') showError(`URL parameter readback=${readbackParam} must be async or sync; using sync`);
-  const cpuCopyReadback = readbackParam === 'async' ? 'async' : 'sync';
+  // How built maps are copied to the CPU: async (default) or sync (the first version, the bench's comparison).
+  const readbackParam = params.get('readback') ?? 'async';
+  if (readbackParam !== 'async' && readbackParam !== 'sync') showError(`URL parameter readback=${readbackParam} must be async or sync; using async`);
+  const cpuCopyReadback = readbackParam === 'sync' ? 'sync' : 'async';
   // Clipped suns and lamps: estimated from their surround (default) or left at the clip level.
   const sourcesParam = params.get('sources') ?? 'estimate';
   if (sourcesParam !== 'estimate' && sourcesParam !== 'off') showError(`URL parameter sources=${sourcesParam} must be estimate or off; using estimate`);

@@ -56,11 +56,12 @@ export interface CaptureOptions {
    */
   resolveCalibratedResponse: boolean;
   /**
-   * How each built map's CPU copy (for a lost context) is read back: 'sync' (six
-   * readPixels on the frame the build's IBL completes; the default) or 'async' (a pixel
-   * buffer and a fence, read once the fence has passed). `npm run bench -- --only copies`
-   * compares the two in one run: on SwiftShader the synchronous copy took at most 41-87
-   * ms of a frame, the asynchronous one 38-196 ms (probeStore.ts), so it is not the default.
+   * How each built map's CPU copy (for a lost context) is read back: 'async' (a pixel
+   * buffer and a fence, read once the fence has passed; the default) or 'sync' (six
+   * readPixels on the frame the build's IBL completes, the first version).
+   * `npm run bench -- --only copies` compares the two in one run: on SwiftShader, two runs,
+   * the synchronous copy took at most 951-1216 ms of a frame, the asynchronous one 187-284
+   * ms (probeStore.ts says why both wait).
    */
   cpuCopyReadback: CpuCopyReadback;
   /**
@@ -94,7 +95,7 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   radiometry: 'pixels',
   responsePrior: null,
   resolveCalibratedResponse: false,
-  cpuCopyReadback: 'sync',
+  cpuCopyReadback: 'async',
   clippedSources: 'estimate',
   driftCorrection: true,
   scheduler: {},

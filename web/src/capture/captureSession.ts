@@ -443,9 +443,9 @@ export class CaptureSession {
     this.probes.flushCpuCopies();
   }
 
-  /** The longest one frame spent on map copies so far (ms; the bench's sync vs async comparison). */
-  get longestCpuCopyMs(): number {
-    return this.probes.longestCopyMs;
+  /** Map copies' timing so far (ms; the bench's sync vs async comparison): the longest one frame spent on them, by step, and the steps done. */
+  get cpuCopyTiming(): { longestMs: number; longestStepMs: { request: number; read: number; convert: number }; steps: number } {
+    return { longestMs: this.probes.longestCopyMs, longestStepMs: { ...this.probes.longestCopyStepMs }, steps: this.probes.copySteps };
   }
 
   /** The probe whose map is being built (accumulation, over several frames), and the one whose IBL is being processed. */

@@ -2,14 +2,20 @@
 // (radiance RGB, coverage A, full mip chain for the prefilter), least-recently-used
 // order for the memory budget, and CPU copies of built maps (read back after each
 // build's dependent work completes) so a lost WebGL context loses no probe. Two ways:
-// 'sync', six readPixels on the frame a build's IBL completes (the default), and 'async',
-// readPixels into a pixel buffer and a fence, collected by poll() (selectable). On
-// SwiftShader (`npm run bench -- --only copies`, three runs) the synchronous copy took at
-// most 41-87 ms of a frame, the asynchronous one 38-196 ms: its one read still waits for
-// the GPU work queued before it, though the same read in a lab page with 5 s of work
-// queued took 2.6 ms (a shadow hit, see poll()); why the app's reads miss is not known.
+// 'async' (the default), readPixels into a pixel buffer and a fence, collected by poll(),
+// and 'sync', six readPixels on the frame a build's IBL completes (the first version).
+// Both wait for the GPU on SwiftShader. The synchronous copy waits for everything queued
+// before it: since passes stopped asking the GPU process for their blend state
+// (glStateMirror.ts), far more is queued, and it took 951-1216 ms of a frame in two runs
+// of `npm run bench -- --only copies`. The asynchronous read comes after the fence has
+// passed, so it waits only for what was queued since: 187-284 ms in the same runs. It
+// should not wait at all (Chromium serves a read of a fenced READ-usage buffer from a
+// shadow copy, see poll()), and in a lab page with 5 s of work queued it took 2.6 ms, but
+// a Chromium trace of the app shows all 9 of a replay's reads making a round trip
+// (WaitForCmd), with or without the drift correction's reads; why is not known. In the
+// lab, pixel buffers fenced and never read make a later read miss the same way.
 import { type LayeredTarget, createCubeTarget, disposeTarget, readFaces, uploadCubeFaces } from '../gpu/targets';
-import { halfToFloat } from '../common/half';
+import { halvesToFloats } from '../common/half';
 import type { ClippedSourcesOfBuild } from './clippedSources';
 
 export interface ProbeMaps {
@@ -57,6 +63,10 @@ export class ProbeStore {
    * deliberate waits of flushCpuCopies): what the bench compares.
    */
   longestCopyMs = 0;
+  /** The same by step (ms): the request (readPixels, both modes), the buffer's read, one face's conversion ('async'). */
+  readonly longestCopyStepMs = { request: 0, read: 0, convert: 0 };
+  /** Copy steps done on frames so far (a frame with one did copy work: the bench's copy frames). */
+  copySteps = 0;
 
   constructor(
     private gl: WebGL2RenderingContext,
@@ -116,7 +126,7 @@ export class ProbeStore {
     if (this.readback === 'sync') {
       this.saved.set(probe, readFaces(this.gl, m.radiance));
       this.copiesMade++;
-      this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
+      this.noteCopyStep('request', performance.now() - started);
       return;
     }
     const gl = this.gl;
@@ -140,7 +150,7 @@ export class ProbeStore {
     const fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0)!;
     gl.flush(); // so the fence can signal without waiting for the next frame's commands
     this.pending.set(probe, { buffer, fence, type, raw: null, data: null, faces: 0 });
-    this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
+    this.noteCopyStep('request', performance.now() - started);
   }
 
   /**
@@ -180,6 +190,7 @@ export class ProbeStore {
     const m = this.maps.get(probe);
     const size = m?.radiance?.size ?? this.faceSize;
     const faceFloats = size * size * 4;
+    const step = p.raw === null ? 'read' : 'convert';
     if (p.raw === null) {
       p.raw = p.type === gl.HALF_FLOAT ? new Uint16Array(6 * faceFloats) : new Float32Array(6 * faceFloats);
       const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
@@ -193,18 +204,22 @@ export class ProbeStore {
       }
     } else {
       p.data ??= new Float32Array(6 * faceFloats);
-      const halves = p.raw.subarray(p.faces * faceFloats, (p.faces + 1) * faceFloats);
-      const out = p.data.subarray(p.faces * faceFloats, (p.faces + 1) * faceFloats);
-      for (let k = 0; k < faceFloats; k++) out[k] = halfToFloat(halves[k]!);
+      halvesToFloats(p.raw.subarray(p.faces * faceFloats, (p.faces + 1) * faceFloats) as Uint16Array, p.data.subarray(p.faces * faceFloats, (p.faces + 1) * faceFloats));
       p.faces++;
     }
-    if (onFrame) this.longestCopyMs = Math.max(this.longestCopyMs, performance.now() - started);
+    if (onFrame) this.noteCopyStep(step, performance.now() - started);
     if (p.faces < 6 || !p.data) return;
     const data = p.data;
     this.cancelCopy(probe);
     if (!m?.radiance) return; // dropped meanwhile
     this.saved.set(probe, Array.from({ length: 6 }, (_, f) => data.subarray(f * faceFloats, (f + 1) * faceFloats)));
     this.copiesMade++;
+  }
+
+  private noteCopyStep(step: keyof ProbeStore['longestCopyStepMs'], ms: number): void {
+    this.copySteps++;
+    this.longestCopyMs = Math.max(this.longestCopyMs, ms);
+    this.longestCopyStepMs[step] = Math.max(this.longestCopyStepMs[step], ms);
   }
 
   private cancelCopy(probe: number): void {

@@ -51,3 +51,22 @@ export function toHalves(data: ArrayLike<number>): Uint16Array {
   for (let k = 0; k < data.length; k++) out[k] = floatToHalf(data[k]!);
   return out;
 }
+
+/** Every binary16's value, by bit pattern (256 KB, made on first use). */
+let halfTable: Float32Array | null = null;
+
+/**
+ * Halves to floats by table lookup, into `out` (same length). 65536 values (one 128-px
+ * face, converted on a frame by a map's CPU copy) take 0.25-0.28 ms, halfToFloat per value
+ * 6.3-7.9 ms (Node 20 on this project's 2-core EPYC, after a warm-up).
+ */
+export function halvesToFloats(halves: Uint16Array, out: Float32Array): Float32Array {
+  if (out.length !== halves.length) throw new Error(`halvesToFloats: ${halves.length} halves into ${out.length} floats`);
+  if (!halfTable) {
+    halfTable = new Float32Array(65536);
+    for (let h = 0; h < 65536; h++) halfTable[h] = halfToFloat(h);
+  }
+  const table = halfTable;
+  for (let k = 0; k < halves.length; k++) out[k] = table[halves[k]!]!;
+  return out;
+}
