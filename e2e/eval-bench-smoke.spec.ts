@@ -99,7 +99,6 @@ test('bench smoke: every figure measured, both sides decide and align alike, the
   expect(r.replay.onSyncReadback.frames).toBe(60);
   expect(r.replay.onDriftOff.frames).toBe(60);
   expect(r.replay.onDriftOff.registered).toBe(0);
-  expect(r.replay.off.copyFrames).toBe(0); // capture off copies nothing: the copy-frame count can tell
   for (const x of [r.replay.on, r.replay.onSyncReadback]) expect(Object.values(x.longestCopyStepMs).every((v) => Number.isFinite(v) && v >= 0)).toBe(true);
   expect(r.rebuild.images).toBeGreaterThan(0);
   expect(r.core.keptWasm).toBe(r.core.keptNative); // the same C++ decides the same

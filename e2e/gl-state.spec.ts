@@ -37,21 +37,27 @@ test('the mirrored blend, depth and clear state equals getParameter, through ref
     check('separate setters');
     gl.blendEquation(gl.MIN);
     gl.blendFunc(gl.ONE, gl.DST_ALPHA);
+    gl.clearColor(0.1, 0.2, 0.3, 0.4); // not exact in float32: the copy must hold what the context holds
     check('combined setters');
-    // Refused: unknown enums, a constant colour with a constant alpha factor.
-    gl.blendEquation(0x1234);
-    gl.blendFunc(gl.CONSTANT_COLOR, gl.CONSTANT_ALPHA);
-    gl.blendFuncSeparate(gl.ONE, 0x1234, gl.ONE, gl.ONE);
-    gl.blendFuncSeparate(gl.ONE_MINUS_CONSTANT_ALPHA, gl.CONSTANT_COLOR, gl.ONE, gl.ONE);
-    gl.depthFunc(0x1234);
+    // Refused: unknown enums, a constant colour with a constant alpha factor (each call's error read at once).
     const errors: number[] = [];
-    for (let e = gl.getError(); e !== gl.NO_ERROR; e = gl.getError()) errors.push(e);
+    const refused = (call: () => void) => (call(), errors.push(gl.getError()));
+    refused(() => gl.blendEquation(0x1234));
+    refused(() => gl.blendFunc(gl.CONSTANT_COLOR, gl.CONSTANT_ALPHA));
+    refused(() => gl.blendFuncSeparate(gl.ONE, 0x1234, gl.ONE, gl.ONE));
+    refused(() => gl.blendFuncSeparate(gl.ONE_MINUS_CONSTANT_ALPHA, gl.CONSTANT_COLOR, gl.ONE, gl.ONE));
+    refused(() => gl.depthFunc(0x1234));
     check('refused calls');
+    // Accepted: the constant pair on the alpha factors only (WebGL refuses it on RGB only); a clear colour outside 0..1.
+    gl.blendFuncSeparate(gl.ONE, gl.ZERO, gl.CONSTANT_COLOR, gl.CONSTANT_ALPHA);
+    gl.clearColor(1.5, -1, 0.5, 2);
+    check('an alpha-only constant pair, a clear colour outside 0..1');
     const lose = gl.getExtension('WEBGL_lose_context')!;
     const restored = new Promise<void>((resolve) => gl.canvas.addEventListener('webglcontextrestored', () => resolve(), { once: true }));
     const lost = new Promise<void>((resolve) => gl.canvas.addEventListener('webglcontextlost', (e) => (e.preventDefault(), resolve()), { once: true }));
     lose.loseContext();
     await lost;
+    gl.blendFunc(gl.DST_COLOR, gl.DST_ALPHA); // while lost: no effect on the restored context
     // The browser allows a restore only once the loss event's dispatch has returned, after its microtasks.
     await new Promise((resolve) => setTimeout(resolve, 0));
     const whileLost = mirror();
@@ -64,12 +70,15 @@ test('the mirrored blend, depth and clear state equals getParameter, through ref
     return { steps, errors, whileLost, gl: { ONE: gl.ONE, SRC_ALPHA: gl.SRC_ALPHA, FUNC_ADD: gl.FUNC_ADD, ZERO: gl.ZERO, LESS: gl.LESS } };
   });
   for (const s of r.steps) expect(s.mirror, s.step).toEqual(s.real);
-  // The calls changed the state (the comparisons could fail), and the refused ones were refused.
+  const defaults = { blend: { equationRgb: r.gl.FUNC_ADD, equationAlpha: r.gl.FUNC_ADD, srcRgb: r.gl.ONE, dstRgb: r.gl.ZERO, srcAlpha: r.gl.ONE, dstAlpha: r.gl.ZERO }, depthFunc: r.gl.LESS, clearColor: [0, 0, 0, 0] };
+  // The calls changed the state (the comparisons could fail), each refused call was refused,
+  // and the restore brought GL's defaults back (not the state before the loss).
   expect((r.steps[1]!.real as { depthFunc: number }).depthFunc).not.toBe(r.gl.LESS);
-  expect(r.steps[2]!.real).not.toEqual(r.steps[4]!.real);
-  expect(r.errors.length).toBeGreaterThanOrEqual(1);
-  expect((r.steps[4]!.real as { blend: { srcRgb: number } }).blend.srcRgb).toBe(r.gl.ONE); // GL's default after the restore
-  expect(r.whileLost).toEqual({ blend: { equationRgb: r.gl.FUNC_ADD, equationAlpha: r.gl.FUNC_ADD, srcRgb: r.gl.ONE, dstRgb: r.gl.ZERO, srcAlpha: r.gl.ONE, dstAlpha: r.gl.ZERO }, depthFunc: r.gl.LESS, clearColor: [0, 0, 0, 0] });
+  expect(r.steps[2]!.real).not.toEqual(defaults);
+  expect(r.errors.every((e) => e !== 0)).toBe(true);
+  expect(r.errors).toHaveLength(5);
+  expect(r.steps[5]!.real).toEqual(defaults);
+  expect(r.whileLost).toEqual(defaults);
 });
 
 test('a pass leaves every value it saves as it found it', async ({ page }) => {
@@ -86,6 +95,7 @@ test('a pass leaves every value it saves as it found it', async ({ page }) => {
       unit2: (gl.activeTexture(gl.TEXTURE2), gl.getParameter(gl.TEXTURE_BINDING_2D)),
       restoreActive: gl.activeTexture(gl.TEXTURE1),
     });
+    lab.mirroredState(gl); // the copy in place first, so the setters below go through it
     const fb = gl.createFramebuffer();
     const tex = gl.createTexture();
     gl.activeTexture(gl.TEXTURE2);

@@ -188,8 +188,9 @@ test('live AR with a camera that reports no exposure and no response: the probe 
   console.log(`live probe vs the shim's panorama, covered texels: from the pixels (stored calibration) log RMSE ${qp.logRmse.toFixed(3)} over ${qp.coverage.toFixed(3)}; t = 1 and sRGB ${qn.logRmse.toFixed(3)} over ${qn.coverage.toFixed(3)}; ${JSON.stringify(pixels.state.radiometry)}`);
   expect(qp.coverage).toBeGreaterThan(0.05);
   // Acceptance: at least 2x better than what live capture did before; and near the truth
-  // on its own (measured 0.097..0.111; 0.2 leaves room for the shim's frame timing, which
-  // follows the machine's speed).
+  // on its own (measured 0.097..0.111 when written; 0.2 leaves room for the shim's frame
+  // timing, which follows the machine's speed). Measured 0.183-0.207 since, on the build
+  // before the GL-state copy as on the one after it: a drift not yet explained.
   expect(qp.logRmse).toBeLessThan(0.5 * qn.logRmse);
   expect(qp.logRmse).toBeLessThan(0.2);
 });

@@ -74,7 +74,7 @@ export interface ReplayRow {
   drift: 'on' | 'off';
   registered: number;
   refused: number;
-  /** How built maps were copied to the CPU (capture on): 'async' or 'sync' (the app's default). */
+  /** How built maps were copied to the CPU (capture on): 'async' (the app's default) or 'sync'. */
   readback: 'async' | 'sync';
   /** The longest frame of the replay and the 99th percentile (builds, IBL steps and copies land on some frames). */
   longestFrameMs: number;

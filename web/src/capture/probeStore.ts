@@ -1,7 +1,10 @@
 // The probes' radiance maps and what keeps them: one RGBA16F cube per built probe
 // (radiance RGB, coverage A, full mip chain for the prefilter), least-recently-used
 // order for the memory budget, and CPU copies of built maps (read back after each
-// build's dependent work completes) so a lost WebGL context loses no probe. Two ways:
+// build's dependent work completes) so a lost WebGL context loses no built probe: a copy
+// still on its way when the context is lost is dropped, so that probe comes back with its
+// previous build's map, or unbuilt after its first (its cones refill and it is rebuilt).
+// Two ways:
 // 'async' (the default), readPixels into a pixel buffer and a fence, collected by poll(),
 // and 'sync', six readPixels on the frame a build's IBL completes (the first version).
 // Both wait for the GPU on SwiftShader. The synchronous copy waits for everything queued
@@ -55,7 +58,7 @@ export class ProbeStore {
   copiesMade = 0;
   /** Keep CPU copies of built maps so a lost WebGL context loses no probe (1.5 MB per probe at face 128). */
   keepCpuCopies = true;
-  private readbackMode: CpuCopyReadback = 'sync';
+  private readbackMode: CpuCopyReadback = 'async';
   /** The pixel type asynchronous copies read in (copyReadType), asked when 'async' is chosen and after a restore. */
   private readType: number | null = null;
   /**
@@ -160,9 +163,8 @@ export class ProbeStore {
    * Chromium can serve a read from a shared-memory shadow without a round trip to the
    * GPU process, but the first read frees the shadow
    * (gpu/command_buffer/client/readback_buffer_shadow_tracker.cc). Read by face, faces
-   * 1-5 each waited for all the GPU work queued before them: up to 340-364 ms of a frame
-   * against the synchronous copy's 47-78 ms in the same runs; read whole, 38-196 ms
-   * against 41-87 ms (`npm run bench -- --only copies`).
+   * 1-5 each waited for all the GPU work queued before them (up to 340-364 ms of a frame,
+   * measured before glStateMirror.ts, when the synchronous copy took 47-78 ms).
    */
   poll(): void {
     const gl = this.gl;

@@ -10,8 +10,13 @@
 // How it stays true: the context's own setters are wrapped on the instance, so every
 // caller that goes through this context object (our passes, the app, live AR's layer
 // code, a test, three.js sharing the context) updates the copy; the first read queries
-// the real values once. A lost context resets GL state, so loss marks the copy stale and
-// the first read after the restore queries again.
+// the real values once. A call the copy cannot follow exactly (an argument outside the
+// core WebGL 2 enums, as an extension's factor, a constant-colour/constant-alpha pair that
+// WebGL refuses, a clear colour outside 0..1 or not finite) marks it stale instead, and
+// the next read queries again: one round trip after an unusual call, never a wrong value.
+// A lost context resets GL state, so loss (its event, or isContextLost seen) marks it
+// stale too. Not followed: OES_draw_buffers_indexed's per-buffer blend setters (lumicap
+// does not use them; a host that does should not share the context with passes).
 
 /** Blend equations and factors (also what a pass declares, passState.ts). */
 export interface BlendState {
@@ -95,30 +100,41 @@ function install(gl: WebGL2RenderingContext): Mirror {
       writable: true,
       value: (...args: Parameters<WebGL2RenderingContext[K]>) => {
         original(...args);
-        if (!mirror.stale && !gl.isContextLost()) after(...args);
+        if (gl.isContextLost()) mirror.stale = true; // the restore starts from GL's defaults
+        else if (!mirror.stale) after(...args);
       },
     });
   };
+  const unsure = () => (mirror.stale = true);
+  const known = (set: Set<number>, ...values: number[]) => values.every((v) => typeof v === 'number' && set.has(v));
   wrap('blendEquation', (mode) => {
-    if (equations.has(mode)) b().equationRgb = b().equationAlpha = mode;
+    if (known(equations, mode)) b().equationRgb = b().equationAlpha = mode;
+    else unsure();
   });
   wrap('blendEquationSeparate', (rgb, alpha) => {
-    if (equations.has(rgb) && equations.has(alpha)) (b().equationRgb = rgb), (b().equationAlpha = alpha);
+    if (known(equations, rgb, alpha)) (b().equationRgb = rgb), (b().equationAlpha = alpha);
+    else unsure();
   });
   wrap('blendFunc', (src, dst) => {
-    if (factors.has(src) && factors.has(dst) && !constantPair(src, dst)) (b().srcRgb = b().srcAlpha = src), (b().dstRgb = b().dstAlpha = dst);
+    if (known(factors, src, dst) && !constantPair(src, dst)) (b().srcRgb = b().srcAlpha = src), (b().dstRgb = b().dstAlpha = dst);
+    else unsure();
   });
   wrap('blendFuncSeparate', (srcRgb, dstRgb, srcAlpha, dstAlpha) => {
-    if ([srcRgb, dstRgb, srcAlpha, dstAlpha].every((f) => factors.has(f)) && !constantPair(srcRgb, dstRgb)) Object.assign(b(), { srcRgb, dstRgb, srcAlpha, dstAlpha });
+    if (known(factors, srcRgb, dstRgb, srcAlpha, dstAlpha) && !constantPair(srcRgb, dstRgb)) Object.assign(b(), { srcRgb, dstRgb, srcAlpha, dstAlpha });
+    else unsure();
   });
   wrap('depthFunc', (func) => {
-    if (depthFuncs.has(func)) mirror.state.depthFunc = func;
+    if (known(depthFuncs, func)) mirror.state.depthFunc = func;
+    else unsure();
   });
-  wrap('clearColor', (r, g, bl, a) => {
-    mirror.state.clearColor = [r, g, bl, a];
+  wrap('clearColor', (...rgba) => {
+    // Stored as the context stores it (float32); other values are left to a query.
+    if (rgba.every((v) => typeof v === 'number' && v >= 0 && v <= 1)) mirror.state.clearColor = rgba.map((v) => Math.fround(v)) as MirroredState['clearColor'];
+    else unsure();
   });
   const canvas = gl.canvas as EventTarget | null;
-  canvas?.addEventListener?.('webglcontextlost', () => (mirror.stale = true));
+  // Capture phase: a host's listener stopping the event's propagation cannot hide it.
+  canvas?.addEventListener?.('webglcontextlost', unsure, { capture: true });
   mirrors.set(gl, mirror);
   return mirror;
 }
@@ -129,6 +145,7 @@ function install(gl: WebGL2RenderingContext): Mirror {
  */
 export function mirroredState(gl: WebGL2RenderingContext): Readonly<MirroredState> {
   const mirror = mirrors.get(gl) ?? install(gl);
+  if (gl.isContextLost()) mirror.stale = true;
   if (mirror.stale) {
     const q = query(gl);
     if (!q) return defaults(gl); // lost: nothing to save, and a restore starts from the defaults

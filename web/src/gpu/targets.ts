@@ -29,22 +29,33 @@ function bytesPerTexel(gl: WebGL2RenderingContext, internalFormat: number): numb
  * (a capture-on replay made 235 such waits, one per face and level of each new target),
  * and whether a one-attachment framebuffer of a non-empty image is complete depends only
  * on the format being colour-renderable (OpenGL ES 3.0, section 4.4.4). So each kind is
- * checked on its first framebuffer, and a failed check is not remembered.
+ * checked on its first framebuffer, and a failed check is not remembered. A null kind
+ * (an image whose size the caller chose, possibly 0 or over the limit) is always checked,
+ * and a lost context forgets what it knew (a restore may come up on another backend).
  */
 const completeKinds = new WeakMap<WebGL2RenderingContext, Set<string>>();
 
-function framebufferFor(gl: WebGL2RenderingContext, attach: () => void, label: string, kind: string): WebGLFramebuffer {
+function knownComplete(gl: WebGL2RenderingContext): Set<string> {
+  let known = completeKinds.get(gl);
+  if (!known) {
+    known = new Set();
+    completeKinds.set(gl, known);
+    (gl.canvas as EventTarget | null)?.addEventListener?.('webglcontextlost', () => completeKinds.get(gl)?.clear(), { capture: true });
+  }
+  return known;
+}
+
+function framebufferFor(gl: WebGL2RenderingContext, attach: () => void, label: string, kind: string | null): WebGLFramebuffer {
   const fb = gl.createFramebuffer();
   if (!fb) throw new Error(`${label}: could not create a framebuffer (context lost?)`);
   const previous = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
   gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
   attach();
-  let known = completeKinds.get(gl);
-  if (!known) completeKinds.set(gl, (known = new Set()));
-  const status = known.has(kind) ? gl.FRAMEBUFFER_COMPLETE : gl.checkFramebufferStatus(gl.FRAMEBUFFER);
+  const known = knownComplete(gl);
+  const status = kind !== null && known.has(kind) ? gl.FRAMEBUFFER_COMPLETE : gl.checkFramebufferStatus(gl.FRAMEBUFFER);
   gl.bindFramebuffer(gl.FRAMEBUFFER, previous);
   if (status !== gl.FRAMEBUFFER_COMPLETE && !gl.isContextLost()) throw new Error(`${label}: framebuffer incomplete (0x${status.toString(16)})`);
-  if (status === gl.FRAMEBUFFER_COMPLETE && !gl.isContextLost()) known.add(kind);
+  if (kind !== null && status === gl.FRAMEBUFFER_COMPLETE && !gl.isContextLost()) known.add(kind);
   return fb;
 }
 
@@ -149,7 +160,7 @@ export function createFloatTarget2D(gl: WebGL2RenderingContext, width: number, h
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
   });
-  const framebuffer = framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0), `float target ${width}x${height}`, `2d ${gl.RGBA32F}`);
+  const framebuffer = framebufferFor(gl, () => gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0), `float target ${width}x${height}`, null);
   return { texture, framebuffer };
 }
 
@@ -206,6 +217,6 @@ export function createRenderbufferTarget(gl: WebGL2RenderingContext, width: numb
   gl.bindRenderbuffer(gl.RENDERBUFFER, renderbuffer);
   gl.renderbufferStorage(gl.RENDERBUFFER, internalFormat, width, height);
   gl.bindRenderbuffer(gl.RENDERBUFFER, previousRb);
-  const framebuffer = framebufferFor(gl, () => gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, renderbuffer), `renderbuffer ${width}x${height}`, `renderbuffer ${internalFormat}`);
+  const framebuffer = framebufferFor(gl, () => gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, renderbuffer), `renderbuffer ${width}x${height}`, null);
   return { renderbuffer, framebuffer };
 }
