@@ -31,10 +31,9 @@ export interface AppSnapshot {
     keptCopies: number | null;
     /** CPU copies of built maps still on their way from the GPU (collected on later frames). */
     pendingCopies: number;
-    /** The longest one frame spent copying maps to the CPU (ms), by step (request: readPixels; read and convert: 'async' only), and the copy steps done on frames. */
+    /** The longest one frame spent copying maps to the CPU (ms), and by step (request: readPixels; read and convert: 'async' only). */
     longestCopyMs: number;
     longestCopyStepMs: { request: number; read: number; convert: number };
-    copySteps: number;
     probeCount: number;
     keptImages: number;
     /** The probe being built now (over several frames), and the one whose IBL is being processed; null: none. */
@@ -139,7 +138,6 @@ export function automationApi(
               pendingCopies: capture.pendingCpuCopies,
               longestCopyMs: capture.cpuCopyTiming.longestMs,
               longestCopyStepMs: capture.cpuCopyTiming.longestStepMs,
-              copySteps: capture.cpuCopyTiming.steps,
               probeCount: capture.scheduler.probeCount(),
               keptImages: capture.imageCount,
               building: capture.work.building,

@@ -4,8 +4,7 @@
 // build's dependent work completes) so a lost WebGL context loses no built probe: a copy
 // still on its way when the context is lost is dropped, so that probe comes back with its
 // previous build's map, or unbuilt after its first (its cones refill and it is rebuilt).
-// Two ways:
-// 'async' (the default), readPixels into a pixel buffer and a fence, collected by poll(),
+// Two ways: 'async' (the default), readPixels into a pixel buffer and a fence, collected by poll(),
 // and 'sync', six readPixels on the frame a build's IBL completes (the first version).
 // Both wait for the GPU on SwiftShader. The synchronous copy waits for everything queued
 // before it: since passes stopped asking the GPU process for their blend state
@@ -65,7 +64,9 @@ export class ProbeStore {
    * The longest a copy request or collection took on one frame (ms, wall clock; not the
    * deliberate waits of flushCpuCopies): what the bench compares.
    */
-  longestCopyMs = 0;
+  get longestCopyMs(): number {
+    return Math.max(...Object.values(this.longestCopyStepMs));
+  }
   /** The same by step (ms): the request (readPixels, both modes), the buffer's read, one face's conversion ('async'). */
   readonly longestCopyStepMs = { request: 0, read: 0, convert: 0 };
   /** Copy steps done on frames so far (a frame with one did copy work: the bench's copy frames). */
@@ -220,7 +221,6 @@ export class ProbeStore {
 
   private noteCopyStep(step: keyof ProbeStore['longestCopyStepMs'], ms: number): void {
     this.copySteps++;
-    this.longestCopyMs = Math.max(this.longestCopyMs, ms);
     this.longestCopyStepMs[step] = Math.max(this.longestCopyStepMs[step], ms);
   }
 

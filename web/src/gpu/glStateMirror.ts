@@ -70,7 +70,7 @@ function query(gl: WebGL2RenderingContext): MirroredState | null {
   };
 }
 
-/** The enums each setter accepts (WebGL 2): a call with another value is a GL error that changes nothing, so the copy must not change either. */
+/** The enums each setter accepts (WebGL 2): a call with another value is refused (a GL error) or an extension's, so the copy leaves it to a query. */
 function enumSets(gl: WebGL2RenderingContext) {
   const equations = new Set<number>([gl.FUNC_ADD, gl.FUNC_SUBTRACT, gl.FUNC_REVERSE_SUBTRACT, gl.MIN, gl.MAX]);
   // SRC_ALPHA_SATURATE too, as a destination as well (WebGL 2 follows OpenGL ES 3.0 here;
@@ -86,9 +86,9 @@ function enumSets(gl: WebGL2RenderingContext) {
 function install(gl: WebGL2RenderingContext): Mirror {
   const mirror: Mirror = { state: defaults(gl), stale: true };
   const { equations, factors, depthFuncs } = enumSets(gl);
-  // The copy changes only after the real call and only for values the call accepts; WebGL
-  // also refuses a constant colour factor paired with a constant alpha one (WebGL 1.0
-  // spec, section 6.13: INVALID_OPERATION), checked the same way.
+  // The copy changes after the real call, for values it knows the call accepts; anything
+  // else marks it stale. WebGL also refuses a constant colour factor paired with a
+  // constant alpha one on the RGB factors (WebGL 1.0 spec, section 6.13: INVALID_OPERATION).
   const constantPair = (a: number, b: number) =>
     ((a === gl.CONSTANT_COLOR || a === gl.ONE_MINUS_CONSTANT_COLOR) && (b === gl.CONSTANT_ALPHA || b === gl.ONE_MINUS_CONSTANT_ALPHA)) ||
     ((a === gl.CONSTANT_ALPHA || a === gl.ONE_MINUS_CONSTANT_ALPHA) && (b === gl.CONSTANT_COLOR || b === gl.ONE_MINUS_CONSTANT_COLOR));
