@@ -4,6 +4,7 @@
 // frame that asks). RGBA32F registration image, 160 x 120 by default: 307 KB per read.
 import frag from '../../../../shaders/passes/mapView.frag?raw';
 import type { Intrinsics, Pose } from '../../common/camera';
+import { type FencedRead, collectFencedRead, discardFencedRead, fencePassed, requestFencedRead } from '../fencedRead';
 import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
 import { createRenderbufferTarget } from '../targets';
@@ -23,8 +24,7 @@ export interface MapViewInput {
 export interface PendingMapView {
   readonly width: number;
   readonly height: number;
-  buffer: WebGLBuffer;
-  fence: WebGLSync;
+  readonly read: FencedRead;
 }
 
 /** Per pixel (row 0 = top): camera grey, map grey, map coverage, 1. */
@@ -54,18 +54,7 @@ export class MapViewPass extends FullscreenPass {
       gl.uniform1f(p.uniform('uExposureSeconds'), input.exposureSeconds);
       this.drawInto(t.framebuffer, [0, 0, width, height]);
     });
-    const previousRead = gl.getParameter(gl.READ_FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-    const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
-    const buffer = gl.createBuffer()!;
-    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, buffer);
-    gl.bufferData(gl.PIXEL_PACK_BUFFER, width * height * 16, gl.STREAM_READ);
-    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, t.framebuffer);
-    gl.readPixels(0, 0, width, height, gl.RGBA, gl.FLOAT, 0);
-    gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previousRead);
-    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
-    const fence = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0)!;
-    gl.flush(); // so the fence can signal without waiting for the next frame's commands
-    return { width, height, buffer, fence };
+    return { width, height, read: requestFencedRead(gl, [{ framebuffer: t.framebuffer, width, height }]) };
   }
 
   /**
@@ -74,13 +63,8 @@ export class MapViewPass extends FullscreenPass {
    */
   collect(p: PendingMapView, wait = false): MapViewPixels | null {
     const gl = this.gl;
-    if (!wait && gl.getSyncParameter(p.fence, gl.SYNC_STATUS) !== gl.SIGNALED) return null;
-    const bottomUp = new Float32Array(p.width * p.height * 4);
-    const previousPack = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
-    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, p.buffer);
-    gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, 0, bottomUp);
-    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, previousPack);
-    this.release(p);
+    if (!wait && !fencePassed(gl, p.read)) return null;
+    const bottomUp = collectFencedRead(gl, p.read)[0]!;
     const row = p.width * 4;
     const out = new Float32Array(bottomUp.length);
     for (let y = 0; y < p.height; y++) out.set(bottomUp.subarray((p.height - 1 - y) * row, (p.height - y) * row), y * row);
@@ -88,8 +72,7 @@ export class MapViewPass extends FullscreenPass {
   }
 
   release(p: PendingMapView): void {
-    this.gl.deleteSync(p.fence);
-    this.gl.deleteBuffer(p.buffer);
+    discardFencedRead(this.gl, p.read);
   }
 
   private targetOf(width: number, height: number): { renderbuffer: WebGLRenderbuffer; framebuffer: WebGLFramebuffer; width: number; height: number } {
