@@ -136,3 +136,29 @@ test('a pass leaves every value it saves as it found it', async ({ page }) => {
   expect(r.insideDiffers).toEqual(expect.arrayContaining(['draw', 'read', 'viewport', 'blend', 'depthFunc', 'depthOn', 'cullOn', 'unit2']));
   expect(r.boundBefore).toBe(true);
 });
+
+test('a program checks compile status only after a failed link, and still names the shader that failed', async ({ page }) => {
+  await openLab(page);
+  const r = await page.evaluate(() => {
+    const { gl, blocks: lab } = window.lumicapLab!;
+    const vs = '#version 300 es\nvoid main() { gl_Position = vec4(0.0, 0.0, 0.0, 1.0); }';
+    const good = '#version 300 es\nprecision highp float;\nout vec4 o;\nvoid main() { o = vec4(1.0); }';
+    const bad = '#version 300 es\nprecision highp float;\nout vec4 o;\nvoid main() { o = vec4(undeclaredName); }';
+    let statusQueries = 0;
+    const getShaderParameter = gl.getShaderParameter.bind(gl);
+    (gl as unknown as { getShaderParameter: unknown }).getShaderParameter = (s: WebGLShader, p: number) => (statusQueries++, getShaderParameter(s, p));
+    const ok = new lab.Program(gl, vs, good, 'good');
+    const queriesForGood = statusQueries;
+    let message = '';
+    try {
+      new lab.Program(gl, vs, bad, 'bad');
+    } catch (e) {
+      message = `${(e as Error).name}: ${(e as Error).message}`;
+    }
+    (gl as unknown as { getShaderParameter: unknown }).getShaderParameter = getShaderParameter;
+    ok.dispose();
+    return { queriesForGood, message };
+  });
+  expect(r.queriesForGood).toBe(0);
+  expect(r.message).toMatch(/^ShaderError: bad\.frag failed to compile:\n.*undeclaredName/s);
+});

@@ -13,12 +13,12 @@ function compile(gl: WebGL2RenderingContext, type: number, source: string, label
   if (!shader) throw new ShaderError(`${label}: could not create a shader (context lost?)`);
   gl.shaderSource(shader, source);
   gl.compileShader(shader);
-  if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS) && !gl.isContextLost()) {
-    const log = gl.getShaderInfoLog(shader) ?? '';
-    gl.deleteShader(shader);
-    throw new ShaderError(`${label} failed to compile:\n${log}`);
-  }
   return shader;
+}
+
+/** Throws with the shader's log if it failed to compile (asked only after a failed link: each status query is a round trip to the GPU process). */
+function checkCompiled(gl: WebGL2RenderingContext, shader: WebGLShader, label: string): void {
+  if (!gl.getShaderParameter(shader, gl.COMPILE_STATUS) && !gl.isContextLost()) throw new ShaderError(`${label} failed to compile:\n${gl.getShaderInfoLog(shader) ?? ''}`);
 }
 
 export class Program {
@@ -39,10 +39,16 @@ export class Program {
     gl.attachShader(program, vs);
     gl.attachShader(program, fs);
     gl.linkProgram(program);
-    gl.deleteShader(vs);
-    gl.deleteShader(fs);
-    if (!gl.getProgramParameter(program, gl.LINK_STATUS) && !gl.isContextLost()) {
-      throw new ShaderError(`${label} failed to link:\n${gl.getProgramInfoLog(program) ?? ''}`);
+    try {
+      if (!gl.getProgramParameter(program, gl.LINK_STATUS) && !gl.isContextLost()) {
+        // A shader that did not compile is the likelier cause: its log says where.
+        checkCompiled(gl, vs, `${label}.vert`);
+        checkCompiled(gl, fs, `${label}.frag`);
+        throw new ShaderError(`${label} failed to link:\n${gl.getProgramInfoLog(program) ?? ''}`);
+      }
+    } finally {
+      gl.deleteShader(vs);
+      gl.deleteShader(fs);
     }
     this.handle = program;
   }
