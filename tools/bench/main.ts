@@ -44,11 +44,13 @@ try {
     row('capture on, drift correction off', r.onDriftOff);
     console.log(`ratios: on / off mean ${(r.on.meanFrameMs / r.off.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.off.medianFrameMs).toFixed(2)}x; drift on / off mean ${(r.on.meanFrameMs / r.onDriftOff.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.onDriftOff.medianFrameMs).toFixed(2)}x`);
   } else if (values.only === 'copies') {
-    // The built maps' CPU copies alone: the capture-on replay with asynchronous and with synchronous copies.
+    // The read-backs alone: the capture-on replay as the app runs it, with synchronous map copies, and with synchronous extraction reads.
     const r = await compareCopies(page, options);
-    for (const [name, x] of [['asynchronous', r.async], ['synchronous', r.sync]] as const) {
+    for (const [name, x] of [['asynchronous copies, deferred extraction reads', r.async], ['synchronous copies, deferred extraction reads', r.sync], ['asynchronous copies, synchronous extraction reads', r.syncExtraction]] as const) {
       const steps = x.longestCopyStepMs;
-      console.log(`capture on, ${name} copies: longest frame ${x.longestFrameMs.toFixed(1)} ms (p99 ${x.p99FrameMs.toFixed(1)} ms) over ${x.frames} frames; longest of the ${x.copyFrames} frames with copy work ${x.longestCopyFrameMs.toFixed(1)} ms; copies at most ${x.longestCopyMs.toFixed(2)} ms of a frame (request ${steps.request.toFixed(2)}, read ${steps.read.toFixed(2)}, one face's conversion ${steps.convert.toFixed(2)} ms)`);
+      const xs = x.longestExtractionStepMs;
+      console.log(`capture on, ${name}: longest frame ${x.longestFrameMs.toFixed(1)} ms (p99 ${x.p99FrameMs.toFixed(1)} ms) over ${x.frames} frames; longest of the ${x.copyFrames} frames with copy work ${x.longestCopyFrameMs.toFixed(1)} ms; copies at most ${x.longestCopyMs.toFixed(2)} ms of a frame (request ${steps.request.toFixed(2)}, read ${steps.read.toFixed(2)}, one face's conversion ${steps.convert.toFixed(2)} ms)`);
+      console.log(`  builds: longest of the ${x.extractionFrames} frames extracting or finishing one ${x.longestExtractionFrameMs.toFixed(1)} ms; extraction steps at most ${xs.extract.toFixed(2)} ms (extract) and ${xs.finish.toFixed(2)} ms (finish); ${x.extractionReads.collected} deferred reads collected, ${x.extractionReads.waited} waited for the GPU`);
     }
   } else {
     await fullBench(page, machine);

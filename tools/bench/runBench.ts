@@ -85,6 +85,15 @@ export interface ReplayRow {
   /** The frames that did copy work (a build's completion in 'sync'; its request, read and conversions in 'async'): how many, and the longest (ms, whole frame). */
   copyFrames: number;
   longestCopyFrameMs: number;
+  /** When builds' extractions read back (capture on): 'deferred' (fenced, collected 2 frames later; the app's default) or 'sync'. */
+  extraction: 'deferred' | 'sync';
+  /** The frames that extracted a build or finished one (read-back, clipped sources): how many, and the longest (ms, whole frame). */
+  extractionFrames: number;
+  longestExtractionFrameMs: number;
+  /** The longest extraction step (ms of the frame): 'extract' (passes, read request), 'finish' (read-back, clipped sources, upload). */
+  longestExtractionStepMs: { extract: number; finish: number };
+  /** Deferred reads collected, and those that waited for the GPU (the fence had not passed). */
+  extractionReads: { collected: number; waited: number };
   frames: number;
   sessionSeconds: number;
   wallSeconds: number;
@@ -96,7 +105,7 @@ export interface ReplayRow {
 
 export interface BenchResult {
   prefilter: PrefilterRow[];
-  replay: { off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow; onSyncReadback: ReplayRow; meanRatio: number; medianRatio: number };
+  replay: { off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow; onSyncReadback: ReplayRow; onSyncExtraction: ReplayRow; meanRatio: number; medianRatio: number };
   rebuild: { faceSize: number; images: number; fill: string; medianMs: number; samplesMs: number[]; flatFillMedianMs: number; ratioToPmrem: number | null };
   core: { frames: number; wasmNsPerFrame: number; nativeNsPerFrame: number; ratio: number; keptWasm: number; keptNative: number };
   ecc: { size: number; repetitions: number; wasmMs: number; nativeMs: number; ratio: number; warpDifferencePx: number; correlation: number };
@@ -166,37 +175,41 @@ export async function measurePrefilter(page: Page, o: BenchOptions, scene: strin
 const RECORD_FRAME_TIMES = `(() => {
   const times = [];
   const copySteps = [];
+  const extractionSteps = [];
   let api;
   window.__frameTimes = times;
   window.__copySteps = copySteps;
+  window.__extractionSteps = extractionSteps;
   Object.defineProperty(window, 'lumicap', {
     configurable: true,
     get: () => api,
-    set: (value) => { api = value; value.on('frame', () => { times.push(performance.now()); copySteps.push(value.debug.cpuCopySteps()); }); },
+    set: (value) => { api = value; value.on('frame', () => { times.push(performance.now()); copySteps.push(value.debug.cpuCopySteps()); extractionSteps.push(value.debug.extractionSteps()); }); },
   });
 })();`;
 
 /** The app replays the session as fast as it can, capture off or on; frame times from its 'frame' events. */
-async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', readback: 'async' | 'sync' = 'async', drift: 'on' | 'off' = 'on'): Promise<ReplayRow> {
+async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', readback: 'async' | 'sync' = 'async', drift: 'on' | 'off' = 'on', extraction: 'deferred' | 'sync' = 'deferred'): Promise<ReplayRow> {
   await page.addInitScript({ content: RECORD_FRAME_TIMES });
-  await page.goto(`/?${o.replayQuery}&speed=max&model=lantern&capture=${capture}&readback=${readback}&drift=${drift}`);
+  await page.goto(`/?${o.replayQuery}&speed=max&model=lantern&capture=${capture}&readback=${readback}&drift=${drift}&extraction=${extraction}`);
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended' || !!document.body.dataset.error, null, { timeout: 600000 });
   const r = await page.evaluate(() => {
     const s = window.lumicap!.state().source!;
     const d = window.lumicap!.state().capture?.drift ?? null;
     const c = window.lumicap!.state().capture;
-    const recorded = window as unknown as { __frameTimes: number[]; __copySteps: number[] };
-    return { error: document.body.dataset.error ?? '', longestCopyMs: c?.longestCopyMs ?? 0, longestCopyStepMs: c?.longestCopyStepMs ?? { request: 0, read: 0, convert: 0 }, clock: recorded.__frameTimes, copySteps: recorded.__copySteps, label: s.label, registered: d?.registered ?? 0, refused: d?.refused ?? 0 };
+    const recorded = window as unknown as { __frameTimes: number[]; __copySteps: number[]; __extractionSteps: number[] };
+    const x = c?.extraction ?? { longestStepMs: { extract: 0, finish: 0 }, reads: { collected: 0, waited: 0 } };
+    return { error: document.body.dataset.error ?? '', longestCopyMs: c?.longestCopyMs ?? 0, longestCopyStepMs: c?.longestCopyStepMs ?? { request: 0, read: 0, convert: 0 }, clock: recorded.__frameTimes, copySteps: recorded.__copySteps, extractionSteps: recorded.__extractionSteps, extractionStepMs: x.longestStepMs, extractionReads: x.reads, label: s.label, registered: d?.registered ?? 0, refused: d?.refused ?? 0 };
   });
   if (r.error) throw new Error(`replay failed: ${r.error}`);
   if (r.clock.length < 2) throw new Error(`replay recorded ${r.clock.length} frame events (the frame-time recorder did not run)`);
   const session = await sessionSpan(page, o.replayQuery);
   const frameMs = r.clock.slice(1).map((t, i) => t - r.clock[i]!);
   const copyFrameMs = frameMs.filter((_, i) => r.copySteps[i + 1]! > r.copySteps[i]!);
+  const extractionFrameMs = frameMs.filter((_, i) => r.extractionSteps[i + 1]! > r.extractionSteps[i]!);
   const intervals = [...frameMs].sort((a, b) => a - b);
   const wall = (r.clock[r.clock.length - 1]! - r.clock[0]!) / 1000;
-  return { capture, drift: capture === 'off' ? 'off' : drift, registered: r.registered, refused: r.refused, readback, longestCopyMs: r.longestCopyMs, longestCopyStepMs: r.longestCopyStepMs, copyFrames: copyFrameMs.length, longestCopyFrameMs: copyFrameMs.length ? Math.max(...copyFrameMs) : 0, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
+  return { capture, drift: capture === 'off' ? 'off' : drift, registered: r.registered, refused: r.refused, readback, longestCopyMs: r.longestCopyMs, longestCopyStepMs: r.longestCopyStepMs, copyFrames: copyFrameMs.length, longestCopyFrameMs: copyFrameMs.length ? Math.max(...copyFrameMs) : 0, extraction, extractionFrames: extractionFrameMs.length, longestExtractionFrameMs: extractionFrameMs.length ? Math.max(...extractionFrameMs) : 0, longestExtractionStepMs: r.extractionStepMs, extractionReads: r.extractionReads, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
 }
 
 /** First to last frame time of the session in `query` (in the lab). */
@@ -314,9 +327,13 @@ export async function compareReplays(page: Page, o: BenchOptions): Promise<{ off
   return { off, on, onDriftOff };
 }
 
-/** The capture-on replay with asynchronous and with synchronous map copies (`npm run bench -- --only copies`). */
-export async function compareCopies(page: Page, o: BenchOptions): Promise<{ async: ReplayRow; sync: ReplayRow }> {
-  return { async: await replay(page, o, 'hdr', 'async'), sync: await replay(page, o, 'hdr', 'sync') };
+/**
+ * The capture-on replay as the app runs it (asynchronous map copies, deferred extraction
+ * reads), with synchronous map copies, and with synchronous extraction reads
+ * (`npm run bench -- --only copies`).
+ */
+export async function compareCopies(page: Page, o: BenchOptions): Promise<{ async: ReplayRow; sync: ReplayRow; syncExtraction: ReplayRow }> {
+  return { async: await replay(page, o, 'hdr', 'async'), sync: await replay(page, o, 'hdr', 'sync'), syncExtraction: await replay(page, o, 'hdr', 'async', 'on', 'sync') };
 }
 
 export async function runBench(page: Page, o: BenchOptions, log: (s: string) => void = console.log): Promise<BenchResult> {
@@ -330,6 +347,8 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   log(`replay, capture on, drift correction off: ${onDriftOff.meanFrameMs.toFixed(1)} ms/frame (on: ${on.meanFrameMs.toFixed(1)} ms/frame, ${on.registered} images registered in the worker, ${on.refused} refused)`);
   const onSyncReadback = await replay(page, o, 'hdr', 'sync');
   log(`replay, capture on, synchronous map copies: longest frame ${onSyncReadback.longestFrameMs.toFixed(0)} ms; map copies at most ${onSyncReadback.longestCopyMs.toFixed(1)} ms of a frame (async: ${on.longestCopyMs.toFixed(1)} ms)`);
+  const onSyncExtraction = await replay(page, o, 'hdr', 'async', 'on', 'sync');
+  log(`replay, capture on, synchronous extraction reads: longest of ${onSyncExtraction.extractionFrames} build frames ${onSyncExtraction.longestExtractionFrameMs.toFixed(0)} ms (deferred: ${on.longestExtractionFrameMs.toFixed(0)} ms of ${on.extractionFrames})`);
   const rb = await rebuild(page, o);
   log(`rebuild: ${rb.medianMs.toFixed(0)} ms (${rb.images} images, face ${rb.faceSize}, fill ${rb.fill}); flat ambient fill ${rb.flatFillMedianMs.toFixed(0)} ms`);
   const pmremAtSize = prefilter.find((p) => p.size === rb.faceSize);
@@ -340,7 +359,7 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   const download = downloadSizes(o.download);
   return {
     prefilter,
-    replay: { off, on, onDriftOff, onSyncReadback, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
+    replay: { off, on, onDriftOff, onSyncReadback, onSyncExtraction, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
     rebuild: { ...rb, ratioToPmrem: pmremAtSize ? rb.medianMs / pmremAtSize.pmremMs : null },
     core, ecc, download,
   };

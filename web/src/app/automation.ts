@@ -34,6 +34,8 @@ export interface AppSnapshot {
     /** The longest one frame spent copying maps to the CPU (ms), and by step (request: readPixels; read and convert: 'async' only). */
     longestCopyMs: number;
     longestCopyStepMs: { request: number; read: number; convert: number };
+    /** Builds' extractions: the longest 'extract' step (passes, read request) and 'finish' step (read-back, clipped sources) in ms, and the deferred reads collected and those that waited for the GPU. */
+    extraction: { longestStepMs: { extract: number; finish: number }; reads: { collected: number; waited: number } };
     probeCount: number;
     keptImages: number;
     /** The probe being built now (over several frames), and the one whose IBL is being processed; null: none. */
@@ -106,6 +108,8 @@ export interface LumicapPageApi {
     objectCoverage(): ObjectCoverageSample[] | null;
     /** Map-copy steps done on frames so far (0 without capture): a frame during which it grows did copy work (the bench's copy frames). */
     cpuCopySteps(): number;
+    /** Extraction steps done so far (0 without capture): a frame during which it grows extracted a build or finished one (the bench's build frames). */
+    extractionSteps(): number;
   };
 }
 
@@ -138,6 +142,7 @@ export function automationApi(
               pendingCopies: capture.pendingCpuCopies,
               longestCopyMs: capture.cpuCopyTiming.longestMs,
               longestCopyStepMs: capture.cpuCopyTiming.longestStepMs,
+              extraction: (({ longestStepMs, reads }) => ({ longestStepMs, reads }))(capture.extractionTiming),
               probeCount: capture.scheduler.probeCount(),
               keptImages: capture.imageCount,
               building: capture.work.building,
@@ -193,7 +198,8 @@ export function automationApi(
     debug: {
       recordObjectCoverage: (on) => app.recordObjectCoverage(on),
       objectCoverage: () => (app.objectCoverage ? app.objectCoverage.map((s) => ({ ...s })) : null),
-      cpuCopySteps: () => app.capture?.capture.cpuCopyTiming.steps ?? 0,
+      cpuCopySteps: () => app.capture?.capture.cpuCopySteps ?? 0,
+      extractionSteps: () => app.capture?.capture.extractionSteps ?? 0,
     },
   };
 }

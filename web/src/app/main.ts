@@ -144,6 +144,10 @@ async function main(): Promise<void> {
   const readbackParam = params.get('readback') ?? 'async';
   if (readbackParam !== 'async' && readbackParam !== 'sync') showError(`URL parameter readback=${readbackParam} must be async or sync; using async`);
   const cpuCopyReadback = readbackParam === 'sync' ? 'sync' : 'async';
+  // What a build's extraction reads back: fenced and collected two frames later (default), or read on its frame (the first version).
+  const extractionParam = params.get('extraction') ?? 'deferred';
+  if (extractionParam !== 'deferred' && extractionParam !== 'sync') showError(`URL parameter extraction=${extractionParam} must be deferred or sync; using deferred`);
+  const extractionReadback = extractionParam === 'sync' ? 'sync' : 'deferred';
   // Clipped suns and lamps: estimated from their surround (default) or left at the clip level.
   const sourcesParam = params.get('sources') ?? 'estimate';
   if (sourcesParam !== 'estimate' && sourcesParam !== 'off') showError(`URL parameter sources=${sourcesParam} must be estimate or off; using estimate`);
@@ -160,7 +164,7 @@ async function main(): Promise<void> {
   // A replayed session's probes kept for the next visit (default), or not (?keep=0).
   const keepParam = params.get('keep') ?? '1';
   if (keepParam !== '0' && keepParam !== '1') showError(`URL parameter keep=${keepParam} must be 0 or 1; keeping`);
-  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, cpuCopyReadback, clippedSources, driftCorrection, ...memoryBudget }, captureEnabled: captureParam !== 'off', keepCaptures: keepParam !== '0' });
+  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, cpuCopyReadback, extractionReadback, clippedSources, driftCorrection, ...memoryBudget }, captureEnabled: captureParam !== 'off', keepCaptures: keepParam !== '0' });
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',

@@ -1,9 +1,11 @@
 // The build schedule (thesis 3.3.4, figure 4.4's processing side), time-sliced so
 // rendering never stalls: the core names the probes whose build is due; one build runs
-// at a time, a few images per frame (buildImagesPerFrame), then its extraction; then
-// the work that depends on the new map (the IBL processing, given as PostBuildWork by
-// the layer above) runs one unit per frame, and only when it is complete does the next
-// build start. buildNow and finishPending run everything at once (tests, eval).
+// at a time, a few images per frame (buildImagesPerFrame), then its extraction, whose
+// read-back is collected on a later frame, once it is ready (extractionReadback.ts), to
+// finish the map; then the work that depends on the new map (the IBL processing, given
+// as PostBuildWork by the layer above) runs one unit per frame, and only when it is
+// complete does the next build start. buildNow and finishPending run everything at
+// once (tests, eval).
 
 import type { LayeredTarget } from '../gpu/targets';
 
@@ -24,7 +26,11 @@ export interface BuildSteps {
   begin(probe: number): boolean;
   /** Accumulates up to `imageBudget` images of the build in progress; true when all are in. */
   step(imageBudget: number): boolean;
-  /** Extracts the build in progress into the probe's map and marks it built. */
+  /** Extracts the build in progress into the probe's map (its read-back queued). */
+  extract(): void;
+  /** Whether the extraction's read-back may be collected now, `frames` frames after the extraction (0: its own frame). */
+  extractionReady(frames: number): boolean;
+  /** Collects the extraction's read-back, finishes the map and marks the probe built. */
   finish(): { probe: number; radiance: LayeredTarget };
   /** After a build and the start of its dependent work (the memory budget is checked here). */
   settle(): void;
@@ -34,6 +40,8 @@ export interface BuildSteps {
 
 export class BuildQueue {
   private building: number | null = null;
+  /** Frames since the extracted build's extraction (null: no build extracted). */
+  private extractedFrames: number | null = null;
 
   constructor(
     private readonly steps: BuildSteps,
@@ -41,7 +49,7 @@ export class BuildQueue {
     private readonly imagesPerFrame: number,
   ) {}
 
-  /** The probe being built now, if any. */
+  /** The probe being built now (accumulating, or extracted and waiting for its read-back), if any. */
   get inProgress(): number | null {
     return this.building;
   }
@@ -58,22 +66,29 @@ export class BuildQueue {
       if (this.post.step()) this.steps.completed(probe);
       return false;
     }
+    if (this.extractedFrames !== null) {
+      if (!this.steps.extractionReady(++this.extractedFrames)) return false;
+      this.finishExtracted();
+      return true;
+    }
     if (this.building === null) {
       const next = this.steps.pendingBuilds()[0];
       if (next === undefined || !this.steps.begin(next)) return false;
       this.building = next;
     }
     if (!this.steps.step(imageBudget)) return false;
-    const { probe, radiance } = this.steps.finish();
-    this.post?.start(probe, radiance);
-    this.building = null;
-    this.steps.settle();
+    this.steps.extract();
+    this.extractedFrames = 0;
+    if (!this.steps.extractionReady(0)) return false;
+    this.finishExtracted();
     return true;
   }
 
   /** Builds a probe completely, now, dependent work included. */
   buildNow(probe: number): void {
+    const extracted = this.extractedFrames !== null ? this.building : null;
     this.finishPost();
+    if (extracted === probe) return; // its build was only waiting for the read-back
     if (this.building !== null && this.building !== probe) this.advance(Number.MAX_SAFE_INTEGER);
     this.finishPost();
     if (this.building === null) {
@@ -94,12 +109,24 @@ export class BuildQueue {
     this.finishPost();
   }
 
-  /** Drops the build in progress (a lost context: it starts over). */
+  /** Drops the build in progress, extracted or not (a lost context: it starts over). */
   reset(): void {
     this.building = null;
+    this.extractedFrames = null;
   }
 
+  /** The extracted build's map finished (its read-back collected now) and its dependent work started. */
+  private finishExtracted(): void {
+    this.extractedFrames = null;
+    const { probe, radiance } = this.steps.finish();
+    this.post?.start(probe, radiance);
+    this.building = null;
+    this.steps.settle();
+  }
+
+  /** An extracted build finished and every dependent work run to completion. */
   private finishPost(): void {
+    if (this.extractedFrames !== null) this.finishExtracted();
     while (this.post && this.post.inFlight !== null) {
       const probe = this.post.inFlight;
       if (this.post.step()) this.steps.completed(probe);

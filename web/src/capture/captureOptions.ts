@@ -3,6 +3,7 @@
 // thesis (each selectable; THESIS_HDR restores the thesis as written, 4.5.2-4.5.3).
 import type { ResponseModelData, SchedulerConfig } from '../core/lumicap_core';
 import type { ClippedSourceMode } from './clippedSources';
+import { type ExtractionReadbackMode, MAX_EXTRACTION_WAIT_FRAMES } from './extractionReadback';
 import type { FillMethod } from './holeFill';
 import type { CpuCopyReadback } from './probeStore';
 
@@ -65,6 +66,21 @@ export interface CaptureOptions {
    */
   cpuCopyReadback: CpuCopyReadback;
   /**
+   * When a build's extraction reads back what the CPU needs (the ambient colour, the clip
+   * counts and the map for clipped-source estimation): 'deferred' (a fenced read
+   * collected on a later frame, see extractionReadFrames; the default) or 'sync' (read on
+   * the extraction's frame, the first version). `npm run bench -- --only copies` times the
+   * builds' frames with both (extractionReadback.ts).
+   */
+  extractionReadback: ExtractionReadbackMode;
+  /**
+   * When a deferred extraction read is collected: null (the default) on the first frame
+   * after its fence has passed (at most MAX_EXTRACTION_WAIT_FRAMES after the extraction),
+   * or exactly this many frames after the extraction, fence or not (the eval's
+   * EVAL_EXTRACTION_READ_FRAMES: builds then finish on the same frames on any machine).
+   */
+  extractionReadFrames: number | null;
+  /**
    * Texels clipped in every image (a sun, a bare bulb): 'estimate' (ours) models each
    * compact clipped region as a disc with a circumsolar aureole fitted to its unclipped
    * surround (clippedSources.ts); 'off' keeps the clip level, a lower bound (the thesis).
@@ -96,6 +112,8 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   responsePrior: null,
   resolveCalibratedResponse: false,
   cpuCopyReadback: 'async',
+  extractionReadback: 'deferred',
+  extractionReadFrames: null,
   clippedSources: 'estimate',
   driftCorrection: true,
   scheduler: {},
@@ -113,5 +131,7 @@ export const THESIS_SDR: Partial<CaptureOptions> = { mode: 'sdr', fill: 'ambient
 export function resolveCaptureOptions(options: Partial<CaptureOptions>): CaptureOptions {
   const o = { ...DEFAULT_CAPTURE, ...options };
   if (o.faceSize < 32 || o.faceSize > 512) throw new Error(`face size ${o.faceSize} is outside 32..512`);
+  if (o.extractionReadFrames !== null && !(Number.isInteger(o.extractionReadFrames) && o.extractionReadFrames >= 1 && o.extractionReadFrames <= MAX_EXTRACTION_WAIT_FRAMES)) throw new Error(`extractionReadFrames is null or an integer in 1..${MAX_EXTRACTION_WAIT_FRAMES}, got ${o.extractionReadFrames}`);
+  if (o.extractionReadback !== 'deferred' && o.extractionReadback !== 'sync') throw new Error(`extractionReadback is 'deferred' or 'sync', got ${String(o.extractionReadback)}`);
   return o;
 }

@@ -23,6 +23,7 @@ import { CoreWorker } from '../core/coreWorker';
 import { BuildQueue, type PostBuildWork } from './buildQueue';
 import { type CaptureOptions, resolveCaptureOptions } from './captureOptions';
 import { applyClippedPatch, carryClippedSources } from './clippedSources';
+import { MAX_EXTRACTION_WAIT_FRAMES } from './extractionReadback';
 import type { FillMethod } from './holeFill';
 import type { CaptureStrategy } from './captureStrategy';
 import { DriftCorrection, type DriftStats, REBUILD_AFTER_DEGREES } from './driftCorrection';
@@ -116,6 +117,16 @@ export class CaptureSession {
   private allStaleDue = false;
   /** Each built probe's map version in the drift filter (a new one per build: its bias is estimated). */
   private readonly mapVersions = new Map<number, number>();
+  /** The build extracted and waiting for its read-back (BuildQueue), null otherwise. */
+  private extracted: { probe: number; radiance: LayeredTarget } | null = null;
+  /**
+   * The longest one extraction step took (ms; the bench's deferred vs sync comparison):
+   * 'extract' the passes and the read's request, 'finish' the read-back's collection,
+   * the clipped-source estimate and its upload; and the steps done (a frame whose count
+   * grew did extraction work).
+   */
+  private readonly extractionStepMs = { extract: 0, finish: 0 };
+  private extractionStepCount = 0;
 
   constructor(
     gpu: GpuContext,
@@ -144,6 +155,8 @@ export class CaptureSession {
         },
         begin: (probe) => this.beginBuild(probe),
         step: (n) => this.strategy.stepBuild(n),
+        extract: () => this.extractBuild(),
+        extractionReady: (frames) => this.extractionReady(frames),
         finish: () => this.finishBuild(),
         settle: () => this.enforceBudget(),
         completed: (probe) => {
@@ -176,6 +189,7 @@ export class CaptureSession {
   restoreGpu(gpu: GpuContext): void {
     this.gpu = gpu;
     this.queue.reset();
+    this.extracted = null; // its read-back died with the context
     this.images = new ImageStore(gpu.gl, this.options.imageMaxWidth);
     if (this.options.fill !== 'ambient') for (let p = 0; p < this.scheduler.probeCount(); p++) for (const id of this.scheduler.forgetImages(p)) this.radiometry?.remove(id);
     this.createMethod();
@@ -425,6 +439,7 @@ export class CaptureSession {
     this.strategy.beginBuild(probe, images);
     this.strategy.stepBuild(Number.MAX_SAFE_INTEGER);
     this.strategy.extract(probe, output, { previous: null, neighbours: this.neighbours(probe), platformSh: this.priorSh }, fill);
+    this.strategy.completeExtraction();
   }
 
   /** Runs every due build and its IBL to completion now (end of a session, eval); every probe whose images moved is rebuilt. */
@@ -446,6 +461,26 @@ export class CaptureSession {
   /** Map copies' timing so far (ms; the bench's sync vs async comparison): the longest one frame spent on them, by step, and the steps done. */
   get cpuCopyTiming(): { longestMs: number; longestStepMs: { request: number; read: number; convert: number }; steps: number } {
     return { longestMs: this.probes.longestCopyMs, longestStepMs: { ...this.probes.longestCopyStepMs }, steps: this.probes.copySteps };
+  }
+
+  /** The extraction's timing so far (ms; longest 'extract' and 'finish' step), its steps, and its deferred reads (collected, of which waited for the GPU). */
+  get extractionTiming(): { longestStepMs: { extract: number; finish: number }; steps: number; reads: { collected: number; waited: number } } {
+    return { longestStepMs: { ...this.extractionStepMs }, steps: this.extractionStepCount, reads: { ...this.strategy.extractionReads } };
+  }
+
+  /** Map-copy steps done so far (the bench's per-frame recorder; no object per call). */
+  get cpuCopySteps(): number {
+    return this.probes.copySteps;
+  }
+
+  /** Extraction steps done so far (the bench's per-frame recorder: a frame whose count grew did extraction work). */
+  get extractionSteps(): number {
+    return this.extractionStepCount;
+  }
+
+  private noteExtractionStep(step: 'extract' | 'finish', ms: number): void {
+    this.extractionStepCount++;
+    this.extractionStepMs[step] = Math.max(this.extractionStepMs[step], ms);
   }
 
   /** The probe whose map is being built (accumulation, over several frames), and the one whose IBL is being processed. */
@@ -490,12 +525,31 @@ export class CaptureSession {
     return true;
   }
 
-  private finishBuild(): { probe: number; radiance: LayeredTarget } {
+  private extractBuild(): void {
     const probe = this.queue.inProgress!;
+    const started = performance.now();
     const previous = this.probes.get(probe)?.radiance ?? null;
     const radiance = this.probes.radianceTarget(probe, this.clock);
     this.strategy.extract(probe, radiance, { previous, neighbours: this.neighbours(probe), platformSh: this.priorSh });
+    this.extracted = { probe, radiance };
+    this.noteExtractionStep('extract', performance.now() - started);
+  }
+
+  /** Whether the extracted build's read-back may be collected, `frames` frames after its extraction (extractionReadback.ts). */
+  private extractionReady(frames: number): boolean {
+    if (this.options.extractionReadback === 'sync') return true;
+    const fixed = this.options.extractionReadFrames;
+    if (fixed !== null) return frames >= fixed;
+    return frames >= MAX_EXTRACTION_WAIT_FRAMES || (frames >= 1 && this.strategy.extractionFencePassed);
+  }
+
+  private finishBuild(): { probe: number; radiance: LayeredTarget } {
+    const { probe, radiance } = this.extracted!;
+    this.extracted = null;
+    const started = performance.now();
+    this.strategy.completeExtraction();
     this.keepClippedSources(probe, radiance);
+    this.noteExtractionStep('finish', performance.now() - started);
     if (this.refilling) {
       this.refillCount++;
       return { probe, radiance };
@@ -592,7 +646,7 @@ export class CaptureSession {
     this.focus = position ? [position[0]!, position[2]!] : null;
   }
 
-  /** The ambient colour of the last build (reads back 6 texels). */
+  /** The ambient colour of the last finished build ([0, 0, 0] before one; no read-back). */
   lastAmbient(): [number, number, number] {
     return this.strategy.lastAmbient();
   }

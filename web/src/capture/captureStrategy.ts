@@ -22,12 +22,27 @@ export interface CaptureStrategy {
   beginBuild(probe: number, images: readonly StoredImage[]): void;
   /** Accumulates up to `imageBudget` more images; true when all are in. */
   stepBuild(imageBudget: number): boolean;
-  /** Writes the build's radiance (and coverage) into `output`, filling holes per the options (other: what the fill may take). */
+  /**
+   * Writes the build's radiance (and coverage) into `output`, filling holes per the
+   * options (other: what the fill may take), and queues what the build needs on the CPU
+   * (the ambient; HDR: the clip counts). completeExtraction() must follow before the next
+   * extraction.
+   */
   extract(probe: number, output: LayeredTarget, other: OtherData, fill?: FillMethod): void;
+  /**
+   * Takes what extract() queued and finishes the map (HDR: the clipped sources written
+   * into it). With extractionReadback 'deferred' the read was fenced and this waits only
+   * if the GPU has not passed the fence yet; 'sync' reads here (the first version).
+   */
+  completeExtraction(): void;
   /** Whether a build from `available` of `planned` images may replace a built map. */
   mayRebuildFrom(available: number, planned: number): boolean;
-  /** The ambient colour of the last extraction (reads back 6 texels). */
+  /** The ambient colour of the last completed extraction ([0, 0, 0] before one). */
   lastAmbient(): [number, number, number];
+  /** Deferred extraction reads collected, and how many had to wait for the GPU. */
+  readonly extractionReads: { collected: number; waited: number };
+  /** Whether the deferred read extract() queued has its fence passed (false in 'sync' and without one). */
+  readonly extractionFencePassed: boolean;
   /** The last extraction's clip flags and clipped-source estimates (null: none, or SDR, whose frames are not kept). */
   readonly lastClipped: ClippedSourcesOfBuild | null;
   /** GPU bytes the method holds for a probe beyond its radiance map (SDR target). */

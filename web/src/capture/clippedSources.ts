@@ -5,10 +5,12 @@
 // 2003 sunshape fitted to the unclipped surround), written into the probe's map before
 // its IBL, so the prefilter, the irradiance and SH9 include it.
 //
-// Cost: only after a build. Reading the counts back (6 faces RGBA32F) always; the map
-// and the core's estimate only when something is clipped.
+// Cost: only after a build. The counts (6 faces) always and, with 'estimate', the map
+// come from the extraction's read-back (extractionReadback.ts: fenced by default, so
+// the extraction's frame does not wait); the core's estimate runs only when something
+// is clipped.
 import type { ClippedSource, LumicapCoreModule } from '../core/lumicap_core';
-import { type LayeredTarget, readFaces, uploadCubeFaces } from '../gpu/targets';
+import { type LayeredTarget, uploadCubeFaces } from '../gpu/targets';
 
 /** 'estimate' (ours): clipped sources modelled; 'off': the clip level stays (the thesis). */
 export type ClippedSourceMode = 'estimate' | 'off';
@@ -54,13 +56,22 @@ export function clipFlags(counts: readonly Float32Array[], faceSize: number): { 
 /**
  * Marks the build's clipped texels and, with mode 'estimate', writes the estimate into
  * level 0 of `radiance` (the probe's map, just extracted; its mips are made by the IBL
- * step after). Unclipped texels are never changed.
+ * step after). Unclipped texels are never changed. `unclippedCounts` and `radianceFaces`
+ * (asked for only when something is clipped) are the build's read-back of the counts'
+ * and the map's six faces.
  */
-export function estimateClippedSources(gl: WebGL2RenderingContext, core: LumicapCoreModule, unclippedCounts: LayeredTarget, radiance: LayeredTarget, mode: ClippedSourceMode): ClippedSourcesOfBuild {
+export function estimateClippedSources(
+  gl: WebGL2RenderingContext,
+  core: LumicapCoreModule,
+  unclippedCounts: readonly Float32Array[],
+  radianceFaces: () => readonly Float32Array[],
+  radiance: LayeredTarget,
+  mode: ClippedSourceMode,
+): ClippedSourcesOfBuild {
   const n = radiance.size;
-  const { flags, clippedTexels, seen } = clipFlags(readFaces(gl, unclippedCounts), n);
+  const { flags, clippedTexels, seen } = clipFlags(unclippedCounts, n);
   if (mode === 'off' || clippedTexels === 0) return { flags, clippedTexels, seen, sources: [], patch: null };
-  const faces = readFaces(gl, radiance);
+  const faces = radianceFaces();
   const rgba = new Float32Array(6 * n * n * 4);
   faces.forEach((face, f) => rgba.set(face, f * n * n * 4));
   const r = core.estimateClippedSources(rgba, flags, n, {});

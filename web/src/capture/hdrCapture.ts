@@ -5,7 +5,8 @@
 // Far-field images (kept outside the capture radius) count with farField.ts's weight.
 //
 // Then the clipped sources (clippedSources.ts): texels clipped in every image marked,
-// their light estimated into the map before its IBL.
+// their light estimated into the map before its IBL, from the extraction's read-back
+// (extractionReadback.ts: fenced, collected a fixed number of frames later).
 //
 // Memory per probe at face size 128: up to 162 kept images of 320x240 RGBA8, 49.8 MB.
 // Shared scratch for the build in progress: RGBA32F accumulation 1.57 MB + RGBA32F
@@ -14,12 +15,15 @@ import type { FrameDecision } from '../core/captureScheduler';
 import type { LumicapCoreModule } from '../core/lumicap_core';
 import type { GpuContext } from '../gpu/gpuContext';
 import { ProjectAccumulatePass } from '../gpu/passes/projectAccumulate';
-import { type LayeredTarget, createFaceArray, disposeTarget } from '../gpu/targets';
+import { faceReadRects } from '../gpu/fencedRead';
+import { ambientFromSums } from '../gpu/passes/ambientSums';
+import { type LayeredTarget, createFaceArray, disposeTarget, readFaces } from '../gpu/targets';
 import type { OtherData } from '../gpu/passes/extractRadiance';
 import type { Frame } from '../sources/frame';
 import type { CaptureOptions } from './captureOptions';
 import type { CaptureStrategy } from './captureStrategy';
 import { type ClippedSourcesOfBuild, estimateClippedSources } from './clippedSources';
+import { ExtractionReadback } from './extractionReadback';
 import { farFieldWeight } from './farField';
 import type { FillMethod } from './holeFill';
 import type { ImageStore, StoredImage } from './imageStore';
@@ -33,6 +37,10 @@ export class HdrCapture implements CaptureStrategy {
   private next = 0;
   /** The clip flags and source estimates of the last extraction (null before one). */
   lastClipped: ClippedSourcesOfBuild | null = null;
+  private ambient: [number, number, number] = [0, 0, 0];
+  /** The map extract() wrote, until completeExtraction() finishes it. */
+  private extracted: LayeredTarget | null = null;
+  private readonly readback: ExtractionReadback;
 
   constructor(
     private readonly gpu: GpuContext,
@@ -45,7 +53,8 @@ export class HdrCapture implements CaptureStrategy {
     const gl = gpu.gl;
     const n = options.faceSize;
     this.accumulate = new ProjectAccumulatePass(gpu, createFaceArray(gl, n, gl.RGBA32F, 'accumulation'), createFaceArray(gl, n, gl.RGBA32F, 'falloff and weights'), createFaceArray(gl, n, gl.RGBA16F, 'unclipped counts'));
-    this.extractor = new RadianceExtractor(gpu);
+    this.extractor = new RadianceExtractor(gpu, options.faceSize, options.fill);
+    this.readback = new ExtractionReadback(gl, options.extractionReadback);
   }
 
   onDecision(frame: Frame, d: FrameDecision): void {
@@ -72,8 +81,37 @@ export class HdrCapture implements CaptureStrategy {
   extract(_probe: number, output: LayeredTarget, other: OtherData, fill: FillMethod = this.options.fill): void {
     const inputs = { mode: 'hdr' as const, accumulation: this.accumulate.accumulation, falloff: this.accumulate.falloff, perChannel: this.options.perChannelWeights, coverageGain: this.options.coverageGain };
     this.extractor.run(inputs, output, fill, other);
-    this.lastClipped = estimateClippedSources(this.gpu.gl, this.core, this.accumulate.unclipped, output, this.options.clippedSources);
     this.images = [];
+    // The counts are read before the next build clears them: the read is queued here, in order.
+    const modelled = this.options.clippedSources === 'estimate';
+    this.readback.request(() => [this.extractor.ambientRect, ...faceReadRects(this.accumulate.unclipped), ...(modelled ? faceReadRects(output) : [])]);
+    this.extracted = output;
+  }
+
+  completeExtraction(): void {
+    const output = this.extracted;
+    if (!output) throw new Error('completeExtraction without an extraction');
+    this.extracted = null;
+    const gl = this.gpu.gl;
+    const mode = this.options.clippedSources;
+    const read = this.readback.collect();
+    if (!read) {
+      // 'sync' (the first version): the counts, and the map only when something is clipped, read now.
+      this.ambient = this.extractor.readAmbient();
+      this.lastClipped = estimateClippedSources(gl, this.core, readFaces(gl, this.accumulate.unclipped), () => readFaces(gl, output), output, mode);
+      return;
+    }
+    const [sums, ...faces] = read;
+    this.ambient = ambientFromSums(sums!);
+    this.lastClipped = estimateClippedSources(gl, this.core, faces.slice(0, 6), () => faces.slice(6, 12), output, mode);
+  }
+
+  get extractionReads(): { collected: number; waited: number } {
+    return this.readback.stats;
+  }
+
+  get extractionFencePassed(): boolean {
+    return this.readback.fencePassed;
   }
 
   /**
@@ -85,7 +123,7 @@ export class HdrCapture implements CaptureStrategy {
   }
 
   lastAmbient(): [number, number, number] {
-    return this.extractor.lastAmbient();
+    return this.ambient;
   }
 
   probeBytes(): number {
@@ -101,5 +139,6 @@ export class HdrCapture implements CaptureStrategy {
     disposeTarget(gl, this.accumulate.unclipped);
     this.accumulate.dispose();
     this.extractor.dispose();
+    this.readback.dispose();
   }
 }

@@ -4,6 +4,7 @@
 // (holeFill.ts: other maps' data, pull-push over an up/down prior).
 import { AmbientSumsPass, type ExtractionInputs } from '../gpu/passes/ambientSums';
 import { ExtractRadiancePass, type OtherData } from '../gpu/passes/extractRadiance';
+import type { ReadRect } from '../gpu/fencedRead';
 import type { GpuContext } from '../gpu/gpuContext';
 import type { LayeredTarget } from '../gpu/targets';
 import { type FillMethod, HoleFill } from './holeFill';
@@ -13,9 +14,19 @@ export class RadianceExtractor {
   private readonly extract: ExtractRadiancePass;
   private holeFill: HoleFill | null = null;
 
-  constructor(private readonly gpu: GpuContext) {
+  /**
+   * faceSize and fill: the capture's; a hole fill's passes are made now, so their shaders
+   * compile when capture starts, not on the first build's frame (the compile status is a
+   * round trip that waited 544 ms there in a capture-on replay on SwiftShader).
+   */
+  constructor(
+    private readonly gpu: GpuContext,
+    faceSize?: number,
+    fill: FillMethod = 'ambient',
+  ) {
     this.ambient = new AmbientSumsPass(gpu);
     this.extract = new ExtractRadiancePass(gpu);
+    if (fill !== 'ambient' && faceSize !== undefined) this.holeFill = new HoleFill(gpu, faceSize);
   }
 
   /** other: what the fill may take besides the probe's own data (ignored by 'ambient'). */
@@ -29,9 +40,14 @@ export class RadianceExtractor {
     this.holeFill.run(this.extract, inputs, this.ambient.sums, fill === 'shared' ? other : { ...other, neighbours: [] }, output);
   }
 
-  /** The ambient colour of the last extraction (reads back 6 texels). */
-  lastAmbient(): [number, number, number] {
+  /** The ambient colour of the last extraction, read now (6 texels; a synchronous read). */
+  readAmbient(): [number, number, number] {
     return this.ambient.readAmbient();
+  }
+
+  /** The last extraction's ambient sums as a rectangle for a fenced read (ambientFromSums decodes it). */
+  get ambientRect(): ReadRect {
+    return this.ambient.sumsRect;
   }
 
   /** The last hole fill's prior (tests), or null before one. */

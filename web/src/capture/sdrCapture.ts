@@ -4,12 +4,14 @@
 // 128: an RGBA16F SDR target of 0.79 MB.
 import type { FrameDecision } from '../core/captureScheduler';
 import type { GpuContext } from '../gpu/gpuContext';
+import { ambientFromSums } from '../gpu/passes/ambientSums';
 import { ProjectSdrPass } from '../gpu/passes/projectSdr';
 import { type LayeredTarget, createFaceArray, disposeTarget } from '../gpu/targets';
 import type { OtherData } from '../gpu/passes/extractRadiance';
 import type { Frame } from '../sources/frame';
 import type { CaptureOptions } from './captureOptions';
 import type { CaptureStrategy } from './captureStrategy';
+import { ExtractionReadback } from './extractionReadback';
 import type { FillMethod } from './holeFill';
 import type { ImageStore } from './imageStore';
 import { RadianceExtractor } from './radianceExtractor';
@@ -23,6 +25,8 @@ export class SdrCapture implements CaptureStrategy {
   private readonly project: ProjectSdrPass;
   private readonly extractor: RadianceExtractor;
   private readonly targets = new Map<number, LayeredTarget>();
+  private ambient: [number, number, number] = [0, 0, 0];
+  private readonly readback: ExtractionReadback;
 
   constructor(
     private readonly gpu: GpuContext,
@@ -31,7 +35,8 @@ export class SdrCapture implements CaptureStrategy {
     private readonly options: CaptureOptions,
   ) {
     this.project = new ProjectSdrPass(gpu);
-    this.extractor = new RadianceExtractor(gpu);
+    this.extractor = new RadianceExtractor(gpu, options.faceSize, options.fill);
+    this.readback = new ExtractionReadback(gpu.gl, options.extractionReadback);
   }
 
   onDecision(frame: Frame, d: FrameDecision): void {
@@ -57,6 +62,12 @@ export class SdrCapture implements CaptureStrategy {
   extract(probe: number, output: LayeredTarget, other: OtherData, fill: FillMethod = this.options.fill): void {
     const target = this.targets.get(probe);
     if (target) this.extractor.run({ mode: 'sdr', accumulation: target, falloff: null, perChannel: true, coverageGain: this.options.coverageGain }, output, fill, other);
+    this.readback.request(() => [this.extractor.ambientRect]);
+  }
+
+  completeExtraction(): void {
+    const read = this.readback.collect();
+    this.ambient = read ? ambientFromSums(read[0]!) : this.extractor.readAmbient();
   }
 
   /** Builds only read the SDR target: kept images are not used. */
@@ -65,7 +76,15 @@ export class SdrCapture implements CaptureStrategy {
   }
 
   lastAmbient(): [number, number, number] {
-    return this.extractor.lastAmbient();
+    return this.ambient;
+  }
+
+  get extractionReads(): { collected: number; waited: number } {
+    return this.readback.stats;
+  }
+
+  get extractionFencePassed(): boolean {
+    return this.readback.fencePassed;
   }
 
   probeBytes(probe: number): number {
@@ -83,5 +102,6 @@ export class SdrCapture implements CaptureStrategy {
     this.targets.clear();
     this.project.dispose();
     this.extractor.dispose();
+    this.readback.dispose();
   }
 }

@@ -53,6 +53,7 @@ export async function replaySourceFromBytes(bytes: Uint8Array) {
   return ReplaySource.fromFile(new Blob([bytes as BlobPart], { type: 'application/zip' }), decodeWithBrowser);
 }
 export { captureSource, syntheticSourceFromQuery } from './sessions';
+export { releaseFrame } from '../sources/frame';
 export { sourceFromUrl } from '../sources/sourceFromUrl';
 export { CubeFaceProbePass, SpecularLodProbePass } from './cubeFaceProbe';
 export { sampleIrradianceGrid, sampleSpecularGrid } from './gridSample';

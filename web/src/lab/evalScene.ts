@@ -6,6 +6,7 @@
 // tools/eval/report.mjs (the report states them next to the tables).
 import { THESIS_HDR, THESIS_SDR } from '../capture/captureOptions';
 import type { ClippedSourcesOfBuild } from '../capture/clippedSources';
+import { EVAL_EXTRACTION_READ_FRAMES } from '../capture/extractionReadback';
 import { createForwardResponseTexture } from '../capture/inverseResponseTexture';
 import type { LumicapCoreModule } from '../core/lumicap_core';
 import type { GpuContext } from '../gpu/gpuContext';
@@ -651,11 +652,14 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   const n = settings.faceSize;
   const source = await SyntheticSource.create(gpu, sessionConfig(spec, settings), spec.trajectory);
   const ibl = new IblProcessor(gpu, undefined, settings.compactSources ?? 'lights');
+  // Builds finish a fixed number of frames after their extraction, not once the GPU has
+  // passed the read's fence (the app's way): the figures do not depend on the GPU's timing.
+  const deterministic = { extractionReadFrames: EVAL_EXTRACTION_READ_FRAMES };
   const engines: Engines = {
-    'hdr-lumicap': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n }),
-    'hdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, ...THESIS_HDR }),
-    'sdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, ...THESIS_SDR }),
-    'hdr-lumicap-sources-off': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: n, clippedSources: 'off' }),
+    'hdr-lumicap': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { ...deterministic, faceSize: n }),
+    'hdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { ...deterministic, faceSize: n, ...THESIS_HDR }),
+    'sdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { ...deterministic, faceSize: n, ...THESIS_SDR }),
+    'hdr-lumicap-sources-off': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { ...deterministic, faceSize: n, clippedSources: 'off' }),
   };
   let calibration: SceneResult['calibration'] = null;
   if (spec.exposure === 'auto') {
@@ -664,12 +668,12 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
     const cal = calibrateBracketCurve(core, bracket);
     calibration = { ok: cal.ok, message: cal.message, responseLogRmse: cal.ok ? responseLogRmse(cal.inverse, spec.response) : [Number.NaN, Number.NaN, Number.NaN] };
     if (!cal.ok) log(`  ${spec.id}: bracket calibration failed: ${cal.message}`);
-    engines['sdr-thesis-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, ...THESIS_SDR });
-    engines['hdr-t1-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'none' });
-    engines['hdr-lumicap-phone-srgb-prior'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: null });
-    engines['hdr-lumicap-phone'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null });
-    engines['hdr-lumicap-phone-drift-off'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null, driftCorrection: false });
-    engines['hdr-lumicap-phone-clean-poses'] = new ProbePipeline(gpu, core, ibl, null, { faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null, driftCorrection: false });
+    engines['sdr-thesis-phone'] = new ProbePipeline(gpu, core, ibl, null, { ...deterministic, faceSize: n, ...THESIS_SDR });
+    engines['hdr-t1-phone'] = new ProbePipeline(gpu, core, ibl, null, { ...deterministic, faceSize: n, radiometry: 'none' });
+    engines['hdr-lumicap-phone-srgb-prior'] = new ProbePipeline(gpu, core, ibl, null, { ...deterministic, faceSize: n, radiometry: 'pixels', responsePrior: null });
+    engines['hdr-lumicap-phone'] = new ProbePipeline(gpu, core, ibl, null, { ...deterministic, faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null });
+    engines['hdr-lumicap-phone-drift-off'] = new ProbePipeline(gpu, core, ibl, null, { ...deterministic, faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null, driftCorrection: false });
+    engines['hdr-lumicap-phone-clean-poses'] = new ProbePipeline(gpu, core, ibl, null, { ...deterministic, faceSize: n, radiometry: 'pixels', responsePrior: cal.ok ? cal.model : null, driftCorrection: false });
   }
   const ours = engines['hdr-lumicap'];
   // The object's place, as the app chooses it: on the floor, 1 m ahead of the first pose.

@@ -7,6 +7,7 @@ import frag from '../../../../shaders/passes/ambientSums.frag?raw';
 import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
 import type { Program } from '../program';
+import type { ReadRect } from '../fencedRead';
 import { CUBE_FACES, type LayeredTarget, createFloatTarget2D } from '../targets';
 
 /** Accumulated weight (sum of w t^2) below which a texel counts as empty. */
@@ -60,7 +61,12 @@ export class AmbientSumsPass extends FullscreenPass {
     });
   }
 
-  /** The last ambient estimate (reads back 6 texels: for UI and tests, not per frame). */
+  /** The sums' texels as a read-back rectangle (the build's fenced read, fencedRead.ts). */
+  get sumsRect(): ReadRect {
+    return { framebuffer: this.framebuffer, width: CUBE_FACES, height: 1 };
+  }
+
+  /** The last ambient estimate, read now (6 texels; it stalls: tests and the lab). */
   readAmbient(): [number, number, number] {
     const gl = this.gl;
     const px = new Float32Array(CUBE_FACES * 4);
@@ -68,13 +74,18 @@ export class AmbientSumsPass extends FullscreenPass {
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, this.framebuffer);
     gl.readPixels(0, 0, CUBE_FACES, 1, gl.RGBA, gl.FLOAT, px);
     gl.bindFramebuffer(gl.READ_FRAMEBUFFER, previous);
-    let r = 0, g = 0, b = 0, w = 0;
-    for (let f = 0; f < CUBE_FACES; f++) (r += px[f * 4]!), (g += px[f * 4 + 1]!), (b += px[f * 4 + 2]!), (w += px[f * 4 + 3]!);
-    return w > 0 ? [r / w, g / w, b / w] : [0, 0, 0];
+    return ambientFromSums(px);
   }
 
   override dispose(): void {
     this.gl.deleteTexture(this.sums);
     this.gl.deleteFramebuffer(this.framebuffer);
   }
+}
+
+/** The ambient colour from the six faces' (sum radiance * w, sum w) texels: their ratio over all faces. */
+export function ambientFromSums(px: Float32Array): [number, number, number] {
+  let r = 0, g = 0, b = 0, w = 0;
+  for (let f = 0; f < CUBE_FACES; f++) (r += px[f * 4]!), (g += px[f * 4 + 1]!), (b += px[f * 4 + 2]!), (w += px[f * 4 + 3]!);
+  return w > 0 ? [r / w, g / w, b / w] : [0, 0, 0];
 }
