@@ -84,12 +84,12 @@ describe('BuildQueue', () => {
     expect(r.log).toEqual(['0 begin 4', '0 extract 4', '0 finish 4']);
   });
 
-  it('buildNow of the probe waiting for its read-back finishes that build, without building it again', () => {
+  it('buildNow of the probe waiting for its read-back finishes that build, then builds it again from every image (as with its IBL in flight)', () => {
     const r = recorder([4]);
     const q = new BuildQueue(r.steps, r.work, 1);
     q.advance();
     q.buildNow(4);
-    expect(r.log).toEqual(['0 begin 4', '0 extract 4', '0 finish 4', '0 published 4']);
+    expect(r.log).toEqual(['0 begin 4', '0 extract 4', '0 finish 4', '0 published 4', '0 begin 4', '0 extract 4', '0 finish 4', '0 published 4']);
     expect(q.inProgress).toBeNull();
   });
 

@@ -85,7 +85,7 @@ export interface ReplayRow {
   /** The frames that did copy work (a build's completion in 'sync'; its request, read and conversions in 'async'): how many, and the longest (ms, whole frame). */
   copyFrames: number;
   longestCopyFrameMs: number;
-  /** When builds' extractions read back (capture on): 'deferred' (fenced, collected 2 frames later; the app's default) or 'sync'. */
+  /** When builds' extractions read back (capture on): 'deferred' (fenced, collected once the fence has passed; the app's default) or 'sync'. */
   extraction: 'deferred' | 'sync';
   /** The frames that extracted a build or finished one (read-back, clipped sources): how many, and the longest (ms, whole frame). */
   extractionFrames: number;

@@ -144,7 +144,7 @@ async function main(): Promise<void> {
   const readbackParam = params.get('readback') ?? 'async';
   if (readbackParam !== 'async' && readbackParam !== 'sync') showError(`URL parameter readback=${readbackParam} must be async or sync; using async`);
   const cpuCopyReadback = readbackParam === 'sync' ? 'sync' : 'async';
-  // What a build's extraction reads back: fenced and collected two frames later (default), or read on its frame (the first version).
+  // What a build's extraction reads back: fenced and collected once the GPU has passed the fence (default), or read on its frame (the first version).
   const extractionParam = params.get('extraction') ?? 'deferred';
   if (extractionParam !== 'deferred' && extractionParam !== 'sync') showError(`URL parameter extraction=${extractionParam} must be deferred or sync; using deferred`);
   const extractionReadback = extractionParam === 'sync' ? 'sync' : 'deferred';

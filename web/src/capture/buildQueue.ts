@@ -86,9 +86,9 @@ export class BuildQueue {
 
   /** Builds a probe completely, now, dependent work included. */
   buildNow(probe: number): void {
-    const extracted = this.extractedFrames !== null ? this.building : null;
+    // A build waiting for its read-back is finished first, as one whose IBL is in flight:
+    // the probe is then built again from every image kept so far.
     this.finishPost();
-    if (extracted === probe) return; // its build was only waiting for the read-back
     if (this.building !== null && this.building !== probe) this.advance(Number.MAX_SAFE_INTEGER);
     this.finishPost();
     if (this.building === null) {

@@ -119,6 +119,8 @@ export class CaptureSession {
   private readonly mapVersions = new Map<number, number>();
   /** The build extracted and waiting for its read-back (BuildQueue), null otherwise. */
   private extracted: { probe: number; radiance: LayeredTarget } | null = null;
+  /** CPU time from the extracted build's start to its extraction (ms). */
+  private extractedMs = 0;
   /**
    * The longest one extraction step took (ms; the bench's deferred vs sync comparison):
    * 'extract' the passes and the read's request, 'finish' the read-back's collection,
@@ -532,6 +534,20 @@ export class CaptureSession {
     const radiance = this.probes.radianceTarget(probe, this.clock);
     this.strategy.extract(probe, radiance, { previous, neighbours: this.neighbours(probe), platformSh: this.priorSh });
     this.extracted = { probe, radiance };
+    this.extractedMs = performance.now() - this.buildStarted;
+    // A new map version from here on (the map holds the new extraction; registrations
+    // against it while its read-back is on its way count for it): its bias (the remaining
+    // mean error of the images it was built from) is the filter's to estimate.
+    if (this.drift && !this.refilling) {
+      const registered = new Map<number, number>();
+      let filtered = 0;
+      let filteredTime = 0;
+      for (const img of this.buildImageList) {
+        if (img.registration === 'registered') registered.set(img.registeredVersion, (registered.get(img.registeredVersion) ?? 0) + 1);
+        else (filtered++, (filteredTime += img.timestampSeconds));
+      }
+      this.mapVersions.set(probe, this.drift.filter.newMapVersion(this.sessionSeconds, registered, filtered, filtered > 0 ? filteredTime / filtered : this.sessionSeconds));
+    }
     this.noteExtractionStep('extract', performance.now() - started);
   }
 
@@ -556,19 +572,8 @@ export class CaptureSession {
     }
     this.probes.get(probe)!.builds++;
     this.scheduler.markBuilt(probe);
-    // A new map version: its bias (the remaining mean error of the images it was built from) is the filter's to estimate.
-    if (this.drift) {
-      const registered = new Map<number, number>();
-      let filtered = 0;
-      let filteredTime = 0;
-      for (const img of this.buildImageList) {
-        if (img.registration === 'registered') registered.set(img.registeredVersion, (registered.get(img.registeredVersion) ?? 0) + 1);
-        else (filtered++, (filteredTime += img.timestampSeconds));
-      }
-      this.mapVersions.set(probe, this.drift.filter.newMapVersion(this.sessionSeconds, registered, filtered, filtered > 0 ? filteredTime / filtered : this.sessionSeconds));
-    }
     this.buildImageList = [];
-    this.completedBuilds.push({ probe, images: this.buildImages, milliseconds: performance.now() - this.buildStarted });
+    this.completedBuilds.push({ probe, images: this.buildImages, milliseconds: this.extractedMs });
     // The probes that share this one's map fill their holes from it again (not from a refill: no ping-pong).
     if (this.options.fill === 'shared') for (const n of this.sharingProbes(probe)) this.refills.add(n.probe);
     return { probe, radiance };

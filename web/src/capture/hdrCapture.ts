@@ -6,7 +6,7 @@
 //
 // Then the clipped sources (clippedSources.ts): texels clipped in every image marked,
 // their light estimated into the map before its IBL, from the extraction's read-back
-// (extractionReadback.ts: fenced, collected a fixed number of frames later).
+// (extractionReadback.ts: fenced, collected on a later frame).
 //
 // Memory per probe at face size 128: up to 162 kept images of 320x240 RGBA8, 49.8 MB.
 // Shared scratch for the build in progress: RGBA32F accumulation 1.57 MB + RGBA32F
@@ -22,7 +22,7 @@ import type { OtherData } from '../gpu/passes/extractRadiance';
 import type { Frame } from '../sources/frame';
 import type { CaptureOptions } from './captureOptions';
 import type { CaptureStrategy } from './captureStrategy';
-import { type ClippedSourcesOfBuild, estimateClippedSources } from './clippedSources';
+import { type ClippedSourceMode, type ClippedSourcesOfBuild, estimateClippedSources } from './clippedSources';
 import { ExtractionReadback } from './extractionReadback';
 import { farFieldWeight } from './farField';
 import type { FillMethod } from './holeFill';
@@ -38,8 +38,8 @@ export class HdrCapture implements CaptureStrategy {
   /** The clip flags and source estimates of the last extraction (null before one). */
   lastClipped: ClippedSourcesOfBuild | null = null;
   private ambient: [number, number, number] = [0, 0, 0];
-  /** The map extract() wrote, until completeExtraction() finishes it. */
-  private extracted: LayeredTarget | null = null;
+  /** The map extract() wrote and the clipped-source mode its read was requested for, until completeExtraction() finishes it. */
+  private extracted: { output: LayeredTarget; mode: ClippedSourceMode } | null = null;
   private readonly readback: ExtractionReadback;
 
   constructor(
@@ -85,15 +85,14 @@ export class HdrCapture implements CaptureStrategy {
     // The counts are read before the next build clears them: the read is queued here, in order.
     const modelled = this.options.clippedSources === 'estimate';
     this.readback.request(() => [this.extractor.ambientRect, ...faceReadRects(this.accumulate.unclipped), ...(modelled ? faceReadRects(output) : [])]);
-    this.extracted = output;
+    this.extracted = { output, mode: this.options.clippedSources };
   }
 
   completeExtraction(): void {
-    const output = this.extracted;
-    if (!output) throw new Error('completeExtraction without an extraction');
+    if (!this.extracted) throw new Error('completeExtraction without an extraction');
+    const { output, mode } = this.extracted; // the mode the read was requested for
     this.extracted = null;
     const gl = this.gpu.gl;
-    const mode = this.options.clippedSources;
     const read = this.readback.collect();
     if (!read) {
       // 'sync' (the first version): the counts, and the map only when something is clipped, read now.

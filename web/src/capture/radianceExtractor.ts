@@ -16,8 +16,9 @@ export class RadianceExtractor {
 
   /**
    * faceSize and fill: the capture's; a hole fill's passes are made now, so their shaders
-   * compile when capture starts, not on the first build's frame (the compile status is a
-   * round trip that waited 544 ms there in a capture-on replay on SwiftShader).
+   * compile when capture starts, not on the first build's frame (a shader status query is
+   * a round trip: the compile-status queries then waited 544 ms there in a capture-on
+   * replay on SwiftShader; program.ts now asks only for the link status).
    */
   constructor(
     private readonly gpu: GpuContext,

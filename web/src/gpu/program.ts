@@ -41,10 +41,15 @@ export class Program {
     gl.linkProgram(program);
     try {
       if (!gl.getProgramParameter(program, gl.LINK_STATUS) && !gl.isContextLost()) {
-        // A shader that did not compile is the likelier cause: its log says where.
-        checkCompiled(gl, vs, `${label}.vert`);
-        checkCompiled(gl, fs, `${label}.frag`);
-        throw new ShaderError(`${label} failed to link:\n${gl.getProgramInfoLog(program) ?? ''}`);
+        const log = gl.getProgramInfoLog(program) ?? '';
+        try {
+          // A shader that did not compile is the likelier cause: its log says where.
+          checkCompiled(gl, vs, `${label}.vert`);
+          checkCompiled(gl, fs, `${label}.frag`);
+        } finally {
+          gl.deleteProgram(program);
+        }
+        throw new ShaderError(`${label} failed to link:\n${log}`);
       }
     } finally {
       gl.deleteShader(vs);

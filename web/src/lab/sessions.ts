@@ -2,6 +2,7 @@
 // synthetic session (given as the app's URL parameters) or of any source, in order,
 // through a ProbePipeline, its pending builds finished at the end.
 import type { CaptureOptions } from '../capture/captureOptions';
+import { EVAL_EXTRACTION_READ_FRAMES } from '../capture/extractionReadback';
 import type { LumicapCoreModule } from '../core/lumicap_core';
 import type { GpuContext } from '../gpu/gpuContext';
 import type { IblProcessor } from '../ibl/iblProcessor';
@@ -16,9 +17,14 @@ export async function syntheticSourceFromQuery(gpu: GpuContext, query: string): 
   return SyntheticSource.create(gpu, config, trajectory);
 }
 
-/** Every frame of `source` through a new pipeline; the caller disposes it. */
+/**
+ * Every frame of `source` through a new pipeline; the caller disposes it. Builds finish
+ * a fixed number of frames after their extraction, as in the eval (not once the GPU has
+ * passed the read's fence), unless `options` says otherwise: tests do not depend on the
+ * GPU's timing.
+ */
 export async function captureSource(gpu: GpuContext, core: LumicapCoreModule, ibl: IblProcessor, source: FrameSource, options: Partial<CaptureOptions>): Promise<ProbePipeline> {
-  const pipeline = new ProbePipeline(gpu, core, ibl, source.cameraResponse, options);
+  const pipeline = new ProbePipeline(gpu, core, ibl, source.cameraResponse, { extractionReadFrames: EVAL_EXTRACTION_READ_FRAMES, ...options });
   for (let i = 0; i < source.frameCount; i++) {
     const frame = await source.frame(i);
     pipeline.onFrame(frame, source.capabilities);
