@@ -108,6 +108,16 @@ describe('BuildQueue', () => {
     expect(r.log).toEqual(['0 begin 4', '0 extract 4', '0 finish 4', '0 published 4', '0 begin 7', '0 extract 7', '0 finish 7', '0 published 7']);
   });
 
+  it('finishInFlight finishes a build waiting for its read-back and its IBL, and starts no other', () => {
+    const r = recorder([4, 7]);
+    const q = new BuildQueue(r.steps, r.work, 1);
+    q.advance();
+    q.finishInFlight();
+    expect(r.log).toEqual(['0 begin 4', '0 extract 4', '0 finish 4', '0 published 4']);
+    expect(q.inProgress).toBeNull();
+    expect(q.postInFlight).toBeNull();
+  });
+
   it('reset drops an extracted build: it is begun again, not finished', () => {
     const r = recorder([4]);
     const q = new BuildQueue(r.steps, r.work, 1);

@@ -333,6 +333,8 @@ export class AppController {
       frame: (f) => this.onPlayedFrame(f, source),
       ended: () => {
         this.view.playing(false, true);
+        // No frame comes after the last to collect a build's read-back or run its IBL.
+        if (!this.gpuLost) this.pipeline?.capture.finishInFlightWork();
         void this.keepNow(); // the last builds, before the user leaves
       },
       looped: (loops) => this.view.looped?.(loops),

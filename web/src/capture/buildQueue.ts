@@ -109,6 +109,11 @@ export class BuildQueue {
     this.finishPost();
   }
 
+  /** Finishes what is already on its way, now: a build waiting for its read-back, and the dependent work in flight (no new build starts). */
+  finishInFlight(): void {
+    this.finishPost();
+  }
+
   /** Drops the build in progress, extracted or not (a lost context: it starts over). */
   reset(): void {
     this.building = null;

@@ -455,6 +455,16 @@ export class CaptureSession {
     this.probes.flushCpuCopies();
   }
 
+  /**
+   * Finishes, now, the work already on its way: a build waiting for its read-back, the IBL
+   * in flight and the CPU copies (the end of a replay: no frame comes after it to run
+   * them). Starts no new build.
+   */
+  finishInFlightWork(): void {
+    this.queue.finishInFlight();
+    this.probes.flushCpuCopies();
+  }
+
   /** Waits for the CPU copies in flight (tests, before a deliberate context loss). */
   flushCpuCopies(): void {
     this.probes.flushCpuCopies();
