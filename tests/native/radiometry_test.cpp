@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "lumicap/bracket_calibration.h"
+#include "lumicap/opencv_entries.h"
 #include "lumicap/radiometry.h"
 #include "synthetic_camera.h"
 
@@ -503,6 +504,53 @@ TEST(RadiometryEstimate, NewFramesAgainstTheStoreAreWithinThreePercent) {
   // own exposures within ~1%).
   EXPECT_LE(testing::quantile(err, 1.0), 0.03);
   EXPECT_GT(median(nearestErr), 0.03) << "exposure varies with direction: the test can fail";
+}
+
+// A worker solves, the main thread's store adopts (issue #16): the adopting store must
+// estimate every frame bit for bit as the solving one, with the response solved (the
+// eigenproblem) and after a removal, and without itself calling any OpenCV entry point.
+TEST(RadiometryStore, AnAdoptedSolveEstimatesExactlyAsTheSolvingStore) {
+  const Sequence& seq = lookAround(TestCurve::SCurve, 60);
+  RadiometryStore solver, adopter;
+  fill(solver, seq.shots);
+  fill(adopter, seq.shots);
+  ASSERT_TRUE(solver.removeImage(7));
+  ASSERT_TRUE(adopter.removeImage(7));
+  RadiometryOptions o;  // the response solved from sRGB, as a phone without calibration
+  const std::uint64_t before = openCvEntryCount();
+  const RadiometryResult r = solver.solve(o);
+  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_TRUE(r.responseSolved) << "the solve this test copies must include the response";
+  EXPECT_GT(openCvEntryCount(), before) << "the solve counts as OpenCV work (the count can move)";
+  const std::uint64_t afterSolve = openCvEntryCount();
+  adopter.adopt(r, SamplingOptions::of(o));
+  static const testing::RadianceField field(42);
+  const testing::Quantiser q(TestCurve::SCurve);
+  testing::SplitMix64 rng(77);
+  int compared = 0;
+  for (int k = 0; k < 12; ++k) {
+    testing::SyntheticView v;
+    v.worldFromCamera = lookRotation(testing::randomDirection(rng), rng.uniform(-0.4, 0.4));
+    const Shot s = testing::renderShot(field, v, q, rng);
+    Pose p;
+    p.orientation = s.reportedRotation;
+    const ExposureEstimate a = solver.estimateExposure(p, s.intrinsics, s.rgb.data(), s.width, s.height);
+    const ExposureEstimate b = adopter.estimateExposure(p, s.intrinsics, s.rgb.data(), s.width, s.height);
+    EXPECT_EQ(a.ok, b.ok);
+    EXPECT_EQ(a.message, b.message);
+    EXPECT_EQ(a.logExposure, b.logExposure) << "frame " << k << ": bit for bit";
+    EXPECT_EQ(a.samples, b.samples);
+    compared += a.ok ? 1 : 0;
+  }
+  EXPECT_GE(compared, 8);
+  EXPECT_EQ(openCvEntryCount(), afterSolve) << "adopting and estimating call no OpenCV entry point";
+  // A store that adopted nothing estimates nothing, and a failed solve adopted fails alike.
+  RadiometryResult failed;
+  failed.message = "the store is empty";
+  adopter.adopt(failed, SamplingOptions::of(o));
+  Pose p;
+  p.orientation = seq.shots[3].reportedRotation;
+  EXPECT_EQ(adopter.estimateExposure(p, seq.shots[3].intrinsics, seq.shots[3].rgb.data(), 64, 48).message, "the last solve failed: the store is empty");
 }
 
 // ---- Graph structure, gauges, flat scenes ----

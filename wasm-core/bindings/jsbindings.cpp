@@ -21,6 +21,7 @@
 #include "lumicap/cube_faces.h"
 #include "lumicap/gltf_model.h"
 #include "lumicap/radiometry.h"
+#include "lumicap/opencv_entries.h"
 
 using emscripten::val;
 
@@ -466,15 +467,19 @@ class RadiometryBinding {
     val o = val::object();
     o.set("ok", r.ok);
     o.set("message", r.message);
-    val ids = val::array(), logs = val::array(), components = val::array();
+    val ids = val::array(), logs = val::array(), components = val::array(), imagePairs = val::array(), known = val::array();
     for (const auto& img : r.images) {
       ids.call<void>("push", static_cast<double>(img.id));
       logs.call<void>("push", img.logExposure);
       components.call<void>("push", img.component);
+      imagePairs.call<void>("push", img.pairs);
+      known.call<void>("push", img.known);
     }
     o.set("ids", ids);
     o.set("logExposures", logs);
     o.set("components", components);
+    o.set("imagePairs", imagePairs);
+    o.set("known", known);
     o.set("response", responseModelJs(r.response));
     o.set("responseSolved", r.responseSolved);
     o.set("scaleFromData", r.scaleFromData);
@@ -485,6 +490,41 @@ class RadiometryBinding {
     o.set("residualRms", r.residualRms);
     o.set("componentCount", r.components);
     return o;
+  }
+
+  // A solve's answer from another store with the same images (the worker's), as
+  // solve() returns it, and the options it was made with: estimates then match that
+  // store's exactly. Doubles pass through JS numbers unchanged.
+  void adopt(const val& solution, const val& options) {
+    lumicap::RadiometryResult r;
+    r.ok = solution["ok"].as<bool>();
+    r.message = solution["message"].as<std::string>();
+    const auto ids = emscripten::convertJSArrayToNumberVector<double>(solution["ids"]);
+    const auto logs = emscripten::convertJSArrayToNumberVector<double>(solution["logExposures"]);
+    const auto components = emscripten::convertJSArrayToNumberVector<int>(solution["components"]);
+    const auto pairs = emscripten::convertJSArrayToNumberVector<int>(solution["imagePairs"]);
+    const auto known = emscripten::convertJSArrayToNumberVector<int>(solution["known"]);
+    for (std::size_t k = 0; k < ids.size() && k < logs.size() && k < components.size() && k < pairs.size() && k < known.size(); ++k) {
+      lumicap::ImageExposure ie;
+      ie.id = static_cast<std::int64_t>(ids[k]);
+      ie.logExposure = logs[k];
+      ie.component = components[k];
+      ie.pairs = pairs[k];
+      ie.known = known[k] != 0;
+      r.images.push_back(ie);
+    }
+    r.response = responseModelFrom(solution["response"]);
+    r.responseSolved = solution["responseSolved"].as<bool>();
+    r.scaleFromData = solution["scaleFromData"].as<bool>();
+    r.exposureSpanStops = solution["exposureSpanStops"].as<double>();
+    r.pairs = solution["pairs"].as<int>();
+    r.rejectedPairs = solution["rejectedPairs"].as<int>();
+    r.samples = solution["samples"].as<int>();
+    r.residualRms = solution["residualRms"].as<double>();
+    r.components = solution["componentCount"].as<int>();
+    lumicap::SamplingOptions sampling;
+    if (options.hasOwnProperty("robust")) sampling.robust = options["robust"].as<bool>();
+    mStore.adopt(r, sampling);
   }
 
   val estimateExposure(const val& pose, const val& intrinsics, const val& rgb, int width, int height, int group) const {
@@ -768,5 +808,7 @@ EMSCRIPTEN_BINDINGS(lumicap_core) {
       .function("hasImage", &RadiometryBinding::hasImage)
       .function("imageCount", &RadiometryBinding::imageCount)
       .function("solve", &RadiometryBinding::solve)
-      .function("estimateExposure", &RadiometryBinding::estimateExposure);
+      .function("estimateExposure", &RadiometryBinding::estimateExposure)
+      .function("adopt", &RadiometryBinding::adopt);
+  emscripten::function("openCvEntryCount", +[] { return static_cast<double>(lumicap::openCvEntryCount()); });
 }

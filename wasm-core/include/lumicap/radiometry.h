@@ -183,6 +183,17 @@ struct RadiometryResult {
   int components = 0;             // connected components of the overlap graph (isolated images count)
 };
 
+// The options an exposure estimate samples with (RadiometryOptions' fields of the same
+// names): what a solve hands on besides its result.
+struct SamplingOptions {
+  int maxSamplesPerPair = 64;
+  int maxPairsPerImage = 8;
+  int lowCode = 6, highCode = 249;
+  double crossGroupWeight = 0.25;
+  bool robust = true;
+  static SamplingOptions of(const RadiometryOptions& options);
+};
+
 // A new frame's exposure against the stored images with the current solve.
 struct ExposureEstimate {
   bool ok = false;
@@ -218,6 +229,10 @@ class RadiometryStore {
                                     int width, int height, int group = 0) const;
 
   const RadiometryResult& current() const { return mCurrent; }
+  // Takes a solve made elsewhere as current(), as solve() would have left it: a store
+  // holding the same images (a worker's, issue #16) then estimates frames exactly as the
+  // solving store does, without solving (so without OpenCV) itself.
+  void adopt(const RadiometryResult& result, const SamplingOptions& sampling);
 
   struct StoredImage {
     std::int64_t id = 0;
@@ -239,7 +254,7 @@ class RadiometryStore {
   std::vector<StoredImage> mImages;
   std::unordered_map<std::int64_t, std::size_t> mIndex;  // id -> position in mImages
   RadiometryResult mCurrent;
-  RadiometryOptions mCurrentOptions;
+  SamplingOptions mCurrentSampling;  // not RadiometryOptions: its sRGB prior is an OpenCV fit
   // The last good solve's response as lookup tables (the .cpp's ModelTables), made once
   // per solve for estimateExposure, which runs per frame.
   struct CurrentTables;

@@ -5,6 +5,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "lumicap/alignment.h"
+#include "lumicap/opencv_entries.h"
 
 namespace lumicap {
 namespace {
@@ -37,6 +38,7 @@ Mat3 multiply(const Mat3& a, const Mat3& b) {
 
 EccResult alignEcc(const GrayImageView& templateImage, const GrayImageView& inputImage,
                    const EccOptions& options, const Mat3& initialWarp) {
+  countOpenCvEntry();
   EccResult result;
   result.warp = initialWarp;
   if (auto e = checkImage(templateImage, "template"); !e.empty()) return result.error = e, result;

@@ -1,4 +1,5 @@
 #include "lumicap/rotation_registration.h"
+#include "lumicap/opencv_entries.h"
 
 #include <algorithm>
 #include <cmath>
@@ -83,6 +84,7 @@ double greyPerDegree(const cv::Mat& image, const PinholeIntrinsics& k, int margi
 
 RotationRegistration registerRotation(const GrayImageView& camera, const GrayImageView& map, const std::uint8_t* mapMask,
                                       const PinholeIntrinsics& k, const RotationRegistrationOptions& o) {
+  countOpenCvEntry();
   RotationRegistration r;
   if (auto e = checkImage(camera, "camera"); !e.empty()) return r.error = e, r;
   if (auto e = checkImage(map, "map"); !e.empty()) return r.error = e, r;

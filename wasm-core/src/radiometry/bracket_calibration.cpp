@@ -2,6 +2,7 @@
 // then CalibrateDebevec (Debevec and Malik 1997), both from OpenCV's photo module, and
 // the normalisation of Debevec's per-channel scale through the model fit.
 #include "lumicap/bracket_calibration.h"
+#include "lumicap/opencv_entries.h"
 
 #include <algorithm>
 #include <cmath>
@@ -506,6 +507,7 @@ BracketCalibration calibrateImpl(const std::vector<BracketImage>& images, const 
 }  // namespace
 
 BracketAlignment alignBracketMtb(const std::vector<BracketImage>& images, const BracketOptions& options) {
+  countOpenCvEntry();
   try {
     return alignImpl(images, options);
   } catch (const std::exception& e) {  // OpenCV (cv::Exception) or allocation: nothing leaves the API
@@ -517,6 +519,7 @@ BracketAlignment alignBracketMtb(const std::vector<BracketImage>& images, const 
 
 BracketCalibration calibrateFromBracket(const std::vector<BracketImage>& images, const std::vector<double>& exposureSeconds,
                                         const BracketOptions& options) {
+  countOpenCvEntry();
   try {
     return calibrateImpl(images, exposureSeconds, options);
   } catch (const std::exception& e) {

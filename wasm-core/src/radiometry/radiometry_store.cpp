@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "lumicap/radiometry.h"
+#include "lumicap/opencv_entries.h"
 
 namespace lumicap {
 namespace {
@@ -1206,6 +1207,7 @@ bool RadiometryStore::hasImage(std::int64_t id) const { return mIndex.count(id) 
 
 // The public calls catch what OpenCV or the allocator might throw: nothing leaves the API.
 RadiometryResult RadiometryStore::solve(const RadiometryOptions& o) {
+  countOpenCvEntry();
   try {
     return solveImpl(o);
   } catch (const std::exception& e) {
@@ -1213,9 +1215,26 @@ RadiometryResult RadiometryStore::solve(const RadiometryOptions& o) {
     r.response = o.prior;
     r.message = std::string("internal error: ") + e.what();
     mCurrent = r;
-    mCurrentOptions = o;
+    mCurrentSampling = SamplingOptions::of(o);
     return r;
   }
+}
+
+SamplingOptions SamplingOptions::of(const RadiometryOptions& o) {
+  SamplingOptions s;
+  s.maxSamplesPerPair = o.maxSamplesPerPair;
+  s.maxPairsPerImage = o.maxPairsPerImage;
+  s.lowCode = o.lowCode, s.highCode = o.highCode;
+  s.crossGroupWeight = o.crossGroupWeight;
+  s.robust = o.robust;
+  return s;
+}
+
+// The same state a solve leaves: the result, its sampling, and (when ok) its response's tables.
+void RadiometryStore::adopt(const RadiometryResult& result, const SamplingOptions& sampling) {
+  mCurrent = result;
+  mCurrentSampling = sampling;
+  if (result.ok) mCurrentTables = std::make_shared<const CurrentTables>(ModelTables(result.response));
 }
 
 ExposureEstimate RadiometryStore::estimateExposure(const Pose& worldFromCamera, const Intrinsics& intrinsics, const std::uint8_t* rgb, int width,
@@ -1236,7 +1255,7 @@ RadiometryResult RadiometryStore::solveImpl(const RadiometryOptions& o) {
     r.ok = false;
     r.message = std::move(message);
     mCurrent = r;
-    mCurrentOptions = o;
+    mCurrentSampling = SamplingOptions::of(o);
     return r;
   };
   if (auto e = validateOptions(o); !e.empty()) return fail("invalid options: " + e);
@@ -1421,7 +1440,7 @@ RadiometryResult RadiometryStore::solveImpl(const RadiometryOptions& o) {
   }
   r.ok = true;
   mCurrent = r;
-  mCurrentOptions = o;
+  mCurrentSampling = SamplingOptions::of(o);
   mCurrentTables = std::make_shared<const CurrentTables>(std::move(finalTables));
   return r;
 }
@@ -1435,7 +1454,7 @@ ExposureEstimate RadiometryStore::estimateImpl(const Pose& worldFromCamera, cons
   ExposureEstimate out;
   if (auto e = checkImageInput(worldFromCamera, intrinsics, rgb, width, height); !e.empty()) return out.message = e, out;
   if (!mCurrent.ok) return out.message = mCurrent.message.empty() ? "no solve yet: call solve() first" : "the last solve failed: " + mCurrent.message, out;
-  const RadiometryOptions& o = mCurrentOptions;
+  const SamplingOptions& o = mCurrentSampling;
   const StoredImage frame = prepareImage(-1, worldFromCamera, intrinsics, rgb, width, height, 0.0, group);
   struct Near {
     double angle;

@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "lumicap/radiometry.h"
+#include "lumicap/opencv_entries.h"
 
 namespace lumicap {
 namespace {
@@ -97,6 +98,7 @@ ResponseFit fitTable(const ResponseTable& inverse, int terms, int loCode, int hi
 }
 
 ResponseFit ResponseModel::fromTable(const ResponseTable& inverse, int terms, int loCode, int hiCode) {
+  countOpenCvEntry();
   try {
     return fitTable(inverse, terms, loCode, hiCode);
   } catch (const std::exception& e) {  // OpenCV's SVD; nothing leaves the API
