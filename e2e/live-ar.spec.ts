@@ -125,22 +125,25 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
 const SHIM = { panorama: 'lebombo_1k.hdr', width: 320, height: 240, radianceScale: 100, response: 'lumicap-s-curve' as const };
 
 /** Enters AR, looks around until a probe is built, then builds it from every kept image and reads it. */
-async function liveProbe(page: Page, query: string): Promise<{ faces: string[]; state: ReturnType<LumicapPageApi['state']> }> {
+async function liveProbe(page: Page, query: string): Promise<{ faces: string[]; state: ReturnType<LumicapPageApi['state']>; openCvCallsAtLoad: number }> {
   await openWithXr(page, query);
   await page.waitForFunction(() => (window as unknown as { __xrTest: { ready: boolean } }).__xrTest.ready);
+  // The main thread's core after the start-up self-check (its one alignEcc), before any capture.
+  const openCvCallsAtLoad = await page.evaluate(() => window.lumicap!.state().mainThreadOpenCvCalls);
   await enterAr(page);
   await page.evaluate(() => (window as unknown as { __xrTest: { startLookAround(): void } }).__xrTest.startLookAround());
   await page.waitForFunction(() => (window.lumicap!.live()?.builtProbes ?? 0) > 0, null, { timeout: 300000, polling: 500 });
-  return page.evaluate(() => {
+  const probe = await page.evaluate(() => {
     const l = window.lumicap!;
     const probe = l.state().capture!.litProbes[0]!;
     l.buildNow(probe);
     return { faces: l.probeMap(probe)!, state: l.state() };
   });
+  return { ...probe, openCvCallsAtLoad };
 }
 
 test('live AR with a camera that reports no exposure and no response: the probe from the pixels, with the stored calibration, beats t = 1 and sRGB', async ({ page }) => {
-  test.setTimeout(600000);
+  test.setTimeout(900000);
   // The phone's calibration as the app would have stored it after its one bracket: the same
   // camera, three exposures of a still view, calibrated by the core (Debevec and Malik).
   await openLab(page);
@@ -181,6 +184,16 @@ test('live AR with a camera that reports no exposure and no response: the probe 
   const pixels = await liveProbe(page, `face=${FACE}`);
   expect(pixels.state.calibration.origin).toBe('device'); // used without calibrating again
   expect(pixels.state.radiometry?.solves ?? 0).toBeGreaterThan(0);
+  // Issue #16, acceptance 3: the solves ran in the core's worker, and the main thread's core
+  // made no OpenCV call during the capture (opencv_entries.h counts every entry point).
+  expect(pixels.state.radiometry?.solvesOn).toBe('worker');
+  expect(pixels.openCvCallsAtLoad).toBeGreaterThan(0); // the self-check's alignEcc: the count counts
+  expect(pixels.state.mainThreadOpenCvCalls).toBe(pixels.openCvCallsAtLoad);
+  // The first version (solves on the main thread) for comparison: the same count moves.
+  const onMain = await liveProbe(page, `face=${FACE}&solves=main`);
+  expect(onMain.state.radiometry?.solvesOn).toBe('main');
+  expect(onMain.state.mainThreadOpenCvCalls - onMain.openCvCallsAtLoad).toBeGreaterThanOrEqual(onMain.state.radiometry!.solves);
+  console.log(`main thread's OpenCV calls during capture: solves in the worker ${pixels.state.mainThreadOpenCvCalls - pixels.openCvCallsAtLoad} (${pixels.state.radiometry!.solves} solves); on the main thread ${onMain.state.mainThreadOpenCvCalls - onMain.openCvCallsAtLoad} (${onMain.state.radiometry!.solves} solves)`);
   const none = await liveProbe(page, `face=${FACE}&radiometry=none`);
   expect(none.state.radiometry).toBeNull();
   const qp = compareCubes(decodeFaces(pixels.faces), truth, FACE);

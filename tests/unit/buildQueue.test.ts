@@ -15,6 +15,8 @@ const MAP = { size: 32 } as LayeredTarget;
  */
 function recorder(pending: number[], imageFrames = 1, postUnits = 2, readyAfter = 2) {
   const fence = { passed: false, asked: [] as number[] };
+  /** Begins answer 'wait' while this is true and the queue lets them wait (a radiometry solve on its way). */
+  const solve = { onItsWay: false };
   const log: string[] = [];
   let frame = 0;
   let accumulated = 0;
@@ -22,7 +24,13 @@ function recorder(pending: number[], imageFrames = 1, postUnits = 2, readyAfter 
   let post: { probe: number; left: number } | null = null;
   const steps: BuildSteps = {
     pendingBuilds: () => [...pending],
-    begin: (p) => (log.push(`${frame} begin ${p}`), (building = p), (accumulated = 0), true),
+    begin: (p, mayWait) => {
+      if (solve.onItsWay && mayWait) return log.push(`${frame} wait ${p}`), 'wait';
+      log.push(`${frame} begin ${p}`);
+      building = p;
+      accumulated = 0;
+      return true;
+    },
     step: () => ++accumulated >= imageFrames,
     extract: () => void log.push(`${frame} extract ${building}`),
     extractionReady: (frames) => (fence.asked.push(frames), frames >= readyAfter || fence.passed),
@@ -41,7 +49,7 @@ function recorder(pending: number[], imageFrames = 1, postUnits = 2, readyAfter 
       return post?.probe ?? null;
     },
   };
-  return { log, steps, work, fence, tick: () => frame++ };
+  return { log, steps, work, fence, solve, tick: () => frame++ };
 }
 
 describe('BuildQueue', () => {
@@ -116,6 +124,29 @@ describe('BuildQueue', () => {
     expect(r.log).toEqual(['0 begin 4', '0 extract 4', '0 finish 4', '0 published 4']);
     expect(q.inProgress).toBeNull();
     expect(q.postInFlight).toBeNull();
+  });
+
+  it('a build that must wait (a solve on its way) is asked again each frame, and is not in progress meanwhile', () => {
+    const r = recorder([4]);
+    const q = new BuildQueue(r.steps, r.work, 1);
+    r.solve.onItsWay = true;
+    q.advance();
+    expect(q.inProgress).toBeNull();
+    r.tick();
+    q.advance();
+    r.solve.onItsWay = false;
+    r.tick();
+    q.advance();
+    expect(r.log).toEqual(['0 wait 4', '1 wait 4', '2 begin 4', '2 extract 4']);
+  });
+
+  it('buildNow and finishPending never wait: they begin at once', () => {
+    const r = recorder([4, 7]);
+    const q = new BuildQueue(r.steps, r.work, 1);
+    r.solve.onItsWay = true;
+    q.buildNow(4);
+    q.finishPending();
+    expect(r.log).toEqual(['0 begin 4', '0 extract 4', '0 finish 4', '0 published 4', '0 begin 7', '0 extract 7', '0 finish 7', '0 published 7']);
   });
 
   it('reset drops an extracted build: it is begun again, not finished', () => {

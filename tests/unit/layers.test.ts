@@ -68,9 +68,22 @@ describe('layers', () => {
 
 /** Files that call one of the core's OpenCV image-alignment entry points (`.registerRotation(`, `.alignEcc(`). */
 export function eccCallers(extra: Record<string, string> = {}): string[] {
+  return callersOf(/\.(registerRotation|alignEcc)\(/, extra);
+}
+
+/**
+ * Files that call one of the core's other OpenCV entry points (opencv_entries.h): the
+ * bracket calibration, the response fit (`responseModelFromTable`, `responseModelSrgb`)
+ * and a radiometry store's solve (`store.solve(`).
+ */
+export function radiometryOpenCvCallers(extra: Record<string, string> = {}): string[] {
+  return callersOf(/\.(calibrateFromBracket|responseModelFromTable|responseModelSrgb)\(|\bstore\.solve\(/, extra);
+}
+
+function callersOf(pattern: RegExp, extra: Record<string, string>): string[] {
   const texts = new Map<string, string>(sourceFiles(SRC).map((f) => [f, fs.readFileSync(f, 'utf8')]));
   for (const [f, text] of Object.entries(extra)) texts.set(f, text);
-  return [...texts].filter(([f, text]) => !f.endsWith('.d.ts') && /\.(registerRotation|alignEcc)\(/.test(text)).map(([f]) => path.relative(SRC, f)).sort();
+  return [...texts].filter(([f, text]) => !f.endsWith('.d.ts') && pattern.test(text)).map(([f]) => path.relative(SRC, f)).sort();
 }
 
 describe('the core worker (issue #16)', () => {
@@ -84,5 +97,15 @@ describe('the core worker (issue #16)', () => {
   it('the check finds a main-thread call (it can fail)', () => {
     const probe = path.join(SRC, 'capture', '__ecc_probe__.ts');
     expect(eccCallers({ [probe]: 'export const f = (core: { registerRotation(): void }) => core.registerRotation();\n' })).toContain('capture/__ecc_probe__.ts');
+  });
+
+  it('the radiometry solves and the calibration call OpenCV in the worker, or on the main thread only as the fallbacks', () => {
+    // pixelRadiometry.ts solves on the main thread only with radiometryThread 'main' or
+    // after the worker failed; calibration.ts calibrates there only after the worker
+    // failed (and the eval's lab calibrates its bracket directly). e2e/live-ar.spec.ts
+    // counts the main thread's calls at run time (mainThreadOpenCvCalls).
+    expect(radiometryOpenCvCallers().filter((f) => !f.startsWith('lab/'))).toEqual(['app/calibration.ts', 'capture/pixelRadiometry.ts', 'core/core.worker.ts']);
+    const probe = path.join(SRC, 'capture', '__solve_probe__.ts');
+    expect(radiometryOpenCvCallers({ [probe]: 'export const f = (store: { solve(): void }) => store.solve();\n' })).toContain('capture/__solve_probe__.ts');
   });
 });

@@ -29,7 +29,7 @@ import type { CalibrationBracket, Frame } from '../sources/frame';
 import type { FrameSource, SourceInfo } from '../sources/frameSource';
 import { SessionError } from '../sources/sessionErrors';
 import { type PlaybackSpeed, SessionPlayer } from '../sources/sessionPlayer';
-import { type CalibrationOrigin, type CalibrationState, NO_CALIBRATION, calibrateBracket } from './calibration';
+import { type CalibrationOrigin, type CalibrationState, NO_CALIBRATION, calibrateBracketInWorker } from './calibration';
 import { AnimationPlayer } from './animationPlayer';
 import { FrameClock } from './frameClock';
 import { watchContextLoss } from './gpuLifecycle';
@@ -368,9 +368,9 @@ export class AppController {
     return this.begin(source, calibration);
   }
 
-  /** A bracket through the core's calibration (AlignMTB, CalibrateDebevec). */
-  calibrateBracket(bracket: CalibrationBracket, origin: CalibrationOrigin): ReturnType<typeof calibrateBracket> {
-    return calibrateBracket(this.core, bracket, origin);
+  /** A bracket through the core's calibration (AlignMTB, CalibrateDebevec), in a core worker. */
+  calibrateBracket(bracket: CalibrationBracket, origin: CalibrationOrigin): ReturnType<typeof calibrateBracketInWorker> {
+    return calibrateBracketInWorker(this.core, bracket, origin);
   }
 
   /** The response prior for a source: its own bracket calibrated, when it has no response. */
@@ -378,7 +378,7 @@ export class AppController {
     if (source.cameraResponse !== null || !source.calibrationBracket) return NO_CALIBRATION;
     try {
       const bracket = await source.calibrationBracket();
-      return bracket ? calibrateBracket(this.core, bracket, 'session bracket').state : NO_CALIBRATION;
+      return bracket ? (await calibrateBracketInWorker(this.core, bracket, 'session bracket')).state : NO_CALIBRATION;
     } catch (e) {
       return { ...NO_CALIBRATION, message: `the session's calibration bracket could not be read: ${(e as Error).message}; the response prior stays sRGB` };
     }

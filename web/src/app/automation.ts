@@ -55,7 +55,13 @@ export interface AppSnapshot {
   /** The response prior of the capture: its origin ('session bracket', 'device' or 'none': sRGB) and what happened. */
   calibration: { origin: string; message: string };
   /** Exposures and response from the pixels (sources without them), null otherwise. */
-  radiometry: { solves: number; images: number; responseSolved: boolean; exposureSpanStops: number; message: string } | null;
+  radiometry: { solves: number; images: number; responseSolved: boolean; exposureSpanStops: number; message: string; solvesOn: 'worker' | 'main' } | null;
+  /**
+   * Calls of the main thread's core into its OpenCV entry points so far
+   * (opencv_entries.h): the start-up self-check's one alignEcc; the capture's
+   * registrations, radiometry solves and calibration run in the core's worker (issue #16).
+   */
+  mainThreadOpenCvCalls: number;
 }
 
 export interface MemorySnapshot {
@@ -116,10 +122,10 @@ export interface LumicapPageApi {
 
 export function automationApi(
   app: AppController,
-  fixed: { gpu: GpuCapabilities; selfCheck: SelfCheckResult; runSelfCheck(size: number, seed: number): SelfCheckResult; enums: CoreEnums; wasmHeapBytes: () => number },
+  fixed: { gpu: GpuCapabilities; selfCheck: SelfCheckResult; runSelfCheck(size: number, seed: number): SelfCheckResult; enums: CoreEnums; wasmHeapBytes: () => number; openCvCalls: () => number },
   live: () => LiveArSession | null,
 ): LumicapPageApi {
-  const { wasmHeapBytes, ...facts } = fixed;
+  const { wasmHeapBytes, openCvCalls, ...facts } = fixed;
   return {
     version: 1,
     ...facts,
@@ -159,8 +165,9 @@ export function automationApi(
         groundTruth: app.hasGroundTruth,
         calibration: { origin: app.calibration.origin, message: app.calibration.message },
         radiometry: capture?.radiometryState
-          ? (({ solves, images, message, lastSolve }) => ({ solves, images, message, responseSolved: lastSolve?.responseSolved ?? false, exposureSpanStops: lastSolve?.exposureSpanStops ?? 0 }))(capture.radiometryState)
+          ? (({ solves, images, message, lastSolve, solvesOn }) => ({ solves, images, message, solvesOn, responseSolved: lastSolve?.responseSolved ?? false, exposureSpanStops: lastSolve?.exposureSpanStops ?? 0 }))(capture.radiometryState)
           : null,
+        mainThreadOpenCvCalls: openCvCalls(),
       };
     },
     on: (event, listener) => app.on(event, listener),

@@ -39,7 +39,7 @@ export function setUpLiveAr(app: AppController, afterSession: () => void): () =>
   const calibrateCamera = async (): Promise<CalibrationState> => {
     const taken = await captureCameraBracket();
     if ('error' in taken) return { ...NO_CALIBRATION, message: `camera not calibrated: ${taken.error}; the response prior is sRGB` };
-    const { state, inverse } = app.calibrateBracket(taken.bracket, 'device');
+    const { state, inverse } = await app.calibrateBracket(taken.bracket, 'device');
     if (state.model && inverse) {
       try {
         await saveCalibration({ key: DEVICE_KEY(), model: state.model, inverse, createdAt: new Date().toISOString(), seconds: taken.bracket.seconds });

@@ -140,6 +140,10 @@ async function main(): Promise<void> {
   const radiometryParam = params.get('radiometry') ?? 'pixels';
   if (radiometryParam !== 'pixels' && radiometryParam !== 'none') showError(`URL parameter radiometry=${radiometryParam} must be pixels or none; using pixels`);
   const radiometry = radiometryParam === 'none' ? 'none' : 'pixels';
+  // Where the radiometry solves run: the core's worker (default) or the main thread (the first version, for comparison).
+  const solvesParam = params.get('solves') ?? 'worker';
+  if (solvesParam !== 'worker' && solvesParam !== 'main') showError(`URL parameter solves=${solvesParam} must be worker or main; using worker`);
+  const radiometryThread = solvesParam === 'main' ? 'main' : 'worker';
   // How built maps are copied to the CPU: async (default) or sync (the first version, the bench's comparison).
   const readbackParam = params.get('readback') ?? 'async';
   if (readbackParam !== 'async' && readbackParam !== 'sync') showError(`URL parameter readback=${readbackParam} must be async or sync; using async`);
@@ -164,7 +168,7 @@ async function main(): Promise<void> {
   // A replayed session's probes kept for the next visit (default), or not (?keep=0).
   const keepParam = params.get('keep') ?? '1';
   if (keepParam !== '0' && keepParam !== '1') showError(`URL parameter keep=${keepParam} must be 0 or 1; keeping`);
-  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, cpuCopyReadback, extractionReadback, clippedSources, driftCorrection, ...memoryBudget }, captureEnabled: captureParam !== 'off', keepCaptures: keepParam !== '0' });
+  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, radiometryThread, cpuCopyReadback, extractionReadback, clippedSources, driftCorrection, ...memoryBudget }, captureEnabled: captureParam !== 'off', keepCaptures: keepParam !== '0' });
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',
@@ -226,7 +230,7 @@ async function main(): Promise<void> {
   });
   // After live AR, the page returns to the demo (or the session in the URL).
   const live = setUpLiveAr(app, () => void sourceFromUrl(location.search, app.gpuContext).then((s) => app.open(s, { speed: selectedSpeed(), loop: loopUrlSource })).catch((e: Error) => showError(e.message)));
-  window.lumicap = automationApi(app, { ...diagnostics, wasmHeapBytes: () => core.module.HEAPU8.length }, live);
+  window.lumicap = automationApi(app, { ...diagnostics, wasmHeapBytes: () => core.module.HEAPU8.length, openCvCalls: () => core.module.openCvEntryCount() }, live);
 
   const speedSelect = byId<HTMLSelectElement>('speed');
   const selectedSpeed = () => (speedSelect.value === 'max' ? 'max' : Number(speedSelect.value)) as 'max' | number;

@@ -22,8 +22,13 @@ export interface PostBuildWork {
 /** What the queue drives (the capture session). */
 export interface BuildSteps {
   pendingBuilds(): number[];
-  /** Starts a build of `probe`; false when it must not run (its images were dropped). */
-  begin(probe: number): boolean;
+  /**
+   * Starts a build of `probe`; false when it must not run (its images were dropped);
+   * 'wait' when it must wait for something on its way (the radiometry solve its images
+   * need, in the worker): it is asked again on a later frame. `mayWait` is false when
+   * everything runs now (buildNow, finishPending): it must start or refuse then.
+   */
+  begin(probe: number, mayWait: boolean): boolean | 'wait';
   /** Accumulates up to `imageBudget` images of the build in progress; true when all are in. */
   step(imageBudget: number): boolean;
   /** Extracts the build in progress into the probe's map (its read-back queued). */
@@ -42,6 +47,8 @@ export class BuildQueue {
   private building: number | null = null;
   /** Frames since the extracted build's extraction (null: no build extracted). */
   private extractedFrames: number | null = null;
+  /** Inside buildNow or finishPending: nothing may wait for a later frame. */
+  private now = false;
 
   constructor(
     private readonly steps: BuildSteps,
@@ -73,7 +80,7 @@ export class BuildQueue {
     }
     if (this.building === null) {
       const next = this.steps.pendingBuilds()[0];
-      if (next === undefined || !this.steps.begin(next)) return false;
+      if (next === undefined || this.steps.begin(next, !this.now) !== true) return false;
       this.building = next;
     }
     if (!this.steps.step(imageBudget)) return false;
@@ -86,27 +93,37 @@ export class BuildQueue {
 
   /** Builds a probe completely, now, dependent work included. */
   buildNow(probe: number): void {
-    // A build waiting for its read-back is finished first, as one whose IBL is in flight:
-    // the probe is then built again from every image kept so far.
-    this.finishPost();
-    if (this.building !== null && this.building !== probe) this.advance(Number.MAX_SAFE_INTEGER);
-    this.finishPost();
-    if (this.building === null) {
-      if (!this.steps.begin(probe)) return;
-      this.building = probe;
+    this.now = true;
+    try {
+      // A build waiting for its read-back is finished first, as one whose IBL is in flight:
+      // the probe is then built again from every image kept so far.
+      this.finishPost();
+      if (this.building !== null && this.building !== probe) this.advance(Number.MAX_SAFE_INTEGER);
+      this.finishPost();
+      if (this.building === null) {
+        if (this.steps.begin(probe, false) !== true) return;
+        this.building = probe;
+      }
+      this.advance(Number.MAX_SAFE_INTEGER);
+      this.finishPost();
+    } finally {
+      this.now = false;
     }
-    this.advance(Number.MAX_SAFE_INTEGER);
-    this.finishPost();
   }
 
   /** Runs every due build and its dependent work to completion now (end of a session, eval). */
   finishPending(): void {
-    this.finishPost();
-    for (let guard = 0; guard < 10000 && (this.building !== null || this.steps.pendingBuilds().length > 0); guard++) {
-      this.advance(Number.MAX_SAFE_INTEGER); // a refused build leaves the pending list too
+    this.now = true;
+    try {
       this.finishPost();
+      for (let guard = 0; guard < 10000 && (this.building !== null || this.steps.pendingBuilds().length > 0); guard++) {
+        this.advance(Number.MAX_SAFE_INTEGER); // a refused build leaves the pending list too
+        this.finishPost();
+      }
+      this.finishPost();
+    } finally {
+      this.now = false;
     }
-    this.finishPost();
   }
 
   /** Finishes what is already on its way, now: a build waiting for its read-back, and the dependent work in flight (no new build starts). */

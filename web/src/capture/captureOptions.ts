@@ -57,6 +57,14 @@ export interface CaptureOptions {
    */
   resolveCalibratedResponse: boolean;
   /**
+   * Where the radiometry solves run (issue #16): 'worker' (the core's worker, its answer
+   * applied on a later frame, between builds; a build whose images are not in the last
+   * solve waits for one) or 'main' (on the main thread, at once: the first version, for
+   * comparison). The per-frame exposure estimate runs on the main thread either way (it
+   * feeds the same frame's decision, and calls no OpenCV).
+   */
+  radiometryThread: 'worker' | 'main';
+  /**
    * How each built map's CPU copy (for a lost context) is read back: 'async' (a pixel
    * buffer and a fence, read once the fence has passed; the default) or 'sync' (six
    * readPixels on the frame the build's IBL completes, the first version).
@@ -111,6 +119,7 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   radiometry: 'pixels',
   responsePrior: null,
   resolveCalibratedResponse: false,
+  radiometryThread: 'worker',
   cpuCopyReadback: 'async',
   extractionReadback: 'deferred',
   extractionReadFrames: null,

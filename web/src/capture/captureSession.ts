@@ -107,9 +107,12 @@ export class CaptureSession {
   private refillCount = 0;
   /** Where the object stands (world x, z, metres): the probes nearest it are evicted last. */
   private focus: readonly [number, number] | null = null;
-  /** The pose-drift correction (HDR with options.driftCorrection), its worker made on first use. */
+  /** The pose-drift correction (HDR with options.driftCorrection). */
   private drift: DriftCorrection | null = null;
+  /** The core's worker (HDR with the drift correction or the radiometry solves there), started on its first request. */
   private readonly worker: CoreWorker | null = null;
+  /** The probe whose build waited for a radiometry solve from the worker (it waits once: then it builds with the last one). */
+  private solveWaitedFor: number | null = null;
   /** When each probe was last rebuilt for moved images (session seconds): at most one such rebuild per STALE_REBUILD_SECONDS. */
   private readonly staleBuiltAt = new Map<number, number>();
   private sessionSeconds = 0;
@@ -143,10 +146,9 @@ export class CaptureSession {
     this.images = new ImageStore(gpu.gl, this.options.imageMaxWidth);
     this.probes = new ProbeStore(gpu.gl, this.options.faceSize);
     this.probes.readback = this.options.cpuCopyReadback;
-    if (this.options.mode === 'hdr' && this.options.driftCorrection) {
-      this.worker = new CoreWorker();
-      this.drift = new DriftCorrection(gpu, this.worker);
-    }
+    const radiometryInWorker = this.options.radiometry === 'pixels' && this.options.radiometryThread === 'worker';
+    if (this.options.mode === 'hdr' && (this.options.driftCorrection || radiometryInWorker)) this.worker = new CoreWorker();
+    if (this.options.mode === 'hdr' && this.options.driftCorrection) this.drift = new DriftCorrection(gpu, this.worker!);
     this.createMethod();
     this.queue = new BuildQueue(
       {
@@ -155,7 +157,7 @@ export class CaptureSession {
           const more = [...this.refills, ...this.staleDue()];
           return [...due, ...more.filter((p, i) => !due.includes(p) && more.indexOf(p) === i)];
         },
-        begin: (probe) => this.beginBuild(probe),
+        begin: (probe, mayWait) => this.beginBuild(probe, mayWait),
         step: (n) => this.strategy.stepBuild(n),
         extract: () => this.extractBuild(),
         extractionReady: (frames) => this.extractionReady(frames),
@@ -270,6 +272,7 @@ export class CaptureSession {
     this.sessionSeconds = frame.timestampSeconds;
     this.probes.poll();
     this.pollDrift();
+    this.pollRadiometry();
     // The drift correction's current estimate applies to the frame from here on (the
     // core's cone, the kept image); the tracker's orientation stays with the image.
     const reported = frame.worldFromCamera.orientation;
@@ -296,7 +299,7 @@ export class CaptureSession {
     if (kept && this.radiometry) {
       if (estimated !== null) kept.exposureSeconds = estimated;
       this.radiometry.addKept(kept);
-      if (this.radiometry.solveDue && this.queue.inProgress === null) this.solveRadiometry();
+      if (this.radiometry.solveDue && this.queue.inProgress === null && !this.radiometry.solving) this.solveRadiometry();
     }
     this.enforceBudget();
     if (kept && this.drift) this.registerKept(kept);
@@ -376,7 +379,8 @@ export class CaptureSession {
     this.frameExposure = 1;
     if (this.options.mode !== 'hdr' || this.options.radiometry !== 'pixels') return null;
     if (!this.radiometry) {
-      this.radiometry = new PixelRadiometry(this.gpu, this.core, this.response, this.options.responsePrior, this.options.resolveCalibratedResponse);
+      const worker = this.options.radiometryThread === 'worker' ? this.worker : null;
+      this.radiometry = new PixelRadiometry(this.gpu, this.core, this.response, this.options.responsePrior, this.options.resolveCalibratedResponse, worker);
       updateInverseResponseTexture(this.gpu.gl, this.inverseResponse, this.cameraResponse);
     }
     if (!this.radiometry.canEstimate) return null;
@@ -385,12 +389,46 @@ export class CaptureSession {
     return t;
   }
 
-  /** Exposures and the response from every kept image, into the accumulation's inputs and the core's state. */
+  /**
+   * Exposures and the response from every kept image, into the accumulation's inputs and
+   * the core's state: now (radiometryThread 'main'), or asked of the worker and applied by
+   * pollRadiometry when its answer has come.
+   */
   private solveRadiometry(): void {
     const r = this.radiometry!;
     const response = r.cameraResponse;
-    if (!r.solve()) return;
-    if (r.cameraResponse !== response) updateInverseResponseTexture(this.gpu.gl, this.inverseResponse, this.cameraResponse);
+    if (r.solve()) this.applyRadiometry(response);
+  }
+
+  /**
+   * The worker's solve, applied when it has come and no build is in progress (a build's
+   * images keep the exposures it began with).
+   */
+  private pollRadiometry(): void {
+    const r = this.radiometry;
+    if (!r?.hasArrived || this.queue.inProgress !== null) return;
+    const response = r.cameraResponse;
+    if (r.applyArrived()) this.applyRadiometry(response);
+  }
+
+  /**
+   * Waits for the worker's solve in flight and applies it if no build is in progress (the
+   * eval and tests call this after each frame, so their results do not depend on the
+   * worker's timing). With `solveIfStale`, first asks for a solve of the images kept
+   * since the last (before finishPendingWork, whose builds cannot wait for one).
+   */
+  async settleRadiometry(solveIfStale = false): Promise<void> {
+    const r = this.radiometry;
+    if (!r?.solvesInWorker) return;
+    if (solveIfStale && r.stale && !r.solving && this.queue.inProgress === null) this.solveRadiometry();
+    await r.settle();
+    this.pollRadiometry();
+  }
+
+  /** A solve's exposures into the images and the scheduler, and its response into the texture (when it changed from `before`). */
+  private applyRadiometry(before: CameraResponse | null): void {
+    const r = this.radiometry!;
+    if (r.cameraResponse !== before) updateInverseResponseTexture(this.gpu.gl, this.inverseResponse, this.cameraResponse);
     const { ids, logExposures } = r.logExposures();
     for (const id of ids) {
       const img = this.images.get(id);
@@ -505,7 +543,10 @@ export class CaptureSession {
     return this.probes.pendingCopyCount;
   }
 
-  private beginBuild(probe: number): boolean {
+  private beginBuild(probe: number, mayWait: boolean): boolean | 'wait' {
+    const refill = this.refills.has(probe) && !this.scheduler.probeInfo(probe)?.needsBuild;
+    if (mayWait && !refill && this.radiometryWait(probe)) return 'wait';
+    this.solveWaitedFor = null;
     this.buildStarted = performance.now();
     // A refill only when that is all that is due (buildNow and the core's builds build).
     this.refilling = this.refills.has(probe) && !this.scheduler.probeInfo(probe)?.needsBuild;
@@ -535,6 +576,22 @@ export class CaptureSession {
     this.buildImageList = images;
     this.strategy.beginBuild(probe, images);
     return true;
+  }
+
+  /**
+   * Whether the build of `probe` waits for the worker's radiometry solve: one is on its
+   * way, or the store changed since the last and this probe has not waited yet (then one
+   * is asked for). A probe waits for one solve only: images kept meanwhile keep their
+   * frame's estimate, so a steady stream of kept images cannot hold the build back.
+   */
+  private radiometryWait(probe: number): boolean {
+    const r = this.radiometry;
+    if (!r?.solvesInWorker) return false;
+    if (r.solving) return true;
+    if (!r.stale || this.solveWaitedFor === probe) return false;
+    this.solveRadiometry();
+    this.solveWaitedFor = probe;
+    return r.solving;
   }
 
   private extractBuild(): void {

@@ -15,7 +15,15 @@
 //               accumulation then uses (and the object's rendering, through the response).
 // One exposure scale for the whole session: each solve's gauge is matched to the
 // previous solve's on the images both know (the first image may be gone by then).
-import type { LumicapCoreModule, RadiometrySolution, RadiometryStoreHandle, ResponseModelData } from '../core/lumicap_core';
+//
+// Where the solve runs (issue #16): with a worker (the default), the worker's copy of the
+// store solves (OpenCV) and this thread's store adopts the answer, so the per-frame
+// estimates, which stay here for the scheduler's decision of the same frame, answer
+// exactly as if this store had solved. The answer comes on a later frame; the capture
+// applies it between builds (captureSession.ts). Without a worker, or once it has failed,
+// this thread solves, at once, as the first version did (`radiometryThread: 'main'`).
+import type { CoreWorker } from '../core/coreWorker';
+import type { LumicapCoreModule, RadiometryOptionsData, RadiometrySolution, RadiometryStoreHandle, ResponseModelData, ResponseTableData } from '../core/lumicap_core';
 import type { GpuContext } from '../gpu/gpuContext';
 import { BoxDownsamplePass, type Thumbnail } from '../gpu/passes/boxDownsample';
 import type { Pose } from '../common/camera';
@@ -45,6 +53,8 @@ export interface RadiometryState {
   images: number;
   /** Why the last solve or estimate failed, or a note. */
   message: string;
+  /** Where solves run now: 'worker', or 'main' (asked for, or after the worker failed). */
+  solvesOn: 'worker' | 'main';
 }
 
 const poseArray = (p: Pose) => [...p.position, ...p.orientation];
@@ -53,7 +63,13 @@ export class PixelRadiometry {
   private readonly store: RadiometryStoreHandle;
   private box: BoxDownsamplePass;
   private readonly solveResponse: boolean;
-  private readonly prior: ResponseModelData;
+  /** The solve's prior on this thread, fitted on first use (an OpenCV fit: not while the worker solves). */
+  private priorHere: ResponseModelData | null = null;
+  /** The worker's copy of the store, while solves run there. */
+  private remote: { worker: CoreWorker; store: number } | null = null;
+  /** A solve on its way from the worker, and its answer once it came (applied by applyArrived). */
+  private inFlight: Promise<void> | null = null;
+  private arrived: { solution: RadiometrySolution; options: RadiometryOptionsData } | null = null;
   /** Exposure (relative seconds) of every image in the last solve, in the session's scale. */
   private readonly exposures = new Map<number, number>();
   /** Added to each solve's log exposures to keep the session's scale. */
@@ -64,14 +80,16 @@ export class PixelRadiometry {
   /** Images added or removed since the last solve. */
   private changed = false;
   private lastEstimate: { seconds: number; at: number } | null = null;
-  readonly state: RadiometryState = { solves: 0, lastSolve: null, images: 0, message: '' };
+  readonly state: RadiometryState = { solves: 0, lastSolve: null, images: 0, message: '', solvesOn: 'main' };
+  private readonly knownInverse: ResponseTableData | null;
 
   constructor(
     gpu: GpuContext,
     private readonly core: LumicapCoreModule,
     known: CameraResponse | null,
-    prior: ResponseModelData | null,
+    private readonly prior: ResponseModelData | null,
     resolveCalibrated = false,
+    worker: CoreWorker | null = null,
   ) {
     this.store = new core.RadiometryStore();
     this.box = new BoxDownsamplePass(gpu);
@@ -79,9 +97,12 @@ export class PixelRadiometry {
     // so is a calibrated prior (unless asked to re-solve it:
     // CaptureOptions.resolveCalibratedResponse); else the response is solved, sRGB as the
     // prior fixing its exponent and scale.
-    const knownModel = known ? core.responseModelFromTable(inverseResponseChannels(known)) : null;
+    this.knownInverse = known ? inverseResponseChannels(known) : null;
     this.solveResponse = known === null && (prior === null || resolveCalibrated);
-    this.prior = knownModel?.ok ? knownModel.model : (prior ?? core.responseModelSrgb());
+    if (worker && !worker.failure) {
+      this.remote = { worker, store: worker.newRadiometryStore() };
+      this.state.solvesOn = 'worker';
+    }
     if (known) this.response = known;
     else if (prior && !this.solveResponse) {
       const table = core.responseInverseTable(prior);
@@ -98,24 +119,49 @@ export class PixelRadiometry {
     return [k.fx / t.factor, k.fy / t.factor, k.cx / t.factor, k.cy / t.factor, t.width, t.height];
   }
 
-  /** A kept image into the store (from its stored texture, rows top-down). */
+  /** The solve's prior (as the worker fits it: the source's response, the calibration, or sRGB). */
+  private priorOnThisThread(): ResponseModelData {
+    if (!this.priorHere) {
+      const knownModel = this.knownInverse ? this.core.responseModelFromTable(this.knownInverse) : null;
+      this.priorHere = knownModel?.ok ? knownModel.model : (this.prior ?? this.core.responseModelSrgb());
+    }
+    return this.priorHere;
+  }
+
+  /** A kept image into the store (from its stored texture, rows top-down), and into the worker's copy. */
   addKept(image: StoredImage): void {
     const t = this.thumbnail(image.texture, image.intrinsics.width, image.intrinsics.height, false);
-    const problem = this.store.addImage(image.imageId, poseArray(image.worldFromCamera), PixelRadiometry.intrinsicsOf(image.intrinsics, t), t.rgb, t.width, t.height, 0, image.probe);
+    const pose = poseArray(image.worldFromCamera);
+    const intrinsics = PixelRadiometry.intrinsicsOf(image.intrinsics, t);
+    const problem = this.store.addImage(image.imageId, pose, intrinsics, t.rgb, t.width, t.height, 0, image.probe);
     if (problem) {
       this.state.message = `image ${image.imageId} not used for radiometry: ${problem}`;
     } else {
       this.addedSinceSolve++;
       this.changed = true;
+      // The same checks run there: what this store took, the worker's takes.
+      this.remote?.worker.radiometryAdd(this.remote.store, { id: image.imageId, pose, intrinsics, rgb: t.rgb.slice(), width: t.width, height: t.height, group: image.probe }).catch((e: Error) => this.workerFailed(e));
     }
     this.state.images = this.store.imageCount();
   }
 
   remove(imageId: number): void {
-    this.store.removeImage(imageId);
+    if (this.store.removeImage(imageId)) this.remote?.worker.radiometryRemove(this.remote.store, imageId).catch((e: Error) => this.workerFailed(e));
     this.exposures.delete(imageId);
     this.changed = true;
     this.state.images = this.store.imageCount();
+  }
+
+  /** The worker is gone: solves run on this thread from now on (its store holds every image). */
+  private workerFailed(e: Error): void {
+    if (!this.remote) return;
+    this.remote = null;
+    this.inFlight = null;
+    this.arrived = null;
+    this.state.solvesOn = 'main';
+    this.state.message = `${e.message}: radiometry solves run on the main thread`;
+    // Whatever the lost solve covered is solved again at the next chance.
+    this.changed = true;
   }
 
   /** Whether the store changed since the last solve (a new solve would find something new). */
@@ -149,16 +195,64 @@ export class PixelRadiometry {
     return this.addedSinceSolve >= solveAfterNewImages(this.store.imageCount());
   }
 
+  /** Whether solves run in the worker (their answers come on a later frame). */
+  get solvesInWorker(): boolean {
+    return this.remote !== null;
+  }
+
+  /** Whether a solve was asked of the worker and its answer not applied yet. */
+  get solving(): boolean {
+    return this.inFlight !== null || this.arrived !== null;
+  }
+
+  /** Whether a worker's answer is here, to be applied by applyArrived. */
+  get hasArrived(): boolean {
+    return this.arrived !== null;
+  }
+
   /**
-   * Solves every stored image's exposure (and the response); returns false when the solve
-   * failed (the previous estimates stay). The session's scale is kept: the new solve's log
-   * exposures are shifted by the median difference to the previous ones on shared images.
+   * Solves every stored image's exposure (and the response): on this thread at once
+   * (returns whether it solved: false when it failed, and the previous estimates stay), or
+   * asked of the worker (returns false; applyArrived applies its answer). The session's
+   * scale is kept: the new solve's log exposures are shifted by the median difference to
+   * the previous ones on shared images.
    */
   solve(): boolean {
+    if (this.remote && (this.inFlight || this.arrived)) return false; // one at a time: still stale after it
     this.addedSinceSolve = 0;
     this.changed = false;
     if (this.store.imageCount() < 2) return false;
-    const r = this.store.solve({ solveResponse: this.solveResponse, prior: this.prior });
+    const options = { solveResponse: this.solveResponse };
+    if (this.remote) {
+      const remote = this.remote;
+      this.inFlight = remote.worker
+        .radiometrySolve(remote.store, { options, prior: this.prior, knownInverse: this.knownInverse })
+        .then((reply) => {
+          if (this.remote !== remote) return;
+          this.inFlight = null;
+          this.arrived = reply;
+        })
+        .catch((e: Error) => this.workerFailed(e));
+      return false;
+    }
+    return this.apply(this.store.solve({ ...options, prior: this.priorOnThisThread() }));
+  }
+
+  /** Waits for the worker's answer in flight, if any (then applyArrived applies it). */
+  async settle(): Promise<void> {
+    await this.inFlight;
+  }
+
+  /** The worker's answer, adopted by this thread's store and applied; false when none came or the solve failed. */
+  applyArrived(): boolean {
+    const a = this.arrived;
+    if (!a) return false;
+    this.arrived = null;
+    this.store.adopt(a.solution, a.options);
+    return this.apply(a.solution);
+  }
+
+  private apply(r: RadiometrySolution): boolean {
     this.state.lastSolve = r;
     this.state.message = r.message;
     if (!r.ok) return false;
@@ -201,6 +295,8 @@ export class PixelRadiometry {
   }
 
   dispose(): void {
+    if (this.remote) this.remote.worker.radiometryDispose(this.remote.store);
+    this.remote = null;
     this.store.delete();
     this.box.dispose();
   }

@@ -25,6 +25,7 @@ const CORE_API = {
   calibrateFromBracket: true,
   estimateClippedSources: true,
   RadiometryStore: true,
+  openCvEntryCount: true,
 } as const satisfies Record<Exclude<keyof LumicapCoreModule, 'HEAPU8'>, true>; // HEAPU8: emscripten's heap view, not a binding
 
 export const CORE_API_NAMES = Object.keys(CORE_API) as Array<keyof typeof CORE_API>;

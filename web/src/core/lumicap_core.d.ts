@@ -392,6 +392,10 @@ export interface RadiometrySolution {
   /** Natural log of each image's exposure, relative (log t = 0 for the first image of its component). */
   logExposures: number[];
   components: number[];
+  /** Per image, the pairs with usable samples it took part in (0: not connected, not used by estimates). */
+  imagePairs: number[];
+  /** Per image, whether its exposure was given (fixed), not estimated. */
+  known: boolean[];
   response: ResponseModelData;
   responseSolved: boolean;
   scaleFromData: boolean;
@@ -419,6 +423,8 @@ export interface RadiometryStoreHandle {
   imageCount(): number;
   solve(options: RadiometryOptionsData): RadiometrySolution;
   estimateExposure(pose: number[], intrinsics: number[], rgb: Uint8Array, width: number, height: number, group: number): ExposureEstimateData;
+  /** Takes another store's solve (same images, e.g. the worker's) and its options as the current one, without solving. */
+  adopt(solution: RadiometrySolution, options: RadiometryOptionsData): void;
   delete(): void;
 }
 
@@ -445,4 +451,6 @@ export interface LumicapCoreModule {
    */
   calibrateFromBracket(images: Uint8Array[], width: number, height: number, channels: number, seconds: number[], debevecWeights: 'paper' | 'opencv'): BracketCalibrationData;
   RadiometryStore: new () => RadiometryStoreHandle;
+  /** Calls of the entry points that run OpenCV (opencv_entries.h) in this instance of the core so far. */
+  openCvEntryCount(): number;
 }

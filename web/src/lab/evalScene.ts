@@ -68,6 +68,8 @@ export interface EvalSettings {
   exportProbes?: boolean;
   /** The IBL of every engine and of the truth: compact sources as lights (default) or all prefiltered (npm run eval -- --compact-sources off). */
   compactSources?: CompactSourceMode;
+  /** Where every engine's radiometry solves run: the core's worker (default) or the main thread (npm run eval -- --solves main: the first version). */
+  radiometryThread?: 'worker' | 'main';
 }
 
 /** What the phone engines recovered against the truth (their last radiometry solve). */
@@ -450,8 +452,9 @@ async function captureSession(source: SyntheticSource, engines: Engines, anchor:
     for (const [name, engine] of Object.entries(engines)) {
       const input = name === 'hdr-lumicap-phone-clean-poses' ? cleanPoseFrame(frame) : isPhone(name) ? phone : frame;
       const d = engine.onFrame(input, isPhone(name) ? PHONE_CAPABILITIES : source.capabilities);
-      // Each registration applied before the next frame: the figures do not depend on the worker's timing.
+      // Each registration and radiometry solve applied before the next frame: the figures do not depend on the worker's timing.
       await engine.capture.settleDrift();
+      await engine.capture.settleRadiometry();
       if (engine === ours && d.keep) run.kept++;
       if (d.keep) keptBy[name] = (keptBy[name] ?? 0) + 1;
     }
@@ -464,7 +467,10 @@ async function captureSession(source: SyntheticSource, engines: Engines, anchor:
     if (run.coverage80Seconds === null && seen >= 0.8) run.coverage80Seconds = t;
     if (i % 100 === 99) log(`  ${spec.id}: frame ${i + 1}/${source.frameCount}`);
   }
-  for (const engine of Object.values(engines)) engine.capture.finishPendingWork();
+  for (const engine of Object.values(engines)) {
+    await engine.capture.settleRadiometry(true); // the last images solved, as the first version did in finishPendingWork
+    engine.capture.finishPendingWork();
+  }
   log(`  ${spec.id}: kept and built per engine: ${Object.entries(engines).map(([name, e]) => `${name} ${keptBy[name] ?? 0} kept, probes [${e.capture.builtProbes().map((b) => b.probe).join(' ')}]`).join('; ')}`);
   return run;
 }
@@ -654,7 +660,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   const ibl = new IblProcessor(gpu, undefined, settings.compactSources ?? 'lights');
   // Builds finish a fixed number of frames after their extraction, not once the GPU has
   // passed the read's fence (the app's way): the figures do not depend on the GPU's timing.
-  const deterministic = { extractionReadFrames: EVAL_EXTRACTION_READ_FRAMES };
+  const deterministic = { extractionReadFrames: EVAL_EXTRACTION_READ_FRAMES, radiometryThread: settings.radiometryThread ?? 'worker' };
   const engines: Engines = {
     'hdr-lumicap': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { ...deterministic, faceSize: n }),
     'hdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { ...deterministic, faceSize: n, ...THESIS_HDR }),

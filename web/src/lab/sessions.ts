@@ -32,7 +32,9 @@ export async function captureSource(gpu: GpuContext, core: LumicapCoreModule, ib
     // Each drift registration applied before the next frame, as the eval does: the
     // result does not depend on the worker's timing.
     await pipeline.capture.settleDrift();
+    await pipeline.capture.settleRadiometry();
   }
+  await pipeline.capture.settleRadiometry(true);
   pipeline.capture.finishPendingWork();
   return pipeline;
 }
