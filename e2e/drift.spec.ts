@@ -107,3 +107,51 @@ test("a crashed worker leaves the capture running uncorrected with a message; th
   expect(r.next.workerFailure).toBeNull();
   expect(r.next.registered, "the next session's new worker registers").toBeGreaterThan(r.crashed.registeredAtCrash);
 });
+
+test("a crashed worker moves a phone's radiometry solves to the main thread with a message; capture goes on and the next session solves in its worker", async ({ page }) => {
+  await openLab(page);
+  const r = await page.evaluate(async () => {
+    const { gpu, core, blocks: lab } = window.lumicapLab!;
+    const config = { ...lab.DEFAULT_SYNTHETIC, panoramaName: 'lebombo_1k.hdr', seed: 23, durationSeconds: 12, fps: 10, width: 320, height: 240, exposure: 'auto' as const, noise: true, encoding: 'png' as const, poseError: lab.REALISTIC_POSES };
+    const source = await lab.SyntheticSource.create(gpu, config, 'look-around');
+    const ibl = new lab.IblProcessor(gpu);
+    // A phone: no exposure times and no response (the eval's phone frames).
+    const phone = { canSetExposure: false, knowsResponse: false };
+    const run = async (crashAtFrame: number) => {
+      const pipeline = new lab.ProbePipeline(gpu, core, ibl, null, { faceSize: 32 });
+      const capture = pipeline.capture;
+      let solvesAtCrash = 0;
+      let crashMessage = '';
+      for (let i = 0; i < source.frameCount; i++) {
+        if (i === crashAtFrame) {
+          solvesAtCrash = capture.radiometryState?.solves ?? 0;
+          crashMessage = String(await capture.crashDriftWorkerForTest());
+        }
+        const frame = await source.frame(i);
+        capture.onFrame({ ...frame, exposure: { seconds: 0, iso: 0, source: 'unknown' } }, phone);
+        await capture.settleDrift();
+        await capture.settleRadiometry();
+      }
+      capture.finishPendingWork();
+      const s = capture.radiometryState!;
+      const out = { builds: capture.completedBuilds.length, solves: s.solves, solvesAtCrash, solvesOn: s.solvesOn, workerFailure: s.workerFailure, crashMessage };
+      pipeline.dispose();
+      return out;
+    };
+    const crashed = await run(60);
+    const next = await run(Number.MAX_SAFE_INTEGER);
+    ibl.dispose();
+    source.dispose();
+    return { crashed, next };
+  });
+  console.log(`worker crash, phone radiometry: ${JSON.stringify(r)}`);
+  expect(r.crashed.solvesAtCrash, 'solves in the worker before the crash').toBeGreaterThan(0);
+  expect(r.crashed.crashMessage).toContain('failed');
+  expect(r.crashed.solvesOn).toBe('main');
+  expect(r.crashed.workerFailure).toContain("the core's worker failed");
+  expect(r.crashed.solves, 'solves after the crash, on the main thread').toBeGreaterThan(r.crashed.solvesAtCrash);
+  expect(r.crashed.builds, 'the capture carried on').toBeGreaterThan(1);
+  expect(r.next.solvesOn).toBe('worker');
+  expect(r.next.workerFailure).toBeNull();
+  expect(r.next.solves).toBeGreaterThan(0);
+});

@@ -55,7 +55,7 @@ export interface AppSnapshot {
   /** The response prior of the capture: its origin ('session bracket', 'device' or 'none': sRGB) and what happened. */
   calibration: { origin: string; message: string };
   /** Exposures and response from the pixels (sources without them), null otherwise. */
-  radiometry: { solves: number; images: number; responseSolved: boolean; exposureSpanStops: number; message: string; solvesOn: 'worker' | 'main' } | null;
+  radiometry: { solves: number; images: number; responseSolved: boolean; exposureSpanStops: number; message: string; solvesOn: 'worker' | 'main'; workerFailure: string | null } | null;
   /**
    * Calls of the main thread's core into its OpenCV entry points so far
    * (opencv_entries.h): the start-up self-check's one alignEcc; the capture's
@@ -165,7 +165,7 @@ export function automationApi(
         groundTruth: app.hasGroundTruth,
         calibration: { origin: app.calibration.origin, message: app.calibration.message },
         radiometry: capture?.radiometryState
-          ? (({ solves, images, message, lastSolve, solvesOn }) => ({ solves, images, message, solvesOn, responseSolved: lastSolve?.responseSolved ?? false, exposureSpanStops: lastSolve?.exposureSpanStops ?? 0 }))(capture.radiometryState)
+          ? (({ solves, images, message, lastSolve, solvesOn, workerFailure }) => ({ solves, images, message, solvesOn, workerFailure, responseSolved: lastSolve?.responseSolved ?? false, exposureSpanStops: lastSolve?.exposureSpanStops ?? 0 }))(capture.radiometryState)
           : null,
         mainThreadOpenCvCalls: openCvCalls(),
       };

@@ -55,6 +55,8 @@ export interface RadiometryState {
   message: string;
   /** Where solves run now: 'worker', or 'main' (asked for, or after the worker failed). */
   solvesOn: 'worker' | 'main';
+  /** Why the worker's solves stopped (it failed: they run on the main thread since), or null. */
+  workerFailure: string | null;
 }
 
 const poseArray = (p: Pose) => [...p.position, ...p.orientation];
@@ -80,7 +82,7 @@ export class PixelRadiometry {
   /** Images added or removed since the last solve. */
   private changed = false;
   private lastEstimate: { seconds: number; at: number } | null = null;
-  readonly state: RadiometryState = { solves: 0, lastSolve: null, images: 0, message: '', solvesOn: 'main' };
+  readonly state: RadiometryState = { solves: 0, lastSolve: null, images: 0, message: '', solvesOn: 'main', workerFailure: null };
   private readonly knownInverse: ResponseTableData | null;
 
   constructor(
@@ -159,7 +161,8 @@ export class PixelRadiometry {
     this.inFlight = null;
     this.arrived = null;
     this.state.solvesOn = 'main';
-    this.state.message = `${e.message}: radiometry solves run on the main thread`;
+    this.state.workerFailure = `${e.message}: radiometry solves run on the main thread`;
+    this.state.message = this.state.workerFailure;
     // Whatever the lost solve covered is solved again at the next chance.
     this.changed = true;
   }

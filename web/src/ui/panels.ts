@@ -25,7 +25,8 @@ function radiometryText(engine: CaptureSession): string {
   if (!r) return engine.options.radiometry === 'none' ? 'unknown: t = 1 (radiometry off)' : 'from the source';
   const s = r.lastSolve;
   if (!s) return `from the pixels: ${r.images} images, no solve yet`;
-  return `from the pixels: ${s.ids.length} images, ${s.exposureSpanStops.toFixed(1)} stops, response ${s.responseSolved ? 'solved' : 'prior'}${r.message ? ` (${r.message})` : ''}`;
+  const failure = r.workerFailure ? `; ${r.workerFailure}` : '';
+  return `from the pixels: ${s.ids.length} images, ${s.exposureSpanStops.toFixed(1)} stops, response ${s.responseSolved ? 'solved' : 'prior'}${r.message && r.message !== r.workerFailure ? ` (${r.message})` : ''}${failure}`;
 }
 
 export function showCapture(dl: HTMLElement, engine: CaptureSession, d: FrameDecision, hint: string): void {
