@@ -99,6 +99,13 @@ test('bench smoke: every figure measured, both sides decide and align alike, the
   expect(r.replay.onSyncReadback.frames).toBe(60);
   expect(r.replay.onDriftOff.frames).toBe(60);
   expect(r.replay.onDriftOff.registered).toBe(0);
+  // The phone replays: the same frames without exposure times, solved from the pixels; the
+  // main thread's core calls OpenCV only when the solves are put there (?solves=main).
+  for (const x of [r.replay.phone, r.replay.phoneMainSolves]) expect(x.frames).toBe(60);
+  expect(r.replay.phone.radiometrySolves).toBeGreaterThan(0);
+  expect(r.replay.phone.mainThreadOpenCvCalls).toBe(0);
+  expect(r.replay.phoneMainSolves.mainThreadOpenCvCalls).toBeGreaterThanOrEqual(r.replay.phoneMainSolves.radiometrySolves);
+  expect(r.replay.phoneMainSolves.radiometrySolves).toBeGreaterThan(0);
   for (const x of [r.replay.on, r.replay.onSyncReadback]) expect(Object.values(x.longestCopyStepMs).every((v) => Number.isFinite(v) && v >= 0)).toBe(true);
   expect(r.rebuild.images).toBeGreaterThan(0);
   expect(r.core.keptWasm).toBe(r.core.keptNative); // the same C++ decides the same

@@ -42,6 +42,10 @@ try {
     row('capture off', r.off);
     row('capture on, drift correction on', r.on);
     row('capture on, drift correction off', r.onDriftOff);
+    for (const [name, x] of [["as a phone's camera, capture on, solves in the worker", r.phone], ["as a phone's camera, capture on, solves on the main thread", r.phoneMainSolves]] as const) {
+      row(name, x);
+      console.log(`  ${x.radiometrySolves} radiometry solves; the main thread's OpenCV calls during the replay: ${x.mainThreadOpenCvCalls}`);
+    }
     console.log(`ratios: on / off mean ${(r.on.meanFrameMs / r.off.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.off.medianFrameMs).toFixed(2)}x; drift on / off mean ${(r.on.meanFrameMs / r.onDriftOff.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.onDriftOff.medianFrameMs).toFixed(2)}x`);
   } else if (values.only === 'copies') {
     // The read-backs alone: the capture-on replay as the app runs it, with synchronous map copies, and with synchronous extraction reads.

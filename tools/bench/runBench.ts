@@ -27,6 +27,8 @@ export interface BenchOptions {
   grid: number;
   /** App query of the session replayed with capture on and off. */
   replayQuery: string;
+  /** The same session as a phone's camera gives it (no exposure times, no response: the capture's phone path). */
+  phoneReplayQuery: string;
   coreFrames: number;
   eccRepetitions: number;
   /** Fetch @techstark/opencv-js@4.5.2 for the size comparison (network on first use). */
@@ -41,12 +43,14 @@ export interface BenchOptions {
 // 16 x 16 grid per face (1536 directions) so a sun's highlight is hit by some of them.
 export const FULL_BENCH: BenchOptions = {
   prefilterScenes: ['kiara_1_dawn_1k.hdr', 'rooitou_park_1k.hdr', 'studio_small_03_1k.hdr'], prefilterSizes: [128, 256], repetitions: 5, grid: 16,
-  replayQuery: 'session=data/sessions/demo.zip', coreFrames: 200000, eccRepetitions: 20, download: true,
+  replayQuery: 'session=data/sessions/demo.zip', phoneReplayQuery: 'session=data/sessions/demo.zip&camera=phone', coreFrames: 200000, eccRepetitions: 20, download: true,
 };
 
 export const SMOKE_BENCH: BenchOptions = {
   prefilterScenes: ['kiara_1_dawn_1k.hdr'], prefilterSizes: [64], repetitions: 1, grid: 4,
   replayQuery: 'synthetic=kiara_1_dawn_1k.hdr&seed=3&duration=6&width=160&height=120&exposure=bracketed&encoding=png&trajectory=look-around&face=32',
+  // The synthetic phone camera: auto exposure (a phone's), no metadata given to the capture.
+  phoneReplayQuery: 'synthetic=kiara_1_dawn_1k.hdr&seed=3&duration=6&width=160&height=120&exposure=auto&camera=phone&encoding=png&trajectory=look-around&face=32',
   coreFrames: 2000, eccRepetitions: 2, download: false,
 };
 
@@ -94,6 +98,13 @@ export interface ReplayRow {
   longestExtractionStepMs: { extract: number; finish: number };
   /** Deferred reads collected, and those that waited for the GPU (the fence had not passed). */
   extractionReads: { collected: number; waited: number };
+  /** The session's camera as recorded (exposure times, response), or as a phone gives it (?camera=phone: both from the pixels). */
+  camera: 'recorded' | 'phone';
+  /** Where the radiometry solves ran (camera 'phone'): the core's worker (the app's default) or the main thread (?solves=main). */
+  solves: 'worker' | 'main';
+  radiometrySolves: number;
+  /** Calls of the main thread's core into OpenCV from the page API's start (after the self-check) to the replay's end (opencv_entries.h). */
+  mainThreadOpenCvCalls: number;
   frames: number;
   sessionSeconds: number;
   wallSeconds: number;
@@ -105,7 +116,7 @@ export interface ReplayRow {
 
 export interface BenchResult {
   prefilter: PrefilterRow[];
-  replay: { off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow; onSyncReadback: ReplayRow; onSyncExtraction: ReplayRow; meanRatio: number; medianRatio: number };
+  replay: { off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow; onSyncReadback: ReplayRow; onSyncExtraction: ReplayRow; phone: ReplayRow; phoneMainSolves: ReplayRow; meanRatio: number; medianRatio: number };
   rebuild: { faceSize: number; images: number; fill: string; medianMs: number; samplesMs: number[]; flatFillMedianMs: number; ratioToPmrem: number | null };
   core: { frames: number; wasmNsPerFrame: number; nativeNsPerFrame: number; ratio: number; keptWasm: number; keptNative: number };
   ecc: { size: number; repetitions: number; wasmMs: number; nativeMs: number; ratio: number; warpDifferencePx: number; correlation: number };
@@ -178,38 +189,42 @@ const RECORD_FRAME_TIMES = `(() => {
   const extractionSteps = [];
   let api;
   window.__frameTimes = times;
+  window.__openCvAtStart = -1;
   window.__copySteps = copySteps;
   window.__extractionSteps = extractionSteps;
   Object.defineProperty(window, 'lumicap', {
     configurable: true,
     get: () => api,
-    set: (value) => { api = value; value.on('frame', () => { times.push(performance.now()); copySteps.push(value.debug.cpuCopySteps()); extractionSteps.push(value.debug.extractionSteps()); }); },
+    set: (value) => { api = value; window.__openCvAtStart = value.state().mainThreadOpenCvCalls; value.on('frame', () => { times.push(performance.now()); copySteps.push(value.debug.cpuCopySteps()); extractionSteps.push(value.debug.extractionSteps()); }); },
   });
 })();`;
 
 /** The app replays the session as fast as it can, capture off or on; frame times from its 'frame' events. */
-async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', readback: 'async' | 'sync' = 'async', drift: 'on' | 'off' = 'on', extraction: 'deferred' | 'sync' = 'deferred'): Promise<ReplayRow> {
+async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', readback: 'async' | 'sync' = 'async', drift: 'on' | 'off' = 'on', extraction: 'deferred' | 'sync' = 'deferred', camera: 'recorded' | 'phone' = 'recorded', solves: 'worker' | 'main' = 'worker'): Promise<ReplayRow> {
   await page.addInitScript({ content: RECORD_FRAME_TIMES });
-  await page.goto(`/?${o.replayQuery}&speed=max&model=lantern&capture=${capture}&readback=${readback}&drift=${drift}&extraction=${extraction}`);
+  const query = camera === 'phone' ? o.phoneReplayQuery : o.replayQuery;
+  await page.goto(`/?${query}&speed=max&model=lantern&capture=${capture}&readback=${readback}&drift=${drift}&extraction=${extraction}&solves=${solves}`);
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended' || !!document.body.dataset.error, null, { timeout: 600000 });
   const r = await page.evaluate(() => {
     const s = window.lumicap!.state().source!;
     const d = window.lumicap!.state().capture?.drift ?? null;
     const c = window.lumicap!.state().capture;
-    const recorded = window as unknown as { __frameTimes: number[]; __copySteps: number[]; __extractionSteps: number[] };
+    const recorded = window as unknown as { __frameTimes: number[]; __copySteps: number[]; __extractionSteps: number[]; __openCvAtStart: number };
+    const openCv = window.lumicap!.state().mainThreadOpenCvCalls - recorded.__openCvAtStart;
+    const radiometrySolves = window.lumicap!.state().radiometry?.solves ?? 0;
     const x = c?.extraction ?? { longestStepMs: { extract: 0, finish: 0 }, reads: { collected: 0, waited: 0 } };
-    return { error: document.body.dataset.error ?? '', longestCopyMs: c?.longestCopyMs ?? 0, longestCopyStepMs: c?.longestCopyStepMs ?? { request: 0, read: 0, convert: 0 }, clock: recorded.__frameTimes, copySteps: recorded.__copySteps, extractionSteps: recorded.__extractionSteps, extractionStepMs: x.longestStepMs, extractionReads: x.reads, label: s.label, registered: d?.registered ?? 0, refused: d?.refused ?? 0 };
+    return { error: document.body.dataset.error ?? '', longestCopyMs: c?.longestCopyMs ?? 0, longestCopyStepMs: c?.longestCopyStepMs ?? { request: 0, read: 0, convert: 0 }, clock: recorded.__frameTimes, copySteps: recorded.__copySteps, extractionSteps: recorded.__extractionSteps, extractionStepMs: x.longestStepMs, extractionReads: x.reads, label: s.label, registered: d?.registered ?? 0, refused: d?.refused ?? 0, openCv, radiometrySolves };
   });
   if (r.error) throw new Error(`replay failed: ${r.error}`);
   if (r.clock.length < 2) throw new Error(`replay recorded ${r.clock.length} frame events (the frame-time recorder did not run)`);
-  const session = await sessionSpan(page, o.replayQuery);
+  const session = await sessionSpan(page, query);
   const frameMs = r.clock.slice(1).map((t, i) => t - r.clock[i]!);
   const copyFrameMs = frameMs.filter((_, i) => r.copySteps[i + 1]! > r.copySteps[i]!);
   const extractionFrameMs = frameMs.filter((_, i) => r.extractionSteps[i + 1]! > r.extractionSteps[i]!);
   const intervals = [...frameMs].sort((a, b) => a - b);
   const wall = (r.clock[r.clock.length - 1]! - r.clock[0]!) / 1000;
-  return { capture, drift: capture === 'off' ? 'off' : drift, registered: r.registered, refused: r.refused, readback, longestCopyMs: r.longestCopyMs, longestCopyStepMs: r.longestCopyStepMs, copyFrames: copyFrameMs.length, longestCopyFrameMs: copyFrameMs.length ? Math.max(...copyFrameMs) : 0, extraction, extractionFrames: extractionFrameMs.length, longestExtractionFrameMs: extractionFrameMs.length ? Math.max(...extractionFrameMs) : 0, longestExtractionStepMs: r.extractionStepMs, extractionReads: r.extractionReads, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
+  return { capture, drift: capture === 'off' ? 'off' : drift, registered: r.registered, refused: r.refused, readback, longestCopyMs: r.longestCopyMs, longestCopyStepMs: r.longestCopyStepMs, copyFrames: copyFrameMs.length, longestCopyFrameMs: copyFrameMs.length ? Math.max(...copyFrameMs) : 0, extraction, extractionFrames: extractionFrameMs.length, longestExtractionFrameMs: extractionFrameMs.length ? Math.max(...extractionFrameMs) : 0, longestExtractionStepMs: r.extractionStepMs, extractionReads: r.extractionReads, camera, solves, radiometrySolves: r.radiometrySolves, mainThreadOpenCvCalls: r.openCv, longestFrameMs: intervals[intervals.length - 1]!, p99FrameMs: intervals[Math.floor(0.99 * (intervals.length - 1))]!, frames: r.clock.length, sessionSeconds: session, wallSeconds: wall, meanFrameMs: (wall * 1000) / intervals.length, medianFrameMs: intervals[Math.floor(intervals.length / 2)]!, throughput: session / wall };
 }
 
 /** First to last frame time of the session in `query` (in the lab). */
@@ -320,11 +335,21 @@ export async function comparePrefilters(page: Page, o: BenchOptions, log: (s: st
 }
 
 /** The replay with capture off, on, and on without the drift correction (`npm run bench -- --only replay`). */
-export async function compareReplays(page: Page, o: BenchOptions): Promise<{ off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow }> {
+export async function compareReplays(page: Page, o: BenchOptions): Promise<{ off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow; phone: ReplayRow; phoneMainSolves: ReplayRow }> {
   const off = await replay(page, o, 'off');
   const on = await replay(page, o, 'hdr');
   const onDriftOff = await replay(page, o, 'hdr', 'async', 'off');
-  return { off, on, onDriftOff };
+  const { phone, phoneMainSolves } = await comparePhoneReplays(page, o);
+  return { off, on, onDriftOff, phone, phoneMainSolves };
+}
+
+/**
+ * The session as a phone's camera gives it (exposures and response from the pixels),
+ * capture and drift correction on, with the radiometry solves in the worker (the app's
+ * default) and on the main thread (the first version).
+ */
+async function comparePhoneReplays(page: Page, o: BenchOptions): Promise<{ phone: ReplayRow; phoneMainSolves: ReplayRow }> {
+  return { phone: await replay(page, o, 'hdr', 'async', 'on', 'deferred', 'phone', 'worker'), phoneMainSolves: await replay(page, o, 'hdr', 'async', 'on', 'deferred', 'phone', 'main') };
 }
 
 /**
@@ -349,6 +374,8 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   log(`replay, capture on, synchronous map copies: longest frame ${onSyncReadback.longestFrameMs.toFixed(0)} ms; map copies at most ${onSyncReadback.longestCopyMs.toFixed(1)} ms of a frame (async: ${on.longestCopyMs.toFixed(1)} ms)`);
   const onSyncExtraction = await replay(page, o, 'hdr', 'async', 'on', 'sync');
   log(`replay, capture on, synchronous extraction reads: longest of ${onSyncExtraction.extractionFrames} build frames ${onSyncExtraction.longestExtractionFrameMs.toFixed(0)} ms (deferred: ${on.longestExtractionFrameMs.toFixed(0)} ms of ${on.extractionFrames})`);
+  const { phone, phoneMainSolves } = await comparePhoneReplays(page, o);
+  log(`replay as a phone's camera, capture on: solves in the worker ${phone.meanFrameMs.toFixed(1)} ms/frame (${phone.radiometrySolves} solves, main thread's OpenCV calls ${phone.mainThreadOpenCvCalls}); on the main thread ${phoneMainSolves.meanFrameMs.toFixed(1)} ms/frame (${phoneMainSolves.radiometrySolves} solves, ${phoneMainSolves.mainThreadOpenCvCalls} calls)`);
   const rb = await rebuild(page, o);
   log(`rebuild: ${rb.medianMs.toFixed(0)} ms (${rb.images} images, face ${rb.faceSize}, fill ${rb.fill}); flat ambient fill ${rb.flatFillMedianMs.toFixed(0)} ms`);
   const pmremAtSize = prefilter.find((p) => p.size === rb.faceSize);
@@ -359,7 +386,7 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   const download = downloadSizes(o.download);
   return {
     prefilter,
-    replay: { off, on, onDriftOff, onSyncReadback, onSyncExtraction, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
+    replay: { off, on, onDriftOff, onSyncReadback, onSyncExtraction, phone, phoneMainSolves, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
     rebuild: { ...rb, ratioToPmrem: pmremAtSize ? rb.medianMs / pmremAtSize.pmremMs : null },
     core, ecc, download,
   };

@@ -140,6 +140,9 @@ async function main(): Promise<void> {
   const radiometryParam = params.get('radiometry') ?? 'pixels';
   if (radiometryParam !== 'pixels' && radiometryParam !== 'none') showError(`URL parameter radiometry=${radiometryParam} must be pixels or none; using pixels`);
   const radiometry = radiometryParam === 'none' ? 'none' : 'pixels';
+  // A session as a phone's camera gives it (no exposure times, no response) or with its metadata: sourceFromUrl applies it.
+  const cameraParam = params.get('camera');
+  if (cameraParam !== null && cameraParam !== 'phone' && cameraParam !== 'metadata') showError(`URL parameter camera=${cameraParam} must be phone (no exposure times, no response) or metadata; using metadata`);
   // Where the radiometry solves run: the core's worker (default) or the main thread (the first version, for comparison).
   const solvesParam = params.get('solves') ?? 'worker';
   if (solvesParam !== 'worker' && solvesParam !== 'main') showError(`URL parameter solves=${solvesParam} must be worker or main; using worker`);

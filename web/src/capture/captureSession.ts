@@ -111,8 +111,8 @@ export class CaptureSession {
   private drift: DriftCorrection | null = null;
   /** The core's worker (HDR with the drift correction or the radiometry solves there), started on its first request. */
   private readonly worker: CoreWorker | null = null;
-  /** The probe whose build waited for a radiometry solve from the worker (it waits once: then it builds with the last one). */
-  private solveWaitedFor: number | null = null;
+  /** The probe whose build waits for a radiometry solve from the worker, and that solve (it waits for one only). */
+  private solveWaitedFor: { probe: number; request: number } | null = null;
   /** When each probe was last rebuilt for moved images (session seconds): at most one such rebuild per STALE_REBUILD_SECONDS. */
   private readonly staleBuiltAt = new Map<number, number>();
   private sessionSeconds = 0;
@@ -587,11 +587,12 @@ export class CaptureSession {
   private radiometryWait(probe: number): boolean {
     const r = this.radiometry;
     if (!r?.solvesInWorker) return false;
-    if (r.solving) return true;
-    if (!r.stale || this.solveWaitedFor === probe) return false;
-    this.solveRadiometry();
-    this.solveWaitedFor = probe;
-    return r.solving;
+    const waited = this.solveWaitedFor;
+    if (waited?.probe === probe) return !r.isAnswered(waited.request);
+    if (!r.solving && r.stale) this.solveRadiometry();
+    if (!r.solving) return false;
+    this.solveWaitedFor = { probe, request: r.latestRequest };
+    return true;
   }
 
   private extractBuild(): void {

@@ -72,6 +72,9 @@ export class PixelRadiometry {
   /** A solve on its way from the worker, and its answer once it came (applied by applyArrived). */
   private inFlight: Promise<void> | null = null;
   private arrived: { solution: RadiometrySolution; options: RadiometryOptionsData } | null = null;
+  /** Solves asked of the worker, and those whose answer was applied (or lost with the worker): request k is done once answered >= k. */
+  private requested = 0;
+  private answered = 0;
   /** Exposure (relative seconds) of every image in the last solve, in the session's scale. */
   private readonly exposures = new Map<number, number>();
   /** Added to each solve's log exposures to keep the session's scale. */
@@ -160,6 +163,7 @@ export class PixelRadiometry {
     this.remote = null;
     this.inFlight = null;
     this.arrived = null;
+    this.answered = this.requested;
     this.state.solvesOn = 'main';
     this.state.workerFailure = `${e.message}: radiometry solves run on the main thread`;
     this.state.message = this.state.workerFailure;
@@ -208,6 +212,16 @@ export class PixelRadiometry {
     return this.inFlight !== null || this.arrived !== null;
   }
 
+  /** The latest solve asked of the worker (0: none yet); `isAnswered` says when it has been applied. */
+  get latestRequest(): number {
+    return this.requested;
+  }
+
+  /** Whether request `k` (latestRequest when it was made) has been applied, or was lost with the worker. */
+  isAnswered(k: number): boolean {
+    return this.answered >= k;
+  }
+
   /** Whether a worker's answer is here, to be applied by applyArrived. */
   get hasArrived(): boolean {
     return this.arrived !== null;
@@ -228,6 +242,7 @@ export class PixelRadiometry {
     const options = { solveResponse: this.solveResponse };
     if (this.remote) {
       const remote = this.remote;
+      this.requested++;
       this.inFlight = remote.worker
         .radiometrySolve(remote.store, { options, prior: this.prior, knownInverse: this.knownInverse })
         .then((reply) => {
@@ -251,6 +266,7 @@ export class PixelRadiometry {
     const a = this.arrived;
     if (!a) return false;
     this.arrived = null;
+    this.answered++;
     this.store.adopt(a.solution, a.options);
     return this.apply(a.solution);
   }

@@ -3,10 +3,12 @@
 //   ?synthetic=<panorama.hdr>&...  render a synthetic session on the GPU
 //                                  (seed, duration, exposure, trajectory, response, noise, encoding, roll)
 //   (nothing)                      the bundled demo session (the app loops it)
+//   ?session=<url>&camera=phone    the recording without its exposure times and response (phoneCamera.ts)
 import { sameOriginUrl } from '../common/sameOrigin';
 import type { GpuContext } from '../gpu/gpuContext';
 import { decodeWithBrowser } from './browserImageCodec';
 import type { FrameSource } from './frameSource';
+import { asPhoneCamera } from './phoneCamera';
 import { ReplaySource } from './replaySource';
 import { SessionError } from './sessionErrors';
 import { syntheticConfigFromParams } from './synthetic/configFromParams';
@@ -34,5 +36,7 @@ export async function sourceFromUrl(search: string, gpu: GpuContext, pageUrl: st
   } catch (e) {
     throw new SessionError('off-origin', `session=${(e as Error).message}`);
   }
-  return ReplaySource.fromUrl(url, decodeWithBrowser);
+  const replay = await ReplaySource.fromUrl(url, decodeWithBrowser);
+  // A synthetic session renders its phone camera itself; a recorded one drops what a phone would not give.
+  return p.get('camera') === 'phone' ? asPhoneCamera(replay) : replay;
 }
