@@ -102,9 +102,10 @@ describe('the core worker (issue #16)', () => {
   it('the radiometry solves and the calibration call OpenCV in the worker, or on the main thread only as the fallbacks', () => {
     // pixelRadiometry.ts solves on the main thread only with radiometryThread 'main' or
     // after the worker failed; calibration.ts calibrates there only after the worker
-    // failed (and the eval's lab calibrates its bracket directly). e2e/live-ar.spec.ts
-    // counts the main thread's calls at run time (mainThreadOpenCvCalls).
-    expect(radiometryOpenCvCallers().filter((f) => !f.startsWith('lab/'))).toEqual(['app/calibration.ts', 'capture/pixelRadiometry.ts', 'core/core.worker.ts']);
+    // failed (and the eval's lab calibrates its bracket directly); coreWorker.ts's
+    // solvePrior is the prior's fit, called by the worker and by that fallback.
+    // e2e/live-ar.spec.ts counts the main thread's calls at run time (mainThreadOpenCvCalls).
+    expect(radiometryOpenCvCallers().filter((f) => !f.startsWith('lab/'))).toEqual(['app/calibration.ts', 'capture/pixelRadiometry.ts', 'core/core.worker.ts', 'core/coreWorker.ts']);
     const probe = path.join(SRC, 'capture', '__solve_probe__.ts');
     expect(radiometryOpenCvCallers({ [probe]: 'export const f = (store: { solve(): void }) => store.solve();\n' })).toContain('capture/__solve_probe__.ts');
   });

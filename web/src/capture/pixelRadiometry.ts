@@ -22,7 +22,7 @@
 // exactly as if this store had solved. The answer comes on a later frame; the capture
 // applies it between builds (captureSession.ts). Without a worker, or once it has failed,
 // this thread solves, at once, as the first version did (`radiometryThread: 'main'`).
-import type { CoreWorker } from '../core/coreWorker';
+import { type CoreWorker, solvePrior } from '../core/coreWorker';
 import type { LumicapCoreModule, RadiometryOptionsData, RadiometrySolution, RadiometryStoreHandle, ResponseModelData, ResponseTableData } from '../core/lumicap_core';
 import type { GpuContext } from '../gpu/gpuContext';
 import { BoxDownsamplePass, type Thumbnail } from '../gpu/passes/boxDownsample';
@@ -126,10 +126,7 @@ export class PixelRadiometry {
 
   /** The solve's prior (as the worker fits it: the source's response, the calibration, or sRGB). */
   private priorOnThisThread(): ResponseModelData {
-    if (!this.priorHere) {
-      const knownModel = this.knownInverse ? this.core.responseModelFromTable(this.knownInverse) : null;
-      this.priorHere = knownModel?.ok ? knownModel.model : (this.prior ?? this.core.responseModelSrgb());
-    }
+    this.priorHere ??= solvePrior(this.core, this.knownInverse, this.prior);
     return this.priorHere;
   }
 

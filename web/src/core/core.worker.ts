@@ -2,7 +2,7 @@
 // answers each request in order. A request the core rejects is answered with its
 // message; a failure to start the core is answered for every request.
 import { loadBrowserCore } from './browserCore';
-import type { CoreWorkerReply, CoreWorkerRequest, RadiometrySolveRequest, RadiometrySolveReply } from './coreWorker';
+import { type CoreWorkerReply, type CoreWorkerRequest, type RadiometrySolveReply, solvePrior } from './coreWorker';
 import type { LumicapCoreModule, RadiometryStoreHandle, ResponseModelData } from './lumicap_core';
 
 let core: Promise<LumicapCoreModule> | null = null;
@@ -14,15 +14,6 @@ self.onmessage = (e: MessageEvent<CoreWorkerRequest>) => {
   if (e.data.kind === 'crash') throw new Error('asked to crash (a test of the failure path)');
   void answer(e.data);
 };
-
-/** The prior a solve fixes the response's exponent with: given, fitted to the source's response, or sRGB. */
-function priorOf(module: LumicapCoreModule, args: RadiometrySolveRequest): ResponseModelData {
-  if (args.knownInverse) {
-    const fit = module.responseModelFromTable(args.knownInverse);
-    if (fit.ok) return fit.model;
-  }
-  return args.prior ?? module.responseModelSrgb();
-}
 
 function storeOf(module: LumicapCoreModule, key: number) {
   let s = stores.get(key);
@@ -44,7 +35,7 @@ function run(module: LumicapCoreModule, request: Exclude<CoreWorkerRequest, { ki
       return storeOf(module, request.store).store.removeImage(request.imageId);
     case 'radiometrySolve': {
       const s = storeOf(module, request.store);
-      s.prior ??= priorOf(module, request.args);
+      s.prior ??= solvePrior(module, request.args.knownInverse, request.args.prior);
       const options = { ...request.args.options, prior: s.prior };
       const reply: RadiometrySolveReply = { solution: s.store.solve(options), options };
       return reply;

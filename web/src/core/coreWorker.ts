@@ -7,7 +7,7 @@
 // request in flight with a message and refuses the later ones (the capture goes on: the
 // drift uncorrected, the radiometry solved on the main thread); the next session makes a
 // new worker.
-import type { BracketCalibrationData, RadiometryOptionsData, RadiometrySolution, ResponseModelData, ResponseTableData, RotationRegistrationResult } from './lumicap_core';
+import type { BracketCalibrationData, LumicapCoreModule, RadiometryOptionsData, RadiometrySolution, ResponseModelData, ResponseTableData, RotationRegistrationResult } from './lumicap_core';
 import { clipText } from '../common/untrustedText';
 
 /** A registration's inputs: rotation_registration.h (OpenCV-convention intrinsics). */
@@ -43,6 +43,19 @@ export interface RadiometrySolveRequest {
   options: Omit<RadiometryOptionsData, 'prior'>;
   prior: ResponseModelData | null;
   knownInverse: ResponseTableData | null;
+}
+
+/**
+ * The prior a radiometry solve fixes the response's exponent with: fitted to the source's
+ * response when it gives one, else the calibration, else sRGB (both fits are OpenCV's:
+ * made where the solve runs, the worker or, in its fallback, the main thread).
+ */
+export function solvePrior(module: LumicapCoreModule, knownInverse: ResponseTableData | null, prior: ResponseModelData | null): ResponseModelData {
+  if (knownInverse) {
+    const fit = module.responseModelFromTable(knownInverse);
+    if (fit.ok) return fit.model;
+  }
+  return prior ?? module.responseModelSrgb();
 }
 
 /** A bracket for the calibration (calibrateFromBracket's arguments, RGBA8 images). */
