@@ -22,8 +22,18 @@ test('a kept image registered to the true map recovers a known 0.3-2.5 degree of
     const inverse = lab.createInverseResponseTexture(gl, source.cameraResponse);
     const store = new lab.ImageStore(gl, 320);
     const worker = new lab.CoreWorker();
-    const drift = new lab.DriftCorrection(gpu, worker);
-    const version = drift.filter.newMapVersion(0, new Map(), 1);
+    // The true map as a version whose images are six error-free 100-degree views at t = 0
+    // (the six cube directions): a registration to it measures the image's offset itself.
+    const views = [[[0, 1, 0], 0], [[0, 1, 0], 90], [[0, 1, 0], 180], [[0, 1, 0], 270], [[1, 0, 0], 90], [[1, 0, 0], -90]] as const;
+    const truthImages = views.map(([axis, degrees], i) => {
+      const q = lab.quatFromAxisAngle(axis, (degrees * Math.PI) / 180);
+      return { imageId: -1 - i, timestampSeconds: 0, builtOrientation: q, worldFromCamera: { position: [0, 0, 0] as [number, number, number], orientation: q }, reportedOrientation: q, intrinsics: { fx: 50, fy: 50, cx: 60, cy: 60, width: 120, height: 120 }, exposureSeconds: 1, distanceMetres: 0 };
+    });
+    // One correction per case: the offsets are arbitrary, not a drift the filter should believe in.
+    const correction = () => {
+      const d = new lab.DriftCorrection(gpu, worker);
+      return { drift: d, version: d.newMapVersion(0, 0, truthImages) };
+    };
     const cases: Array<{ offsetDegrees: number; errorDegrees: number; registration: string }> = [];
     const axes = [[0, 1, 0], [1, 0, 0], [0.6, 0.64, 0.48], [0, 0, 1], [-0.48, 0.6, 0.64]];
     const offsets = [0.3, 0.8, 1.5, 2.5, 2.0];
@@ -33,16 +43,20 @@ test('a kept image registered to the true map recovers a known 0.3-2.5 degree of
       const offset = lab.quatFromAxisAngle(axes[k]!, (offsets[k]! * Math.PI) / 180);
       const reported = lab.quatMultiply(truth, offset); // camera frame: true = reported * offset^-1
       const img = store.store({ ...frame, worldFromCamera: { position: frame.worldFromCamera.position, orientation: reported } }, frame.index, 0, 0);
+      const { drift, version } = correction();
       drift.request(img, cube, version, inverse);
       await drift.settle((id) => store.get(id), () => []);
       const expected = lab.quatToRotationVector(lab.quatMultiply(truth, lab.quatConjugate(reported)));
-      const z = img.registeredOffset ?? [Number.NaN, Number.NaN, Number.NaN];
-      cases.push({ offsetDegrees: offsets[k]!, errorDegrees: (Math.hypot(z[0] - expected[0], z[1] - expected[1], z[2] - expected[2]) * 180) / Math.PI, registration: img.registration });
+      const answer = drift.trace.at(-1);
+      const z = answer?.kind === 'registration' && answer.measured ? answer.measured : ([Number.NaN, Number.NaN, Number.NaN] as const);
+      drift.dispose();
+      cases.push({ offsetDegrees: offsets[k]!, errorDegrees: (Math.hypot(z[0]! - expected[0], z[1]! - expected[1], z[2]! - expected[2]) * 180) / Math.PI, registration: img.registration });
     }
     // A textureless view (a flat wall against a flat map) is refused, not trusted.
     lab.uploadCubeFaces(gl, cube, Array.from({ length: 6 }, () => new Float32Array(128 * 128 * 4).fill(1)));
     const flat = await source.frame(0);
     const flatImg = store.store({ ...flat, image: { width: flat.image.width, height: flat.image.height, pixels: new Uint8Array(flat.image.width * flat.image.height * 4).fill(128) } }, 999, 0, 0);
+    const { drift, version } = correction();
     drift.request(flatImg, cube, version, inverse);
     await drift.settle((id) => store.get(id), () => []);
     const flatResult = { registration: flatImg.registration, reason: drift.stats.lastRefusal };

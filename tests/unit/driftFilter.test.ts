@@ -1,105 +1,160 @@
-// The drift filter (web/src/capture/driftFilter.ts) against a simulated tracker whose
-// yaw drifts at a known rate, measured as the capture measures it: registrations to map
-// versions whose own bias is the mean error of the images they were built from. The
-// truth of each quantity is known here, so each tolerance is a multiple of what the
+// The drift estimate (web/src/capture/driftFilter.ts, driftEstimator.ts) against a
+// simulated tracker whose yaw drifts at a known rate with per-image jitter, measured as
+// the capture measures it: registrations to maps that are mosaics of the images they
+// were built from, each image placed with the estimate it had at its build, so a
+// registration is aligned with the images under its view (mosaicWeights.ts). The truth
+// of each quantity is known here, so each tolerance is a multiple of what the
 // measurement noise allows (stated per test).
 import { describe, expect, it } from 'vitest';
 import { DriftFilter, angleBetweenDegrees, quatToRotationVector, rotationVectorToQuat } from '../../web/src/capture/driftFilter';
+import { type BuildImage, DriftEstimator } from '../../web/src/capture/driftEstimator';
 import { SplitMix64 } from '../../web/src/common/rng';
+import type { Quat } from '../../web/src/common/vec';
 
 const DEG = Math.PI / 180;
+const INTRINSICS = { fx: 250, fy: 250, cx: 160, cy: 120, width: 320, height: 240 };
 
-/** A session: the truth theta(t) = rate t; maps built at buildTimes from the images before them; a registration every 0.5 s. */
-function simulate(ratePerMinuteDeg: number, seconds: number, noiseDeg: number, seed: number, buildEvery = 10) {
-  const rate = (ratePerMinuteDeg * DEG) / 60;
-  const truth = (t: number) => rate * t;
-  const rng = new SplitMix64(seed);
-  const f = new DriftFilter();
-  // The first map, from images at 0..2 s the filter corrected (it knew nothing yet: their
-  // error is -theta(t_i), so the map's bias b = mean theta(t_i)).
-  let times = [0, 0.5, 1, 1.5, 2];
-  let bias = times.reduce((s, t) => s + truth(t) - f.offsetAt(t)[1], 0) / times.length;
-  let version = f.newMapVersion(2, new Map(), times.length, 1);
-  let registered: number[] = [];
-  const errors: number[] = [];
-  for (let t = 2.5; t <= seconds + 1e-9; t += 0.5) {
-    // z = theta(t) - b + noise (the registration sees the image's jitter too: here one noise term).
-    f.update(t, [0.01 * rng.normal(), truth(t) - bias + noiseDeg * DEG * rng.normal(), -0.02 * rng.normal()], version);
-    registered.push(t);
-    errors.push(Math.abs(f.offsetAt(t)[1] - truth(t)) / DEG);
-    if (Math.abs(t % buildEvery) < 1e-9) {
-      // A rebuild from the registered images: each took z + b^ (error b^ - b), so the new
-      // map's bias is b - b^ (b^ read now, before the new version).
-      const bHat = f.biasOf(version)[1];
-      bias = bias - bHat;
-      version = f.newMapVersion(t, new Map([[version, registered.length]]), 0);
-      registered = [];
-      times = [];
-    }
-  }
-  return { f, truth, errors, bias, version };
+interface SimImage {
+  imageId: number;
+  timestampSeconds: number;
+  reportedOrientation: Quat;
+  /** The true yaw offset: drift plus jitter (radians). */
+  truth: number;
+  registered: boolean;
 }
 
-describe('drift filter', () => {
-  it('tracks a steady 3 and 10 deg/min yaw drift within 0.1 deg RMS after 20 s, through a first map biased by the early drift and rebuilds', () => {
-    // Noise 0.15 deg per registration (the eval's jitter); after 20 s some 40 measurements
-    // fix the offset to a few hundredths of a degree (one sigma; 0.1 is about 3 sigma).
+/**
+ * A session: truth theta(t) = rate t plus 0.15-degree jitter per image, an image every
+ * 0.5 s (reported orientation: identity, so an image's offset is its orientation). A map
+ * is rebuilt every `buildEvery` s from all images so far, each placed with its estimate
+ * then; each new image is registered to the latest map, aligned with 1-3 of its images
+ * (random shares), measured with 0.03-degree registration noise.
+ */
+function simulate(ratePerMinuteDeg: number, seconds: number, seed: number, buildEvery = 10) {
+  const rate = (ratePerMinuteDeg * DEG) / 60;
+  const rng = new SplitMix64(seed);
+  const est = new DriftEstimator();
+  const images: SimImage[] = [];
+  const add = (t: number) => {
+    const img: SimImage = { imageId: images.length, timestampSeconds: t, reportedOrientation: [0, 0, 0, 1], truth: rate * t + 0.15 * DEG * rng.normal(), registered: false };
+    images.push(img);
+    return img;
+  };
+  const placed = new Map<number, number>(); // image id -> yaw the latest build used
+  let version = 0;
+  let members: SimImage[] = [];
+  const build = () => {
+    members = [...images];
+    const built: BuildImage[] = members.map((img) => {
+      const q = est.orientationOf(img, img.registered);
+      placed.set(img.imageId, quatToRotationVector(q)[1]);
+      return { ...img, builtOrientation: q, worldFromCamera: { orientation: q }, intrinsics: INTRINSICS, exposureSeconds: 0.01, distanceMetres: 0 };
+    });
+    version = est.newMapVersion(built);
+  };
+  for (let t = 0; t <= 2 + 1e-9; t += 0.5) add(t);
+  build();
+  const driftErrors: number[] = [];
+  for (let t = 2.5; t <= seconds + 1e-9; t += 0.5) {
+    const img = add(t);
+    // Aligned with 1-3 images of the map: z = theta_j + sum w (u_k - theta_k) + noise.
+    const count = 1 + Math.floor(rng.uniform() * 3);
+    const shares = new Float64Array(members.length);
+    for (let c = 0; c < count; c++) shares[Math.floor(rng.uniform() * members.length)]! += 1 / count;
+    let z = img.truth + 0.03 * DEG * rng.normal();
+    shares.forEach((w, k) => (z += w * (placed.get(members[k]!.imageId)! - members[k]!.truth)));
+    img.registered = est.apply(img, version, shares, [0, z, 0]) === 'accepted';
+    driftErrors.push(Math.abs(est.filter.offsetAt(t)[1] - rate * t) / DEG);
+    if (Math.abs(t % buildEvery) < 1e-9) build();
+  }
+  const imageErrors = images.map((img) => Math.abs(est.offsetOf(img, img.registered)[1] - img.truth) / DEG);
+  return { est, images, driftErrors, imageErrors, rate };
+}
+
+const median = (v: number[]) => [...v].sort((a, b) => a - b)[Math.floor(v.length / 2)]!;
+
+describe('drift estimate', () => {
+  it('tracks a steady 3 and 10 deg/min yaw drift within 0.1 deg RMS after 20 s, through maps that are mosaics of images placed with their estimates then', () => {
+    // Each registration's noise is mostly the jitter of the images it is aligned with
+    // (0.15 deg / sqrt(1..3)); after 20 s some 40 of them fix the rate, and theta with
+    // it, to a few hundredths of a degree (one sigma; 0.1 is about 3 sigma).
     for (const perMinute of [3, 10]) {
       for (const seed of [1, 2, 3]) {
-        const { errors } = simulate(perMinute, 60, 0.15, seed);
-        const late = errors.slice(36); // t >= 20.5 s
+        const { driftErrors } = simulate(perMinute, 60, seed);
+        const late = driftErrors.slice(36); // t >= 20.5 s
         const rms = Math.sqrt(late.reduce((s, e) => s + e * e, 0) / late.length);
-        console.log(`${perMinute} deg/min seed ${seed}: rms ${rms.toFixed(3)} max ${Math.max(...late).toFixed(3)}`);
         expect(rms, `${perMinute} deg/min, seed ${seed}`).toBeLessThan(0.1);
       }
     }
   });
 
-  it('estimates the map bias, not only the difference: the first map is off by the drift of its images (0.167 deg here, so a filter without it would miss by that)', () => {
-    const { f, truth, bias, version } = simulate(10, 40, 0.15, 4, 1000); // one map version all session
-    // The first map's true bias: mean of 10 deg/min over 0..2 s = 0.167 deg.
-    expect(bias / DEG).toBeCloseTo(10 / 60, 3);
-    expect(Math.abs(f.biasOf(version)[1] - bias) / DEG).toBeLessThan(0.05);
-    expect(Math.abs(f.offsetAt(40)[1] - truth(40)) / DEG).toBeLessThan(0.1);
+  it("a registered image's own offset corrects its jitter: its median error is below the jitter's own (the filtered drift alone leaves that)", () => {
+    // The filtered drift alone leaves each image its jitter: median |N(0, 0.15)| = 0.10 deg.
+    // A registered one is left with the registration noise (0.03) and the unregistered
+    // first map's jitter, averaged over the 1-3 images it was aligned with and passed on.
+    // Pooled over 10 sessions (one session's median moves by about 0.1 of itself).
+    const registered: number[] = [];
+    const filteredOnly: number[] = [];
+    for (let seed = 1; seed <= 10; seed++) {
+      const { images, imageErrors, est } = simulate(3, 60, seed);
+      images.forEach((img, i) => {
+        if (!img.registered) return;
+        registered.push(imageErrors[i]!);
+        filteredOnly.push(Math.abs(est.filter.offsetAt(img.timestampSeconds)[1] - img.truth) / DEG);
+      });
+    }
+    expect(registered.length).toBeGreaterThan(1000);
+    console.log(`registered images' yaw error, median: ${median(registered).toFixed(3)} deg; the filtered drift alone ${median(filteredOnly).toFixed(3)} deg`);
+    expect(median(registered)).toBeLessThan(0.85 * median(filteredOnly));
   });
 
-  it('refuses an implausible answer and keeps its estimate; pitch and roll are not drift', () => {
-    const { f } = simulate(3, 20, 0.15, 6);
-    const before = f.offsetAt(20.5)[1];
-    expect(f.update(20.5, [0, before + 5 * DEG, 0], 1)).toBe(false);
-    expect(f.offsetAt(20.5)[1]).toBe(before);
-    const o = f.offsetAt(21);
+  it('registrations to one map whose views fall on different images each find their own image: not the map-wide mean error', () => {
+    // A map of two images placed 0.6 deg apart in error (+0.3 and -0.3 deg); images aligned
+    // with one or the other. The mean model would put every registered image 0.3 deg off.
+    const est = new DriftEstimator();
+    const image = (id: number, t: number, yaw: number): BuildImage => {
+      const q = rotationVectorToQuat([0, yaw, 0]);
+      return { imageId: id, timestampSeconds: t, builtOrientation: q, worldFromCamera: { orientation: q }, reportedOrientation: [0, 0, 0, 1], intrinsics: INTRINSICS, exposureSeconds: 0.01, distanceMetres: 0 };
+    };
+    // Truth 0 (no drift): the two map images are placed at +0.3 and -0.3 deg.
+    const version = est.newMapVersion([image(0, 0, 0.3 * DEG), image(1, 0, -0.3 * DEG)]);
+    const results: number[] = [];
+    for (let j = 0; j < 8; j++) {
+      const img = { imageId: 10 + j, timestampSeconds: 1 + j * 0.1, reportedOrientation: [0, 0, 0, 1] as Quat };
+      const onFirst = j % 2 === 0;
+      const z = onFirst ? 0.3 * DEG : -0.3 * DEG; // the true offset 0 plus the placed error of the image it is aligned with
+      expect(est.apply(img, version, onFirst ? [1, 0] : [0, 1], [0, z, 0])).toBe('accepted');
+      results.push(Math.abs(est.offsetOf(img, true)[1]) / DEG);
+    }
+    // Exact data: the only error is the filter's rate from these measurements (none: z - u = 0).
+    for (const e of results) expect(e).toBeLessThan(1e-9);
+  });
+
+  it('refuses an implausible answer and keeps its estimate; pitch and roll are not drift; a pruned or unknown version is refused', () => {
+    const { est, images } = simulate(3, 20, 6);
+    const before = est.filter.offsetAt(20.5)[1];
+    const version = est.newMapVersion([{ ...images[0]!, builtOrientation: null, worldFromCamera: { orientation: [0, 0, 0, 1] }, intrinsics: INTRINSICS, exposureSeconds: 0.01, distanceMetres: 0 }]);
+    const img = { imageId: 999, timestampSeconds: 20.5, reportedOrientation: [0, 0, 0, 1] as Quat };
+    expect(est.apply(img, version, [1], [0, before + 5 * DEG, 0])).toBe('implausible');
+    expect(est.filter.offsetAt(20.5)[1]).toBe(before);
+    const o = est.filter.offsetAt(21);
     expect(o[0]).toBe(0);
     expect(o[2]).toBe(0);
-    expect(f.update(21, [Number.NaN, 0, 0], 1)).toBe(false);
-  });
-
-  it('keeps a bounded state: old map versions freeze at their last estimate', () => {
-    const f = new DriftFilter();
-    const first = f.newMapVersion(1, new Map(), 5);
-    f.update(2, [0, 0.001, 0], first);
-    const kept = f.biasOf(first)[1];
-    for (let i = 0; i < 40; i++) f.newMapVersion(3 + i, new Map(), 5);
-    expect(f.biasOf(first)[1]).toBe(kept); // frozen, not lost
-    expect(f.update(50, [0, 0.001, 0], first)).toBe(true); // still usable as a measurement
+    expect(est.filter.update(21, Number.NaN, 1, 1e-6)).toBe(false);
+    expect(est.apply(img, 12345, [1], [0, before, 0])).toBe('version gone');
   });
 
   it("a session whose clock starts late (a live page's XR time) gives the same estimates once told its start", () => {
-    const run = (t0: number) => {
+    const run = (t0: number, told: boolean) => {
       const f = new DriftFilter();
-      f.startAt(t0);
-      const v = f.newMapVersion(t0 + 2, new Map(), 5, t0 + 1);
-      for (let t = 2.5; t <= 20; t += 0.5) f.update(t0 + t, [0, 0.001 * t - 0.001, 0], v);
-      return [f.offsetAt(t0 + 20)[1], f.biasOf(v)[1]];
+      if (told) f.startAt(t0);
+      // A 3.6 deg/min drift measured over 2 s spans.
+      for (let t = 2.5; t <= 20; t += 0.5) f.update(t0 + t, 0.001 * 2, 2, (0.2 * DEG) ** 2);
+      return f.offsetAt(t0 + 20)[1];
     };
-    const [a, b] = [run(0), run(3600)];
-    expect(b[0]).toBeCloseTo(a[0]!, 9);
-    expect(b[1]).toBeCloseTo(a[1]!, 9);
+    expect(run(3600, true)).toBeCloseTo(run(0, true), 9);
     // Not told, the prior would be predicted over the hour: a different (wrong) answer.
-    const f = new DriftFilter();
-    const v = f.newMapVersion(3602, new Map(), 5, 3601);
-    for (let t = 2.5; t <= 20; t += 0.5) f.update(3600 + t, [0, 0.001 * t - 0.001, 0], v);
-    expect(Math.abs(f.offsetAt(3620)[1] - a[0]!)).toBeGreaterThan(1e-4);
+    expect(Math.abs(run(3600, false) - run(0, true))).toBeGreaterThan(1e-4);
   });
 
   it('rotation vectors and quaternions round-trip, and angles are in degrees', () => {

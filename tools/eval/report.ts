@@ -3,7 +3,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { METHODS } from '../../web/src/lab/evalMethods';
-import type { MethodResult, SceneResult } from '../../web/src/lab/evalScene';
+import type { DriftTraceTruth, MethodResult, SceneResult } from '../../web/src/lab/evalScene';
 
 /** The phone engines' radiometry, per scene: one table row each. */
 function radiometryRows(results: SceneResult[]): string[] {
@@ -105,16 +105,23 @@ export function summarise(results: SceneResult[]): MethodResult[] {
   }));
 }
 
-/** The figures that must repeat exactly with the same seeds (everything but wall time and images). */
-/** The drift correction's table: per scene and HDR engine, the kept images' true orientation error, reported and as used. */
+/** The drift correction's table: per scene and HDR engine, the kept images' true orientation error, reported and as used, and the accepted registrations' own error. */
 function orientationRows(results: SceneResult[]): string[] {
-  const rows = ['| scene | method | images | reported median | reported p90 | used median | used p90 | registered | refused |', '|---|---|---|---|---|---|---|---|---|'];
+  const rows = ['| scene | method | images | reported median | reported p90 | used median | used p90 | registered | refused | registration error RMS |', '|---|---|---|---|---|---|---|---|---|---|'];
   for (const r of results) for (const m of r.methods) {
     const o = m.orientation;
-    if (o && !m.method.includes('/')) rows.push(`| ${r.spec.id} | ${m.method} | ${o.images} | ${f(o.reportedMedian)} | ${f(o.reportedP90)} | ${f(o.usedMedian)} | ${f(o.usedP90)} | ${o.registered} | ${o.refused} |`);
+    if (o && !m.method.includes('/')) rows.push(`| ${r.spec.id} | ${m.method} | ${o.images} | ${f(o.reportedMedian)} | ${f(o.reportedP90)} | ${f(o.usedMedian)} | ${f(o.usedP90)} | ${o.registered} | ${o.refused} | ${o.trace ? f(registrationErrorRms(o.trace)) : '-'} |`);
   }
   return rows;
 }
+
+/** RMS over accepted registrations of their own yaw error under the mosaic model (degrees; DriftTraceTruth). */
+function registrationErrorRms(trace: DriftTraceTruth): number {
+  const errors = trace.registrations.flatMap((r) => (r[3] === 1 && r[5] !== null ? [r[5]] : []));
+  return errors.length > 0 ? Math.sqrt(errors.reduce((s, e) => s + e * e, 0) / errors.length) : Number.NaN;
+}
+
+/** The figures that must repeat exactly with the same seeds (everything but wall time and images). */
 
 /** Coverage against what the session saw: the view ceiling, the kept images' views, the map's coverage (lumicap's engines). */
 function coverageRows(results: SceneResult[]): string[] {
@@ -203,7 +210,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     '',
     '## Orientation of the kept images (drift correction)',
     '',
-    "Degrees between each kept image's orientation and the synthetic camera's truth, over the images each engine holds at the end: as the tracker reported it, and as the builds use it (lumicap's engines register each kept image to the probe's map in a worker and filter the drift, capture/driftCorrection.ts; **-drift-off** takes the tracker's poses; **-clean-poses** is fed the true poses).",
+    "Degrees between each kept image's orientation and the synthetic camera's truth, over the images each engine holds at the end: as the tracker reported it, and as the builds use it (lumicap's engines register each kept image to the probe's map in a worker and filter the drift, capture/driftCorrection.ts; **-drift-off** takes the tracker's poses; **-clean-poses** is fed the true poses). **Registration error RMS**: the accepted registrations' measured yaw against what the truth says they should measure, the image's true offset plus the mean error of the build's images under its view as they were placed (capture/mosaicWeights.ts; per registration in eval.json's orientation.trace).",
     '',
     ...orientationRows(results),
     '',

@@ -26,9 +26,9 @@ import { applyClippedPatch, carryClippedSources } from './clippedSources';
 import { MAX_EXTRACTION_WAIT_FRAMES } from './extractionReadback';
 import type { FillMethod } from './holeFill';
 import type { CaptureStrategy } from './captureStrategy';
-import { DriftCorrection, type DriftStats, REBUILD_AFTER_DEGREES } from './driftCorrection';
+import { DriftCorrection, type DriftStats, type DriftTraceEvent, REBUILD_AFTER_DEGREES } from './driftCorrection';
 import { angleBetweenDegrees } from './driftFilter';
-import { MAX_SHARE_DISTANCE_METRES, neighbourWeight } from './farField';
+import { MAX_SHARE_DISTANCE_METRES, farFieldWeight, neighbourWeight } from './farField';
 import { HdrCapture } from './hdrCapture';
 import { ImageStore, type StoredImage } from './imageStore';
 import { createInverseResponseTexture, updateInverseResponseTexture } from './inverseResponseTexture';
@@ -148,7 +148,7 @@ export class CaptureSession {
     this.probes.readback = this.options.cpuCopyReadback;
     const radiometryInWorker = this.options.radiometry === 'pixels' && this.options.radiometryThread === 'worker';
     if (this.options.mode === 'hdr' && (this.options.driftCorrection || radiometryInWorker)) this.worker = new CoreWorker();
-    if (this.options.mode === 'hdr' && this.options.driftCorrection) this.drift = new DriftCorrection(gpu, this.worker!);
+    if (this.options.mode === 'hdr' && this.options.driftCorrection) this.drift = new DriftCorrection(gpu, this.worker!, (d) => farFieldWeight(d, this.scheduler.config.captureRadiusMetres), this.options.falloffFraction);
     this.createMethod();
     this.queue = new BuildQueue(
       {
@@ -241,8 +241,8 @@ export class CaptureSession {
     for (const m of saved.maps) {
       if (m.probe < 0 || m.probe >= this.scheduler.probeCount()) continue;
       const target = this.probes.adoptSaved(m.probe, m.builds, m.faces, this.clock);
-      // A kept map's bias is unknown to this session's filter: a version of its own.
-      if (this.drift) this.mapVersions.set(m.probe, this.drift.filter.newMapVersion(0, new Map(), 1));
+      // A kept map's images are unknown to this session: a version without them (no registration against it is trusted).
+      if (this.drift) this.mapVersions.set(m.probe, this.drift.newMapVersion(m.probe, 0, []));
       this.dependents?.restored(m.probe, target);
       restored.push(m.probe);
     }
@@ -313,6 +313,9 @@ export class CaptureSession {
    * assumption the projection makes, any map shows the same directions (the far-field
    * sharing's parallax risk; a poor match is refused). Registered to the map it helped
    * build, an image mostly finds itself, so one kept before any map keeps the filter's.
+   * (Choosing instead, among the 4 nearest, the map whose own images cover most of the
+   * view registered more images but left the mean error of the eval's auto scenes where
+   * it was, 0.203 against 0.204 degrees: not kept.)
    */
   private registerKept(kept: StoredImage): void {
     const site = this.scheduler.probeInfo(kept.probe);
@@ -347,6 +350,11 @@ export class CaptureSession {
   async settleDrift(): Promise<void> {
     if (!this.drift) return;
     if (await this.drift.settle((id) => this.images.get(id), () => this.images.all())) this.markMoved();
+  }
+
+  /** The drift correction's trace (driftCorrection.ts's DriftTraceEvent), empty when off. */
+  get driftTrace(): readonly DriftTraceEvent[] {
+    return this.drift?.trace ?? [];
   }
 
   /** The drift correction's figures (null when off): registrations, refusals, the filter's offset now, a worker failure. */
@@ -606,16 +614,7 @@ export class CaptureSession {
     // A new map version from here on (the map holds the new extraction; registrations
     // against it while its read-back is on its way count for it): its bias (the remaining
     // mean error of the images it was built from) is the filter's to estimate.
-    if (this.drift && !this.refilling) {
-      const registered = new Map<number, number>();
-      let filtered = 0;
-      let filteredTime = 0;
-      for (const img of this.buildImageList) {
-        if (img.registration === 'registered') registered.set(img.registeredVersion, (registered.get(img.registeredVersion) ?? 0) + 1);
-        else (filtered++, (filteredTime += img.timestampSeconds));
-      }
-      this.mapVersions.set(probe, this.drift.filter.newMapVersion(this.sessionSeconds, registered, filtered, filtered > 0 ? filteredTime / filtered : this.sessionSeconds));
-    }
+    if (this.drift && !this.refilling) this.mapVersions.set(probe, this.drift.newMapVersion(probe, this.sessionSeconds, this.buildImageList));
     this.noteExtractionStep('extract', performance.now() - started);
   }
 

@@ -2,32 +2,36 @@
 // error source and propose image alignment against it). Per kept image (HDR):
 //   1. the probe's map is rendered into the image's view with its current orientation
 //      (gpu/passes/mapView.ts, 160 x 120 grey, read back asynchronously);
-//   2. the wasm core in a worker (core/coreWorker.ts) registers the image to it with a
+//   2. the build's images under the view are found (mosaicWeights.ts): the map there is
+//      their mosaic; the rest of the view (fill from older maps, other probes, the
+//      pull-push) is masked out;
+//   3. the wasm core in a worker (core/coreWorker.ts) registers the image to it with a
 //      rotation-constrained ECC (rotation_registration.h), or refuses a weak result;
-//   3. an accepted registration is a measurement of the drift filter (driftFilter.ts):
-//      the image's offset in the map's frame, theta(t) - b_v for the map's version v.
-//      A registered image takes that offset plus the map's estimated bias; every other
-//      image and every new frame takes the filtered drift theta(t). Builds accumulate
-//      the corrected orientations; a probe whose images moved by more than
-//      REBUILD_AFTER_DEGREES since its last build is rebuilt (CaptureSession).
-// Images kept before their probe had a map keep the filter's correction: registered to
-// the map they make up, they mostly found themselves (in the eval their yaw stayed 0.25-0.3
-// degrees off, and every later image registered to that map inherited it). The main
-// thread does no registration: it renders, reads back and posts.
+//   4. an accepted registration goes to the estimate (driftEstimator.ts): a measurement
+//      of the drift rate, and the image's own offset relative to the images it was
+//      aligned with.
+// Every image takes the filtered drift at its time plus its own offset once registered;
+// builds accumulate those; a probe whose images moved by more than REBUILD_AFTER_DEGREES
+// since its last build is rebuilt (CaptureSession). Images kept before their probe had a
+// map keep the filtered drift. The main thread does no registration: it renders, reads
+// back, finds the shares and posts.
+import type { Intrinsics } from '../common/camera';
 import type { CoreWorker } from '../core/coreWorker';
 import { quatConjugate, quatMultiply, quatNormalize } from '../common/quat';
 import type { Quat } from '../common/vec';
 import type { GpuContext } from '../gpu/gpuContext';
 import { MapViewPass, type PendingMapView } from '../gpu/passes/mapView';
 import type { LayeredTarget } from '../gpu/targets';
-import { DriftFilter, angleBetweenDegrees, quatToRotationVector, rotationVectorToQuat } from './driftFilter';
+import { type DriftFilter, angleBetweenDegrees, quatToRotationVector } from './driftFilter';
+import { type BuildImage, DriftEstimator } from './driftEstimator';
+import { MOSAIC_GRID, type MosaicShares, mosaicWeights } from './mosaicWeights';
 import type { StoredImage } from './imageStore';
 
 /** The registration image's width (pixels): half the kept image's 320, about 0.4 degrees per pixel at 64 degrees. */
 export const REGISTRATION_WIDTH_PX = 160;
 /** A probe is rebuilt once its images' corrected orientations moved by more than this since its last build. */
 export const REBUILD_AFTER_DEGREES = 0.1;
-/** The map must have data under at least this share of the view to be worth a registration (the core refuses under 0.3: RotationRegistrationOptions.minOverlap). */
+/** The map must have data of its own images under at least this share of the view to be worth a registration (the core refuses under 0.3: RotationRegistrationOptions.minOverlap). */
 const MIN_MAP_COVERAGE = 0.3;
 
 /** How an image's orientation is corrected: by the filter until its own registration is accepted. */
@@ -36,7 +40,7 @@ export type RegistrationState = 'waiting' | 'pending' | 'registered' | 'refused'
 export interface DriftStats {
   requested: number;
   registered: number;
-  /** Refused by the core (texture, correlation, overlap, size) or by the filter's gate. */
+  /** Refused by the core (texture, correlation, overlap, size), for lack of the map's own data in view, or by the filter's gate. */
   refused: number;
   /** The last refusal's reason, for the overlay. */
   lastRefusal: string;
@@ -44,38 +48,84 @@ export interface DriftStats {
   workerFailure: string | null;
 }
 
+/**
+ * What the correction did, in order, for the eval's per-frame trace (bounded): each
+ * answer applied (the offset measured, the shares of the build's images it was aligned with,
+ * accepted or why not, the filter's state after) and each new map version (its images
+ * as placed), so the truth of a synthetic session can be joined to it. Angles in
+ * radians, times in the frames' seconds.
+ */
+export type DriftTraceEvent =
+  | { kind: 'registration'; imageId: number; version: number; t: number; reported: Quat; measured: [number, number, number] | null; shares: Array<[number, number]>; uncovered: number; accepted: boolean; reason: string; thetaAfter: number; rateAfter: number }
+  | { kind: 'version'; version: number; probe: number; t: number; images: Array<{ imageId: number; reported: Quat; used: Quat }> };
+
+/** The trace's length bound (events): a 60 s eval scene makes a few hundred. */
+const MAX_TRACE_EVENTS = 4096;
+
 interface InFlight {
   imageId: number;
   probe: number;
-  /** The map version rendered (its bias is the filter's). */
+  /** The map version rendered. */
   version: number;
   /** The orientation the map was rendered with (the image's at request time). */
   used: Quat;
+  intrinsics: Intrinsics;
   /** The registration image's intrinsics in OpenCV's convention (pixel centres at integers). */
   cv: { fx: number; fy: number; cx: number; cy: number };
   read: PendingMapView | null;
+  /** The build's images under the view (null: the version's images are not known). */
+  mosaic: MosaicShares | null;
   answer: Promise<void> | null;
 }
 
 export class DriftCorrection {
-  readonly filter = new DriftFilter();
+  readonly estimator: DriftEstimator;
   private pass: MapViewPass;
   private readonly inFlight: InFlight[] = [];
   /** Answers as they came back (the worker answers in request order), applied on the next poll, never inside a promise callback mid-frame. */
   private readonly answers: Array<{ flight: InFlight; rotation: Quat | null; reason: string }> = [];
   private readonly staleProbes = new Set<number>();
+  readonly trace: DriftTraceEvent[] = [];
   readonly stats: DriftStats = { requested: 0, registered: 0, refused: 0, lastRefusal: '', workerFailure: null };
 
   constructor(
     gpu: GpuContext,
     private readonly worker: CoreWorker,
+    /** A kept image's far-field weight in the builds, by its distance from the probe's centre (metres; farField.ts). */
+    imageWeight: (distanceMetres: number) => number = () => 1,
+    /** CaptureOptions.falloffFraction: the builds' border ramp. */
+    falloffFraction = 0.1,
   ) {
     this.pass = new MapViewPass(gpu);
+    this.estimator = new DriftEstimator(imageWeight, falloffFraction);
+  }
+
+  get filter(): DriftFilter {
+    return this.estimator.filter;
   }
 
   /** The orientation to use for a frame reported at time t: C(t) * reported. */
   orientationFor(reported: Quat, t: number): Quat {
     return quatNormalize(quatMultiply(this.filter.correctionAt(t), reported));
+  }
+
+  /**
+   * A probe's map was built from `images` (accumulated with their builtOrientation): a
+   * new map version (driftEstimator.ts), traced.
+   */
+  newMapVersion(probe: number, t: number, images: readonly BuildImage[]): number {
+    const version = this.estimator.newMapVersion(images);
+    if (this.trace.length < MAX_TRACE_EVENTS) {
+      this.trace.push({ kind: 'version', version, probe, t, images: images.map((img) => ({ imageId: img.imageId, reported: [...img.reportedOrientation], used: [...(img.builtOrientation ?? img.worldFromCamera.orientation)] })) });
+    }
+    return version;
+  }
+
+  /** The build's images of a map version under an image's view at its current orientation (null: not built here, or pruned). */
+  private viewMosaic(image: StoredImage, version: number): MosaicShares | null {
+    const built = this.estimator.versionImages(version);
+    if (!built || built.length === 0) return null;
+    return mosaicWeights({ orientation: image.worldFromCamera.orientation, intrinsics: registrationIntrinsics(image.intrinsics) }, built);
   }
 
   /** Starts the registration of a kept image to its probe's map (next polls carry it on). */
@@ -84,17 +134,14 @@ export class DriftCorrection {
       this.stats.workerFailure = this.worker.failure;
       return;
     }
-    const k = image.intrinsics;
-    const s = REGISTRATION_WIDTH_PX / k.width;
-    const width = REGISTRATION_WIDTH_PX;
-    const height = Math.round(k.height * s);
     const used: Quat = [...image.worldFromCamera.orientation];
-    const intrinsics = { fx: k.fx * s, fy: (k.fy * height) / k.height, cx: k.cx * s, cy: (k.cy * height) / k.height, width, height };
+    const intrinsics = registrationIntrinsics(image.intrinsics);
     const read = this.pass.render({ radiance: map.texture, image: image.texture, inverseResponse, worldFromCamera: image.worldFromCamera, intrinsics, exposureSeconds: image.exposureSeconds });
+    const mosaic = this.viewMosaic(image, version);
     image.registration = 'pending';
     this.stats.requested++;
     const cv = { fx: intrinsics.fx, fy: intrinsics.fy, cx: intrinsics.cx - 0.5, cy: intrinsics.cy - 0.5 };
-    this.inFlight.push({ imageId: image.imageId, probe: image.probe, version, used, cv, read, answer: null });
+    this.inFlight.push({ imageId: image.imageId, probe: image.probe, version, used, intrinsics, cv, read, mosaic, answer: null });
   }
 
   /**
@@ -111,29 +158,40 @@ export class DriftCorrection {
     for (const { flight, rotation, reason } of this.answers.splice(0)) {
       const img = images(flight.imageId);
       if (!img) continue; // released meanwhile
-      if (!rotation) {
+      const refuse = (why: string, measured: [number, number, number] | null) => {
         img.registration = 'refused';
         this.stats.refused++;
-        this.stats.lastRefusal = reason;
+        this.stats.lastRefusal = why;
+        this.note(img, flight, measured, false, why);
+      };
+      if (!rotation || !flight.mosaic) {
+        refuse(reason, null);
         continue;
       }
       // In the map's frame true = used * rotation (camera frame); the offset z = that * reported^-1.
       const measured = quatNormalize(quatMultiply(flight.used, rotation));
       const z = quatToRotationVector(quatMultiply(measured, quatConjugate(img.reportedOrientation)));
-      if (!this.filter.update(img.timestampSeconds, z, flight.version)) {
-        img.registration = 'refused';
-        this.stats.refused++;
-        this.stats.lastRefusal = `a ${angleBetweenDegrees(measured, flight.used).toFixed(2)} degree answer the drift filter found implausible`;
+      const outcome = this.estimator.apply(img, flight.version, flight.mosaic.shares, z);
+      if (outcome !== 'accepted') {
+        refuse(outcome === 'implausible' ? `a ${angleBetweenDegrees(measured, flight.used).toFixed(2)} degree answer the drift filter found implausible` : 'its map version is gone', z);
         continue;
       }
       img.registration = 'registered';
-      img.registeredOffset = z;
-      img.registeredVersion = flight.version;
       this.stats.registered++;
+      this.note(img, flight, z, true, '');
     }
     this.refresh(all());
     this.stats.workerFailure = this.worker.failure;
     return true;
+  }
+
+  private note(img: StoredImage, flight: InFlight, measured: [number, number, number] | null, accepted: boolean, reason: string): void {
+    if (this.trace.length >= MAX_TRACE_EVENTS) return;
+    const ids = this.estimator.versionImageIds(flight.version);
+    const shares: Array<[number, number]> = [];
+    flight.mosaic?.shares.forEach((w, k) => w > 0 && ids[k] !== undefined && shares.push([ids[k]!, w]));
+    const t = img.timestampSeconds;
+    this.trace.push({ kind: 'registration', imageId: img.imageId, version: flight.version, t, reported: [...img.reportedOrientation], measured, shares, uncovered: flight.mosaic?.uncovered ?? 1, accepted, reason, thetaAfter: this.filter.offsetAt(t)[1], rateAfter: this.filter.rate });
   }
 
   /** The filter's correction at time t, degrees about world y (yaw), x, z. */
@@ -142,20 +200,14 @@ export class DriftCorrection {
     return [(c[1] * 180) / Math.PI, (c[0] * 180) / Math.PI, (c[2] * 180) / Math.PI];
   }
 
-  /**
-   * Every image's orientation from the latest estimates: a registered one its offset in
-   * its map's frame plus that map's bias, the others the filtered drift at their time.
-   */
+  /** Every image's orientation from the latest estimates. */
   refresh(images: readonly StoredImage[]): void {
-    for (const img of images) {
-      if (img.registration === 'registered' && img.registeredOffset) {
-        const b = this.filter.biasOf(img.registeredVersion);
-        const offset = img.registeredOffset.map((v, i) => v + b[i]!);
-        img.worldFromCamera.orientation = quatNormalize(quatMultiply(rotationVectorToQuat(offset), img.reportedOrientation));
-      } else {
-        img.worldFromCamera.orientation = this.orientationFor(img.reportedOrientation, img.timestampSeconds);
-      }
-    }
+    for (const img of images) img.worldFromCamera.orientation = this.estimatedOrientation(img);
+  }
+
+  /** An image's orientation from the latest estimates: the filtered drift at its time, plus its own offset once registered. */
+  estimatedOrientation(img: StoredImage): Quat {
+    return this.estimator.orientationOf(img, img.registration === 'registered');
   }
 
   /** Marks a probe for a rebuild: its images moved since it was built. */
@@ -188,7 +240,7 @@ export class DriftCorrection {
     return this.poll(images, all) || applied;
   }
 
-  /** Reads a finished view back and posts it to the worker. */
+  /** Reads a finished view back, masks it to where the map holds its own images' data, and posts it to the worker. */
   private post(f: InFlight, wait: boolean): void {
     const pixels = this.pass.collect(f.read!, wait);
     if (!pixels) return;
@@ -199,11 +251,15 @@ export class DriftCorrection {
     const camera = new Float32Array(n);
     const map = new Float32Array(n);
     const mask = new Uint8Array(n);
+    const [cols, rows] = MOSAIC_GRID;
     let covered = 0;
     for (let i = 0; i < n; i++) {
       camera[i] = pixels[4 * i]!;
       map[i] = pixels[4 * i + 1]!;
-      mask[i] = pixels[4 * i + 2]! >= 0.5 ? 1 : 0;
+      const x = i % width;
+      const row = (i - x) / width;
+      const own = f.mosaic ? f.mosaic.covered[Math.min(rows - 1, Math.floor((row * rows) / height)) * cols + Math.min(cols - 1, Math.floor((x * cols) / width))]! : 0;
+      mask[i] = own && pixels[4 * i + 2]! >= 0.5 ? 1 : 0;
       covered += mask[i]!;
     }
     const done = (rotation: Quat | null, reason: string) => {
@@ -211,7 +267,8 @@ export class DriftCorrection {
       this.inFlight.splice(this.inFlight.indexOf(f), 1);
     };
     if (covered / n < MIN_MAP_COVERAGE) {
-      f.answer = Promise.resolve().then(() => done(null, `the map has data under only ${Math.round((100 * covered) / n)}% of the view`));
+      const why = f.mosaic ? `the map has data of its own images under only ${Math.round((100 * covered) / n)}% of the view` : 'the map version is not known here (restored from a saved session, or pruned)';
+      f.answer = Promise.resolve().then(() => done(null, why));
       return;
     }
     f.answer = this.worker
@@ -237,6 +294,13 @@ export class DriftCorrection {
     this.inFlight.length = 0;
     this.pass.dispose();
   }
+}
+
+/** A kept image's intrinsics scaled to the registration image (REGISTRATION_WIDTH_PX wide). */
+function registrationIntrinsics(k: Intrinsics): Intrinsics {
+  const s = REGISTRATION_WIDTH_PX / k.width;
+  const height = Math.round(k.height * s);
+  return { fx: k.fx * s, fy: (k.fy * height) / k.height, cx: k.cx * s, cy: (k.cy * height) / k.height, width: REGISTRATION_WIDTH_PX, height };
 }
 
 /**

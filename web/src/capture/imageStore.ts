@@ -18,10 +18,8 @@ export interface StoredImage extends ProjectedImage {
   /** The tracker's orientation (worldFromCamera.orientation is the corrected one the builds use; driftCorrection.ts). */
   reportedOrientation: Quat;
   timestampSeconds: number;
+  /** The drift correction's state (driftCorrection.ts keeps a registered image's own offset). */
   registration: RegistrationState;
-  /** An accepted registration: the offset measured in its map's frame (radians, world axes) and that map's version (driftFilter.ts). */
-  registeredOffset: [number, number, number] | null;
-  registeredVersion: number;
   /** worldFromCamera.orientation when the image was last accumulated (null: never). */
   builtOrientation: Quat | null;
 }
@@ -110,8 +108,6 @@ export class ImageStore {
       reportedOrientation: [...frame.worldFromCamera.orientation],
       timestampSeconds: frame.timestampSeconds,
       registration: 'waiting',
-      registeredOffset: null,
-      registeredVersion: 0,
       builtOrientation: null,
     };
     this.release(imageId);

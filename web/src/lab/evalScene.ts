@@ -27,7 +27,8 @@ import { sphereScene } from '../render/sphereScene';
 import { type Frame, type SourceCapabilities, releaseFrame } from '../sources/frame';
 import type { TrajectoryKind } from '../sources/synthetic/configFromParams';
 import { type ResponseName, inverseResponseTables, srgbEncode } from '../common/cameraResponse';
-import { angleBetweenDegrees } from '../capture/driftFilter';
+import { angleBetweenDegrees, quatToRotationVector } from '../capture/driftFilter';
+import { quatConjugate, quatMultiply } from '../common/quat';
 import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig, intrinsicsOf } from '../sources/synthetic/plan';
 import { SyntheticSource } from '../sources/synthetic/syntheticSource';
 import { calibrateBracketCurve } from '../app/calibration';
@@ -123,6 +124,21 @@ export interface OrientationAccuracy {
   registered: number;
   refused: number;
   lastRefusal: string;
+  /** The correction's trace joined to the truth (drift correction on), degrees: where the error comes from. */
+  trace?: DriftTraceTruth;
+}
+
+/**
+ * Per registration applied, in order: [image time s, map version, measured yaw offset
+ * (null: refused before a measurement), accepted 1/0, the image's true yaw offset, the
+ * registration's own error under the mosaic model (measured - (true offset + sum_k w_k
+ * (u_k - theta_k)), capture/mosaicWeights.ts), the view's share outside the build's
+ * images, the filter's yaw error at the image's time after it]. Per map version:
+ * [version, probe, time s, images, their mean yaw error as placed]. Degrees.
+ */
+export interface DriftTraceTruth {
+  registrations: Array<[number, number, number | null, number, number, number | null, number, number]>;
+  versions: Array<[number, number, number, number, number]>;
 }
 
 export interface SceneResult {
@@ -393,10 +409,42 @@ function orientationAccuracy(engine: ProbePipeline, source: SyntheticSource): Or
   const reported = kept.map((k) => angleBetweenDegrees(k.reported, source.plan[k.imageId]!.truePose.orientation)).sort((a, b) => a - b);
   const used = kept.map((k) => angleBetweenDegrees(k.used, source.plan[k.imageId]!.truePose.orientation)).sort((a, b) => a - b);
   const d = engine.capture.driftState;
-  return {
+  const accuracy: OrientationAccuracy = {
     images: kept.length, reportedMedian: quantile(reported, 0.5), reportedP90: quantile(reported, 0.9), usedMedian: quantile(used, 0.5), usedP90: quantile(used, 0.9),
     registered: d?.registered ?? 0, refused: d?.refused ?? 0, lastRefusal: d?.lastRefusal ?? '',
   };
+  if (d) accuracy.trace = driftTraceTruth(engine, source);
+  return accuracy;
+}
+
+const DEG = Math.PI / 180;
+const yawDeg = (a: readonly number[], b: readonly number[]) => quatToRotationVector(quatMultiply(a, quatConjugate(b)))[1] / DEG;
+
+/** The drift correction's trace against the synthetic camera's true orientations (OrientationAccuracy.trace). */
+function driftTraceTruth(engine: ProbePipeline, source: SyntheticSource): DriftTraceTruth {
+  const round = (v: number) => Math.round(v * 1e4) / 1e4;
+  const versions: DriftTraceTruth['versions'] = [];
+  const registrations: DriftTraceTruth['registrations'] = [];
+  /** Each image's yaw error as placed, per version (degrees). */
+  const placed = new Map<number, Map<number, number>>();
+  for (const e of engine.capture.driftTrace) {
+    if (e.kind === 'version') {
+      const errors = new Map<number, number>();
+      for (const i of e.images) if (source.plan[i.imageId]) errors.set(i.imageId, yawDeg(i.used, source.plan[i.imageId]!.truePose.orientation));
+      placed.set(e.version, errors);
+      const list = [...errors.values()];
+      versions.push([e.version, e.probe, round(e.t), e.images.length, round(list.length > 0 ? list.reduce((s, v) => s + v, 0) / list.length : Number.NaN)]);
+      continue;
+    }
+    const truth = source.plan[e.imageId];
+    if (!truth) continue;
+    const offset = yawDeg(truth.truePose.orientation, e.reported);
+    const measured = e.measured === null ? null : e.measured[1] / DEG;
+    const errors = placed.get(e.version);
+    const aligned = errors ? e.shares.reduce((s, [id, w]) => s + w * (errors.get(id) ?? 0), 0) : 0;
+    registrations.push([round(e.t), e.version, measured === null ? null : round(measured), e.accepted ? 1 : 0, round(offset), measured === null ? null : round(measured - (offset + aligned)), round(e.uncovered), round(e.thetaAfter / DEG - offset)]);
+  }
+  return { registrations, versions };
 }
 
 /** The sphere's share inside any image the engine holds at the end, at its true orientation (lab/viewCeiling.ts). */
