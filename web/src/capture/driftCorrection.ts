@@ -69,7 +69,6 @@ interface InFlight {
   version: number;
   /** The orientation the map was rendered with (the image's at request time). */
   used: Quat;
-  intrinsics: Intrinsics;
   /** The registration image's intrinsics in OpenCV's convention (pixel centres at integers). */
   cv: { fx: number; fy: number; cx: number; cy: number };
   read: PendingMapView | null;
@@ -121,13 +120,6 @@ export class DriftCorrection {
     return version;
   }
 
-  /** The build's images of a map version under an image's view at its current orientation (null: not built here, or pruned). */
-  private viewMosaic(image: StoredImage, version: number): MosaicShares | null {
-    const built = this.estimator.versionImages(version);
-    if (!built || built.length === 0) return null;
-    return mosaicWeights({ orientation: image.worldFromCamera.orientation, intrinsics: registrationIntrinsics(image.intrinsics) }, built);
-  }
-
   /** Starts the registration of a kept image to its probe's map (next polls carry it on). */
   request(image: StoredImage, map: LayeredTarget, version: number, inverseResponse: WebGLTexture): void {
     if (this.worker.failure) {
@@ -137,11 +129,13 @@ export class DriftCorrection {
     const used: Quat = [...image.worldFromCamera.orientation];
     const intrinsics = registrationIntrinsics(image.intrinsics);
     const read = this.pass.render({ radiance: map.texture, image: image.texture, inverseResponse, worldFromCamera: image.worldFromCamera, intrinsics, exposureSeconds: image.exposureSeconds });
-    const mosaic = this.viewMosaic(image, version);
+    // The build's images under the view (null: the version's images are not known here).
+    const built = this.estimator.versionImages(version);
+    const mosaic = built && built.length > 0 ? mosaicWeights({ orientation: used, intrinsics }, built) : null;
     image.registration = 'pending';
     this.stats.requested++;
     const cv = { fx: intrinsics.fx, fy: intrinsics.fy, cx: intrinsics.cx - 0.5, cy: intrinsics.cy - 0.5 };
-    this.inFlight.push({ imageId: image.imageId, probe: image.probe, version, used, intrinsics, cv, read, mosaic, answer: null });
+    this.inFlight.push({ imageId: image.imageId, probe: image.probe, version, used, cv, read, mosaic, answer: null });
   }
 
   /**
