@@ -397,3 +397,60 @@ test('over the memory budget, the least recently used probe drops its images but
   expect(r.total).toBeLessThanOrEqual(r.budget);
   expect(r.snapshots[1]![0]!.images).toBe(3 * r.imageBytes); // before the third probe, all fit
 });
+
+test("the session's end rebuilds a built probe with images kept since its build, and only such a probe", async ({ page }) => {
+  await openLab(page);
+  const r = await page.evaluate(() => {
+    const { gl, gpu, core, blocks: lab } = window.lumicapLab!;
+    const w = 64;
+    const h = 48;
+    const ibl = new lab.IblProcessor(gpu);
+    // A rebuild would need 54 new ready cones: between the first build and the end, the scheduler asks for none.
+    const pipeline = new lab.ProbePipeline(gpu, core, ibl, null, { faceSize: 32, memoryBudgetBytes: Number.MAX_SAFE_INTEGER, scheduler: { minIntervalSeconds: 0, firstBuildReadyCones: 1, rebuildNewReadyCones: 54 } });
+    const engine = pipeline.capture;
+    let index = 0;
+    // Three exposures of one view (fills one cone): yaw in radians about +Y, grey level.
+    const look = (yaw: number, grey: number) => {
+      const pixels = new Uint8Array(w * h * 4).fill(grey);
+      for (const t of [1 / 100, 1 / 50, 1 / 25]) {
+        engine.onFrame(
+          { index, timestampSeconds: index * 0.1, worldFromCamera: { position: [0, 1.5, 0], orientation: [0, Math.sin(yaw / 2), 0, Math.cos(yaw / 2)] }, intrinsics: { fx: 40, fy: 40, cx: 32, cy: 24, width: w, height: h }, exposure: { seconds: t, iso: 100, source: 'metadata' }, image: { width: w, height: h, pixels } },
+          { canSetExposure: false, knowsResponse: false },
+        );
+        index++;
+      }
+    };
+    const state = () => {
+      const faces = lab.readFaces(gl, engine.probeMaps(0)!.radiance!);
+      let covered = 0;
+      for (const f of faces) for (let k = 3; k < f.length; k += 4) covered += f[k]! >= 0.5 ? 1 : 0;
+      const centre = (16 * 32 + 16) * 4;
+      return { builds: engine.probeMaps(0)!.builds, covered, front: faces[5]![centre + 1]!, back: faces[4]![centre + 1]!, backCovered: faces[4]![centre + 3]! };
+    };
+    look(0, 100); // down -Z
+    engine.finishPendingWork();
+    const first = state();
+    engine.finishPendingWork(); // nothing kept since: no rebuild
+    const again = state();
+    look(Math.PI, 200); // down +Z, a brighter wall: kept, but no rebuild is due
+    for (let k = 0; k < 5; k++) engine.advanceBuild();
+    const beforeEnd = { ...state(), needsBuild: engine.scheduler.probeInfo(0)!.needsBuild };
+    engine.finishPendingWork();
+    const end = state();
+    engine.finishPendingWork();
+    const endAgain = state();
+    pipeline.dispose();
+    ibl.dispose();
+    return { first, again, beforeEnd, end, endAgain };
+  });
+  expect(r.first.builds).toBe(1);
+  expect(r.again.builds, 'no image kept since the build: not rebuilt').toBe(1);
+  expect(r.beforeEnd.needsBuild, 'the scheduler asks for no rebuild').toBe(false);
+  expect(r.beforeEnd.builds).toBe(1);
+  expect(r.beforeEnd.backCovered, 'the new view is not in the map before the end').toBeLessThan(0.5);
+  expect(r.end.builds, 'the end rebuilds it').toBe(2);
+  expect(r.end.covered, 'the new view is in the map').toBeGreaterThan(1.5 * r.first.covered);
+  expect(r.end.backCovered).toBe(1);
+  expect(r.end.back, 'the brighter wall, where it was seen').toBeGreaterThan(1.5 * r.end.front);
+  expect(r.endAgain.builds, 'a second end: nothing new').toBe(2);
+});

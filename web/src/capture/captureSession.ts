@@ -116,8 +116,13 @@ export class CaptureSession {
   /** When each probe was last rebuilt for moved images (session seconds): at most one such rebuild per STALE_REBUILD_SECONDS. */
   private readonly staleBuiltAt = new Map<number, number>();
   private sessionSeconds = 0;
-  /** Every stale probe is due (finishPendingWork), not only those past their interval. */
-  private allStaleDue = false;
+  /**
+   * Inside finishPendingWork: every stale probe is due, not only those past their interval,
+   * and so is every built probe whose kept images changed since its build.
+   */
+  private finishing = false;
+  /** Each probe's images at its last build (ids in plan order), what finishPendingWork compares the kept images with. */
+  private readonly builtImageIds = new Map<number, number[]>();
   /** Each built probe's map version in the drift filter (a new one per build: its bias is estimated). */
   private readonly mapVersions = new Map<number, number>();
   /** The build extracted and waiting for its read-back (BuildQueue), null otherwise. */
@@ -154,7 +159,7 @@ export class CaptureSession {
       {
         pendingBuilds: () => {
           const due = this.scheduler.pendingBuilds();
-          const more = [...this.refills, ...this.staleDue()];
+          const more = [...this.refills, ...this.staleDue(), ...this.changedDue()];
           return [...due, ...more.filter((p, i) => !due.includes(p) && more.indexOf(p) === i)];
         },
         begin: (probe, mayWait) => this.beginBuild(probe, mayWait),
@@ -340,7 +345,27 @@ export class CaptureSession {
   /** Stale probes due a rebuild now: at most one per probe per STALE_REBUILD_SECONDS of session time. */
   private staleDue(): number[] {
     if (!this.drift) return [];
-    return [...this.drift.stale].filter((p) => this.allStaleDue || this.sessionSeconds - (this.staleBuiltAt.get(p) ?? Number.NEGATIVE_INFINITY) >= STALE_REBUILD_SECONDS);
+    return [...this.drift.stale].filter((p) => this.finishing || this.sessionSeconds - (this.staleBuiltAt.get(p) ?? Number.NEGATIVE_INFINITY) >= STALE_REBUILD_SECONDS);
+  }
+
+  /**
+   * At the session's end (finishPendingWork), the built probes whose kept images are not
+   * those of their last build: the scheduler's rules leave images kept since then out of
+   * the map until enough cones are new, and a session that ends there would lose them.
+   */
+  private changedDue(): number[] {
+    if (!this.finishing) return [];
+    const due: number[] = [];
+    for (const [probe, built] of this.builtImageIds) {
+      const now = this.keptImages(probe).map((img) => img.imageId);
+      if (now.length > 0 && (now.length !== built.length || now.some((id, i) => id !== built[i]))) due.push(probe);
+    }
+    return due;
+  }
+
+  /** The probe's planned images that are still held (a lost context or a restored state leaves some of them out). */
+  private keptImages(probe: number): StoredImage[] {
+    return this.scheduler.buildPlan(probe).map((p) => this.images.get(p.imageId)).filter((img): img is StoredImage => img !== undefined);
   }
 
   /**
@@ -483,20 +508,24 @@ export class CaptureSession {
    */
   previewFill(probe: number, fill: FillMethod, output: LayeredTarget): void {
     if (this.queue.inProgress !== null) throw new Error(`previewFill(${probe}) while probe ${this.queue.inProgress} is being built`);
-    const images = this.scheduler.buildPlan(probe).map((p) => this.images.get(p.imageId)).filter((img): img is StoredImage => img !== undefined);
+    const images = this.keptImages(probe);
     this.strategy.beginBuild(probe, images);
     this.strategy.stepBuild(Number.MAX_SAFE_INTEGER);
     this.strategy.extract(probe, output, { previous: null, neighbours: this.neighbours(probe), platformSh: this.priorSh }, fill);
     this.strategy.completeExtraction();
   }
 
-  /** Runs every due build and its IBL to completion now (end of a session, eval); every probe whose images moved is rebuilt. */
+  /**
+   * Runs every due build and its IBL to completion now (end of a session, eval): every
+   * probe whose images moved, and every built probe with images kept since its build, is
+   * rebuilt, so the final maps hold every kept image.
+   */
   finishPendingWork(): void {
-    this.allStaleDue = true;
+    this.finishing = true;
     try {
       this.queue.finishPending();
     } finally {
-      this.allStaleDue = false;
+      this.finishing = false;
     }
     this.probes.flushCpuCopies();
   }
@@ -569,7 +598,9 @@ export class CaptureSession {
     // Solved again only if images came or went since the last solve (often the same frame's).
     if (this.radiometry?.stale) this.solveRadiometry();
     const plan = this.scheduler.buildPlan(probe);
-    const images = plan.map((p) => this.images.get(p.imageId)).filter((img): img is StoredImage => img !== undefined);
+    const images = this.keptImages(probe);
+    // Recorded before a refusal too: the decision was made on these images (finishPendingWork would otherwise ask again).
+    this.builtImageIds.set(probe, images.map((img) => img.imageId));
     if (this.drift?.stale.has(probe)) this.staleBuiltAt.set(probe, this.sessionSeconds);
     this.drift?.built(probe);
     if (!this.strategy.mayRebuildFrom(images.length, plan.length) && this.probes.get(probe)?.radiance) {
@@ -749,6 +780,7 @@ export class CaptureSession {
         this.evictionCounts.maps++;
         this.strategy.dropProbe(probe);
         this.probes.dropMap(probe);
+        this.builtImageIds.delete(probe);
         this.dependents?.dropped(probe);
       },
       keepImages: new Set([this.queue.inProgress].filter((p): p is number => p !== null)),
