@@ -169,3 +169,40 @@ test("a crashed worker moves a phone's radiometry solves to the main thread with
   expect(r.next.workerFailure).toBeNull();
   expect(r.next.solves).toBeGreaterThan(0);
 });
+
+test('images without a registration of their own (kept before any map, or refused) are registered to a later map version they are part of, where other images hold most of their view: the graph model only', async ({ page }) => {
+  await openLab(page);
+  const r = await page.evaluate(async () => {
+    const { gpu, core, blocks: lab } = window.lumicapLab!;
+    const config = { ...lab.DEFAULT_SYNTHETIC, panoramaName: 'lebombo_1k.hdr', seed: 24, durationSeconds: 12, fps: 10, width: 320, height: 240, exposure: 'bracketed' as const, noise: true, encoding: 'png' as const, poseError: lab.REALISTIC_POSES };
+    const source = await lab.SyntheticSource.create(gpu, config, 'look-around');
+    const ibl = new lab.IblProcessor(gpu);
+    const run = async (driftModel: 'graph' | 'independent') => {
+      const pipeline = new lab.ProbePipeline(gpu, core, ibl, source.cameraResponse, { faceSize: 32, driftModel });
+      const capture = pipeline.capture;
+      for (let i = 0; i < source.frameCount; i++) {
+        capture.onFrame(await source.frame(i), source.capabilities);
+        await capture.settleDrift();
+      }
+      capture.finishPendingWork();
+      await capture.settleDrift();
+      // A registration aligned partly with its own image is one made again (retry): at keep time an image is in no map yet.
+      const own = capture.driftTrace.flatMap((e) => (e.kind === 'registration' ? e.shares.filter(([id]) => id === e.imageId).map(([, w]) => ({ share: w, accepted: e.accepted })) : []));
+      const out = { retried: capture.driftState!.retried, own };
+      pipeline.dispose();
+      return out;
+    };
+    const graph = await run('graph');
+    const independent = await run('independent');
+    ibl.dispose();
+    source.dispose();
+    return { graph, independent, maxOwnShare: lab.MAX_OWN_SHARE };
+  });
+  console.log(`retries: graph ${r.graph.retried} (own shares ${r.graph.own.map((o) => o.share.toFixed(2)).join(' ')}), independent ${r.independent.retried}`);
+  expect(r.graph.retried).toBeGreaterThan(0);
+  expect(r.graph.own.length, 'every retry answered and traced').toBe(r.graph.retried);
+  for (const o of r.graph.own) expect(o.share).toBeLessThanOrEqual(r.maxOwnShare);
+  expect(r.graph.own.filter((o) => o.accepted).length, 'some retried registrations accepted').toBeGreaterThan(0);
+  expect(r.independent.retried, 'the independent model does not retry').toBe(0);
+  expect(r.independent.own.length).toBe(0);
+});

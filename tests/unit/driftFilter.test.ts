@@ -6,8 +6,9 @@
 // of each quantity is known here, so each tolerance is a multiple of what the
 // measurement noise allows (stated per test).
 import { describe, expect, it } from 'vitest';
-import { DriftFilter, angleBetweenDegrees, quatToRotationVector, rotationVectorToQuat } from '../../web/src/capture/driftFilter';
-import { type BuildImage, DriftEstimator } from '../../web/src/capture/driftEstimator';
+import { DEFAULT_DRIFT_FILTER, DriftFilter, type DriftFilterParameters, angleBetweenDegrees, quatToRotationVector, rotationVectorToQuat } from '../../web/src/capture/driftFilter';
+import { type BuildImage, DriftEstimator, type DriftModel } from '../../web/src/capture/driftEstimator';
+import { MAX_IMAGE_STATES } from '../../web/src/capture/offsetGraph';
 import { SplitMix64 } from '../../web/src/common/rng';
 import type { Quat } from '../../web/src/common/vec';
 
@@ -30,10 +31,10 @@ interface SimImage {
  * then; each new image is registered to the latest map, aligned with 1-3 of its images
  * (random shares), measured with 0.03-degree registration noise.
  */
-function simulate(ratePerMinuteDeg: number, seconds: number, seed: number, buildEvery = 10) {
+function simulate(ratePerMinuteDeg: number, seconds: number, seed: number, buildEvery = 10, model: DriftModel = 'independent', falseMatch?: { atSeconds: number; errorDeg: number; parameters: DriftFilterParameters }) {
   const rate = (ratePerMinuteDeg * DEG) / 60;
   const rng = new SplitMix64(seed);
-  const est = new DriftEstimator();
+  const est = new DriftEstimator(undefined, undefined, model, falseMatch?.parameters);
   const images: SimImage[] = [];
   const add = (t: number) => {
     const img: SimImage = { imageId: images.length, timestampSeconds: t, reportedOrientation: [0, 0, 0, 1], truth: rate * t + 0.15 * DEG * rng.normal(), registered: false };
@@ -61,10 +62,10 @@ function simulate(ratePerMinuteDeg: number, seconds: number, seed: number, build
     const count = 1 + Math.floor(rng.uniform() * 3);
     const shares = new Float64Array(members.length);
     for (let c = 0; c < count; c++) shares[Math.floor(rng.uniform() * members.length)]! += 1 / count;
-    let z = img.truth + 0.03 * DEG * rng.normal();
+    let z = img.truth + 0.03 * DEG * rng.normal() + (falseMatch && Math.abs(t - falseMatch.atSeconds) < 1e-9 ? falseMatch.errorDeg * DEG : 0);
     shares.forEach((w, k) => (z += w * (placed.get(members[k]!.imageId)! - members[k]!.truth)));
     img.registered = est.apply(img, version, shares, [0, z, 0]) === 'accepted';
-    driftErrors.push(Math.abs(est.filter.offsetAt(t)[1] - rate * t) / DEG);
+    driftErrors.push(Math.abs(est.drift.offsetAt(t)[1] - rate * t) / DEG);
     if (Math.abs(t % buildEvery) < 1e-9) build();
   }
   const imageErrors = images.map((img) => Math.abs(est.offsetOf(img, img.registered)[1] - img.truth) / DEG);
@@ -100,12 +101,65 @@ describe('drift estimate', () => {
       images.forEach((img, i) => {
         if (!img.registered) return;
         registered.push(imageErrors[i]!);
-        filteredOnly.push(Math.abs(est.filter.offsetAt(img.timestampSeconds)[1] - img.truth) / DEG);
+        filteredOnly.push(Math.abs(est.drift.offsetAt(img.timestampSeconds)[1] - img.truth) / DEG);
       });
     }
     expect(registered.length).toBeGreaterThan(1000);
     console.log(`registered images' yaw error, median: ${median(registered).toFixed(3)} deg; the filtered drift alone ${median(filteredOnly).toFixed(3)} deg`);
     expect(median(registered)).toBeLessThan(0.85 * median(filteredOnly));
+  });
+
+  it("the graph model, which knows registrations aligned with the same images share their jitter, beats taking each registration's noise as its own", () => {
+    // Pooled over 10 sessions: the images' yaw error (median) and the drift's late RMS.
+    const pooled = (model: DriftModel) => {
+      const errors: number[] = [];
+      let sq = 0;
+      let n = 0;
+      for (let seed = 1; seed <= 10; seed++) {
+        const { imageErrors, driftErrors } = simulate(3, 60, seed, 10, model);
+        errors.push(...imageErrors);
+        for (const e of driftErrors.slice(36)) (sq += e * e), n++;
+      }
+      return { median: median(errors), driftRms: Math.sqrt(sq / n) };
+    };
+    const graph = pooled('graph');
+    const independent = pooled('independent');
+    console.log(`images' yaw error median: graph ${graph.median.toFixed(3)}, independent ${independent.median.toFixed(3)} deg; drift RMS after 20 s: ${graph.driftRms.toFixed(3)}, ${independent.driftRms.toFixed(3)} deg`);
+    expect(graph.median).toBeLessThan(independent.median);
+    expect(graph.driftRms).toBeLessThan(independent.driftRms);
+  });
+
+  it('a false match the gate lets through moves the estimate as little as one at huberSigmas would (Huber), not by all of its error', () => {
+    // One registration at 10 s is off by 0.4 deg: inside the gate (4 sigma of its
+    // innovation, about 0.11 deg there), some 3.6 sigma out. Without the cap the drift
+    // takes its share of the error; capped at 2 sigma, about 2/3.6 of that share.
+    // Measured right after it (10 s), against the same session without the false match,
+    // over 5 seeds.
+    const shift = (huberSigmas: number) => {
+      let sum = 0;
+      for (let seed = 1; seed <= 5; seed++) {
+        const parameters = { ...DEFAULT_DRIFT_FILTER, huberSigmas };
+        const clean = simulate(3, 10, seed, 10, 'graph', { atSeconds: -1, errorDeg: 0, parameters });
+        const hit = simulate(3, 10, seed, 10, 'graph', { atSeconds: 10, errorDeg: 0.4, parameters });
+        expect(hit.images.at(-1)!.registered, 'the false match is accepted (inside the gate)').toBe(true);
+        sum += Math.abs(hit.est.drift.offsetAt(10)[1] - clean.est.drift.offsetAt(10)[1]) / DEG;
+      }
+      return sum / 5;
+    };
+    const capped = shift(2);
+    const uncapped = shift(Number.POSITIVE_INFINITY);
+    console.log(`drift moved by a 0.4-degree false match: ${capped.toFixed(3)} deg capped at 2 sigma, ${uncapped.toFixed(3)} uncapped`);
+    expect(uncapped).toBeGreaterThan(0.05);
+    expect(capped).toBeLessThan(0.8 * uncapped);
+  });
+
+  it('a long session keeps the graph bounded (the oldest images marginalized) and keeps tracking', () => {
+    // 200 s: 400 images, over MAX_IMAGE_STATES; the late drift RMS within the same 0.1 deg.
+    const { est, driftErrors } = simulate(3, 200, 7, 10, 'graph');
+    const late = driftErrors.slice(36);
+    expect(Math.sqrt(late.reduce((s, e) => s + e * e, 0) / late.length)).toBeLessThan(0.1);
+    expect(est.graphImageStates).toBeLessThanOrEqual(MAX_IMAGE_STATES);
+    expect(est.graphImageStates).toBe(MAX_IMAGE_STATES);
   });
 
   it('registrations to one map whose views fall on different images each find their own image: not the map-wide mean error', () => {
@@ -132,15 +186,15 @@ describe('drift estimate', () => {
 
   it('refuses an implausible answer and keeps its estimate; pitch and roll are not drift; a pruned or unknown version is refused', () => {
     const { est, images } = simulate(3, 20, 6);
-    const before = est.filter.offsetAt(20.5)[1];
+    const before = est.drift.offsetAt(20.5)[1];
     const version = est.newMapVersion([{ ...images[0]!, builtOrientation: null, worldFromCamera: { orientation: [0, 0, 0, 1] }, intrinsics: INTRINSICS, exposureSeconds: 0.01, distanceMetres: 0 }]);
     const img = { imageId: 999, timestampSeconds: 20.5, reportedOrientation: [0, 0, 0, 1] as Quat };
     expect(est.apply(img, version, [1], [0, before + 5 * DEG, 0])).toBe('implausible');
-    expect(est.filter.offsetAt(20.5)[1]).toBe(before);
-    const o = est.filter.offsetAt(21);
+    expect(est.drift.offsetAt(20.5)[1]).toBe(before);
+    const o = est.drift.offsetAt(21);
     expect(o[0]).toBe(0);
     expect(o[2]).toBe(0);
-    expect(est.filter.update(21, Number.NaN, 1, 1e-6)).toBe(false);
+    expect(new DriftFilter().update(21, Number.NaN, 1, 1e-6)).toBe(false);
     expect(est.apply(img, 12345, [1], [0, before, 0])).toBe('version gone');
   });
 

@@ -1,4 +1,4 @@
-// npm run eval [-- --smoke] [--out DIR] [--scenes id,id] [--duration S] [--export (each scene's evaluated probes as files, in probes/)] [--compact-sources lights|off] [--solves worker|main]
+// npm run eval [-- --smoke] [--out DIR] [--scenes id,id] [--duration S] [--export (each scene's evaluated probes as files, in probes/)] [--compact-sources lights|off] [--solves worker|main] [--drift-model graph|independent]
 // Capture quality against ground truth: synthetic sessions through the real pipeline in
 // headless Chromium; prints a table and writes eval.json, eval.md, coverage.svg and
 // images to the output folder (default build/reports/eval). `npm run eval` builds first.
@@ -11,7 +11,7 @@ import { printTable, writeReport } from './report';
 import { EVAL_SCENES, FULL_SETTINGS, SMOKE_SCENES, SMOKE_SETTINGS, machineInfo, runEval } from './runEval';
 
 const root = path.resolve(import.meta.dirname, '..', '..');
-const { values } = parseArgs({ options: { smoke: { type: 'boolean', default: false }, out: { type: 'string' }, scenes: { type: 'string' }, duration: { type: 'string' }, export: { type: 'boolean', default: false }, 'compact-sources': { type: 'string' }, solves: { type: 'string' } } });
+const { values } = parseArgs({ options: { smoke: { type: 'boolean', default: false }, out: { type: 'string' }, scenes: { type: 'string' }, duration: { type: 'string' }, export: { type: 'boolean', default: false }, 'compact-sources': { type: 'string' }, solves: { type: 'string' }, 'drift-model': { type: 'string' } } });
 const settings = { ...(values.smoke ? SMOKE_SETTINGS : FULL_SETTINGS), exportProbes: values.export };
 if (values['compact-sources'] !== undefined) {
   if (values['compact-sources'] !== 'lights' && values['compact-sources'] !== 'off') throw new Error(`--compact-sources: 'lights' or 'off', not '${values['compact-sources']}'`);
@@ -20,6 +20,10 @@ if (values['compact-sources'] !== undefined) {
 if (values.solves !== undefined) {
   if (values.solves !== 'worker' && values.solves !== 'main') throw new Error(`--solves: 'worker' or 'main', not '${values.solves}'`);
   settings.radiometryThread = values.solves;
+}
+if (values['drift-model'] !== undefined) {
+  if (values['drift-model'] !== 'graph' && values['drift-model'] !== 'independent') throw new Error(`--drift-model: 'graph' or 'independent', not '${values['drift-model']}'`);
+  settings.driftModel = values['drift-model'];
 }
 if (values.duration !== undefined) {
   settings.durationSeconds = Number(values.duration);

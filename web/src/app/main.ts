@@ -163,6 +163,9 @@ async function main(): Promise<void> {
   const driftParam = params.get('drift') ?? 'on';
   if (driftParam !== 'on' && driftParam !== 'off') showError(`URL parameter drift=${driftParam} must be on or off; using on`);
   const driftCorrection = driftParam !== 'off';
+  const driftModelParam = params.get('driftModel') ?? 'independent';
+  if (driftModelParam !== 'graph' && driftModelParam !== 'independent') showError(`URL parameter driftModel=${driftModelParam} must be independent or graph; using independent`);
+  const driftModel = driftModelParam === 'graph' ? 'graph' : 'independent';
   // GPU memory for kept images and maps (MB): least recently used probes give theirs up first.
   const budgetParam = params.get('budget');
   const budgetMb = budgetParam === null ? NaN : Number(budgetParam);
@@ -171,7 +174,7 @@ async function main(): Promise<void> {
   // A replayed session's probes kept for the next visit (default), or not (?keep=0).
   const keepParam = params.get('keep') ?? '1';
   if (keepParam !== '0' && keepParam !== '1') showError(`URL parameter keep=${keepParam} must be 0 or 1; keeping`);
-  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, radiometryThread, cpuCopyReadback, extractionReadback, clippedSources, driftCorrection, ...memoryBudget }, captureEnabled: captureParam !== 'off', keepCaptures: keepParam !== '0' });
+  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, radiometryThread, cpuCopyReadback, extractionReadback, clippedSources, driftCorrection, driftModel, ...memoryBudget }, captureEnabled: captureParam !== 'off', keepCaptures: keepParam !== '0' });
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',

@@ -3,6 +3,7 @@
 // thesis (each selectable; THESIS_HDR restores the thesis as written, 4.5.2-4.5.3).
 import type { ResponseModelData, SchedulerConfig } from '../core/lumicap_core';
 import type { ClippedSourceMode } from './clippedSources';
+import type { DriftModel } from './driftEstimator';
 import { type ExtractionReadbackMode, MAX_EXTRACTION_WAIT_FRAMES } from './extractionReadback';
 import type { FillMethod } from './holeFill';
 import type { CpuCopyReadback } from './probeStore';
@@ -100,6 +101,15 @@ export interface CaptureOptions {
    * false takes the tracker's poses as they come (the thesis).
    */
   driftCorrection: boolean;
+  /**
+   * How the drift correction combines its registrations (driftEstimator.ts):
+   * 'independent' (default: each registration's noise its own, a 2-state drift filter)
+   * or 'graph' (experimental: every image's jitter a state, so registrations aligned with
+   * the same images share their error; images without a registration of their own are
+   * registered to later versions of their map). The eval has the graph better on two of
+   * the auto scenes and worse on kiara procedural (README, Pose-drift correction).
+   */
+  driftModel: DriftModel;
   scheduler: Partial<SchedulerConfig>;
 }
 
@@ -125,6 +135,7 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   extractionReadFrames: null,
   clippedSources: 'estimate',
   driftCorrection: true,
+  driftModel: 'independent',
   scheduler: {},
 };
 

@@ -153,7 +153,7 @@ export class CaptureSession {
     this.probes.readback = this.options.cpuCopyReadback;
     const radiometryInWorker = this.options.radiometry === 'pixels' && this.options.radiometryThread === 'worker';
     if (this.options.mode === 'hdr' && (this.options.driftCorrection || radiometryInWorker)) this.worker = new CoreWorker();
-    if (this.options.mode === 'hdr' && this.options.driftCorrection) this.drift = new DriftCorrection(gpu, this.worker!, (d) => farFieldWeight(d, this.scheduler.config.captureRadiusMetres), this.options.falloffFraction);
+    if (this.options.mode === 'hdr' && this.options.driftCorrection) this.drift = new DriftCorrection(gpu, this.worker!, (d) => farFieldWeight(d, this.scheduler.config.captureRadiusMetres), this.options.falloffFraction, this.options.driftModel);
     this.createMethod();
     this.queue = new BuildQueue(
       {
@@ -645,7 +645,12 @@ export class CaptureSession {
     // A new map version from here on (the map holds the new extraction; registrations
     // against it while its read-back is on its way count for it): its bias (the remaining
     // mean error of the images it was built from) is the filter's to estimate.
-    if (this.drift && !this.refilling) this.mapVersions.set(probe, this.drift.newMapVersion(probe, this.sessionSeconds, this.buildImageList));
+    if (this.drift && !this.refilling) {
+      const version = this.drift.newMapVersion(probe, this.sessionSeconds, this.buildImageList);
+      this.mapVersions.set(probe, version);
+      // Its images without a registration of their own are registered to it (the rest of their view: the other images).
+      this.drift.retry(this.buildImageList, radiance, version, this.inverseResponse);
+    }
     this.noteExtractionStep('extract', performance.now() - started);
   }
 

@@ -13,7 +13,9 @@
 // Every image takes the filtered drift at its time plus its own offset once registered;
 // builds accumulate those; a probe whose images moved by more than REBUILD_AFTER_DEGREES
 // since its last build is rebuilt (CaptureSession). Images kept before their probe had a
-// map keep the filtered drift. The main thread does no registration: it renders, reads
+// map, or refused for lack of map data under their view, are registered to a later
+// version they are part of where other images hold most of their view (retry; the graph
+// model). The main thread does no registration: it renders, reads
 // back, finds the shares and posts.
 import type { Intrinsics } from '../common/camera';
 import type { CoreWorker } from '../core/coreWorker';
@@ -22,8 +24,8 @@ import type { Quat } from '../common/vec';
 import type { GpuContext } from '../gpu/gpuContext';
 import { MapViewPass, type PendingMapView } from '../gpu/passes/mapView';
 import type { LayeredTarget } from '../gpu/targets';
-import { type DriftFilter, angleBetweenDegrees, quatToRotationVector } from './driftFilter';
-import { type BuildImage, DriftEstimator } from './driftEstimator';
+import { angleBetweenDegrees, quatToRotationVector } from './driftFilter';
+import { type BuildImage, DriftEstimator, type DriftModel, type DriftTrack } from './driftEstimator';
 import { MOSAIC_GRID, type MosaicShares, mosaicWeights } from './mosaicWeights';
 import type { StoredImage } from './imageStore';
 
@@ -33,12 +35,18 @@ export const REGISTRATION_WIDTH_PX = 160;
 export const REBUILD_AFTER_DEGREES = 0.1;
 /** The map must have data of its own images under at least this share of the view to be worth a registration (the core refuses under 0.3: RotationRegistrationOptions.minOverlap). */
 const MIN_MAP_COVERAGE = 0.3;
+/** A new map version registers at most this many of its images that have no registration of their own (DriftCorrection.retry). */
+export const RETRIES_PER_VERSION = 8;
+/** An image retried against a version must hold at most this share of its own view there (the rest: other images it is aligned with). */
+export const MAX_OWN_SHARE = 0.5;
 
 /** How an image's orientation is corrected: by the filter until its own registration is accepted. */
 export type RegistrationState = 'waiting' | 'pending' | 'registered' | 'refused';
 
 export interface DriftStats {
   requested: number;
+  /** Of the requests, those made again against a new map version (retry). */
+  retried: number;
   registered: number;
   /** Refused by the core (texture, correlation, overlap, size), for lack of the map's own data in view, or by the filter's gate. */
   refused: number;
@@ -85,7 +93,7 @@ export class DriftCorrection {
   private readonly answers: Array<{ flight: InFlight; rotation: Quat | null; reason: string }> = [];
   private readonly staleProbes = new Set<number>();
   readonly trace: DriftTraceEvent[] = [];
-  readonly stats: DriftStats = { requested: 0, registered: 0, refused: 0, lastRefusal: '', workerFailure: null };
+  readonly stats: DriftStats = { requested: 0, retried: 0, registered: 0, refused: 0, lastRefusal: '', workerFailure: null };
 
   constructor(
     gpu: GpuContext,
@@ -94,13 +102,15 @@ export class DriftCorrection {
     imageWeight: (distanceMetres: number) => number = () => 1,
     /** CaptureOptions.falloffFraction: the builds' border ramp. */
     falloffFraction = 0.1,
+    model: DriftModel = 'independent',
   ) {
     this.pass = new MapViewPass(gpu);
-    this.estimator = new DriftEstimator(imageWeight, falloffFraction);
+    this.estimator = new DriftEstimator(imageWeight, falloffFraction, model);
   }
 
-  get filter(): DriftFilter {
-    return this.estimator.filter;
+  /** The drift itself (the frames' correction). */
+  get filter(): DriftTrack {
+    return this.estimator.drift;
   }
 
   /** The orientation to use for a frame reported at time t: C(t) * reported. */
@@ -126,12 +136,47 @@ export class DriftCorrection {
       this.stats.workerFailure = this.worker.failure;
       return;
     }
-    const used: Quat = [...image.worldFromCamera.orientation];
     const intrinsics = registrationIntrinsics(image.intrinsics);
-    const read = this.pass.render({ radiance: map.texture, image: image.texture, inverseResponse, worldFromCamera: image.worldFromCamera, intrinsics, exposureSeconds: image.exposureSeconds });
     // The build's images under the view (null: the version's images are not known here).
     const built = this.estimator.versionImages(version);
-    const mosaic = built && built.length > 0 ? mosaicWeights({ orientation: used, intrinsics }, built) : null;
+    const mosaic = built && built.length > 0 ? mosaicWeights({ orientation: image.worldFromCamera.orientation, intrinsics }, built) : null;
+    this.start(image, map, version, inverseResponse, intrinsics, mosaic);
+  }
+
+  /**
+   * A new map version of a probe: its build's images without a registration of their own
+   * (kept before any map, or refused: no map data under their view then) are registered
+   * to it, where the version's other images hold most of their view (their own share at
+   * most MAX_OWN_SHARE: registered to a map it dominates, an image mostly finds itself).
+   * The graph model only: it knows such a registration is aligned partly with the image
+   * itself; the independent model's own offsets do not. At most RETRIES_PER_VERSION,
+   * oldest first (a session's first images were never registered). Returns the requests.
+   */
+  retry(images: readonly StoredImage[], map: LayeredTarget, version: number, inverseResponse: WebGLTexture): number {
+    if (this.estimator.model !== 'graph' || this.worker.failure) return 0;
+    const built = this.estimator.versionImages(version);
+    const ids = this.estimator.versionImageIds(version);
+    if (!built || built.length === 0) return 0;
+    let requested = 0;
+    let tried = 0;
+    const candidates = images.filter((img) => img.registration === 'waiting' || img.registration === 'refused').sort((a, b) => a.timestampSeconds - b.timestampSeconds);
+    for (const image of candidates) {
+      if (requested >= RETRIES_PER_VERSION || tried >= 2 * RETRIES_PER_VERSION) break;
+      tried++;
+      const intrinsics = registrationIntrinsics(image.intrinsics);
+      const mosaic = mosaicWeights({ orientation: image.worldFromCamera.orientation, intrinsics }, built);
+      const own = ids.indexOf(image.imageId);
+      if (own >= 0 && mosaic.shares[own]! > MAX_OWN_SHARE) continue;
+      this.start(image, map, version, inverseResponse, intrinsics, mosaic);
+      requested++;
+    }
+    this.stats.retried += requested;
+    return requested;
+  }
+
+  private start(image: StoredImage, map: LayeredTarget, version: number, inverseResponse: WebGLTexture, intrinsics: Intrinsics, mosaic: MosaicShares | null): void {
+    const used: Quat = [...image.worldFromCamera.orientation];
+    const read = this.pass.render({ radiance: map.texture, image: image.texture, inverseResponse, worldFromCamera: image.worldFromCamera, intrinsics, exposureSeconds: image.exposureSeconds });
     image.registration = 'pending';
     this.stats.requested++;
     const cv = { fx: intrinsics.fx, fy: intrinsics.fy, cx: intrinsics.cx - 0.5, cy: intrinsics.cy - 0.5 };

@@ -10,11 +10,16 @@
 //   o_j = y_j - rate span_j + sum_k w_jk o_k,
 // linear in the rate, so kept as o_j = a_j - rate b_j (a_j = y_j + sum w a_k, b_j = span_j
 // + sum w b_k) and following the rate's estimate. An image's orientation is the filtered
-// drift at its time plus its own offset (0 until it is registered).
+// drift at its time plus its own offset (0 until it is registered). That is the
+// 'independent' model: it takes each registration's noise as its own, though
+// registrations aligned with the same images share those images' jitter (the first
+// maps' images, never registered themselves, bias the rate), and the default. The 'graph'
+// model (experimental, offsetGraph.ts) makes every image's jitter a state instead.
 import type { Intrinsics } from '../common/camera';
 import { quatConjugate, quatMultiply, quatNormalize } from '../common/quat';
 import type { Quat } from '../common/vec';
-import { DriftFilter, quatToRotationVector, rotationVectorToQuat } from './driftFilter';
+import { DEFAULT_DRIFT_FILTER, DriftFilter, type DriftFilterParameters, quatToRotationVector, rotationVectorToQuat } from './driftFilter';
+import { type AlignedTerm, OffsetGraph } from './offsetGraph';
 import type { MosaicImage } from './mosaicWeights';
 
 /** Map versions kept for the answers still on their way (each holds its build's image list). */
@@ -63,8 +68,48 @@ export interface EstimatedImage {
 
 export type RegistrationOutcome = 'accepted' | 'implausible' | 'version gone';
 
+/**
+ * How registrations are combined: 'graph' (offsetGraph.ts: every image's jitter a state,
+ * so registrations aligned with the same images share their error) or 'independent'
+ * (each registration's noise taken as its own: a 2-state drift filter and each image's
+ * offset fused on its own, above).
+ */
+export type DriftModel = 'graph' | 'independent';
+
+/** What the capture reads of the drift itself (the frames' correction). */
+export interface DriftTrack {
+  readonly parameters: DriftFilterParameters;
+  readonly rate: number;
+  startAt(t: number): void;
+  offsetAt(t: number): [number, number, number];
+  correctionAt(t: number): Quat;
+}
+
+/** The yaw graph's drift part as a DriftTrack. */
+class GraphDrift implements DriftTrack {
+  constructor(private readonly yaw: OffsetGraph) {}
+  get parameters(): DriftFilterParameters {
+    return this.yaw.parameters;
+  }
+  get rate(): number {
+    return this.yaw.rate;
+  }
+  startAt(t: number): void {
+    this.yaw.startAt(t);
+  }
+  offsetAt(t: number): [number, number, number] {
+    return [0, this.yaw.driftAt(t), 0];
+  }
+  correctionAt(t: number): Quat {
+    return rotationVectorToQuat(this.offsetAt(t));
+  }
+}
+
 export class DriftEstimator {
-  readonly filter = new DriftFilter();
+  private readonly independent: DriftFilter;
+  /** World x, y (yaw: drifts), z. */
+  private readonly graphs: [OffsetGraph, OffsetGraph, OffsetGraph];
+  readonly drift: DriftTrack;
   /** Map version -> its build's images as placed (the mosaic a registration to it is aligned with). */
   private readonly versions = new Map<number, BuiltImage[]>();
   private nextVersion = 1;
@@ -76,7 +121,13 @@ export class DriftEstimator {
     private readonly imageWeight: (distanceMetres: number) => number = () => 1,
     /** CaptureOptions.falloffFraction: the builds' border ramp. */
     private readonly falloffFraction = 0.1,
-  ) {}
+    readonly model: DriftModel = 'independent',
+    parameters: DriftFilterParameters = DEFAULT_DRIFT_FILTER,
+  ) {
+    this.independent = new DriftFilter(parameters);
+    this.graphs = [new OffsetGraph(parameters, false), new OffsetGraph(parameters, true), new OffsetGraph(parameters, false)];
+    this.drift = model === 'graph' ? new GraphDrift(this.graphs[1]!) : this.independent;
+  }
 
   /**
    * A probe's map was built from `images`: a new map version, whose registrations are
@@ -104,6 +155,11 @@ export class DriftEstimator {
     return version;
   }
 
+  /** Images whose yaw jitter is a state of the graph now (tests: bounded). */
+  get graphImageStates(): number {
+    return this.graphs[1]!.imageStates;
+  }
+
   /** A version's images as the mosaic weights take them (undefined: pruned or unknown). */
   versionImages(version: number): MosaicImage[] | undefined {
     return this.versions.get(version)?.map((b) => b.mosaic);
@@ -122,7 +178,8 @@ export class DriftEstimator {
   apply(image: EstimatedImage, version: number, shares: ArrayLike<number>, z: readonly number[]): RegistrationOutcome {
     const built = this.versions.get(version);
     if (!built || built.length !== shares.length) return 'version gone';
-    const { jitterSigma, registrationSigma } = this.filter.parameters;
+    if (this.model === 'graph') return this.applyToGraphs(image, built, shares, z);
+    const { jitterSigma, registrationSigma } = this.independent.parameters;
     const jitter = jitterSigma ** 2;
     const y: [number, number, number] = [z[0]!, z[1]!, z[2]!];
     const a: [number, number, number] = [0, 0, 0];
@@ -146,7 +203,7 @@ export class DriftEstimator {
       alignedVariance += w * w * (own?.variance ?? jitter);
     }
     // As a drift measurement the noise is the image's jitter and the registration's error, plus the aligned images' jitter.
-    if (!this.filter.update(image.timestampSeconds, y[1], span, registrationSigma ** 2 + jitter * (1 + sumSquares))) return 'implausible';
+    if (!this.independent.update(image.timestampSeconds, y[1], span, registrationSigma ** 2 + jitter * (1 + sumSquares))) return 'implausible';
     // As a measurement of the image's own offset (prior: 0, the jitter's variance) it has
     // the registration's error and the aligned images' estimates' (taken as independent):
     // the two combined by inverse variance, which keeps a chain of registrations from
@@ -161,11 +218,31 @@ export class DriftEstimator {
     return 'accepted';
   }
 
+  /** The graph model: y = z - sum w u per axis, a measurement of each axis's graph (yaw first: its gate decides). */
+  private applyToGraphs(image: EstimatedImage, built: readonly BuiltImage[], shares: ArrayLike<number>, z: readonly number[]): RegistrationOutcome {
+    const y: [number, number, number] = [z[0]!, z[1]!, z[2]!];
+    const aligned: AlignedTerm[] = [];
+    for (let k = 0; k < built.length; k++) {
+      const w = shares[k]!;
+      if (w === 0) continue;
+      for (let i = 0; i < 3; i++) y[i]! -= w * built[k]!.usedOffset[i]!;
+      aligned.push({ imageId: built[k]!.imageId, timestampSeconds: built[k]!.timestampSeconds, share: w });
+    }
+    if (!this.graphs[1]!.measure(image.imageId, image.timestampSeconds, y[1], aligned)) return 'implausible';
+    this.graphs[0]!.measure(image.imageId, image.timestampSeconds, y[0], aligned);
+    this.graphs[2]!.measure(image.imageId, image.timestampSeconds, y[2], aligned);
+    return 'accepted';
+  }
+
   /** An image's offset from the latest estimates (rotation vector, radians, world axes): the filtered drift at its time, plus its own once registered. */
   offsetOf(image: EstimatedImage, registered: boolean): [number, number, number] {
-    const drift = this.filter.offsetAt(image.timestampSeconds);
+    if (this.model === 'graph') {
+      const [gx, gy, gz] = this.graphs as [OffsetGraph, OffsetGraph, OffsetGraph];
+      return [gx.jitterOf(image.imageId), gy.driftAt(image.timestampSeconds) + gy.jitterOf(image.imageId), gz.jitterOf(image.imageId)];
+    }
+    const drift = this.independent.offsetAt(image.timestampSeconds);
     const own = registered ? this.ownOffsets.get(image.imageId) : undefined;
-    return own ? [own.a[0], drift[1] + own.a[1] - this.filter.rate * own.b, own.a[2]] : drift;
+    return own ? [own.a[0], drift[1] + own.a[1] - this.independent.rate * own.b, own.a[2]] : drift;
   }
 
   /** An image's orientation from the latest estimates: offsetOf(image) * reported. */

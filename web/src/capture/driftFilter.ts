@@ -38,6 +38,8 @@ export interface DriftFilterParameters {
   initialOffsetSigma: number;
   /** A measurement further than this many standard deviations of its innovation is refused (a false match). */
   gateSigmas: number;
+  /** Beyond this many standard deviations a measurement's update is capped there (Huber; the graph model: offsetGraph.ts). */
+  huberSigmas: number;
 }
 
 export const DEFAULT_DRIFT_FILTER: DriftFilterParameters = {
@@ -47,6 +49,7 @@ export const DEFAULT_DRIFT_FILTER: DriftFilterParameters = {
   initialRateSigma: 0.2 * DEG,
   initialOffsetSigma: 0.02 * DEG,
   gateSigmas: 4,
+  huberSigmas: 2,
 };
 
 /** The yaw drift: x = [theta, rate] at the filter's time, covariance P. */

@@ -58,7 +58,7 @@ export { sourceFromUrl } from '../sources/sourceFromUrl';
 export { CubeFaceProbePass, SpecularLodProbePass } from './cubeFaceProbe';
 export { sampleIrradianceGrid, sampleSpecularGrid } from './gridSample';
 export { CoreWorker } from '../core/coreWorker';
-export { DriftCorrection } from '../capture/driftCorrection';
+export { DriftCorrection, MAX_OWN_SHARE } from '../capture/driftCorrection';
 export { quatToRotationVector, rotationVectorToQuat, angleBetweenDegrees } from '../capture/driftFilter';
 export { ImageStore } from '../capture/imageStore';
 export { createInverseResponseTexture } from '../capture/inverseResponseTexture';

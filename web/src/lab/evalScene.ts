@@ -28,6 +28,7 @@ import { type Frame, type SourceCapabilities, releaseFrame } from '../sources/fr
 import type { TrajectoryKind } from '../sources/synthetic/configFromParams';
 import { type ResponseName, inverseResponseTables, srgbEncode } from '../common/cameraResponse';
 import { angleBetweenDegrees, quatToRotationVector } from '../capture/driftFilter';
+import type { DriftModel } from '../capture/driftEstimator';
 import { quatConjugate, quatMultiply } from '../common/quat';
 import { DEFAULT_SYNTHETIC, REALISTIC_POSES, type SyntheticConfig, intrinsicsOf } from '../sources/synthetic/plan';
 import { SyntheticSource } from '../sources/synthetic/syntheticSource';
@@ -71,6 +72,8 @@ export interface EvalSettings {
   compactSources?: CompactSourceMode;
   /** Where every engine's radiometry solves run: the core's worker (default) or the main thread (npm run eval -- --solves main: the first version). */
   radiometryThread?: 'worker' | 'main';
+  /** How every drift-corrected engine combines its registrations: 'independent' (default) or 'graph' (npm run eval -- --drift-model graph: experimental). */
+  driftModel?: DriftModel;
 }
 
 /** What the phone engines recovered against the truth (their last radiometry solve). */
@@ -708,7 +711,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   const ibl = new IblProcessor(gpu, undefined, settings.compactSources ?? 'lights');
   // Builds finish a fixed number of frames after their extraction, not once the GPU has
   // passed the read's fence (the app's way): the figures do not depend on the GPU's timing.
-  const deterministic = { extractionReadFrames: EVAL_EXTRACTION_READ_FRAMES, radiometryThread: settings.radiometryThread ?? 'worker' };
+  const deterministic = { extractionReadFrames: EVAL_EXTRACTION_READ_FRAMES, radiometryThread: settings.radiometryThread ?? 'worker', driftModel: settings.driftModel ?? 'independent' };
   const engines: Engines = {
     'hdr-lumicap': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { ...deterministic, faceSize: n }),
     'hdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { ...deterministic, faceSize: n, ...THESIS_HDR }),
