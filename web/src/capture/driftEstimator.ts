@@ -18,7 +18,7 @@
 import type { Intrinsics } from '../common/camera';
 import { quatConjugate, quatMultiply, quatNormalize } from '../common/quat';
 import type { Quat } from '../common/vec';
-import { DEFAULT_DRIFT_FILTER, DriftFilter, type DriftFilterParameters, quatToRotationVector, rotationVectorToQuat } from './driftFilter';
+import { DEFAULT_DRIFT_FILTER, DriftFilter, GRAPH_DRIFT_FILTER, type DriftFilterParameters, quatToRotationVector, rotationVectorToQuat } from './driftFilter';
 import { type AlignedTerm, OffsetGraph } from './offsetGraph';
 import type { MosaicImage } from './mosaicWeights';
 
@@ -122,7 +122,7 @@ export class DriftEstimator {
     /** CaptureOptions.falloffFraction: the builds' border ramp. */
     private readonly falloffFraction = 0.1,
     readonly model: DriftModel = 'independent',
-    parameters: DriftFilterParameters = DEFAULT_DRIFT_FILTER,
+    parameters: DriftFilterParameters = model === 'graph' ? GRAPH_DRIFT_FILTER : DEFAULT_DRIFT_FILTER,
   ) {
     this.independent = new DriftFilter(parameters);
     this.graphs = [new OffsetGraph(parameters, false), new OffsetGraph(parameters, true), new OffsetGraph(parameters, false)];

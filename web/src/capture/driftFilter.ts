@@ -52,6 +52,15 @@ export const DEFAULT_DRIFT_FILTER: DriftFilterParameters = {
   huberSigmas: 2,
 };
 
+/**
+ * The graph model's (offsetGraph.ts): a registration's error in a session, not against a
+ * true map. The eval's trace measures the accepted registrations' own error at 0.04-0.18
+ * degrees RMS over its auto scenes (parallax, the map's noise and fill, false matches)
+ * against e2e's 0.03-0.08 on a true map; with 0.05 the graph trusted them too much (on
+ * kiara procedural the phone engine's used median 0.342 against 0.300 with 0.15).
+ */
+export const GRAPH_DRIFT_FILTER: DriftFilterParameters = { ...DEFAULT_DRIFT_FILTER, registrationSigma: 0.15 * DEG };
+
 /** The yaw drift: x = [theta, rate] at the filter's time, covariance P. */
 export class DriftFilter {
   private x = [0, 0];
