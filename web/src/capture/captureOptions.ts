@@ -106,8 +106,8 @@ export interface CaptureOptions {
    * 'independent' (default: each registration's noise its own, a 2-state drift filter)
    * or 'graph' (experimental: every image's jitter a state, so registrations aligned with
    * the same images share their error; images without a registration of their own are
-   * registered to later versions of their map). The eval has the graph better on two of
-   * the auto scenes and worse on kiara procedural (README, Pose-drift correction).
+   * registered to later versions of their map). The eval has the graph better on the five
+   * auto scenes run with it; the other three not yet (README, Pose-drift correction).
    */
   driftModel: DriftModel;
   scheduler: Partial<SchedulerConfig>;
