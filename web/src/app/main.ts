@@ -163,9 +163,9 @@ async function main(): Promise<void> {
   const driftParam = params.get('drift') ?? 'on';
   if (driftParam !== 'on' && driftParam !== 'off') showError(`URL parameter drift=${driftParam} must be on or off; using on`);
   const driftCorrection = driftParam !== 'off';
-  const driftModelParam = params.get('driftModel') ?? 'independent';
-  if (driftModelParam !== 'graph' && driftModelParam !== 'independent') showError(`URL parameter driftModel=${driftModelParam} must be independent or graph; using independent`);
-  const driftModel = driftModelParam === 'graph' ? 'graph' : 'independent';
+  const driftModelParam = params.get('driftModel') ?? 'graph';
+  if (driftModelParam !== 'graph' && driftModelParam !== 'independent') showError(`URL parameter driftModel=${driftModelParam} must be graph or independent; using graph`);
+  const driftModel = driftModelParam === 'independent' ? 'independent' : 'graph';
   // GPU memory for kept images and maps (MB): least recently used probes give theirs up first.
   const budgetParam = params.get('budget');
   const budgetMb = budgetParam === null ? NaN : Number(budgetParam);

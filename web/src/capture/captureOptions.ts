@@ -102,12 +102,13 @@ export interface CaptureOptions {
    */
   driftCorrection: boolean;
   /**
-   * How the drift correction combines its registrations (driftEstimator.ts):
-   * 'independent' (default: each registration's noise its own, a 2-state drift filter)
-   * or 'graph' (experimental: every image's jitter a state, so registrations aligned with
-   * the same images share their error; images without a registration of their own are
-   * registered to later versions of their map). The eval has the graph better on the five
-   * auto scenes run with it; the other three not yet (README, Pose-drift correction).
+   * How the drift correction combines its registrations (driftEstimator.ts): 'graph'
+   * (default: every image's jitter a state, so registrations aligned with the same images
+   * share their error; images without a registration of their own are registered to
+   * later versions of their map) or 'independent' (each registration's noise its own, a
+   * 2-state drift filter: the first model, kept to compare). The eval has the graph's
+   * used orientation error lower on seven of the eight auto scenes (README, Pose-drift
+   * correction).
    */
   driftModel: DriftModel;
   scheduler: Partial<SchedulerConfig>;
@@ -135,7 +136,7 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   extractionReadFrames: null,
   clippedSources: 'estimate',
   driftCorrection: true,
-  driftModel: 'independent',
+  driftModel: 'graph',
   scheduler: {},
 };
 

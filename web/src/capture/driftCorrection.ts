@@ -102,7 +102,7 @@ export class DriftCorrection {
     imageWeight: (distanceMetres: number) => number = () => 1,
     /** CaptureOptions.falloffFraction: the builds' border ramp. */
     falloffFraction = 0.1,
-    model: DriftModel = 'independent',
+    model: DriftModel = 'graph',
   ) {
     this.pass = new MapViewPass(gpu);
     this.estimator = new DriftEstimator(imageWeight, falloffFraction, model);

@@ -11,10 +11,10 @@
 // linear in the rate, so kept as o_j = a_j - rate b_j (a_j = y_j + sum w a_k, b_j = span_j
 // + sum w b_k) and following the rate's estimate. An image's orientation is the filtered
 // drift at its time plus its own offset (0 until it is registered). That is the
-// 'independent' model: it takes each registration's noise as its own, though
-// registrations aligned with the same images share those images' jitter (the first
-// maps' images, never registered themselves, bias the rate), and the default. The 'graph'
-// model (experimental, offsetGraph.ts) makes every image's jitter a state instead.
+// 'independent' model, the first one, kept to compare: it takes each registration's
+// noise as its own, though registrations aligned with the same images share those
+// images' jitter (the first maps' images, never registered themselves, bias the rate).
+// The 'graph' model (the default, offsetGraph.ts) makes every image's jitter a state instead.
 import type { Intrinsics } from '../common/camera';
 import { quatConjugate, quatMultiply, quatNormalize } from '../common/quat';
 import type { Quat } from '../common/vec';
@@ -121,7 +121,7 @@ export class DriftEstimator {
     private readonly imageWeight: (distanceMetres: number) => number = () => 1,
     /** CaptureOptions.falloffFraction: the builds' border ramp. */
     private readonly falloffFraction = 0.1,
-    readonly model: DriftModel = 'independent',
+    readonly model: DriftModel = 'graph',
     parameters: DriftFilterParameters = model === 'graph' ? GRAPH_DRIFT_FILTER : DEFAULT_DRIFT_FILTER,
   ) {
     this.independent = new DriftFilter(parameters);

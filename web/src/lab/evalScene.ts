@@ -72,7 +72,7 @@ export interface EvalSettings {
   compactSources?: CompactSourceMode;
   /** Where every engine's radiometry solves run: the core's worker (default) or the main thread (npm run eval -- --solves main: the first version). */
   radiometryThread?: 'worker' | 'main';
-  /** How every drift-corrected engine combines its registrations: 'independent' (default) or 'graph' (npm run eval -- --drift-model graph: experimental). */
+  /** How every drift-corrected engine combines its registrations: 'graph' (default) or 'independent' (npm run eval -- --drift-model independent: the first model). */
   driftModel?: DriftModel;
 }
 
@@ -711,7 +711,7 @@ export async function runEvalScene(gpu: GpuContext, core: LumicapCoreModule, spe
   const ibl = new IblProcessor(gpu, undefined, settings.compactSources ?? 'lights');
   // Builds finish a fixed number of frames after their extraction, not once the GPU has
   // passed the read's fence (the app's way): the figures do not depend on the GPU's timing.
-  const deterministic = { extractionReadFrames: EVAL_EXTRACTION_READ_FRAMES, radiometryThread: settings.radiometryThread ?? 'worker', driftModel: settings.driftModel ?? 'independent' };
+  const deterministic = { extractionReadFrames: EVAL_EXTRACTION_READ_FRAMES, radiometryThread: settings.radiometryThread ?? 'worker', driftModel: settings.driftModel ?? 'graph' };
   const engines: Engines = {
     'hdr-lumicap': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { ...deterministic, faceSize: n }),
     'hdr-thesis': new ProbePipeline(gpu, core, ibl, source.cameraResponse, { ...deterministic, faceSize: n, ...THESIS_HDR }),
