@@ -8,7 +8,7 @@
 import { describe, expect, it } from 'vitest';
 import { DEFAULT_DRIFT_FILTER, DriftFilter, type DriftFilterParameters, angleBetweenDegrees, quatToRotationVector, rotationVectorToQuat } from '../../web/src/capture/driftFilter';
 import { type BuildImage, DriftEstimator, type DriftModel } from '../../web/src/capture/driftEstimator';
-import { MAX_IMAGE_STATES } from '../../web/src/capture/offsetGraph';
+import { MAX_IMAGE_STATES, MAX_KNOT_STATES } from '../../web/src/capture/offsetGraph';
 import { SplitMix64 } from '../../web/src/common/rng';
 import type { Quat } from '../../web/src/common/vec';
 
@@ -31,13 +31,14 @@ interface SimImage {
  * then; each new image is registered to the latest map, aligned with 1-3 of its images
  * (random shares), measured with 0.03-degree registration noise.
  */
-function simulate(ratePerMinuteDeg: number, seconds: number, seed: number, buildEvery = 10, model: DriftModel = 'independent', falseMatch?: { atSeconds: number; errorDeg: number; parameters: DriftFilterParameters }) {
+function simulate(ratePerMinuteDeg: number, seconds: number, seed: number, buildEvery = 10, model: DriftModel = 'independent', falseMatch?: { atSeconds: number; errorDeg: number; parameters: DriftFilterParameters }, driftAt?: (t: number) => number) {
   const rate = (ratePerMinuteDeg * DEG) / 60;
+  const drift = driftAt ?? ((t: number) => rate * t);
   const rng = new SplitMix64(seed);
   const est = new DriftEstimator(undefined, undefined, model, falseMatch?.parameters);
   const images: SimImage[] = [];
   const add = (t: number) => {
-    const img: SimImage = { imageId: images.length, timestampSeconds: t, reportedOrientation: [0, 0, 0, 1], truth: rate * t + 0.15 * DEG * rng.normal(), registered: false };
+    const img: SimImage = { imageId: images.length, timestampSeconds: t, reportedOrientation: [0, 0, 0, 1], truth: drift(t) + 0.15 * DEG * rng.normal(), registered: false };
     images.push(img);
     return img;
   };
@@ -65,7 +66,7 @@ function simulate(ratePerMinuteDeg: number, seconds: number, seed: number, build
     let z = img.truth + 0.03 * DEG * rng.normal() + (falseMatch && Math.abs(t - falseMatch.atSeconds) < 1e-9 ? falseMatch.errorDeg * DEG : 0);
     shares.forEach((w, k) => (z += w * (placed.get(members[k]!.imageId)! - members[k]!.truth)));
     img.registered = est.apply(img, version, shares, [0, z, 0]) === 'accepted';
-    driftErrors.push(Math.abs(est.drift.offsetAt(t)[1] - rate * t) / DEG);
+    driftErrors.push(Math.abs(est.drift.offsetAt(t)[1] - drift(t)) / DEG);
     if (Math.abs(t % buildEvery) < 1e-9) build();
   }
   const imageErrors = images.map((img) => Math.abs(est.offsetOf(img, img.registered)[1] - img.truth) / DEG);
@@ -153,13 +154,31 @@ describe('drift estimate', () => {
     expect(capped).toBeLessThan(0.8 * uncapped);
   });
 
-  it('a long session keeps the graph bounded (the oldest images marginalized) and keeps tracking', () => {
-    // 200 s: 400 images, over MAX_IMAGE_STATES; the late drift RMS within the same 0.1 deg.
-    const { est, driftErrors } = simulate(3, 200, 7, 10, 'graph');
+  it("the graph keeps every time's drift (knots): as the drift's rate changes, old images follow the drift at their time, not the latest rate", () => {
+    // The rate from 3 to 2 deg/min over 60 s (a tracker's drift is not one line; a 2 sigma
+    // change of the rate's random walk over that minute). A (theta, rate) filter at the
+    // latest time puts old images on the latest line, back-extrapolated (0.5 degrees off
+    // at t = 0 here): that gave a median of 0.224 degrees. The knots follow the bend;
+    // left is the jitter's share (0.06 on the steady drift above) and the prior's pull
+    // towards a line (it takes this bend as unlikely): 0.109. 0.15 is between the two.
+    // Pooled over 5 sessions.
+    const rate = (3 * DEG) / 60;
+    const bending = (t: number) => rate * t - (rate / 120) * t * t;
+    const errors: number[] = [];
+    for (let seed = 1; seed <= 5; seed++) errors.push(...simulate(3, 60, seed, 10, 'graph', undefined, bending).imageErrors);
+    errors.sort((a, b) => a - b);
+    console.log(`a drift whose rate goes from 3 to 2 deg/min: images' yaw error median ${median(errors).toFixed(3)}, p90 ${errors[Math.floor(0.9 * errors.length)]!.toFixed(3)} deg`);
+    expect(median(errors)).toBeLessThan(0.15);
+  });
+
+  it('a long session keeps the graph bounded (the oldest images and drift knots marginalized) and keeps tracking', () => {
+    // 300 s: 600 images, over MAX_IMAGE_STATES, and 61 knots, over MAX_KNOT_STATES; the
+    // late drift RMS within the same 0.1 deg.
+    const { est, driftErrors } = simulate(3, 300, 7, 10, 'graph');
     const late = driftErrors.slice(36);
     expect(Math.sqrt(late.reduce((s, e) => s + e * e, 0) / late.length)).toBeLessThan(0.1);
-    expect(est.graphImageStates).toBeLessThanOrEqual(MAX_IMAGE_STATES);
     expect(est.graphImageStates).toBe(MAX_IMAGE_STATES);
+    expect(est.graphKnotStates).toBe(MAX_KNOT_STATES);
   });
 
   it('registrations to one map whose views fall on different images each find their own image: not the map-wide mean error', () => {

@@ -160,6 +160,11 @@ export class DriftEstimator {
     return this.graphs[1]!.imageStates;
   }
 
+  /** Drift knots that are states of the yaw graph now (tests: bounded). */
+  get graphKnotStates(): number {
+    return this.graphs[1]!.knotStates;
+  }
+
   /** A version's images as the mosaic weights take them (undefined: pruned or unknown). */
   versionImages(version: number): MosaicImage[] | undefined {
     return this.versions.get(version)?.map((b) => b.mosaic);

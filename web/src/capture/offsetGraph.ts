@@ -1,23 +1,39 @@
 // The images' orientation offsets about one world axis as one linear-Gaussian estimate
-// (issue #16): a Kalman filter whose state holds, besides the drift theta and its rate
-// (yaw only), a jitter J_k for every image a build placed or a registration measured
-// (prior N(0, jitterSigma^2), independent). A registration of image j aligned with the
-// build's images k (shares w_k, placed with offsets u_k) measured
+// (issue #16): a Kalman filter over a static state, so its estimate is the batch
+// least-squares one (a smoother: later registrations correct earlier times too). The
+// state holds a jitter J_k for every image a build placed or a registration measured
+// (prior N(0, jitterSigma^2), independent) and, on the axis that drifts (yaw), the drift
+// theta at knots every KNOT_SECONDS from the session's start, linear between them:
+// theta(t_0) = 0 (initialOffsetSigma), the first step the prior rate, then each knot
+// continues the line through the two before it within the rate's random walk (the
+// second difference of an integrated random walk: variance 2/3 q dt^3). A registration
+// of image j aligned with the build's images k (shares w_k, placed with offsets u_k)
+// measured
 //   y_j = z_j - sum_k w_k u_k = theta(t_j) + J_j - sum_k w_k (theta(t_k) + J_k) + noise,
-// with theta(tau) = theta - rate (t - tau) at the filter's time t: linear in the state,
-// its noise the registration's own error only. Unlike taking each registration's noise
-// as independent (driftEstimator.ts's 'independent' model), this knows that registrations
-// aligned with the same images share those images' jitter: the images never registered
-// themselves (a session's first maps) no longer bias the rate, and their own jitter is
-// estimated from the registrations aligned with them. A one-dimensional pose graph
-// solved incrementally; the state is bounded by marginalizing the oldest images (their
-// estimate is kept as a constant with its variance).
+// linear in the state, its noise the registration's own error only. Unlike taking each
+// registration's noise as independent (driftEstimator.ts's 'independent' model), this
+// knows that registrations aligned with the same images share those images' jitter,
+// and unlike a filter on (theta, rate) at the latest time (which forgets theta(0) = 0 as
+// its prediction noise grows, 0.27 degrees over a minute at the default random walk, and
+// extrapolates the latest rate back to old images) it keeps every time's drift a state.
+// A one-dimensional pose graph solved incrementally; the state is bounded by
+// marginalizing the oldest images and knots (their estimate kept as a constant with its
+// variance).
 import type { DriftFilterParameters } from './driftFilter';
 
-/** Images whose jitter is a state at once (P is (n + 2)^2 doubles: 0.7 MB at 300). */
+/** Images whose jitter is a state at once (P is n^2 doubles, n <= 348: 0.97 MB). */
 export const MAX_IMAGE_STATES = 300;
-/** Marginalized images whose estimate is kept (later registrations may be aligned with them), oldest dropped first. */
+/** The drift's knot spacing (seconds): the rate's random walk (0.001 deg/s/sqrt(s)) bends the line by 0.003 degrees over it, the registrations' spans are 1-30 s. */
+export const KNOT_SECONDS = 5;
+/** Drift knots that are states at once (4 minutes); older ones are marginalized. */
+export const MAX_KNOT_STATES = 48;
+/** Marginalized images or knots whose estimate is kept (later registrations may be aligned with them), oldest dropped first. */
 const MAX_FROZEN = 8192;
+
+interface Frozen {
+  value: number;
+  variance: number;
+}
 
 export interface AlignedTerm {
   imageId: number;
@@ -26,47 +42,59 @@ export interface AlignedTerm {
 }
 
 export class OffsetGraph {
-  /** State: [theta, rate] (with drift), then one jitter per image in `index`. */
-  private x: number[];
-  private p: number[][];
-  private time: number | null = null;
+  /** State: the drift knots and the images' jitters, in the order they were added (index maps below). */
+  private x: number[] = [];
+  private p: number[][] = [];
+  /** theta's knot 0 time (seconds on the frames' clock); null until startAt or the first measurement (then 0). */
+  private start: number | null = null;
+  /** Knot number -> state index (knot m at start + m KNOT_SECONDS), oldest first. */
+  private readonly knots = new Map<number, number>();
+  private readonly frozenKnots = new Map<number, Frozen>();
+  private nextKnot = 0;
+  /** Image id -> state index, oldest first. */
   private readonly index = new Map<number, number>();
-  private readonly frozen = new Map<number, { value: number; variance: number }>();
-  private readonly base: number;
+  private readonly frozen = new Map<number, Frozen>();
 
   constructor(
     readonly parameters: DriftFilterParameters,
-    /** true: the axis drifts (yaw): theta and its rate are states. */
+    /** true: the axis drifts (yaw): theta at the knots is a state. */
     readonly drifts: boolean,
-  ) {
-    this.base = drifts ? 2 : 0;
-    this.x = drifts ? [0, 0] : [];
-    this.p = drifts
-      ? [
-          [parameters.initialOffsetSigma ** 2, 0],
-          [0, parameters.initialRateSigma ** 2],
-        ]
-      : [];
-  }
+  ) {}
 
+  /** The session's first frame time: theta = 0 then. Later calls change nothing. */
   startAt(t: number): void {
-    if (this.time === null && Number.isFinite(t)) this.time = t;
+    if (this.start === null && Number.isFinite(t)) this.start = t;
   }
 
-  /** The filtered drift at time t (radians; 0 on an axis that does not drift). */
+  /** The estimated drift at time t (radians; 0 on an axis that does not drift): between knots linear, after the last one along its line. */
   driftAt(t: number): number {
-    if (!this.drifts) return 0;
-    const dt = this.time === null ? 0 : t - this.time;
-    return this.x[0]! + this.x[1]! * dt;
+    if (!this.drifts || this.nextKnot === 0 || !Number.isFinite(t)) return 0;
+    const u = (t - this.start!) / KNOT_SECONDS;
+    const last = this.nextKnot - 1;
+    if (u >= last) {
+      if (last === 0) return this.knotValue(0);
+      const end = this.knotValue(last);
+      return end + (u - last) * (end - this.knotValue(last - 1));
+    }
+    let value = 0;
+    for (const [m, c] of this.interpolation(t)) value += c * this.knotValue(m);
+    return value;
   }
 
+  /** The estimated drift rate at the latest knots (radians / s). */
   get rate(): number {
-    return this.drifts ? this.x[1]! : 0;
+    if (!this.drifts || this.nextKnot < 2) return 0;
+    return (this.knotValue(this.nextKnot - 1) - this.knotValue(this.nextKnot - 2)) / KNOT_SECONDS;
   }
 
   /** Images whose jitter is a state now (at most MAX_IMAGE_STATES). */
   get imageStates(): number {
     return this.index.size;
+  }
+
+  /** Drift knots that are states now (at most MAX_KNOT_STATES). */
+  get knotStates(): number {
+    return this.knots.size;
   }
 
   /** An image's estimated jitter (radians; 0 when it has none). */
@@ -79,48 +107,41 @@ export class OffsetGraph {
   /** Makes an image's jitter a state (prior N(0, jitterSigma^2)) unless it is one or was marginalized. */
   ensure(imageId: number): void {
     if (this.index.has(imageId) || this.frozen.has(imageId)) return;
-    if (this.index.size >= MAX_IMAGE_STATES) this.marginalizeOldest();
-    const n = this.x.length;
-    this.x.push(0);
-    for (const row of this.p) row.push(0);
-    const row = new Array<number>(n + 1).fill(0);
-    row[n] = this.parameters.jitterSigma ** 2;
-    this.p.push(row);
-    this.index.set(imageId, n);
+    if (this.index.size >= MAX_IMAGE_STATES) this.marginalize(this.index, this.frozen);
+    this.index.set(imageId, this.addState([], 0, this.parameters.jitterSigma ** 2));
   }
 
   /**
    * A registration of image j (at t) aligned with `aligned` measured y on this axis.
-   * Returns false when the gate refused it (nothing changes then).
+   * Returns false when the gate refused it (nothing changes then but new priors).
    */
   measure(imageId: number, t: number, y: number, aligned: readonly AlignedTerm[]): boolean {
-    if (![t, y].every(Number.isFinite)) return false;
+    if (![t, y].every(Number.isFinite) || !aligned.every((a) => Number.isFinite(a.timestampSeconds) && Number.isFinite(a.share))) return false;
     for (const a of aligned) this.ensure(a.imageId);
     this.ensure(imageId);
-    this.advanceTo(t);
-    const now = this.time ?? t;
-    // H as (index, coefficient) pairs; constants (marginalized images) move to y.
+    // Knots through the latest time involved (a retry's map images can be later than it).
+    if (this.drifts) this.ensureKnotsTo(aligned.reduce((latest, a) => Math.max(latest, a.timestampSeconds), t));
+    // H as (index, coefficient) pairs; constants (marginalized states) move to y, their variance to r.
     const h = new Map<number, number>();
-    const add = (i: number, c: number) => h.set(i, (h.get(i) ?? 0) + c);
     let r = this.parameters.registrationSigma ** 2;
-    let total = 0;
-    let weightedDt = 0;
-    for (const a of aligned) {
-      total += a.share;
-      weightedDt += a.share * (a.timestampSeconds - now);
-      const k = this.index.get(a.imageId);
-      if (k !== undefined) add(k, -a.share);
+    const add = (state: number | undefined, frozen: Frozen | undefined, c: number) => {
+      if (state !== undefined) h.set(state, (h.get(state) ?? 0) + c);
       else {
-        const f = this.frozen.get(a.imageId) ?? { value: 0, variance: this.parameters.jitterSigma ** 2 };
-        y += a.share * f.value;
-        r += a.share * a.share * f.variance;
+        const f = frozen ?? { value: 0, variance: this.parameters.jitterSigma ** 2 };
+        y -= c * f.value;
+        r += c * c * f.variance;
       }
+    };
+    const addDrift = (time: number, c: number) => {
+      if (!this.drifts) return;
+      for (const [m, w] of this.interpolation(time)) add(this.knots.get(m), this.frozenKnots.get(m) ?? { value: 0, variance: 0 }, c * w);
+    };
+    for (const a of aligned) {
+      add(this.index.get(a.imageId), this.frozen.get(a.imageId), -a.share);
+      addDrift(a.timestampSeconds, -a.share);
     }
-    if (this.drifts) {
-      add(0, 1 - total);
-      add(1, t - now - weightedDt);
-    }
-    add(this.index.get(imageId)!, 1);
+    add(this.index.get(imageId), this.frozen.get(imageId), 1);
+    addDrift(t, 1);
     const terms = [...h].filter(([, c]) => c !== 0);
     const n = this.x.length;
     const ph = new Array<number>(n).fill(0); // P H^T
@@ -147,36 +168,73 @@ export class OffsetGraph {
     return true;
   }
 
-  /** F = [[1, dt], [0, 1]] on (theta, rate), identity on the jitters; Q = q [[dt^3/3, dt^2/2], [dt^2/2, dt]]. */
-  private advanceTo(t: number): void {
-    if (!this.drifts) {
-      this.time = this.time === null ? t : Math.max(this.time, t);
-      return;
-    }
-    if (this.time !== null && t <= this.time) return;
-    const dt = this.time === null ? t : t - this.time;
-    const q = this.parameters.rateRandomWalk ** 2;
-    const p = this.p;
-    const n = this.x.length;
-    this.x[0]! += dt * this.x[1]!;
-    for (let j = 0; j < n; j++) p[0]![j]! += dt * p[1]![j]!;
-    for (let i = 0; i < n; i++) p[i]![0]! += dt * p[i]![1]!;
-    p[0]![0]! += (q * dt ** 3) / 3;
-    p[0]![1]! += (q * dt * dt) / 2;
-    p[1]![0]! += (q * dt * dt) / 2;
-    p[1]![1]! += q * dt;
-    this.time = t;
+  /** theta(t) as knot coefficients: linear between the two knots around t (knot 0 before the start). */
+  private interpolation(t: number): Array<[number, number]> {
+    const u = Math.max(0, (t - (this.start ?? 0)) / KNOT_SECONDS);
+    const m = Math.floor(u);
+    const a = u - m;
+    return a === 0 ? [[m, 1]] : [
+      [m, 1 - a],
+      [m + 1, a],
+    ];
   }
 
-  /** Drops the oldest image's state: its estimate and variance become constants (a Gaussian's marginal: exact for what stays). */
-  private marginalizeOldest(): void {
-    const [imageId, k] = this.index.entries().next().value as [number, number];
-    this.frozen.set(imageId, { value: this.x[k]!, variance: this.p[k]![k]! });
-    if (this.frozen.size > MAX_FROZEN) this.frozen.delete(this.frozen.keys().next().value as number);
-    this.index.delete(imageId);
+  private knotValue(m: number): number {
+    const k = this.knots.get(m);
+    return k !== undefined ? this.x[k]! : (this.frozenKnots.get(m)?.value ?? 0);
+  }
+
+  /** Adds knots up to the first at or after t, each with its prior given the ones before. */
+  private ensureKnotsTo(t: number): void {
+    if (this.start === null) this.start = 0;
+    const needed = Math.floor(Math.max(0, (t - this.start) / KNOT_SECONDS)) + 1;
+    const { initialOffsetSigma, initialRateSigma, rateRandomWalk } = this.parameters;
+    const q = rateRandomWalk ** 2;
+    const dt = KNOT_SECONDS;
+    while (this.nextKnot <= needed) {
+      const m = this.nextKnot++;
+      if (this.knots.size >= MAX_KNOT_STATES) this.marginalize(this.knots, this.frozenKnots);
+      let state: number;
+      if (m === 0) state = this.addState([], 0, initialOffsetSigma ** 2);
+      else if (m === 1) state = this.addState([[this.knots.get(0), 1]], 0, (initialRateSigma * dt) ** 2 + (q * dt ** 3) / 3);
+      else {
+        // theta_m = 2 theta_(m-1) - theta_(m-2) + w: the line through the last two, bent by the rate's random walk.
+        const before = this.knots.get(m - 2);
+        const constant = before === undefined ? -(this.frozenKnots.get(m - 2)?.value ?? 0) : 0;
+        const variance = (2 / 3) * q * dt ** 3 + (before === undefined ? (this.frozenKnots.get(m - 2)?.variance ?? 0) : 0);
+        state = this.addState(before === undefined ? [[this.knots.get(m - 1), 2]] : [[this.knots.get(m - 1), 2], [before, -1]], constant, variance);
+      }
+      this.knots.set(m, state);
+    }
+  }
+
+  /** A new state x = sum c_i x_i + constant + w (w ~ N(0, variance), independent): returns its index. */
+  private addState(from: ReadonlyArray<readonly [number | undefined, number]>, constant: number, variance: number): number {
+    const n = this.x.length;
+    const terms = from.filter((f): f is [number, number] => f[0] !== undefined);
+    let value = constant;
+    const cross = new Array<number>(n).fill(0); // cov(new, x_j) = sum c_i P_ij
+    for (const [i, c] of terms) {
+      value += c * this.x[i]!;
+      for (let j = 0; j < n; j++) cross[j]! += c * this.p[i]![j]!;
+    }
+    let own = variance;
+    for (const [i, c] of terms) own += c * cross[i]!;
+    this.x.push(value);
+    for (let j = 0; j < n; j++) this.p[j]!.push(cross[j]!);
+    this.p.push([...cross, own]);
+    return n;
+  }
+
+  /** Drops the oldest state of a kind: its estimate and variance become constants (a Gaussian's marginal: exact for what stays). */
+  private marginalize(kind: Map<number, number>, frozen: Map<number, Frozen>): void {
+    const [key, k] = kind.entries().next().value as [number, number];
+    frozen.set(key, { value: this.x[k]!, variance: this.p[k]![k]! });
+    if (frozen.size > MAX_FROZEN) frozen.delete(frozen.keys().next().value as number);
+    kind.delete(key);
     this.x.splice(k, 1);
     this.p.splice(k, 1);
     for (const row of this.p) row.splice(k, 1);
-    for (const [id, i] of this.index) if (i > k) this.index.set(id, i - 1);
+    for (const map of [this.index, this.knots]) for (const [id, i] of map) if (i > k) map.set(id, i - 1);
   }
 }
