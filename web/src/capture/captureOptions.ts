@@ -107,8 +107,8 @@ export interface CaptureOptions {
    * share their error; images without a registration of their own are registered to
    * later versions of their map) or 'independent' (each registration's noise its own, a
    * 2-state drift filter: the first model, kept to compare). The eval has the graph's
-   * used orientation error lower on seven of the eight auto scenes (README, Pose-drift
-   * correction).
+   * used orientation error, median and p90, lower on all eight auto scenes (README,
+   * Pose-drift correction).
    */
   driftModel: DriftModel;
   scheduler: Partial<SchedulerConfig>;
