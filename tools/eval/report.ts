@@ -3,7 +3,7 @@
 import fs from 'node:fs';
 import path from 'node:path';
 import { METHODS } from '../../web/src/lab/evalMethods';
-import type { DriftTraceTruth, MethodResult, SceneResult } from '../../web/src/lab/evalScene';
+import type { DriftTraceTruth, MethodResult, OrientationAccuracy, SceneResult } from '../../web/src/lab/evalScene';
 
 /** The phone engines' radiometry, per scene: one table row each. */
 function radiometryRows(results: SceneResult[]): string[] {
@@ -107,12 +107,21 @@ export function summarise(results: SceneResult[]): MethodResult[] {
 
 /** The drift correction's table: per scene and HDR engine, the kept images' true orientation error, reported and as used, and the accepted registrations' own error. */
 function orientationRows(results: SceneResult[]): string[] {
-  const rows = ['| scene | method | images | reported median | reported p90 | used median | used p90 | registered | refused | registration error RMS |', '|---|---|---|---|---|---|---|---|---|---|'];
+  const rows = ['| scene | method | images | reported median | reported p90 | used median | used p90 | used median: images registered / not (count) | registered | refused | registration error RMS |', '|---|---|---|---|---|---|---|---|---|---|---|'];
   for (const r of results) for (const m of r.methods) {
     const o = m.orientation;
-    if (o && !m.method.includes('/')) rows.push(`| ${r.spec.id} | ${m.method} | ${o.images} | ${f(o.reportedMedian)} | ${f(o.reportedP90)} | ${f(o.usedMedian)} | ${f(o.usedP90)} | ${o.registered} | ${o.refused} | ${o.trace ? f(registrationErrorRms(o.trace)) : '-'} |`);
+    if (o && !m.method.includes('/')) rows.push(`| ${r.spec.id} | ${m.method} | ${o.images} | ${f(o.reportedMedian)} | ${f(o.reportedP90)} | ${f(o.usedMedian)} | ${f(o.usedP90)} | ${o.byImage ? splitByRegistration(o.byImage) : '-'} | ${o.registered} | ${o.refused} | ${o.trace ? f(registrationErrorRms(o.trace)) : '-'} |`);
   }
   return rows;
+}
+
+/** The used error's median over the kept images with a registration of their own and over the rest (OrientationAccuracy.byImage). */
+function splitByRegistration(byImage: NonNullable<OrientationAccuracy['byImage']>): string {
+  const median = (registered: number) => {
+    const v = byImage.filter((b) => b[1] === registered).map((b) => Math.hypot(b[2], b[3], b[4])).sort((a, b) => a - b);
+    return `${v.length > 0 ? f(v[Math.floor(v.length / 2)]!) : '-'} (${v.length})`;
+  };
+  return `${median(1)} / ${median(0)}`;
 }
 
 /** RMS over accepted registrations of their own yaw error under the mosaic model (degrees; DriftTraceTruth). */
@@ -210,7 +219,7 @@ export function writeReport(outDir: string, results: SceneResult[], machine: Mac
     '',
     '## Orientation of the kept images (drift correction)',
     '',
-    "Degrees between each kept image's orientation and the synthetic camera's truth, over the images each engine holds at the end: as the tracker reported it, and as the builds use it (lumicap's engines register each kept image to the probe's map in a worker and filter the drift, capture/driftCorrection.ts; **-drift-off** takes the tracker's poses; **-clean-poses** is fed the true poses). **Registration error RMS**: the accepted registrations' measured yaw against what the truth says they should measure, the image's true offset plus the mean error of the build's images under its view as they were placed (capture/mosaicWeights.ts; per registration in eval.json's orientation.trace).",
+    "Degrees between each kept image's orientation and the synthetic camera's truth, over the images each engine holds at the end: as the tracker reported it, and as the builds use it (lumicap's engines register each kept image to the probe's map in a worker and filter the drift, capture/driftCorrection.ts; **-drift-off** takes the tracker's poses; **-clean-poses** is fed the true poses). **Images registered / not**: the used error's median over the kept images whose own registration was accepted and over the rest (the drift at their time, plus, with the graph model, what the registrations aligned with them say of their own offset; per image in eval.json's orientation.byImage). **Registration error RMS**: the accepted registrations' measured yaw against what the truth says they should measure, the image's true offset plus the mean error of the build's images under its view as they were placed (capture/mosaicWeights.ts; per registration in eval.json's orientation.trace).",
     '',
     ...orientationRows(results),
     '',

@@ -129,6 +129,12 @@ export interface OrientationAccuracy {
   lastRefusal: string;
   /** The correction's trace joined to the truth (drift correction on), degrees: where the error comes from. */
   trace?: DriftTraceTruth;
+  /**
+   * Per kept image at the end (drift correction on): [image time s, registered 1/0, the
+   * error as used about world y (yaw), x, z (degrees: the rotation vector of used *
+   * true^-1)]; which part of usedMedian is the drift, which the images' own offsets.
+   */
+  byImage?: Array<[number, number, number, number, number]>;
 }
 
 /**
@@ -416,7 +422,14 @@ function orientationAccuracy(engine: ProbePipeline, source: SyntheticSource): Or
     images: kept.length, reportedMedian: quantile(reported, 0.5), reportedP90: quantile(reported, 0.9), usedMedian: quantile(used, 0.5), usedP90: quantile(used, 0.9),
     registered: d?.registered ?? 0, refused: d?.refused ?? 0, lastRefusal: d?.lastRefusal ?? '',
   };
-  if (d) accuracy.trace = driftTraceTruth(engine, source);
+  if (d) {
+    accuracy.trace = driftTraceTruth(engine, source);
+    const round = (v: number) => Math.round(v * 1e4) / 1e4;
+    accuracy.byImage = kept.map((k) => {
+      const e = quatToRotationVector(quatMultiply(k.used, quatConjugate(source.plan[k.imageId]!.truePose.orientation)));
+      return [round(source.plan[k.imageId]!.timestampSeconds), k.registration === 'registered' ? 1 : 0, round(e[1] / DEG), round(e[0] / DEG), round(e[2] / DEG)];
+    });
+  }
   return accuracy;
 }
 
