@@ -6,9 +6,9 @@
 // of each quantity is known here, so each tolerance is a multiple of what the
 // measurement noise allows (stated per test).
 import { describe, expect, it } from 'vitest';
-import { DEFAULT_DRIFT_FILTER, DriftFilter, type DriftFilterParameters, angleBetweenDegrees, quatToRotationVector, rotationVectorToQuat } from '../../web/src/capture/driftFilter';
+import { DEFAULT_DRIFT_FILTER, DriftFilter, GRAPH_DRIFT_FILTER, type DriftFilterParameters, angleBetweenDegrees, quatToRotationVector, rotationVectorToQuat } from '../../web/src/capture/driftFilter';
 import { type BuildImage, DriftEstimator, type DriftModel } from '../../web/src/capture/driftEstimator';
-import { MAX_IMAGE_STATES, MAX_KNOT_STATES } from '../../web/src/capture/offsetGraph';
+import { MAX_IMAGE_STATES, MAX_KNOT_STATES, OffsetGraph } from '../../web/src/capture/offsetGraph';
 import { SplitMix64 } from '../../web/src/common/rng';
 import type { Quat } from '../../web/src/common/vec';
 
@@ -36,6 +36,7 @@ function simulate(ratePerMinuteDeg: number, seconds: number, seed: number, build
   const drift = driftAt ?? ((t: number) => rate * t);
   const rng = new SplitMix64(seed);
   const est = new DriftEstimator(undefined, undefined, model, falseMatch?.parameters);
+  est.drift.startAt(0); // the session's first frame (the capture calls it every frame)
   const images: SimImage[] = [];
   const add = (t: number) => {
     const img: SimImage = { imageId: images.length, timestampSeconds: t, reportedOrientation: [0, 0, 0, 1], truth: drift(t) + 0.15 * DEG * rng.normal(), registered: false };
@@ -174,11 +175,35 @@ describe('drift estimate', () => {
   it('a long session keeps the graph bounded (the oldest images and drift knots marginalized) and keeps tracking', () => {
     // 300 s: 600 images, over MAX_IMAGE_STATES, and 61 knots, over MAX_KNOT_STATES; the
     // late drift RMS within the same 0.1 deg.
-    const { est, driftErrors } = simulate(3, 300, 7, 10, 'graph');
+    const { est, driftErrors, imageErrors } = simulate(3, 300, 7, 10, 'graph');
+    console.log(`300 s: images' yaw error median ${median(imageErrors).toFixed(3)}, after 150 s ${median(imageErrors.slice(300)).toFixed(3)} deg`);
     const late = driftErrors.slice(36);
     expect(Math.sqrt(late.reduce((s, e) => s + e * e, 0) / late.length)).toBeLessThan(0.1);
     expect(est.graphImageStates).toBe(MAX_IMAGE_STATES);
     expect(est.graphKnotStates).toBe(MAX_KNOT_STATES);
+  });
+
+  it('registrations aligned with an image whose state was given up share its error again: it comes back as a state, not as noise of each their own', () => {
+    // Image 0 (placed 0.3 deg off: J_0 = -0.3 relative to how it was placed) loses its
+    // state to MAX_IMAGE_STATES newer images, then 20 images with no error of their own
+    // are registered aligned with it alone: y_j = J_j - J_0 = +0.3 (no noise). Sharing
+    // J_0 the graph puts the common 0.3 on it (prior and registration error both 0.15
+    // deg, so each y_j has 2 sigma^2 on J_0): J_0 = -0.3 (K/2) / (1 + K/2) = -0.273 and
+    // each J_j (0.3 - 0.273) / 2 = 0.014. Taken as independent noise each J_j would take
+    // 0.3 sigma^2 / (3 sigma^2) = 0.1 (the code before: 0.100). The axis without drift: no knots.
+    const graph = new OffsetGraph(GRAPH_DRIFT_FILTER, false);
+    graph.ensure(0);
+    for (let id = 1; id <= MAX_IMAGE_STATES; id++) graph.ensure(id);
+    expect(graph.imageStates).toBe(MAX_IMAGE_STATES);
+    const errors: number[] = [];
+    for (let j = 0; j < 20; j++) {
+      const id = 1000 + j;
+      expect(graph.measure(id, 10 + j, 0.3 * DEG, [{ imageId: 0, timestampSeconds: 0, share: 1 }])).toBe(true);
+    }
+    for (let j = 0; j < 20; j++) errors.push(Math.abs(graph.jitterOf(1000 + j)) / DEG);
+    console.log(`aligned with a marginalized image: the images' own offsets ${median(errors).toFixed(3)} deg (median), the image's ${(graph.jitterOf(0) / DEG).toFixed(3)}`);
+    expect(median(errors)).toBeLessThan(0.03);
+    expect(graph.jitterOf(0) / DEG).toBeLessThan(-0.25);
   });
 
   it('registrations to one map whose views fall on different images each find their own image: not the map-wide mean error', () => {

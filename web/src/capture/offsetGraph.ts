@@ -45,7 +45,7 @@ export class OffsetGraph {
   /** State: the drift knots and the images' jitters, in the order they were added (index maps below). */
   private x: number[] = [];
   private p: number[][] = [];
-  /** theta's knot 0 time (seconds on the frames' clock); null until startAt or the first measurement (then 0). */
+  /** theta's knot 0 time (seconds on the frames' clock); null until startAt or the first measurement (then the earliest time it involves). */
   private start: number | null = null;
   /** Knot number -> state index (knot m at start + m KNOT_SECONDS), oldest first. */
   private readonly knots = new Map<number, number>();
@@ -104,11 +104,23 @@ export class OffsetGraph {
     return this.frozen.get(imageId)?.value ?? 0;
   }
 
-  /** Makes an image's jitter a state (prior N(0, jitterSigma^2)) unless it is one or was marginalized. */
+  /**
+   * Makes an image's jitter a state: new (prior N(0, jitterSigma^2)), or back from its
+   * marginal when it was marginalized (its correlation with the rest is lost, but the
+   * registrations aligned with it from now on share its error again rather than each
+   * taking it as noise of its own). The least recently measured image gives its state up.
+   */
   ensure(imageId: number): void {
-    if (this.index.has(imageId) || this.frozen.has(imageId)) return;
+    const k = this.index.get(imageId);
+    if (k !== undefined) {
+      this.index.delete(imageId); // a Map keeps insertion order: re-inserted, it is the most recent
+      this.index.set(imageId, k);
+      return;
+    }
     if (this.index.size >= MAX_IMAGE_STATES) this.marginalize(this.index, this.frozen);
-    this.index.set(imageId, this.addState([], 0, this.parameters.jitterSigma ** 2));
+    const f = this.frozen.get(imageId);
+    this.frozen.delete(imageId);
+    this.index.set(imageId, this.addState([], f?.value ?? 0, f?.variance ?? this.parameters.jitterSigma ** 2));
   }
 
   /**
@@ -120,7 +132,12 @@ export class OffsetGraph {
     for (const a of aligned) this.ensure(a.imageId);
     this.ensure(imageId);
     // Knots through the latest time involved (a retry's map images can be later than it).
-    if (this.drifts) this.ensureKnotsTo(aligned.reduce((latest, a) => Math.max(latest, a.timestampSeconds), t));
+    // Without startAt the earliest time is the start: a clock's absolute time would
+    // otherwise ask for a knot every 5 s since its epoch.
+    if (this.drifts) {
+      this.start ??= aligned.reduce((earliest, a) => Math.min(earliest, a.timestampSeconds), t);
+      this.ensureKnotsTo(aligned.reduce((latest, a) => Math.max(latest, a.timestampSeconds), t));
+    }
     // H as (index, coefficient) pairs; constants (marginalized states) move to y, their variance to r.
     const h = new Map<number, number>();
     let r = this.parameters.registrationSigma ** 2;
@@ -186,7 +203,7 @@ export class OffsetGraph {
 
   /** Adds knots up to the first at or after t, each with its prior given the ones before. */
   private ensureKnotsTo(t: number): void {
-    if (this.start === null) this.start = 0;
+    if (this.start === null) return;
     const needed = Math.floor(Math.max(0, (t - this.start) / KNOT_SECONDS)) + 1;
     const { initialOffsetSigma, initialRateSigma, rateRandomWalk } = this.parameters;
     const q = rateRandomWalk ** 2;
@@ -198,7 +215,10 @@ export class OffsetGraph {
       if (m === 0) state = this.addState([], 0, initialOffsetSigma ** 2);
       else if (m === 1) state = this.addState([[this.knots.get(0), 1]], 0, (initialRateSigma * dt) ** 2 + (q * dt ** 3) / 3);
       else {
-        // theta_m = 2 theta_(m-1) - theta_(m-2) + w: the line through the last two, bent by the rate's random walk.
+        // theta_m = 2 theta_(m-1) - theta_(m-2) + w: the line through the last two, bent by
+        // the rate's random walk. (Consecutive second differences of an integrated random
+        // walk correlate by 1/4, taken as independent here: the rate's random walk is in
+        // effect 0.82 of rateRandomWalk.)
         const before = this.knots.get(m - 2);
         const constant = before === undefined ? -(this.frozenKnots.get(m - 2)?.value ?? 0) : 0;
         const variance = (2 / 3) * q * dt ** 3 + (before === undefined ? (this.frozenKnots.get(m - 2)?.variance ?? 0) : 0);
