@@ -132,27 +132,30 @@ describe('drift estimate', () => {
   });
 
   it('a false match the gate lets through moves the estimate as little as one at huberSigmas would (Huber), not by all of its error', () => {
-    // One registration at 10 s is off by 0.4 deg: inside the gate (4 sigma of its
-    // innovation, about 0.11 deg there), some 3.6 sigma out. Without the cap the drift
-    // takes its share of the error; capped at 2 sigma, about 2/3.6 of that share.
-    // Measured right after it (10 s), against the same session without the false match,
-    // over 5 seeds.
-    const shift = (huberSigmas: number) => {
+    // One registration at 10 s is off by 0.4 deg with a registration error of 0.05 deg
+    // assumed: inside the gate (4 sigma of its innovation, about 0.11 deg there), some 3.6
+    // sigma out; and by 0.6 deg with the graph's own 0.15 (GRAPH_DRIFT_FILTER), where the
+    // innovation's sigma is larger. Without the cap the drift takes its share of the
+    // error; capped at 2 sigma, less. Measured right after it (10 s), against the same
+    // session without the false match, over 5 seeds.
+    const shift = (base: DriftFilterParameters, errorDeg: number, huberSigmas: number) => {
       let sum = 0;
       for (let seed = 1; seed <= 5; seed++) {
-        const parameters = { ...DEFAULT_DRIFT_FILTER, huberSigmas };
+        const parameters = { ...base, huberSigmas };
         const clean = simulate(3, 10, seed, 10, 'graph', { atSeconds: -1, errorDeg: 0, parameters });
-        const hit = simulate(3, 10, seed, 10, 'graph', { atSeconds: 10, errorDeg: 0.4, parameters });
+        const hit = simulate(3, 10, seed, 10, 'graph', { atSeconds: 10, errorDeg, parameters });
         expect(hit.images.at(-1)!.registered, 'the false match is accepted (inside the gate)').toBe(true);
         sum += Math.abs(hit.est.drift.offsetAt(10)[1] - clean.est.drift.offsetAt(10)[1]) / DEG;
       }
       return sum / 5;
     };
-    const capped = shift(2);
-    const uncapped = shift(Number.POSITIVE_INFINITY);
-    console.log(`drift moved by a 0.4-degree false match: ${capped.toFixed(3)} deg capped at 2 sigma, ${uncapped.toFixed(3)} uncapped`);
-    expect(uncapped).toBeGreaterThan(0.05);
-    expect(capped).toBeLessThan(0.8 * uncapped);
+    for (const [name, base, errorDeg] of [['0.05 deg', DEFAULT_DRIFT_FILTER, 0.4], ['GRAPH_DRIFT_FILTER', GRAPH_DRIFT_FILTER, 0.6]] as const) {
+      const capped = shift(base, errorDeg, 2);
+      const uncapped = shift(base, errorDeg, Number.POSITIVE_INFINITY);
+      console.log(`${name}: drift moved by a ${errorDeg}-degree false match: ${capped.toFixed(3)} deg capped at 2 sigma, ${uncapped.toFixed(3)} uncapped`);
+      expect(uncapped, name).toBeGreaterThan(0.05);
+      expect(capped, name).toBeLessThan(0.8 * uncapped);
+    }
   });
 
   it("the graph keeps every time's drift (knots): as the drift's rate changes, old images follow the drift at their time, not the latest rate", () => {
