@@ -70,9 +70,8 @@ export class OffsetGraph {
   driftAt(t: number): number {
     if (!this.drifts || this.nextKnot === 0 || !Number.isFinite(t)) return 0;
     const u = (t - this.start!) / KNOT_SECONDS;
-    const last = this.nextKnot - 1;
+    const last = this.nextKnot - 1; // at least 1: knots are added two at a time at first (ensureKnotsTo)
     if (u >= last) {
-      if (last === 0) return this.knotValue(0);
       const end = this.knotValue(last);
       return end + (u - last) * (end - this.knotValue(last - 1));
     }
@@ -129,6 +128,7 @@ export class OffsetGraph {
    */
   measure(imageId: number, t: number, y: number, aligned: readonly AlignedTerm[]): boolean {
     if (![t, y].every(Number.isFinite) || !aligned.every((a) => Number.isFinite(a.timestampSeconds) && Number.isFinite(a.share))) return false;
+    if (aligned.length >= MAX_IMAGE_STATES) return false; // every image involved must be a state at once
     for (const a of aligned) this.ensure(a.imageId);
     this.ensure(imageId);
     // Knots through the latest time involved (a retry's map images can be later than it).
@@ -138,26 +138,28 @@ export class OffsetGraph {
       this.start ??= aligned.reduce((earliest, a) => Math.min(earliest, a.timestampSeconds), t);
       this.ensureKnotsTo(aligned.reduce((latest, a) => Math.max(latest, a.timestampSeconds), t));
     }
-    // H as (index, coefficient) pairs; constants (marginalized states) move to y, their variance to r.
+    // H as (index, coefficient) pairs. Every image involved is a state now (ensure);
+    // marginalized knots are constants: they move to y, their variance to r.
     const h = new Map<number, number>();
     let r = this.parameters.registrationSigma ** 2;
-    const add = (state: number | undefined, frozen: Frozen | undefined, c: number) => {
-      if (state !== undefined) h.set(state, (h.get(state) ?? 0) + c);
-      else {
-        const f = frozen ?? { value: 0, variance: this.parameters.jitterSigma ** 2 };
-        y -= c * f.value;
-        r += c * c * f.variance;
-      }
-    };
+    const add = (state: number, c: number) => h.set(state, (h.get(state) ?? 0) + c);
     const addDrift = (time: number, c: number) => {
       if (!this.drifts) return;
-      for (const [m, w] of this.interpolation(time)) add(this.knots.get(m), this.frozenKnots.get(m) ?? { value: 0, variance: 0 }, c * w);
+      for (const [m, w] of this.interpolation(time)) {
+        const k = this.knots.get(m);
+        if (k !== undefined) add(k, c * w);
+        else {
+          const f = this.frozenKnots.get(m) ?? { value: 0, variance: 0 };
+          y -= c * w * f.value;
+          r += (c * w) ** 2 * f.variance;
+        }
+      }
     };
     for (const a of aligned) {
-      add(this.index.get(a.imageId), this.frozen.get(a.imageId), -a.share);
+      add(this.index.get(a.imageId)!, -a.share);
       addDrift(a.timestampSeconds, -a.share);
     }
-    add(this.index.get(imageId), this.frozen.get(imageId), 1);
+    add(this.index.get(imageId)!, 1);
     addDrift(t, 1);
     const terms = [...h].filter(([, c]) => c !== 0);
     const n = this.x.length;
@@ -218,11 +220,9 @@ export class OffsetGraph {
         // theta_m = 2 theta_(m-1) - theta_(m-2) + w: the line through the last two, bent by
         // the rate's random walk. (Consecutive second differences of an integrated random
         // walk correlate by 1/4, taken as independent here: the rate's random walk is in
-        // effect 0.82 of rateRandomWalk.)
-        const before = this.knots.get(m - 2);
-        const constant = before === undefined ? -(this.frozenKnots.get(m - 2)?.value ?? 0) : 0;
-        const variance = (2 / 3) * q * dt ** 3 + (before === undefined ? (this.frozenKnots.get(m - 2)?.variance ?? 0) : 0);
-        state = this.addState(before === undefined ? [[this.knots.get(m - 1), 2]] : [[this.knots.get(m - 1), 2], [before, -1]], constant, variance);
+        // effect 0.82 of rateRandomWalk.) Both are states: only the oldest of
+        // MAX_KNOT_STATES is ever marginalized.
+        state = this.addState([[this.knots.get(m - 1), 2], [this.knots.get(m - 2), -1]], 0, (2 / 3) * q * dt ** 3);
       }
       this.knots.set(m, state);
     }

@@ -424,7 +424,6 @@ function orientationAccuracy(engine: ProbePipeline, source: SyntheticSource): Or
   };
   if (d) {
     accuracy.trace = driftTraceTruth(engine, source);
-    const round = (v: number) => Math.round(v * 1e4) / 1e4;
     accuracy.byImage = kept.map((k) => {
       const e = quatToRotationVector(quatMultiply(k.used, quatConjugate(source.plan[k.imageId]!.truePose.orientation)));
       return [round(source.plan[k.imageId]!.timestampSeconds), k.registration === 'registered' ? 1 : 0, round(e[1] / DEG), round(e[0] / DEG), round(e[2] / DEG)];
@@ -434,11 +433,12 @@ function orientationAccuracy(engine: ProbePipeline, source: SyntheticSource): Or
 }
 
 const DEG = Math.PI / 180;
+/** Trace figures to 4 decimals (eval.json's size). */
+const round = (v: number) => Math.round(v * 1e4) / 1e4;
 const yawDeg = (a: readonly number[], b: readonly number[]) => quatToRotationVector(quatMultiply(a, quatConjugate(b)))[1] / DEG;
 
 /** The drift correction's trace against the synthetic camera's true orientations (OrientationAccuracy.trace). */
 function driftTraceTruth(engine: ProbePipeline, source: SyntheticSource): DriftTraceTruth {
-  const round = (v: number) => Math.round(v * 1e4) / 1e4;
   const versions: DriftTraceTruth['versions'] = [];
   const registrations: DriftTraceTruth['registrations'] = [];
   /** Each image's yaw error as placed, per version (degrees). */
