@@ -68,7 +68,7 @@ async function extract(page: import('@playwright/test').Page, runs: Array<{ acc:
         neighbours.push({ map, weight: 0.25 });
       }
       const output = lab.createCubeTarget(gl, n, gl.RGBA16F, 'output', Math.log2(n) + 1);
-      extractor.run(inputs(r), output, r.fill as 'ambient', { previous: null, neighbours, platformSh: r.platformSh ? new Float32Array(r.platformSh) : null });
+      extractor.run(inputs(r), output, r.fill as 'ambient', { previous: null, neighbours, platform: r.platformSh ? { kind: 'sh', sh: new Float32Array(r.platformSh) } : null });
       const faces = lab.readFaces(gl, output).map(lab.floatsToBase64);
       return { faces, prior: r.fill === 'ambient' ? null : extractor.lastPrior() };
     });
@@ -248,6 +248,118 @@ test("the platform's estimate fills the holes at the capture's scale", async ({ 
     const expected = field('platform-scaled', d);
     // The holes are the scaled estimate itself (ratio 1 everywhere); half-float output: 2e-3.
     for (let c = 0; c < 3; c++) expect(Math.abs(faces[f]![(j * N + i) * 4 + c]! / expected[c]! - 1), `face ${f} texel ${i},${j} channel ${c}`).toBeLessThan(2e-3);
+  }
+  expect(holes).toBeGreaterThan(300);
+});
+
+// The platform's reflection cube map (WebXR getReflectionCubeMap) as the prior: a 16-px
+// source cube in the light probe's space, P(d) = 0.3 + 0.2 d.y + 0.15 d.x (within sRGB8's
+// range), copied into the capture's space rotated by 30 degrees about y, as 'srgba8'
+// (SRGB8_ALPHA8, decoded by the sampler) and 'rgba16f'. Its own filter asks for mips it
+// does not have, as a platform's texture may: the copy's sampler object must override it.
+const probeField = (d: readonly number[]) => 0.3 + 0.2 * d[1]! + 0.15 * d[0]!;
+const YAW = (30 * Math.PI) / 180;
+// probe from capture, column-major: a rotation about y.
+const PROBE_FROM_CAPTURE = [Math.cos(YAW), 0, -Math.sin(YAW), 0, 1, 0, Math.sin(YAW), 0, Math.cos(YAW)];
+const toProbe = (d: readonly number[]) => [0, 1, 2].map((r) => PROBE_FROM_CAPTURE[r]! * d[0]! + PROBE_FROM_CAPTURE[3 + r]! * d[1]! + PROBE_FROM_CAPTURE[6 + r]! * d[2]!);
+
+test("the platform's reflection cube map is copied into the capture's space (sRGB8 and RGBA16F) and fills the holes at the capture's scale", async ({ page }) => {
+  await openLab(page);
+  const copies = await page.evaluate(({ rotation }) => {
+    const { gl, gpu, blocks: lab } = window.lumicapLab!;
+    const field = (d: readonly number[]) => 0.3 + 0.2 * d[1]! + 0.15 * d[0]!;
+    const srgb = (v: number) => Math.round(255 * (v <= 0.0031308 ? 12.92 * v : 1.055 * v ** (1 / 2.4) - 0.055));
+    const out: Record<string, string[]> = {};
+    for (const format of ['srgba8', 'rgba16f'] as const) {
+      const src = gl.createTexture()!;
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, src);
+      // Mutable storage, one level: with a mipmap filter it is incomplete unless the copy's sampler object overrides it.
+      for (let f = 0; f < 6; f++) {
+        const v = Array.from({ length: 256 }, (_, t) => field(lab.texelDirection(f, t % 16, Math.floor(t / 16), 16)));
+        if (format === 'srgba8') gl.texImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, gl.SRGB8_ALPHA8, 16, 16, 0, gl.RGBA, gl.UNSIGNED_BYTE, Uint8Array.from(v.flatMap((x) => [srgb(x), srgb(x), srgb(x), 255])));
+        else gl.texImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, gl.RGBA16F, 16, 16, 0, gl.RGBA, gl.FLOAT, Float32Array.from(v.flatMap((x) => [x, x, x, 1])));
+      }
+      gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+      const estimate = new lab.PlatformLightEstimate(gpu);
+      estimate.setReflection(src, new Float32Array(rotation));
+      out[format] = lab.readFaces(gl, estimate.reflectionCube!).map(lab.floatsToBase64);
+      (window as unknown as Record<string, unknown>)[`platform-${format}`] = estimate; // kept for the fill below
+      gl.deleteTexture(src);
+    }
+    return out;
+  }, { rotation: PROBE_FROM_CAPTURE });
+  const M = 32; // PLATFORM_CUBE_FACE_PX
+  const errors = (faces: Float32Array[], rotate: boolean) => {
+    let worst = 0;
+    let sum = 0;
+    for (let f = 0; f < 6; f++) for (let j = 0; j < M; j++) for (let i = 0; i < M; i++) {
+      const d = texelDirection(f, i, j, M);
+      const e = Math.abs(faces[f]![(j * M + i) * 4]! / probeField(rotate ? toProbe(d) : d) - 1);
+      worst = Math.max(worst, e);
+      sum += e;
+    }
+    return { worst, mean: sum / (6 * M * M) };
+  };
+  const srgbCopy = decodeFaces(copies.srgba8!);
+  const halfCopy = decodeFaces(copies.rgba16f!);
+  // Against the field itself at each copy texel's direction. Measured (SwiftShader): RGBA16F
+  // mean 0.13%, worst 1.9% two texels from a face edge (bilinear reads of a 16-px cube: the
+  // field's gradient over part of a source texel, 5.6 degrees); sRGB8 mean 0.31%, worst
+  // 2.3% (8-bit codes add up to 0.4%). Limits 0.5% / 3% and 1% / 4%; ignoring the
+  // 30-degree rotation errs 59% worst.
+  const srgbErr = errors(srgbCopy, true);
+  const halfErr = errors(halfCopy, true);
+  expect(halfErr.mean, 'RGBA16F copy, mean relative error').toBeLessThan(0.005);
+  expect(halfErr.worst, 'RGBA16F copy, worst relative error').toBeLessThan(0.03);
+  expect(srgbErr.mean, 'sRGB8 copy, mean relative error').toBeLessThan(0.01);
+  expect(srgbErr.worst, 'sRGB8 copy, worst relative error').toBeLessThan(0.04);
+  expect(errors(halfCopy, false).worst, 'a copy that ignored the rotation would be caught').toBeGreaterThan(0.1);
+
+  // The fill: data = S x the copy on the seen texels (face 32, the copy's size: the prior is
+  // read at its texel centres), holes as in the tests above.
+  const acc: number[][] = [];
+  const fall: number[][] = [];
+  for (let f = 0; f < 6; f++) {
+    const a = new Array<number>(M * M * 4).fill(0);
+    const w = new Array<number>(M * M * 4).fill(0);
+    for (let j = 0; j < M; j++) for (let i = 0; i < M; i++) {
+      if (inHole(texelDirection(f, i, j, M))) continue;
+      const k = (j * M + i) * 4;
+      a.splice(k, 4, ...[0, 1, 2].map((c) => CAPTURE_SCALE[c]! * halfCopy[f]![k + c]!), 1);
+      w.splice(k, 4, 1, 1, 1, 1);
+    }
+    acc.push(a);
+    fall.push(w);
+  }
+  const run = await page.evaluate(({ acc, fall, n }) => {
+    const { gl, gpu, blocks: lab } = window.lumicapLab!;
+    const estimate = (window as unknown as Record<string, InstanceType<typeof lab.PlatformLightEstimate>>)['platform-rgba16f']!;
+    const faceArray = (faces: number[][]) => {
+      const t = lab.createFaceArray(gl, n, gl.RGBA32F, 'test input');
+      gl.bindTexture(gl.TEXTURE_2D_ARRAY, t.texture);
+      faces.forEach((f, layer) => gl.texSubImage3D(gl.TEXTURE_2D_ARRAY, 0, 0, 0, layer, n, n, 1, gl.RGBA, gl.FLOAT, new Float32Array(f)));
+      gl.bindTexture(gl.TEXTURE_2D_ARRAY, null);
+      return t;
+    };
+    const extractor = new lab.RadianceExtractor(gpu);
+    const output = lab.createCubeTarget(gl, n, gl.RGBA16F, 'output', Math.log2(n) + 1);
+    const inputs = { mode: 'hdr' as const, accumulation: faceArray(acc), falloff: faceArray(fall), perChannel: true, coverageGain: 4 };
+    extractor.run(inputs, output, 'pull-push', { previous: null, neighbours: [], platform: estimate.prior('reflection') });
+    const kind = estimate.prior('reflection')?.kind;
+    return { faces: lab.readFaces(gl, output).map(lab.floatsToBase64), prior: extractor.lastPrior(), kind };
+  }, { acc, fall, n: M });
+  expect(run.kind).toBe('cube');
+  // The fitted scale per channel is the capture's (float32 sums: 1e-4).
+  for (let c = 0; c < 3; c++) expect(Math.abs(run.prior!.alpha[c]! / CAPTURE_SCALE[c]! - 1), `scale ${c}`).toBeLessThan(1e-4);
+  const faces = decodeFaces(run.faces);
+  let holes = 0;
+  for (let f = 0; f < 6; f++) for (let j = 0; j < M; j++) for (let i = 0; i < M; i++) {
+    if (!inHole(texelDirection(f, i, j, M))) continue;
+    holes++;
+    const k = (j * M + i) * 4;
+    // The holes are the scaled cube itself (ratio 1 everywhere); half-float output: 2e-3.
+    for (let c = 0; c < 3; c++) expect(Math.abs(faces[f]![k + c]! / (CAPTURE_SCALE[c]! * halfCopy[f]![k + c]!) - 1), `face ${f} texel ${i},${j} channel ${c}`).toBeLessThan(2e-3);
   }
   expect(holes).toBeGreaterThan(300);
 });

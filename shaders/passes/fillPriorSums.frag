@@ -3,7 +3,7 @@
 // coverage), the sums of the weighted least-squares fit of radiance against the
 // direction's height y, weights w = solid angle x data coverage. Output 6 x 4 RGBA32F,
 // column = face: row 0 (sum w, sum w y, sum w y^2, 0), row 1 sum w L, row 2 sum w y L,
-// row 3 sum w P where P is the platform's estimate (fillPrior.glsl, kind 1).
+// row 3 sum w P where P is the platform's estimate (fillPrior.glsl, kinds 1 and 2).
 precision highp float;
 precision highp int;
 precision highp sampler2DArray;
@@ -32,7 +32,7 @@ void main() {
       if (row == 0) sums += vec4(w, w * y, w * y * y, 0.0);
       else if (row == 1) sums.rgb += w * d.rgb;
       else if (row == 2) sums.rgb += w * y * d.rgb;
-      else if (uPriorKind == 1) sums.rgb += w * platformRadiance(dir);
+      else if (uPriorKind != 0) sums.rgb += w * platformRadiance(dir);
     }
   }
   outSums = sums;

@@ -27,6 +27,7 @@ import { objectProbeHint } from './guidance';
 import { type CameraView, type GroundTruthLighting, type SceneState, SceneRenderer } from '../render/sceneRenderer';
 import type { CalibrationBracket, Frame } from '../sources/frame';
 import type { FrameSource, SourceInfo } from '../sources/frameSource';
+import type { LiveLightEstimate } from '../sources/live/xrLightEstimation';
 import { SessionError } from '../sources/sessionErrors';
 import { type PlaybackSpeed, SessionPlayer } from '../sources/sessionPlayer';
 import { type CalibrationOrigin, type CalibrationState, NO_CALIBRATION, calibrateBracketInWorker } from './calibration';
@@ -257,6 +258,19 @@ export class AppController {
   setPlatformSh(coefficients: ArrayLike<number>): void {
     this.scene.lighting.setPlatformSh(coefficients);
     this.pipeline?.capture.setPlatformEstimate(coefficients);
+  }
+
+  /**
+   * The platform's whole estimate in the capture's space (live AR): its SH9 for the
+   * lighting before a probe and the capture's prior, its main light, and its reflection
+   * cube map when it changed (a texture of this context; copied now), else null.
+   */
+  setPlatformLight(estimate: LiveLightEstimate, reflection: WebGLTexture | null): void {
+    this.setPlatformSh(estimate.sh);
+    const capture = this.pipeline?.capture;
+    if (!capture) return;
+    capture.setPlatformMainLight(estimate.mainLight);
+    if (reflection) capture.setPlatformReflection(reflection, estimate.probeFromCapture);
   }
 
   /**

@@ -6,7 +6,9 @@
 //   placement: a reticle where the viewer's ray meets a surface; select (a tap) or the
 //              overlay's Place button puts the object there (an anchor when available);
 //              without hit test, 1 m ahead on the floor (render/placement.ts);
-//   light:     WebXR light estimation's SH9 stands in for the static room until a probe is built;
+//   light:     WebXR light estimation's SH9 stands in for the static room until a probe is built,
+//              and goes to the capture with the reflection cube map and the main light
+//              (xrLightEstimation.ts: in the capture's space);
 //   recording: optional, streamed to OPFS (LiveRecorder).
 import type { AppController } from './appController';
 import { type CalibrationState, NO_CALIBRATION } from './calibration';
@@ -19,15 +21,8 @@ import { ReticleRenderer } from '../render/reticle';
 import type { ExposureControl } from '../sources/live/exposureCapability';
 import { LiveRecorder, type RecorderStats, type RecordingFile, browserFreeStorageBytes } from '../sources/live/liveRecorder';
 import { LIVE_SOURCE, XrCamera } from '../sources/live/xrCamera';
+import { XrLightEstimation } from '../sources/live/xrLightEstimation';
 import { LIVE_OPTIONAL_FEATURES, explainSessionError } from '../sources/live/xrSupport';
-
-// Light estimation (not in @types/webxr yet).
-type XRLightProbeHandle = EventTarget;
-interface XRLightEstimateData {
-  readonly sphericalHarmonicsCoefficients: Float32Array;
-}
-type SessionWithLight = XRSession & { requestLightProbe?: (o?: object) => Promise<XRLightProbeHandle> };
-type FrameWithLight = XRFrame & { getLightEstimate?: (p: XRLightProbeHandle) => XRLightEstimateData | null };
 
 /** The platform estimate changes slowly; re-prefiltering it once a second is plenty. */
 const PLATFORM_LIGHT_INTERVAL_MS = 1000;
@@ -86,7 +81,7 @@ export class LiveArSession {
   /** The viewer's last worldFromCamera orientation (x, y, z, w), for the guidance hint. */
   private viewOrientation: [number, number, number, number] = [0, 0, 0, 1];
   private ended = false;
-  private lightProbe: XRLightProbeHandle | null = null;
+  private light: XrLightEstimation | null = null;
   private lastPlatformLightAt = -Infinity;
   private readonly unsubscribe: () => void;
 
@@ -158,14 +153,8 @@ export class LiveArSession {
         this.hitSource = null;
       }
     }
-    const withLight = session as SessionWithLight;
-    if (withLight.requestLightProbe) {
-      try {
-        this.lightProbe = await withLight.requestLightProbe();
-      } catch {
-        this.lightProbe = null; // light-estimation not granted: the static room until a probe is built
-      }
-    }
+    // null where light-estimation is not offered or not granted: the static room until a probe is built.
+    this.light = await XrLightEstimation.request(session, this.app.gpuContext.gl);
     if (!this.hitSource) this.view.message('No hit test here: the object is placed 1 m ahead on the floor instead of on a tapped surface.');
     session.addEventListener('select', () => this.requestPlace());
     session.addEventListener('end', () => this.onEnd('the AR session ended'));
@@ -241,6 +230,7 @@ export class LiveArSession {
     const gpu = this.app.gpuContext;
     this.session.updateRenderState({ baseLayer: new XRWebGLLayer(this.session, gpu.gl, { alpha: true, depth: true, antialias: false }) });
     this.camera.rebind(gpu.gl);
+    this.light?.rebind(gpu.gl);
     this.reticle = new ReticleRenderer(gpu);
     this.readback = new CameraReadback(gpu.gl);
     if (this.recorder) this.recorder.readback = this.readback;
@@ -334,12 +324,11 @@ export class LiveArSession {
   }
 
   private updatePlatformLight(time: number, frame: XRFrame): void {
-    const getEstimate = (frame as FrameWithLight).getLightEstimate;
-    if (!this.lightProbe || !getEstimate || time - this.lastPlatformLightAt < PLATFORM_LIGHT_INTERVAL_MS) return;
-    const estimate = getEstimate.call(frame, this.lightProbe);
+    if (!this.light || time - this.lastPlatformLightAt < PLATFORM_LIGHT_INTERVAL_MS) return;
+    const estimate = this.light.estimate(frame, this.space);
     if (!estimate) return;
     this.lastPlatformLightAt = time;
-    this.app.setPlatformSh(estimate.sphericalHarmonicsCoefficients);
+    this.app.setPlatformLight(estimate, this.light.takeReflection());
   }
 
   private updateHit(frame: XRFrame): void {

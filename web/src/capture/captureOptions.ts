@@ -33,11 +33,14 @@ export interface CaptureOptions {
    */
   fill: FillMethod;
   /**
-   * In live AR with WebXR light estimation: the platform's SH9 radiance, brought to the
-   * capture's scale, is the prior of the holes (true) instead of the up/down fit to the
-   * data (false). Ignored by fill 'ambient'.
+   * In live AR with WebXR light estimation, what of the platform's estimate the capture
+   * uses, always brought to the capture's scale by a fit on its data: 'reflection'
+   * (default) its reflection cube map as the prior of the holes (its SH9 until a cube
+   * comes) and its main light where the camera has not looked (platformMainLight.ts);
+   * 'sh' its SH9 as the prior only (the first version); 'off' neither (the up/down fit to
+   * the data). Ignored by fill 'ambient'.
    */
-  platformPrior: boolean;
+  platformEstimate: PlatformEstimateUse;
   /** Images accumulated per frame while a build runs (time slicing: rendering never stalls). */
   buildImagesPerFrame: number;
   /**
@@ -114,6 +117,9 @@ export interface CaptureOptions {
   scheduler: Partial<SchedulerConfig>;
 }
 
+/** What of WebXR's light estimate the capture uses (CaptureOptions.platformEstimate). */
+export type PlatformEstimateUse = 'reflection' | 'sh' | 'off';
+
 export const DEFAULT_CAPTURE: CaptureOptions = {
   mode: 'hdr',
   faceSize: 128,
@@ -125,7 +131,7 @@ export const DEFAULT_CAPTURE: CaptureOptions = {
   distrustClipped: true,
   coverageGain: 4,
   fill: 'shared',
-  platformPrior: true,
+  platformEstimate: 'reflection',
   buildImagesPerFrame: 24,
   radiometry: 'pixels',
   responsePrior: null,
@@ -153,6 +159,7 @@ export function resolveCaptureOptions(options: Partial<CaptureOptions>): Capture
   const o = { ...DEFAULT_CAPTURE, ...options };
   if (o.faceSize < 32 || o.faceSize > 512) throw new Error(`face size ${o.faceSize} is outside 32..512`);
   if (o.extractionReadFrames !== null && !(Number.isInteger(o.extractionReadFrames) && o.extractionReadFrames >= 1 && o.extractionReadFrames <= MAX_EXTRACTION_WAIT_FRAMES)) throw new Error(`extractionReadFrames is null or an integer in 1..${MAX_EXTRACTION_WAIT_FRAMES}, got ${o.extractionReadFrames}`);
+  if (!['reflection', 'sh', 'off'].includes(o.platformEstimate)) throw new Error(`platformEstimate is 'reflection', 'sh' or 'off', got ${String(o.platformEstimate)}`);
   if (o.extractionReadback !== 'deferred' && o.extractionReadback !== 'sync') throw new Error(`extractionReadback is 'deferred' or 'sync', got ${String(o.extractionReadback)}`);
   return o;
 }

@@ -14,6 +14,7 @@
 import { CoreScheduler, type FrameDecision, type SchedulerFrame } from '../core/captureScheduler';
 import type { LumicapCoreModule } from '../core/lumicap_core';
 import type { OtherData } from '../gpu/passes/extractRadiance';
+import type { PlatformEstimate } from '../gpu/passes/fillPriorInput';
 import { MAX_SHARED_NEIGHBOURS } from '../gpu/passes/extractRadiance';
 import type { GpuContext } from '../gpu/gpuContext';
 import type { LayeredTarget } from '../gpu/targets';
@@ -33,6 +34,8 @@ import { HdrCapture } from './hdrCapture';
 import { ImageStore, type StoredImage } from './imageStore';
 import { createInverseResponseTexture, updateInverseResponseTexture } from './inverseResponseTexture';
 import { PixelRadiometry } from './pixelRadiometry';
+import { PlatformLightEstimate } from './platformEstimate';
+import { type MainLightOutcome, type PlatformMainLight, describeMainLight, placePlatformMainLight } from './platformMainLight';
 import { type ProbeMaps, ProbeStore } from './probeStore';
 import { SdrCapture } from './sdrCapture';
 
@@ -95,8 +98,12 @@ export class CaptureSession {
   private lastProbe = 0;
   /** The last frame's exposure for rendering: its own, its estimate, or 1 (relative radiance). */
   private frameExposure = 1;
-  /** WebXR light estimation's SH9 radiance (live AR), the prior of the holes when options.platformPrior. */
-  private platformSh: Float32Array | null = null;
+  /** WebXR light estimation (live AR) in the capture's space: the holes' prior and the main light, per options.platformEstimate. */
+  private readonly platform: PlatformLightEstimate;
+  /** What each probe's last build did with the platform's main light (the overlay, tests). */
+  private readonly mainLights = new Map<number, MainLightOutcome>();
+  /** The latest build's main-light outcome (the overlay), null before one with a main light. */
+  private lastMainLight: MainLightOutcome | null = null;
   /**
    * Probes whose maps should take other probes' newer data: after a build, the probes that
    * share its map are refilled (extraction only, their own map as the previous map),
@@ -149,6 +156,7 @@ export class CaptureSession {
     this.gpu = gpu;
     this.scheduler = new CoreScheduler(core, this.options.scheduler);
     this.images = new ImageStore(gpu.gl, this.options.imageMaxWidth);
+    this.platform = new PlatformLightEstimate(gpu);
     this.probes = new ProbeStore(gpu.gl, this.options.faceSize);
     this.probes.readback = this.options.cpuCopyReadback;
     const radiometryInWorker = this.options.radiometry === 'pixels' && this.options.radiometryThread === 'worker';
@@ -511,7 +519,7 @@ export class CaptureSession {
     const images = this.keptImages(probe);
     this.strategy.beginBuild(probe, images);
     this.strategy.stepBuild(Number.MAX_SAFE_INTEGER);
-    this.strategy.extract(probe, output, { previous: null, neighbours: this.neighbours(probe), platformSh: this.priorSh }, fill);
+    this.strategy.extract(probe, output, { previous: null, neighbours: this.neighbours(probe), platform: this.platformPrior }, fill);
     this.strategy.completeExtraction();
   }
 
@@ -639,7 +647,7 @@ export class CaptureSession {
     const started = performance.now();
     const previous = this.probes.get(probe)?.radiance ?? null;
     const radiance = this.probes.radianceTarget(probe, this.clock);
-    this.strategy.extract(probe, radiance, { previous, neighbours: this.neighbours(probe), platformSh: this.priorSh });
+    this.strategy.extract(probe, radiance, { previous, neighbours: this.neighbours(probe), platform: this.platformPrior });
     this.extracted = { probe, radiance };
     this.extractedMs = performance.now() - this.buildStarted;
     // A new map version from here on (the map holds the new extraction; registrations
@@ -668,6 +676,7 @@ export class CaptureSession {
     const started = performance.now();
     this.strategy.completeExtraction();
     this.keepClippedSources(probe, radiance);
+    this.placeMainLight(probe, radiance);
     this.noteExtractionStep('finish', performance.now() - started);
     if (this.refilling) {
       this.refillCount++;
@@ -693,6 +702,31 @@ export class CaptureSession {
   }
 
   /**
+   * The platform's main light into the extracted map where the camera has not looked
+   * (platformMainLight.ts decides: the capture's own source estimate and its data stand
+   * where they exist). Needs the map's read-back and the prior's scale (hdrCapture.ts
+   * reads both when the platform's estimate is the prior).
+   */
+  private placeMainLight(probe: number, radiance: LayeredTarget): void {
+    const light = this.platform.mainLight(this.options.platformEstimate);
+    const read = this.strategy.lastExtractedMap;
+    if (!light) {
+      this.mainLights.delete(probe);
+      return;
+    }
+    const modelled = (this.probes.get(probe)!.clipped?.sources ?? []).filter((s) => s.modelled).map((s) => s.direction);
+    const outcome = placePlatformMainLight(read?.faces ?? [], radiance.size, light, read?.platformScale ?? null, modelled);
+    this.mainLights.set(probe, outcome);
+    this.lastMainLight = outcome;
+    if (outcome.kind === 'added') applyClippedPatch(this.gpu.gl, radiance, { texels: outcome.texels, rgb: outcome.rgb });
+  }
+
+  /** What the last build of `probe` did with the platform's main light, or null (none given, or not used). */
+  mainLightOutcome(probe: number): MainLightOutcome | null {
+    return this.mainLights.get(probe) ?? null;
+  }
+
+  /**
    * The built maps of the nearest other probes (at most MAX_SHARED_NEIGHBOURS, within
    * MAX_SHARE_DISTANCE_METRES), weighted 1 / d^2 between probe centres: the directions a
    * probe lacks, under the distant-light assumption the projection already makes.
@@ -704,24 +738,46 @@ export class CaptureSession {
   }
 
   /**
-   * The platform's light estimate (WebXR SH9 radiance, 27 floats) or null: with
-   * options.platformPrior the next builds take it, at the capture's scale, where no data
-   * is near (holeFill.ts).
+   * The platform's light estimate (WebXR SH9 radiance, 27 floats, in the capture's
+   * space) or null: per options.platformEstimate the next builds take it, at the
+   * capture's scale, where no data is near (holeFill.ts).
    */
   setPlatformEstimate(sh: ArrayLike<number> | null): void {
-    if (sh !== null && (sh.length !== 27 || !Array.from(sh).every(Number.isFinite))) throw new Error(`a platform light estimate has 27 finite SH9 coefficients, got ${sh.length}`);
-    this.platformSh = sh ? Float32Array.from(sh) : null;
+    this.platform.setSh(sh);
   }
 
-  private get priorSh(): Float32Array | null {
-    return this.options.platformPrior ? this.platformSh : null;
+  /**
+   * The platform's reflection cube map (WebXR getReflectionCubeMap: a cube texture of this
+   * context) and the rotation from the capture's space into its probe's (3 x 3,
+   * column-major), copied now; null forgets it. With platformEstimate 'reflection' it is
+   * the holes' prior from the next build.
+   */
+  setPlatformReflection(source: WebGLTexture | null, probeFromCapture: Float32Array): void {
+    this.platform.setReflection(source, probeFromCapture);
+  }
+
+  /** The platform's main light in the capture's space (platformMainLight.ts), or null. */
+  setPlatformMainLight(light: PlatformMainLight | null): void {
+    this.platform.setMainLight(light);
+  }
+
+  /** The platform's estimate as the prior the next build takes (null: the up/down fit). */
+  private get platformPrior(): PlatformEstimate | null {
+    return this.platform.prior(this.options.platformEstimate);
+  }
+
+  /** The platform's reflection cube as copied into the capture's space (tests), or null. */
+  get platformReflectionCube(): LayeredTarget | null {
+    return this.platform.reflectionCube;
   }
 
   /** What fills the directions the probe's images did not see, for the overlay. */
   get fillDescription(): string {
     if (this.options.fill === 'ambient') return 'holes: flat ambient colour (thesis)';
-    const prior = this.priorSh ? "platform light estimate at the capture's scale" : 'up/down fit to the data';
-    return `holes: ${this.options.fill === 'shared' ? "previous map, other probes' maps, then " : 'previous map, then '}pull-push over ${prior}`;
+    const p = this.platformPrior;
+    const prior = p === null ? 'up/down fit to the data' : p.kind === 'cube' ? "the platform's reflection cube map at the capture's scale" : "the platform's SH light estimate at the capture's scale";
+    const holes = `holes: ${this.options.fill === 'shared' ? "previous map, other probes' maps, then " : 'previous map, then '}pull-push over ${prior}`;
+    return this.lastMainLight ? `${holes}; ${describeMainLight(this.lastMainLight)}` : holes;
   }
 
   /** The drift correction for the overlay: off, or its yaw estimate and registrations (and a worker failure, named). */
@@ -815,6 +871,7 @@ export class CaptureSession {
     this.probes.dispose();
     this.strategy.dispose();
     this.radiometry?.dispose();
+    this.platform.dispose();
     this.gpu.gl.deleteTexture(this.inverseResponse);
   }
 }

@@ -14,6 +14,14 @@ import type { ClippedSourcesOfBuild } from './clippedSources';
 import type { FillMethod } from './holeFill';
 import type { StoredImage } from './imageStore';
 
+/** A build's map as its extraction read it back (before clipped sources were written). */
+export interface ExtractedMapRead {
+  /** Six faces, RGBA (A = effective coverage). */
+  faces: readonly Float32Array[];
+  /** k per channel: the capture's scale of the platform's estimate (fillPriorSolve.frag). */
+  platformScale: [number, number, number];
+}
+
 export interface CaptureStrategy {
   readonly mode: CaptureMode;
   /** After the core's decision for a frame (status ok). */
@@ -45,6 +53,8 @@ export interface CaptureStrategy {
   readonly extractionFencePassed: boolean;
   /** The last extraction's clip flags and clipped-source estimates (null: none, or SDR, whose frames are not kept). */
   readonly lastClipped: ClippedSourcesOfBuild | null;
+  /** The last extraction's map as read back, with the platform's scale, when the platform's estimate was the prior (HDR; null otherwise). */
+  readonly lastExtractedMap: ExtractedMapRead | null;
   /** GPU bytes the method holds for a probe beyond its radiance map (SDR target). */
   probeBytes(probe: number): number;
   /** The probe's map went over the memory budget: free the method's data of it. */

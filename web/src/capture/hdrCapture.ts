@@ -6,7 +6,9 @@
 //
 // Then the clipped sources (clippedSources.ts): texels clipped in every image marked,
 // their light estimated into the map before its IBL, from the extraction's read-back
-// (extractionReadback.ts: fenced, collected on a later frame).
+// (extractionReadback.ts: fenced, collected on a later frame). With the platform's light
+// estimate as the fill's prior (live AR), the same read brings the map and the prior's
+// scale for the platform's main light (platformMainLight.ts, placed by the session).
 //
 // Memory per probe at face size 128: up to 162 kept images of 320x240 RGBA8, 49.8 MB.
 // Shared scratch for the build in progress: RGBA32F accumulation 1.57 MB + RGBA32F
@@ -21,7 +23,7 @@ import { type LayeredTarget, createFaceArray, disposeTarget, readFaces } from '.
 import type { OtherData } from '../gpu/passes/extractRadiance';
 import type { Frame } from '../sources/frame';
 import type { CaptureOptions } from './captureOptions';
-import type { CaptureStrategy } from './captureStrategy';
+import type { CaptureStrategy, ExtractedMapRead } from './captureStrategy';
 import { type ClippedSourceMode, type ClippedSourcesOfBuild, estimateClippedSources } from './clippedSources';
 import { ExtractionReadback } from './extractionReadback';
 import { farFieldWeight } from './farField';
@@ -38,8 +40,10 @@ export class HdrCapture implements CaptureStrategy {
   /** The clip flags and source estimates of the last extraction (null before one). */
   lastClipped: ClippedSourcesOfBuild | null = null;
   private ambient: [number, number, number] = [0, 0, 0];
-  /** The map extract() wrote and the clipped-source mode its read was requested for, until completeExtraction() finishes it. */
-  private extracted: { output: LayeredTarget; mode: ClippedSourceMode } | null = null;
+  /** The last extraction's map as read back and the capture's scale of the platform's estimate (null: not read, no platform prior). */
+  lastExtractedMap: ExtractedMapRead | null = null;
+  /** The map extract() wrote, the clipped-source mode its read was requested for and whether it reads the platform's scale, until completeExtraction() finishes it. */
+  private extracted: { output: LayeredTarget; mode: ClippedSourceMode; platform: boolean } | null = null;
   private readonly readback: ExtractionReadback;
 
   constructor(
@@ -84,25 +88,31 @@ export class HdrCapture implements CaptureStrategy {
     this.images = [];
     // The counts are read before the next build clears them: the read is queued here, in order.
     const modelled = this.options.clippedSources === 'estimate';
-    this.readback.request(() => [this.extractor.ambientRect, ...faceReadRects(this.accumulate.unclipped), ...(modelled ? faceReadRects(output) : [])]);
-    this.extracted = { output, mode: this.options.clippedSources };
+    const priorRect = other.platform && fill !== 'ambient' ? this.extractor.priorRect : null;
+    const platform = priorRect !== null;
+    this.readback.request(() => [this.extractor.ambientRect, ...faceReadRects(this.accumulate.unclipped), ...(modelled || platform ? faceReadRects(output) : []), ...(priorRect ? [priorRect] : [])]);
+    this.extracted = { output, mode: this.options.clippedSources, platform };
   }
 
   completeExtraction(): void {
     if (!this.extracted) throw new Error('completeExtraction without an extraction');
-    const { output, mode } = this.extracted; // the mode the read was requested for
+    const { output, mode, platform } = this.extracted; // what the read was requested for
     this.extracted = null;
     const gl = this.gpu.gl;
     const read = this.readback.collect();
     if (!read) {
       // 'sync' (the first version): the counts, and the map only when something is clipped, read now.
       this.ambient = this.extractor.readAmbient();
-      this.lastClipped = estimateClippedSources(gl, this.core, readFaces(gl, this.accumulate.unclipped), () => readFaces(gl, output), output, mode);
+      const map = platform ? readFaces(gl, output) : null; // before the clipped sources are written, as the deferred read
+      this.lastClipped = estimateClippedSources(gl, this.core, readFaces(gl, this.accumulate.unclipped), () => map ?? readFaces(gl, output), output, mode);
+      this.lastExtractedMap = map ? { faces: map, platformScale: this.extractor.lastPrior()!.alpha } : null;
       return;
     }
     const [sums, ...faces] = read;
     this.ambient = ambientFromSums(sums!);
     this.lastClipped = estimateClippedSources(gl, this.core, faces.slice(0, 6), () => faces.slice(6, 12), output, mode);
+    const k = platform ? faces[12]! : null; // texel 0: the platform's scale per channel
+    this.lastExtractedMap = k ? { faces: faces.slice(6, 12), platformScale: [k[0]!, k[1]!, k[2]!] } : null;
   }
 
   get extractionReads(): { collected: number; waited: number } {

@@ -5,8 +5,8 @@
 //      session's other probes (fill 'shared': distant light, weighted 1 / d^2);
 //   2. a prior for what no data is near (FillPriorSums, FillPriorSolve): fitted to the
 //      data, P(y) = alpha + beta y per channel (up/down), bounded, mean-preserving; or,
-//      in live AR, the platform's SH9 estimate brought to the capture's scale per
-//      channel by a fit on the data;
+//      in live AR, the platform's estimate (WebXR's reflection cube map, else its SH9)
+//      brought to the capture's scale per channel by a fit on the data;
 //   3. pull-push (Gortler et al. 1996) of the ratio data / prior over a half-size
 //      pyramid (FillPull within faces, FillPush through the cube sampler: seamless),
 //      so a hole takes the colour and brightness of its surroundings at the scale of
@@ -24,6 +24,7 @@ import { FillPriorSolvePass } from '../gpu/passes/fillPriorSolve';
 import { FillPriorSumsPass } from '../gpu/passes/fillPriorSums';
 import { FillPullPass } from '../gpu/passes/fillPull';
 import { FillPushPass } from '../gpu/passes/fillPush';
+import type { ReadRect } from '../gpu/fencedRead';
 import type { GpuContext } from '../gpu/gpuContext';
 import { type LayeredTarget, type MipChainTarget, createCubeMipChain, createFaceArray, disposeMipChain, disposeTarget } from '../gpu/targets';
 
@@ -62,14 +63,19 @@ export class HoleFill {
 
   /** The whole fill into `output` (the probe's cube; it may be `other.previous` itself). */
   run(extract: ExtractRadiancePass, inputs: ExtractionInputs, ambientSums: WebGLTexture, other: OtherData, output: LayeredTarget): void {
-    const platformSh = other.platformSh ?? null;
+    const platform = other.platform ?? null;
     extract.runData(inputs, ambientSums, other, this.data);
-    this.sums.run(this.data, platformSh);
-    this.solve.run(this.sums.sums, platformSh !== null);
-    const prior = { coefficients: this.solve.coefficients, platformSh };
+    this.sums.run(this.data, platform, extract.emptyCube);
+    this.solve.run(this.sums.sums, platform !== null);
+    const prior = { coefficients: this.solve.coefficients, platform, emptyCube: extract.emptyCube };
     this.pull.run(this.data, prior, this.pulled);
     this.push.run(this.pulled, this.pushed);
     this.composite.run(this.data, prior, this.pushed, output);
+  }
+
+  /** The last prior's coefficients as a rectangle for a fenced read (2 x 1: alpha or k, beta). */
+  get priorRect(): ReadRect {
+    return this.solve.coefficientsRect;
   }
 
   /** The last prior fitted: alpha, beta (fitted) or k, 0 (platform) (reads back 2 texels: tests). */

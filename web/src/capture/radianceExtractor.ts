@@ -51,6 +51,11 @@ export class RadianceExtractor {
     return this.ambient.sumsRect;
   }
 
+  /** The last hole fill's prior coefficients as a rectangle for a fenced read, or null without a hole fill. */
+  get priorRect(): ReadRect | null {
+    return this.holeFill?.priorRect ?? null;
+  }
+
   /** The last hole fill's prior (tests), or null before one. */
   lastPrior(): { alpha: [number, number, number]; beta: [number, number, number] } | null {
     return this.holeFill?.lastPrior() ?? null;

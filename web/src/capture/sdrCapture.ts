@@ -22,6 +22,7 @@ const TRANSIENT_IMAGE = -1;
 export class SdrCapture implements CaptureStrategy {
   readonly mode = 'sdr';
   readonly lastClipped = null;
+  readonly lastExtractedMap = null;
   private readonly project: ProjectSdrPass;
   private readonly extractor: RadianceExtractor;
   private readonly targets = new Map<number, LayeredTarget>();

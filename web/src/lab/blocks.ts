@@ -6,6 +6,7 @@ export { CaptureSession } from '../capture/captureSession';
 export { ProbeStore } from '../capture/probeStore';
 export { DEFAULT_CAPTURE, THESIS_HDR } from '../capture/captureOptions';
 export { RadianceExtractor } from '../capture/radianceExtractor';
+export { PlatformLightEstimate } from '../capture/platformEstimate';
 export { createForwardResponseTexture } from '../capture/inverseResponseTexture';
 export { decodeHdr, panoramaMeanRadiance } from '../common/panorama';
 export { texelDirection } from '../common/cubeMath';

@@ -8,6 +8,7 @@ import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
 import type { LayeredTarget } from '../targets';
 import { type ExtractionInputs, bindExtractionInputs } from './ambientSums';
+import type { PlatformEstimate } from './fillPriorInput';
 
 /** Other probes a data layer may read, at most (one sampler each). */
 export const MAX_SHARED_NEIGHBOURS = 4;
@@ -18,15 +19,15 @@ export interface OtherData {
   previous: LayeredTarget | null;
   /** Other probes' maps with their weights (1 / distance^2, m^-2), at most MAX_SHARED_NEIGHBOURS. */
   neighbours: ReadonlyArray<{ map: LayeredTarget; weight: number }>;
-  /** The platform's SH9 radiance (WebXR light estimation), the prior of the holes when given (holeFill.ts). */
-  platformSh?: Float32Array | null;
+  /** The platform's light estimate (WebXR: SH9 or the reflection cube), the prior of the holes when given (holeFill.ts). */
+  platform?: PlatformEstimate | null;
 }
 
 const NEIGHBOUR_SAMPLERS = ['uNeighbour0', 'uNeighbour1', 'uNeighbour2', 'uNeighbour3'] as const;
 
 export class ExtractRadiancePass extends FullscreenPass {
-  /** Bound to unused cube samplers (a 1-texel zero cube: sampling nothing is well defined). */
-  private readonly emptyCube: WebGLTexture;
+  /** Bound to unused cube samplers (a 1-texel zero cube: sampling nothing is well defined); the hole fill's passes bind it too. */
+  readonly emptyCube: WebGLTexture;
 
   constructor(gpu: GpuContext) {
     super(gpu, 'extractRadiance', frag, { blend: null, textureUnits: [0, 1, 2, 3, 4, 5, 6, 7] });

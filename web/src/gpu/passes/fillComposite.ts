@@ -4,11 +4,11 @@ import frag from '../../../../shaders/passes/fillComposite.frag?raw';
 import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
 import type { LayeredTarget, MipChainTarget } from '../targets';
-import { type FillPriorInput, bindFillPrior } from './fillPriorInput';
+import { type FillPriorInput, PLATFORM_CUBE_UNIT, bindFillPrior } from './fillPriorInput';
 
 export class FillCompositePass extends FullscreenPass {
   constructor(gpu: GpuContext) {
-    super(gpu, 'fillComposite', frag, { blend: null, textureUnits: [0, 1, 2] });
+    super(gpu, 'fillComposite', frag, { blend: null, textureUnits: [0, 1, 2, PLATFORM_CUBE_UNIT] });
   }
 
   /** pushed: its level 0 is sampled (FillPushPass leaves the base level there). */

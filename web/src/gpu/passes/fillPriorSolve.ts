@@ -2,6 +2,7 @@
 // into a 2 x 1 RGBA32F target (alpha, beta), read by fillPull and fillComposite.
 import frag from '../../../../shaders/passes/fillPriorSolve.frag?raw';
 import { FullscreenPass } from '../fullscreenPass';
+import type { ReadRect } from '../fencedRead';
 import type { GpuContext } from '../gpuContext';
 import { createFloatTarget2D } from '../targets';
 
@@ -19,7 +20,7 @@ export class FillPriorSolvePass extends FullscreenPass {
     this.framebuffer = t.framebuffer;
   }
 
-  /** platform: the prior is the platform's estimate (its scale is solved), else the fitted up/down one. */
+  /** platform: the prior is the platform's estimate, SH or cube (its scale is solved), else the fitted up/down one. */
   run(sums: WebGLTexture, platform: boolean): void {
     this.withState((p) => {
       this.bindTexture(0, this.gl.TEXTURE_2D, sums, 'uSums');
@@ -27,6 +28,11 @@ export class FillPriorSolvePass extends FullscreenPass {
       this.gl.uniform1f(p.uniform('uRidge'), PRIOR_RIDGE);
       this.drawInto(this.framebuffer, [0, 0, 2, 1]);
     });
+  }
+
+  /** The coefficients as a rectangle for a fenced read (texel 0 = alpha or the platform's scale k, texel 1 = beta). */
+  get coefficientsRect(): ReadRect {
+    return { framebuffer: this.framebuffer, width: 2, height: 1 };
   }
 
   /** The prior's coefficients [alpha rgb, beta rgb] (reads back 2 texels: tests only). */

@@ -1,6 +1,6 @@
 // GPU pass: the sums of the hole fill's up/down prior fit (shaders/passes/fillPriorSums.frag)
 // over a data layer, into a 6 x 4 RGBA32F target (no readback: fillPriorSolve reads it).
-import { bindFillPrior } from './fillPriorInput';
+import { type PlatformEstimate, PLATFORM_CUBE_UNIT, bindFillPrior } from './fillPriorInput';
 import frag from '../../../../shaders/passes/fillPriorSums.frag?raw';
 import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
@@ -11,16 +11,16 @@ export class FillPriorSumsPass extends FullscreenPass {
   private readonly framebuffer: WebGLFramebuffer;
 
   constructor(gpu: GpuContext) {
-    super(gpu, 'fillPriorSums', frag, { blend: null, textureUnits: [0] });
+    super(gpu, 'fillPriorSums', frag, { blend: null, textureUnits: [0, PLATFORM_CUBE_UNIT] });
     const t = createFloatTarget2D(this.gl, CUBE_FACES, 4);
     this.sums = t.texture;
     this.framebuffer = t.framebuffer;
   }
 
-  /** platformSh: the platform's SH9 radiance when it is the prior (its sums are needed for the scale). */
-  run(data: LayeredTarget, platformSh: Float32Array | null): void {
+  /** platform: the platform's estimate when it is the prior (its sums are needed for the scale). */
+  run(data: LayeredTarget, platform: PlatformEstimate | null, emptyCube: WebGLTexture): void {
     this.withState((p) => {
-      bindFillPrior(this.gl, (name) => p.uniform(name), { coefficients: null, platformSh }, 1);
+      bindFillPrior(this.gl, (name) => p.uniform(name), { coefficients: null, platform, emptyCube }, 1);
       this.bindTexture(0, this.gl.TEXTURE_2D_ARRAY, data.texture, 'uData');
       this.gl.uniform1i(p.uniform('uFaceSize'), data.size);
       this.drawInto(this.framebuffer, [0, 0, CUBE_FACES, 4]);

@@ -4,11 +4,11 @@ import frag from '../../../../shaders/passes/fillPull.frag?raw';
 import { FullscreenPass } from '../fullscreenPass';
 import type { GpuContext } from '../gpuContext';
 import type { LayeredTarget } from '../targets';
-import { type FillPriorInput, bindFillPrior } from './fillPriorInput';
+import { type FillPriorInput, PLATFORM_CUBE_UNIT, bindFillPrior } from './fillPriorInput';
 
 export class FillPullPass extends FullscreenPass {
   constructor(gpu: GpuContext) {
-    super(gpu, 'fillPull', frag, { blend: null, textureUnits: [0, 1] });
+    super(gpu, 'fillPull', frag, { blend: null, textureUnits: [0, 1, PLATFORM_CUBE_UNIT] });
   }
 
   /** Fills every level of `pyramid` (face arrays of half the data's size, halving) from `data`. */

@@ -1,7 +1,7 @@
 // CPU references for the SH9 and irradiance passes: the exact projection of a cube map
 // onto SH9 and brute-force hemisphere integration of irradiance, over every texel.
 import { faceSolidAngles, texelDirection } from '../../common/cubeMath';
-import { sh9Basis } from '../sh9';
+import { sh9Basis } from '../../common/sh9';
 
 /** Brute-force irradiance E(n) = sum over texels L max(n.w, 0) dOmega: the reference. */
 export function bruteForceIrradiance(faces: Float32Array[], size: number, n: readonly number[]): [number, number, number] {
