@@ -166,6 +166,10 @@ async function main(): Promise<void> {
   const driftModelParam = params.get('driftModel') ?? 'graph';
   if (driftModelParam !== 'graph' && driftModelParam !== 'independent') showError(`URL parameter driftModel=${driftModelParam} must be graph or independent; using graph`);
   const driftModel = driftModelParam === 'independent' ? 'independent' : 'graph';
+  // Live AR's light estimate in the capture: its reflection cube as the holes' prior and its main light where the camera has not looked (default), its SH as the prior only (the first version), or neither.
+  const platformParam = params.get('platform') ?? 'reflection';
+  if (platformParam !== 'reflection' && platformParam !== 'sh' && platformParam !== 'off') showError(`URL parameter platform=${platformParam} must be reflection, sh or off; using reflection`);
+  const platformEstimate = platformParam === 'sh' || platformParam === 'off' ? platformParam : 'reflection';
   // GPU memory for kept images and maps (MB): least recently used probes give theirs up first.
   const budgetParam = params.get('budget');
   const budgetMb = budgetParam === null ? NaN : Number(budgetParam);
@@ -174,7 +178,7 @@ async function main(): Promise<void> {
   // A replayed session's probes kept for the next visit (default), or not (?keep=0).
   const keepParam = params.get('keep') ?? '1';
   if (keepParam !== '0' && keepParam !== '1') showError(`URL parameter keep=${keepParam} must be 0 or 1; keeping`);
-  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, radiometryThread, cpuCopyReadback, extractionReadback, clippedSources, driftCorrection, driftModel, ...memoryBudget }, captureEnabled: captureParam !== 'off', keepCaptures: keepParam !== '0' });
+  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, radiometryThread, cpuCopyReadback, extractionReadback, clippedSources, driftCorrection, driftModel, platformEstimate, ...memoryBudget }, captureEnabled: captureParam !== 'off', keepCaptures: keepParam !== '0' });
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',
