@@ -48,7 +48,8 @@ function accumulationOf(kind: Field, holes: (d: readonly number[]) => boolean) {
   return { acc, fall };
 }
 
-async function extract(page: import('@playwright/test').Page, runs: Array<{ acc: number[][]; fall: number[][]; fill: string; neighbour?: { acc: number[][]; fall: number[][] }; platformSh?: number[] }>) {
+/** platformSh: the platform's SH as the prior; platformCube: the window key of a PlatformLightEstimate whose cube is the prior. */
+async function extract(page: import('@playwright/test').Page, runs: Array<{ acc: number[][]; fall: number[][]; fill: string; neighbour?: { acc: number[][]; fall: number[][] }; platformSh?: number[]; platformCube?: string }>) {
   return page.evaluate(({ runs, n }) => {
     const { gl, gpu, blocks: lab } = window.lumicapLab!;
     const faceArray = (faces: number[][]) => {
@@ -68,9 +69,11 @@ async function extract(page: import('@playwright/test').Page, runs: Array<{ acc:
         neighbours.push({ map, weight: 0.25 });
       }
       const output = lab.createCubeTarget(gl, n, gl.RGBA16F, 'output', Math.log2(n) + 1);
-      extractor.run(inputs(r), output, r.fill as 'ambient', { previous: null, neighbours, platform: r.platformSh ? { kind: 'sh', sh: new Float32Array(r.platformSh) } : null });
+      const cube = r.platformCube ? (window as unknown as Record<string, InstanceType<typeof lab.PlatformLightEstimate>>)[r.platformCube]!.prior('reflection') : null;
+      const platform = r.platformSh ? { kind: 'sh' as const, sh: new Float32Array(r.platformSh) } : cube;
+      extractor.run(inputs(r), output, r.fill as 'ambient', { previous: null, neighbours, platform });
       const faces = lab.readFaces(gl, output).map(lab.floatsToBase64);
-      return { faces, prior: r.fill === 'ambient' ? null : extractor.lastPrior() };
+      return { faces, prior: r.fill === 'ambient' ? null : extractor.lastPrior(), priorKind: platform?.kind ?? null };
     });
     extractor.dispose();
     return out;
@@ -289,7 +292,7 @@ test("the platform's reflection cube map is copied into the capture's space (sRG
     }
     return out;
   }, { rotation: PROBE_FROM_CAPTURE });
-  const M = 32; // PLATFORM_CUBE_FACE_PX
+  const M = N; // the copy's face size (PLATFORM_CUBE_FACE_PX, 32) is the other tests' N: extract() below runs at N
   const errors = (faces: Float32Array[], rotate: boolean) => {
     let worst = 0;
     let sum = 0;
@@ -332,27 +335,11 @@ test("the platform's reflection cube map is copied into the capture's space (sRG
     acc.push(a);
     fall.push(w);
   }
-  const run = await page.evaluate(({ acc, fall, n }) => {
-    const { gl, gpu, blocks: lab } = window.lumicapLab!;
-    const estimate = (window as unknown as Record<string, InstanceType<typeof lab.PlatformLightEstimate>>)['platform-rgba16f']!;
-    const faceArray = (faces: number[][]) => {
-      const t = lab.createFaceArray(gl, n, gl.RGBA32F, 'test input');
-      gl.bindTexture(gl.TEXTURE_2D_ARRAY, t.texture);
-      faces.forEach((f, layer) => gl.texSubImage3D(gl.TEXTURE_2D_ARRAY, 0, 0, 0, layer, n, n, 1, gl.RGBA, gl.FLOAT, new Float32Array(f)));
-      gl.bindTexture(gl.TEXTURE_2D_ARRAY, null);
-      return t;
-    };
-    const extractor = new lab.RadianceExtractor(gpu);
-    const output = lab.createCubeTarget(gl, n, gl.RGBA16F, 'output', Math.log2(n) + 1);
-    const inputs = { mode: 'hdr' as const, accumulation: faceArray(acc), falloff: faceArray(fall), perChannel: true, coverageGain: 4 };
-    extractor.run(inputs, output, 'pull-push', { previous: null, neighbours: [], platform: estimate.prior('reflection') });
-    const kind = estimate.prior('reflection')?.kind;
-    return { faces: lab.readFaces(gl, output).map(lab.floatsToBase64), prior: extractor.lastPrior(), kind };
-  }, { acc, fall, n: M });
-  expect(run.kind).toBe('cube');
+  const [run] = await extract(page, [{ acc, fall, fill: 'pull-push', platformCube: 'platform-rgba16f' }]);
+  expect(run!.priorKind).toBe('cube');
   // The fitted scale per channel is the capture's (float32 sums: 1e-4).
-  for (let c = 0; c < 3; c++) expect(Math.abs(run.prior!.alpha[c]! / CAPTURE_SCALE[c]! - 1), `scale ${c}`).toBeLessThan(1e-4);
-  const faces = decodeFaces(run.faces);
+  for (let c = 0; c < 3; c++) expect(Math.abs(run!.prior!.alpha[c]! / CAPTURE_SCALE[c]! - 1), `scale ${c}`).toBeLessThan(1e-4);
+  const faces = decodeFaces(run!.faces);
   let holes = 0;
   for (let f = 0; f < 6; f++) for (let j = 0; j < M; j++) for (let i = 0; i < M; i++) {
     if (!inHole(texelDirection(f, i, j, M))) continue;
