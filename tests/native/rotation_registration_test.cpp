@@ -160,4 +160,49 @@ TEST(RotationRegistration, BadInputGetsSpecificErrors) {
   EXPECT_NE(lumicap::registerRotation({img.data(), 160, 120}, {img.data(), 160, 120}, nullptr, k).error.find("non-finite"), std::string::npos);
 }
 
+// The covariance's claim (rotation_registration.h): s^2 H^-1 predicts the spread of the
+// rotation's error. Over 30 noisy views the mean of e^T C^-1 e (chi-square with 3 degrees
+// of freedom when C is right: mean 3) is within 0.75..12, the standard deviation right
+// within a factor of 2 (the correlation area is a model of the blur; 8-bit rounding and
+// resampling add error that is not white). Measured: 5.6 at noise 0.004, 8.9 at 0.008
+// (errors about 1.4-1.7 times the prediction). Doubling the noise doubles the predicted
+// standard deviation (within 30%; measured 2.14).
+TEST(RotationRegistration, CovariancePredictsTheErrorSpread) {
+  const RadianceField field(13);
+  auto run = [&](double noise, std::uint64_t seed, double& meanChi2, double& meanSigmaDeg) {
+    SplitMix64 rng(seed);
+    meanChi2 = 0, meanSigmaDeg = 0;
+    const int trials = 30;
+    for (int trial = 0; trial < trials; ++trial) {
+      const glm::dquat reported = randomOrientation(rng);
+      const glm::dquat offset = glm::angleAxis(1.0 * kRad, randomAxis(rng));  // GL axes
+      const SyntheticView mapView = smallView(reported), cameraView = smallView(reported * offset);
+      const auto mapRadiance = lumicap::testing::renderRadiance(field, mapView);
+      const double t = lumicap::testing::autoExposure(mapRadiance);
+      const auto mapGrey = grey(mapRadiance, t, 0, 0);
+      const auto camGrey = grey(lumicap::testing::renderRadiance(field, cameraView), t, noise, seed * 1000 + static_cast<std::uint64_t>(trial));
+      const auto r = lumicap::registerRotation({camGrey.data(), 160, 120}, {mapGrey.data(), 160, 120}, nullptr, cvIntrinsics(mapView));
+      ASSERT_TRUE(r.ok) << r.error;
+      // The error as a rotation vector in OpenCV camera axes: r = offset exp(e).
+      const glm::dquat offsetCv(offset.w, offset.x, -offset.y, -offset.z);
+      const glm::dquat q = glm::conjugate(offsetCv) * glm::dquat(r.rotation[3], r.rotation[0], r.rotation[1], r.rotation[2]);
+      const double sgn = q.w < 0 ? -1 : 1;
+      const glm::dvec3 e(2 * sgn * q.x, 2 * sgn * q.y, 2 * sgn * q.z);
+      const glm::dmat3 C(r.covariance[0], r.covariance[3], r.covariance[6], r.covariance[1], r.covariance[4], r.covariance[7], r.covariance[2], r.covariance[5], r.covariance[8]);
+      ASSERT_GT(glm::determinant(C), 0) << "the covariance is positive definite";
+      meanChi2 += glm::dot(e, glm::inverse(C) * e) / trials;
+      meanSigmaDeg += std::sqrt((r.covariance[0] + r.covariance[4] + r.covariance[8]) / 3) / kRad / trials;
+    }
+  };
+  double chi2Low = 0, sigmaLow = 0, chi2High = 0, sigmaHigh = 0;
+  run(0.004, 21, chi2Low, sigmaLow);
+  run(0.008, 22, chi2High, sigmaHigh);
+  std::printf("covariance: noise 0.004 mean chi2 %.2f (3 if right), sigma %.4f deg; noise 0.008 mean chi2 %.2f, sigma %.4f deg\n", chi2Low, sigmaLow, chi2High, sigmaHigh);
+  EXPECT_GT(chi2Low, 0.75);
+  EXPECT_LT(chi2Low, 12.0);
+  EXPECT_GT(chi2High, 0.75);
+  EXPECT_LT(chi2High, 12.0);
+  EXPECT_NEAR(sigmaHigh / sigmaLow, 2.0, 0.6);
+}
+
 }  // namespace

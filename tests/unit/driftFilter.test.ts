@@ -266,3 +266,28 @@ describe('drift estimate', () => {
     expect(angleBetweenDegrees(rotationVectorToQuat([0, 0.5 * DEG, 0]), [0, 0, 0, 1])).toBeCloseTo(0.5, 9);
   });
 });
+
+describe("a registration's own ECC variance", () => {
+  it('goes from the camera frame (OpenCV axes) to the world axes of the offset', async () => {
+    const { worldAxisVariances } = await import('../../web/src/capture/driftCorrection');
+    const cov = [1, 0, 0, 0, 2, 0, 0, 0, 3]; // x, y, z of the OpenCV camera
+    expect(worldAxisVariances([0, 0, 0, 1], cov).map((v) => Math.round(v * 1e9) / 1e9)).toEqual([1, 2, 3]);
+    // Turned 90 degrees about world y: the camera's x looks along world -z, its z (OpenCV forward = GL -z) along world -x.
+    const yaw90: Quat = [0, Math.SQRT1_2, 0, Math.SQRT1_2];
+    expect(worldAxisVariances(yaw90, cov).map((v) => Math.round(v * 1e9) / 1e9)).toEqual([3, 2, 1]);
+  });
+
+  it('with eccVarianceGain, a registration the ECC says is weak moves the drift less (and not at all differently with gain 0)', () => {
+    const move = (gain: number, variance: number | null) => {
+      // An axis without drift: the measurement moves the image's own jitter state.
+      const g = new OffsetGraph({ ...GRAPH_DRIFT_FILTER, eccVarianceGain: gain }, false);
+      g.measure(1, 10, 0.2 * (Math.PI / 180), [], variance);
+      return Math.abs(g.jitterOf(1));
+    };
+    const strong = (0.01 * Math.PI) / 180;
+    const weak = (1 * Math.PI) / 180;
+    expect(move(1, weak ** 2)).toBeLessThan(0.5 * move(1, strong ** 2));
+    expect(move(1, strong ** 2)).toBe(move(1, null)); // below registrationSigma: the floor holds
+    expect(move(0, weak ** 2)).toBe(move(0, null));
+  });
+});

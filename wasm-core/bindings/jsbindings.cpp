@@ -113,6 +113,7 @@ val registerRotationJs(const val& cameraPixels, const val& mapPixels, const val&
   out.set("correlation", r.correlation);
   out.set("overlap", r.overlap);
   out.set("greyPerDegree", r.greyPerDegree);
+  out.set("covariance", val::array(std::vector<double>(r.covariance.begin(), r.covariance.end())));
   return out;
 }
 

@@ -47,6 +47,12 @@ struct RotationRegistration {
   double correlation = 0;
   double overlap = 0;
   double greyPerDegree = 0;
+  // The rotation's error covariance (rad^2, the camera-frame rotation vector of
+  // `rotation`, OpenCV axes, row-major) from the last Gauss-Newton step at full
+  // resolution: s^2 H^-1, s^2 the residual variance over the pixels used times the
+  // smoothing's correlation area 4 pi sigma_b^2 (blurred pixels are not independent).
+  // A first-order estimate: it sees texture and photometric mismatch, not a wrong minimum.
+  std::array<double, 9> covariance{};
   Mat3 homography = kIdentity3;  // map(H x) ~ camera(x), full-resolution pixels
 };
 

@@ -112,6 +112,10 @@ RotationRegistration registerRotation(const GrayImageView& camera, const GrayIma
   cv::erode(mask, mask, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
 
   r.greyPerDegree = greyPerDegree(camSmooth, k, std::max(o.borderMarginPx, 2));
+  // Smoothed noise is correlated over about 4 pi sigma_b^2 pixels (sigma_b as OpenCV
+  // derives it from the kernel size): the residual variance per independent sample.
+  const double sigmaBlur = 0.3 * ((o.gaussianFilterSize - 1) * 0.5 - 1) + 0.8;
+  const double correlationArea = std::max(1.0, 4 * M_PI * sigmaBlur * sigmaBlur);
   if (r.greyPerDegree < o.minGreyPerDegree) {
     r.error = "too little texture to fix the rotation (" + std::to_string(r.greyPerDegree) + " grey per degree about its weakest axis)";
     return r;
@@ -153,6 +157,7 @@ RotationRegistration registerRotation(const GrayImageView& camera, const GrayIma
     // undamped ECC oscillated there at the finer levels).
     cv::Matx33d bestR = R;
     cv::Vec3d bestStep(0, 0, 0);
+    cv::Matx33d bestCovariance = cv::Matx33d::zeros();
     double bestRho = -2, scale = 1;
     // The pixels that count are chosen once per level (at its starting rotation), so the
     // correlations compared by the step control are over the same set.
@@ -228,6 +233,15 @@ RotationRegistration registerRotation(const GrayImageView& camera, const GrayIma
       if (!std::isfinite(dw[0]) || !std::isfinite(dw[1]) || !std::isfinite(dw[2])) return r.error = "ECC diverged", r;
       if (rho >= bestRho) {
         const bool converged = rho - bestRho < o.epsilon && cv::norm(dw) < 1e-6;
+        if (l == 0) {
+          // Residual lambda t - i of the model the step fits (zero-mean), per pixel used.
+          double rr = 0;
+          for (std::size_t i = 0; i < n; ++i) {
+            const double e = lambda * (t[i] - tm) - (iv[i] - im);
+            rr += e * e;
+          }
+          bestCovariance = Hi * (correlationArea * rr / static_cast<double>(std::max<std::size_t>(n - 3, 1)));
+        }
         bestR = R, bestStep = dw, bestRho = rho, scale = 1;
         if (converged) break;
       } else {
@@ -237,6 +251,8 @@ RotationRegistration registerRotation(const GrayImageView& camera, const GrayIma
       R = bestR * rotationExp(scale * bestStep);
     }
     R = bestR;
+    if (l == 0)
+      for (int i = 0; i < 9; ++i) r.covariance[static_cast<std::size_t>(i)] = bestCovariance.val[i];
   }
   const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
   const cv::Matx33d H = K * R * K.inv();

@@ -19,7 +19,7 @@
 // back, finds the shares and posts.
 import type { Intrinsics } from '../common/camera';
 import type { CoreWorker } from '../core/coreWorker';
-import { quatConjugate, quatMultiply, quatNormalize } from '../common/quat';
+import { quatConjugate, quatMultiply, quatNormalize, quatRotate } from '../common/quat';
 import type { Quat } from '../common/vec';
 import type { GpuContext } from '../gpu/gpuContext';
 import { MapViewPass, type PendingMapView } from '../gpu/passes/mapView';
@@ -64,7 +64,7 @@ export interface DriftStats {
  * radians, times in the frames' seconds.
  */
 export type DriftTraceEvent =
-  | { kind: 'registration'; imageId: number; version: number; t: number; reported: Quat; measured: [number, number, number] | null; shares: Array<[number, number]>; uncovered: number; accepted: boolean; reason: string; thetaAfter: number; rateAfter: number }
+  | { kind: 'registration'; imageId: number; version: number; t: number; reported: Quat; measured: [number, number, number] | null; shares: Array<[number, number]>; uncovered: number; accepted: boolean; reason: string; thetaAfter: number; rateAfter: number; variance: [number, number, number] | null }
   | { kind: 'version'; version: number; probe: number; t: number; images: Array<{ imageId: number; reported: Quat; used: Quat }> };
 
 /** The trace's length bound (events): a 60 s eval scene makes a few hundred. */
@@ -90,7 +90,7 @@ export class DriftCorrection {
   private pass: MapViewPass;
   private readonly inFlight: InFlight[] = [];
   /** Answers as they came back (the worker answers in request order), applied on the next poll, never inside a promise callback mid-frame. */
-  private readonly answers: Array<{ flight: InFlight; rotation: Quat | null; reason: string }> = [];
+  private readonly answers: Array<{ flight: InFlight; rotation: Quat | null; covariance: readonly number[] | null; reason: string }> = [];
   private readonly staleProbes = new Set<number>();
   readonly trace: DriftTraceEvent[] = [];
   readonly stats: DriftStats = { requested: 0, retried: 0, registered: 0, refused: 0, lastRefusal: '', workerFailure: null };
@@ -194,14 +194,14 @@ export class DriftCorrection {
       this.stats.workerFailure = this.worker.failure;
       return false;
     }
-    for (const { flight, rotation, reason } of this.answers.splice(0)) {
+    for (const { flight, rotation, covariance, reason } of this.answers.splice(0)) {
       const img = images(flight.imageId);
       if (!img) continue; // released meanwhile
       const refuse = (why: string, measured: [number, number, number] | null) => {
         img.registration = 'refused';
         this.stats.refused++;
         this.stats.lastRefusal = why;
-        this.note(img, flight, measured, false, why);
+        this.note(img, flight, measured, false, why, null);
       };
       if (!rotation || !flight.mosaic) {
         refuse(reason, null);
@@ -210,27 +210,28 @@ export class DriftCorrection {
       // In the map's frame true = used * rotation (camera frame); the offset z = that * reported^-1.
       const measured = quatNormalize(quatMultiply(flight.used, rotation));
       const z = quatToRotationVector(quatMultiply(measured, quatConjugate(img.reportedOrientation)));
-      const outcome = this.estimator.apply(img, flight.version, flight.mosaic.shares, z);
+      const variance = covariance ? worldAxisVariances(measured, covariance) : null;
+      const outcome = this.estimator.apply(img, flight.version, flight.mosaic.shares, z, variance);
       if (outcome !== 'accepted') {
         refuse(outcome === 'implausible' ? `a ${angleBetweenDegrees(measured, flight.used).toFixed(2)} degree answer the drift filter found implausible` : 'its map version is gone', z);
         continue;
       }
       img.registration = 'registered';
       this.stats.registered++;
-      this.note(img, flight, z, true, '');
+      this.note(img, flight, z, true, '', variance);
     }
     this.refresh(all());
     this.stats.workerFailure = this.worker.failure;
     return true;
   }
 
-  private note(img: StoredImage, flight: InFlight, measured: [number, number, number] | null, accepted: boolean, reason: string): void {
+  private note(img: StoredImage, flight: InFlight, measured: [number, number, number] | null, accepted: boolean, reason: string, variance: [number, number, number] | null): void {
     if (this.trace.length >= MAX_TRACE_EVENTS) return;
     const ids = this.estimator.versionImageIds(flight.version);
     const shares: Array<[number, number]> = [];
     flight.mosaic?.shares.forEach((w, k) => w > 0 && ids[k] !== undefined && shares.push([ids[k]!, w]));
     const t = img.timestampSeconds;
-    this.trace.push({ kind: 'registration', imageId: img.imageId, version: flight.version, t, reported: [...img.reportedOrientation], measured, shares, uncovered: flight.mosaic?.uncovered ?? 1, accepted, reason, thetaAfter: this.filter.offsetAt(t)[1], rateAfter: this.filter.rate });
+    this.trace.push({ kind: 'registration', imageId: img.imageId, version: flight.version, t, reported: [...img.reportedOrientation], measured, shares, uncovered: flight.mosaic?.uncovered ?? 1, accepted, reason, thetaAfter: this.filter.offsetAt(t)[1], rateAfter: this.filter.rate, variance });
   }
 
   /** The filter's correction at time t, degrees about world y (yaw), x, z. */
@@ -301,8 +302,8 @@ export class DriftCorrection {
       mask[i] = own && pixels[4 * i + 2]! >= 0.5 ? 1 : 0;
       covered += mask[i]!;
     }
-    const done = (rotation: Quat | null, reason: string) => {
-      this.answers.push({ flight: f, rotation, reason });
+    const done = (rotation: Quat | null, reason: string, covariance: readonly number[] | null = null) => {
+      this.answers.push({ flight: f, rotation, covariance, reason });
       this.inFlight.splice(this.inFlight.indexOf(f), 1);
     };
     if (covered / n < MIN_MAP_COVERAGE) {
@@ -313,7 +314,7 @@ export class DriftCorrection {
     f.answer = this.worker
       .requestRegistration({ camera, map, mask, width, height, ...f.cv })
       .then(
-        (r) => done(r.ok ? glCameraRotation(r.rotation) : null, r.error),
+        (r) => done(r.ok ? glCameraRotation(r.rotation) : null, r.error, r.ok && r.covariance?.length === 9 && r.covariance.every(Number.isFinite) ? r.covariance : null),
         (e: Error) => done(null, e.message),
       );
   }
@@ -340,6 +341,25 @@ function registrationIntrinsics(k: Intrinsics): Intrinsics {
   const s = REGISTRATION_WIDTH_PX / k.width;
   const height = Math.round(k.height * s);
   return { fx: k.fx * s, fy: (k.fy * height) / k.height, cx: k.cx * s, cy: (k.cy * height) / k.height, width: REGISTRATION_WIDTH_PX, height };
+}
+
+/**
+ * A registration's error covariance (rad^2; the camera-frame rotation vector in OpenCV
+ * axes, row-major: rotation_registration.h) as the variances of the offset z's world
+ * axes x, y (yaw), z. The correction composes on the right, measured = used R exp(d_gl),
+ * d_gl = F d_cv with F = diag(1, -1, -1) (OpenCV to GL axes), and measured exp(d) =
+ * exp(M d) measured with M the rotation of `measured`: so Sigma_world = (M F) Sigma (M F)^T.
+ */
+export function worldAxisVariances(measured: Quat, covariance: readonly number[]): [number, number, number] {
+  // Columns of M F: M's columns (the camera's axes in the world), y and z negated.
+  const columns = [quatRotate(measured, [1, 0, 0]), quatRotate(measured, [0, -1, 0]), quatRotate(measured, [0, 0, -1])];
+  const out: [number, number, number] = [0, 0, 0];
+  for (let r = 0; r < 3; r++) {
+    let v = 0;
+    for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) v += columns[i]![r]! * covariance[i * 3 + j]! * columns[j]![r]!;
+    out[r] = v;
+  }
+  return out;
 }
 
 /**

@@ -178,12 +178,14 @@ export class DriftEstimator {
   /**
    * An accepted registration of `image` to `version`: z its measured offset (rotation
    * vector, radians, world axes: orientation in the map's frame times reported^-1),
-   * shares the version's images' shares of the view (mosaicWeights.ts, in version order).
+   * shares the version's images' shares of the view (mosaicWeights.ts, in version order),
+   * variance the registration's own ECC estimate per world axis (rad^2) or null (the
+   * graph model weighs by it per eccVarianceGain; the independent model ignores it).
    */
-  apply(image: EstimatedImage, version: number, shares: ArrayLike<number>, z: readonly number[]): RegistrationOutcome {
+  apply(image: EstimatedImage, version: number, shares: ArrayLike<number>, z: readonly number[], variance: readonly number[] | null = null): RegistrationOutcome {
     const built = this.versions.get(version);
     if (!built || built.length !== shares.length) return 'version gone';
-    if (this.model === 'graph') return this.applyToGraphs(image, built, shares, z);
+    if (this.model === 'graph') return this.applyToGraphs(image, built, shares, z, variance);
     const { jitterSigma, registrationSigma } = this.independent.parameters;
     const jitter = jitterSigma ** 2;
     const y: [number, number, number] = [z[0]!, z[1]!, z[2]!];
@@ -224,7 +226,7 @@ export class DriftEstimator {
   }
 
   /** The graph model: y = z - sum w u per axis, a measurement of each axis's graph (yaw first: its gate decides). */
-  private applyToGraphs(image: EstimatedImage, built: readonly BuiltImage[], shares: ArrayLike<number>, z: readonly number[]): RegistrationOutcome {
+  private applyToGraphs(image: EstimatedImage, built: readonly BuiltImage[], shares: ArrayLike<number>, z: readonly number[], variance: readonly number[] | null): RegistrationOutcome {
     const y: [number, number, number] = [z[0]!, z[1]!, z[2]!];
     const aligned: AlignedTerm[] = [];
     for (let k = 0; k < built.length; k++) {
@@ -233,9 +235,9 @@ export class DriftEstimator {
       for (let i = 0; i < 3; i++) y[i]! -= w * built[k]!.usedOffset[i]!;
       aligned.push({ imageId: built[k]!.imageId, timestampSeconds: built[k]!.timestampSeconds, share: w });
     }
-    if (!this.graphs[1]!.measure(image.imageId, image.timestampSeconds, y[1], aligned)) return 'implausible';
-    this.graphs[0]!.measure(image.imageId, image.timestampSeconds, y[0], aligned);
-    this.graphs[2]!.measure(image.imageId, image.timestampSeconds, y[2], aligned);
+    if (!this.graphs[1]!.measure(image.imageId, image.timestampSeconds, y[1], aligned, variance?.[1] ?? null)) return 'implausible';
+    this.graphs[0]!.measure(image.imageId, image.timestampSeconds, y[0], aligned, variance?.[0] ?? null);
+    this.graphs[2]!.measure(image.imageId, image.timestampSeconds, y[2], aligned, variance?.[2] ?? null);
     return 'accepted';
   }
 

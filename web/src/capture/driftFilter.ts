@@ -40,6 +40,12 @@ export interface DriftFilterParameters {
   gateSigmas: number;
   /** Beyond this many standard deviations a measurement's update is capped there (Huber; the graph model: offsetGraph.ts). */
   huberSigmas: number;
+  /**
+   * The graph model: a registration's variance is max(registrationSigma^2, this x its own
+   * ECC estimate) per axis (rotation_registration.h: s^2 H^-1), so a view that pins an
+   * axis weakly counts less; 0 takes registrationSigma for every registration.
+   */
+  eccVarianceGain: number;
 }
 
 export const DEFAULT_DRIFT_FILTER: DriftFilterParameters = {
@@ -50,6 +56,7 @@ export const DEFAULT_DRIFT_FILTER: DriftFilterParameters = {
   initialOffsetSigma: 0.02 * DEG,
   gateSigmas: 4,
   huberSigmas: 2,
+  eccVarianceGain: 0,
 };
 
 /**

@@ -126,7 +126,7 @@ export class OffsetGraph {
    * A registration of image j (at t) aligned with `aligned` measured y on this axis.
    * Returns false when the gate refused it (nothing changes then but new priors).
    */
-  measure(imageId: number, t: number, y: number, aligned: readonly AlignedTerm[]): boolean {
+  measure(imageId: number, t: number, y: number, aligned: readonly AlignedTerm[], eccVariance: number | null = null): boolean {
     if (![t, y].every(Number.isFinite) || !aligned.every((a) => Number.isFinite(a.timestampSeconds) && Number.isFinite(a.share))) return false;
     if (aligned.length >= MAX_IMAGE_STATES) return false; // every image involved must be a state at once
     for (const a of aligned) this.ensure(a.imageId);
@@ -141,7 +141,7 @@ export class OffsetGraph {
     // H as (index, coefficient) pairs. Every image involved is a state now (ensure);
     // marginalized knots are constants: they move to y, their variance to r.
     const h = new Map<number, number>();
-    let r = this.parameters.registrationSigma ** 2;
+    let r = Math.max(this.parameters.registrationSigma ** 2, eccVariance !== null && Number.isFinite(eccVariance) ? this.parameters.eccVarianceGain * eccVariance : 0);
     const add = (state: number, c: number) => h.set(state, (h.get(state) ?? 0) + c);
     const addDrift = (time: number, c: number) => {
       if (!this.drifts) return;

@@ -27,6 +27,8 @@ export interface RotationRegistrationResult {
   overlap: number;
   /** RMS grey change per degree about the worst-observed axis (texture). */
   greyPerDegree: number;
+  /** Error covariance of the rotation (rad^2, camera-frame rotation vector, OpenCV axes, row-major 3 x 3): rotation_registration.h. */
+  covariance: number[];
 }
 
 export interface EccResult {

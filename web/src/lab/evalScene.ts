@@ -142,11 +142,12 @@ export interface OrientationAccuracy {
  * (null: refused before a measurement), accepted 1/0, the image's true yaw offset, the
  * registration's own error under the mosaic model (measured - (true offset + sum_k w_k
  * (u_k - theta_k)), capture/mosaicWeights.ts), the view's share outside the build's
- * images, the filter's yaw error at the image's time after it]. Per map version:
+ * images, the filter's yaw error at the image's time after it, the registration's own
+ * ECC standard deviation about world yaw (null: refused or none)]. Per map version:
  * [version, probe, time s, images, their mean yaw error as placed]. Degrees.
  */
 export interface DriftTraceTruth {
-  registrations: Array<[number, number, number | null, number, number, number | null, number, number]>;
+  registrations: Array<[number, number, number | null, number, number, number | null, number, number, number | null]>;
   versions: Array<[number, number, number, number, number]>;
 }
 
@@ -458,7 +459,7 @@ function driftTraceTruth(engine: ProbePipeline, source: SyntheticSource): DriftT
     const measured = e.measured === null ? null : e.measured[1] / DEG;
     const errors = placed.get(e.version);
     const aligned = errors ? e.shares.reduce((s, [id, w]) => s + w * (errors.get(id) ?? 0), 0) : 0;
-    registrations.push([round(e.t), e.version, measured === null ? null : round(measured), e.accepted ? 1 : 0, round(offset), measured === null ? null : round(measured - (offset + aligned)), round(e.uncovered), round(e.thetaAfter / DEG - offset)]);
+    registrations.push([round(e.t), e.version, measured === null ? null : round(measured), e.accepted ? 1 : 0, round(offset), measured === null ? null : round(measured - (offset + aligned)), round(e.uncovered), round(e.thetaAfter / DEG - offset), e.variance ? round(Math.sqrt(e.variance[1]) / DEG) : null]);
   }
   return { registrations, versions };
 }
