@@ -349,4 +349,14 @@ test("the platform's reflection cube map is copied into the capture's space (sRG
     for (let c = 0; c < 3; c++) expect(Math.abs(faces[f]![k + c]! / (CAPTURE_SCALE[c]! * halfCopy[f]![k + c]!) - 1), `face ${f} texel ${i},${j} channel ${c}`).toBeLessThan(2e-3);
   }
   expect(holes).toBeGreaterThan(300);
+  // After a lost context the copy is gone with it: the SH is the prior until the platform's next cube.
+  const afterLoss = await page.evaluate(() => {
+    const { gpu, blocks: lab } = window.lumicapLab!;
+    const estimate = (window as unknown as Record<string, InstanceType<typeof lab.PlatformLightEstimate>>)['platform-rgba16f']!;
+    estimate.setSh(Array.from({ length: 27 }, (_, i) => (i < 3 ? 1 : 0)));
+    const before = estimate.prior('reflection')?.kind;
+    estimate.restoreGpu(gpu);
+    return { before, after: estimate.prior('reflection')?.kind, cube: estimate.reflectionCube };
+  });
+  expect(afterLoss).toEqual({ before: 'cube', after: 'sh', cube: null });
 });

@@ -212,6 +212,7 @@ export class CaptureSession {
     this.createMethod();
     this.drift?.restoreGpu(gpu);
     this.radiometry?.restoreGpu(gpu);
+    this.platform.restoreGpu(gpu);
     if (this.radiometry) updateInverseResponseTexture(gpu.gl, this.inverseResponse, this.cameraResponse);
     for (const probe of this.probes.restoreGpu(gpu.gl)) this.dependents?.restored(probe, this.probes.get(probe)!.radiance!);
   }

@@ -22,7 +22,19 @@ export class PlatformLightEstimate {
   /** Reflection cubes copied (tests, the overlay). */
   cubeCopies = 0;
 
-  constructor(private readonly gpu: GpuContext) {}
+  constructor(private gpu: GpuContext) {}
+
+  /**
+   * After a lost context: the cube copy and its pass died with it. The SH and the main
+   * light (CPU) stay; the cube comes again with the platform's next one (live AR asks for
+   * it again on restore: XrLightEstimation.rebind), the SH is the prior until then.
+   */
+  restoreGpu(gpu: GpuContext): void {
+    this.gpu = gpu;
+    this.cube = null;
+    this.copy = null;
+    this.hasCube = false;
+  }
 
   /** WebXR's SH9 radiance (27 floats, capture space), or null. */
   setSh(sh: ArrayLike<number> | null): void {
