@@ -713,6 +713,7 @@ export class CaptureSession {
     const read = this.strategy.lastExtractedMap;
     if (!light) {
       this.mainLights.delete(probe);
+      this.lastMainLight = null; // the overlay does not name an outcome of a light no longer given
       return;
     }
     const modelled = (this.probes.get(probe)!.clipped?.sources ?? []).filter((s) => s.modelled).map((s) => s.direction);
@@ -765,11 +766,6 @@ export class CaptureSession {
   /** The platform's estimate as the prior the next build takes (null: the up/down fit). */
   private get platformPrior(): PlatformEstimate | null {
     return this.platform.prior(this.options.platformEstimate);
-  }
-
-  /** The platform's reflection cube as copied into the capture's space (tests), or null. */
-  get platformReflectionCube(): LayeredTarget | null {
-    return this.platform.reflectionCube;
   }
 
   /** What fills the directions the probe's images did not see, for the overlay. */

@@ -19,8 +19,6 @@ export class PlatformLightEstimate {
   private copy: PlatformCubeCopyPass | null = null;
   private hasCube = false;
   private light: PlatformMainLight | null = null;
-  /** Reflection cubes copied (tests, the overlay). */
-  cubeCopies = 0;
 
   constructor(private gpu: GpuContext) {}
 
@@ -58,7 +56,6 @@ export class PlatformLightEstimate {
     this.copy ??= new PlatformCubeCopyPass(this.gpu);
     this.copy.run(source, probeFromCapture, this.cube);
     this.hasCube = true;
-    this.cubeCopies++;
   }
 
   /** The platform's main light in the capture's space, or null (none, or intensity 0). */

@@ -90,11 +90,6 @@ export class XrLightEstimation {
     this.reflectionChanged = true;
   }
 
-  /** Whether the platform offers a reflection cube map at all (a binding with getReflectionCubeMap). */
-  get offersReflection(): boolean {
-    return this.binding !== null;
-  }
-
   /** This frame's estimate in the capture's space, or null (none yet, or not finite). */
   estimate(frame: XRFrame, space: XRReferenceSpace): LiveLightEstimate | null {
     const get = (frame as FrameWithLight).getLightEstimate;
