@@ -438,3 +438,72 @@ test("the platform's light estimate (SH9 radiance) becomes a probe that stands i
   const e = sh9Irradiance(r.sh, [0, 1, 0]);
   for (let ch = 0; ch < 3; ch++) expect(Math.abs(e[ch]! / (Math.PI * a[ch]! + ((2 * Math.PI) / 3) * b[ch]!) - 1)).toBeLessThan(0.01);
 });
+
+// The platform's reflection cube map lights the object before the first probe: a 16-px
+// RGBA16F source cube in the light probe's space, L(d') = 0.3 + 0.2 d'.y + 0.15 d'.x, the
+// probe space turned 30 degrees about y from the capture's. A linear field's irradiance
+// is exact in SH9: E(n) = pi 0.3 + 2 pi / 3 (0.2 n'.y + 0.15 n'.x), n' = probeFromCapture n.
+test("the platform's reflection cube map lights the object before the first probe, rotated into the capture's space; the SH comes back without it", async ({ page }) => {
+  await openLab(page);
+  const yaw = (30 * Math.PI) / 180;
+  const rotation = [Math.cos(yaw), 0, -Math.sin(yaw), 0, 1, 0, Math.sin(yaw), 0, Math.cos(yaw)]; // column-major
+  const SH_CONSTANT = 0.5; // radiance of the SH before and after the cube
+  const r = await page.evaluate(({ rotation, shConstant }) => {
+    const { gl, gpu, blocks: lab } = window.lumicapLab!;
+    const field = (d: readonly number[]) => 0.3 + 0.2 * d[1]! + 0.15 * d[0]!;
+    const src = gl.createTexture()!;
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, src);
+    for (let f = 0; f < 6; f++) {
+      const v = Array.from({ length: 256 }, (_, t) => field(lab.texelDirection(f, t % 16, Math.floor(t / 16), 16)));
+      gl.texImage2D(gl.TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, gl.RGBA16F, 16, 16, 0, gl.RGBA, gl.FLOAT, Float32Array.from(v.flatMap((x) => [x, x, x, 1])));
+    }
+    gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
+    const ibl = new lab.IblProcessor(gpu);
+    const lighting = new lab.SceneLighting(gpu, ibl);
+    const sh = new Float32Array(27);
+    for (let c = 0; c < 3; c++) sh[c] = shConstant / 0.282094791773878;
+    const read = () => {
+      const choice = lighting.choose(null, [0, 0, 0], 1, 0);
+      return { description: choice.description, sh: ibl.readSh9(choice.a.lighting) };
+    };
+    lighting.setPlatformSh(sh);
+    const before = read();
+    lighting.setPlatformReflection(src, new Float32Array(rotation));
+    lighting.setPlatformSh(sh); // the SH's next update (once a second) waits behind the cube
+    const cube = read();
+    lighting.setPlatformReflection(null, new Float32Array(rotation));
+    const after = read();
+    lighting.dispose();
+    ibl.dispose();
+    gl.deleteTexture(src);
+    return { before, cube, after };
+  }, { rotation, shConstant: SH_CONSTANT });
+  const { sh9Irradiance } = await import('../web/src/ibl/sh9');
+  expect(r.before.description).toBe('platform light estimate');
+  expect(r.cube.description).toBe('platform reflection cube');
+  expect(r.after.description).toBe('platform light estimate');
+  const toProbe = (n: readonly number[]) => [0, 1, 2].map((row) => rotation[row]! * n[0]! + rotation[3 + row]! * n[1]! + rotation[6 + row]! * n[2]!);
+  const expected = (n: readonly number[]) => {
+    const p = toProbe(n);
+    return Math.PI * 0.3 + ((2 * Math.PI) / 3) * (0.2 * p[1]! + 0.15 * p[0]!);
+  };
+  // 26 directions: the axes, the face diagonals and the corners.
+  const dirs: number[][] = [];
+  for (const x of [-1, 0, 1]) for (const y of [-1, 0, 1]) for (const z of [-1, 0, 1]) if (x || y || z) dirs.push([x, y, z].map((v) => v / Math.hypot(x, y, z)));
+  let worst = 0;
+  let worstUnrotated = 0;
+  for (const n of dirs) {
+    const e = sh9Irradiance(r.cube.sh, n);
+    const unrotated = Math.PI * 0.3 + ((2 * Math.PI) / 3) * (0.2 * n[1]! + 0.15 * n[0]!);
+    for (let c = 0; c < 3; c++) {
+      worst = Math.max(worst, Math.abs(e[c]! / expected(n) - 1));
+      worstUnrotated = Math.max(worstUnrotated, Math.abs(e[c]! / unrotated - 1));
+    }
+    // Before the cube and after it is taken back: the SH's constant, E = pi L.
+    for (const state of [r.before, r.after]) for (let c = 0; c < 3; c++) expect(Math.abs(sh9Irradiance(state.sh, n)[c]! / (Math.PI * SH_CONSTANT) - 1)).toBeLessThan(0.01);
+  }
+  // Half-float copy of a bilinear 16-px cube, then the IBL's SH9 from its 32-px mip: 1%.
+  console.log(`platform cube lighting: worst relative irradiance error ${(100 * worst).toFixed(3)}% (ignoring the rotation: ${(100 * worstUnrotated).toFixed(1)}%)`);
+  expect(worst).toBeLessThan(0.01);
+  expect(worstUnrotated, 'a cube that ignored the rotation would be caught').toBeGreaterThan(0.05);
+});

@@ -7,7 +7,7 @@
 // after a lost WebGL context.
 import { clipText } from '../common/untrustedText';
 import type { Vec3 } from '../common/vec';
-import type { CaptureOptions } from '../capture/captureOptions';
+import { type CaptureOptions, DEFAULT_CAPTURE } from '../capture/captureOptions';
 import type { CaptureSession } from '../capture/captureSession';
 import type { FrameDecision } from '../core/captureScheduler';
 import type { GltfSceneData, LumicapCoreModule } from '../core/lumicap_core';
@@ -267,6 +267,8 @@ export class AppController {
    */
   setPlatformLight(estimate: LiveLightEstimate, reflection: WebGLTexture | null): void {
     this.setPlatformSh(estimate.sh);
+    // The cube lights the object before the first probe too, unless ?platform= says SH only.
+    if (reflection && (this.settings.capture.platformEstimate ?? DEFAULT_CAPTURE.platformEstimate) === 'reflection') this.scene.lighting.setPlatformReflection(reflection, estimate.probeFromCapture);
     const capture = this.pipeline?.capture;
     if (!capture) return;
     capture.setPlatformMainLight(estimate.mainLight);

@@ -1,6 +1,7 @@
 // Which light the object gets (thesis 3.3.5 and the issue's spatial variation):
 //   no built probe          the platform's light estimate in live AR when it gives one
-//                           (WebXR light estimation), else a neutral static environment
+//                           (WebXR light estimation: its reflection cube map once one has
+//                           come, else its SH9), else a neutral static environment
 //                           (the thesis's suggestion) kept at mid-grey for the exposure;
 //   a probe becomes ready   cross-fade from that to captured over one second;
 //   two or more built       the two nearest by horizontal distance, blended by inverse
@@ -8,6 +9,7 @@
 import type { Panorama } from '../common/panorama';
 import type { GpuContext } from '../gpu/gpuContext';
 import { EquirectToCubePass } from '../gpu/passes/equirectToCube';
+import { PLATFORM_CUBE_FACE_PX, PlatformCubeCopyPass } from '../gpu/passes/platformCubeCopy';
 import { ShToCubePass } from '../gpu/passes/shToCube';
 import { createCubeTarget, disposeTarget, type LayeredTarget } from '../gpu/targets';
 import type { IblProcessor, ProbeLighting } from '../ibl/iblProcessor';
@@ -44,9 +46,14 @@ export class SceneLighting {
   readonly staticLighting: ProbeLighting;
   private firstCapturedAt: number | null = null;
   mode: LightingMode = 'captured';
-  /** The platform's own light estimate (live AR: WebXR light estimation's SH), as a probe. */
-  private platform: { cube: LayeredTarget; lighting: ProbeLighting; pass: ShToCubePass } | null = null;
+  /**
+   * The platform's own light estimate (live AR: WebXR light estimation) as a probe: its
+   * reflection cube map when one has come (`fromCube`), else a cube made from its SH9.
+   */
+  private platform: { cube: LayeredTarget; lighting: ProbeLighting | null; shPass: ShToCubePass; copyPass: PlatformCubeCopyPass | null; fromCube: boolean } | null = null;
 
+  /** The platform's last SH9 (27 floats), for when its cube is taken back. */
+  private lastSh: Float32Array | null = null;
   private readonly gl: WebGL2RenderingContext;
 
   constructor(
@@ -75,31 +82,62 @@ export class SceneLighting {
   /**
    * The platform's light estimate as 9 SH radiance coefficients (27 floats): a 32-texel
    * radiance cube from them, prefiltered like a captured probe. Until a probe is built it
-   * replaces the static room; `mode = 'platform'` keeps it for comparison.
+   * replaces the static room; `mode = 'platform'` keeps it for comparison. Once the
+   * platform's reflection cube stands (setPlatformReflection) the SH waits behind it.
    */
   setPlatformSh(coefficients: ArrayLike<number>): void {
-    const gl = this.gl;
-    if (!this.platform) {
-      const cube = createCubeTarget(gl, 32, gl.RGBA16F, 'platform light estimate', 6);
-      const pass = new ShToCubePass(this.gpu);
-      pass.run(coefficients, cube);
-      this.platform = { cube, pass, lighting: this.ibl.process(cube, null) };
-    } else {
-      this.platform.pass.run(coefficients, this.platform.cube);
-      this.platform.lighting = this.ibl.process(this.platform.cube, this.platform.lighting);
+    this.lastSh = Float32Array.from(coefficients);
+    const platform = this.platformTargets();
+    if (platform.fromCube) return;
+    platform.shPass.run(coefficients, platform.cube);
+    platform.lighting = this.ibl.process(platform.cube, platform.lighting);
+  }
+
+  /**
+   * The platform's reflection cube map (WebXR getReflectionCubeMap, a cube texture of this
+   * context, sRGB8 or RGBA16F) as the light before the first probe, copied rotated into the
+   * capture's space (probeFromCapture: 3 x 3, column-major) and prefiltered like a probe:
+   * the whole sphere at the cube's detail (16 px a face in Chrome) where SH9 gives only its
+   * low orders. Its values are taken in the SH's units (scale 1), as three.js's
+   * XREstimatedLight uses both. The main light is not added: the spec does not say whether
+   * the cube holds it, and adding it could count it twice. null: back to the SH (the last
+   * coefficients) where there is one.
+   */
+  setPlatformReflection(source: WebGLTexture | null, probeFromCapture: Float32Array): void {
+    if (source === null) {
+      if (!this.platform?.fromCube) return;
+      this.platform.fromCube = false;
+      if (this.lastSh) this.setPlatformSh(this.lastSh);
+      else this.clearPlatform();
+      return;
     }
+    const platform = this.platformTargets();
+    platform.copyPass ??= new PlatformCubeCopyPass(this.gpu);
+    platform.copyPass.run(source, probeFromCapture, platform.cube);
+    platform.lighting = this.ibl.process(platform.cube, platform.lighting);
+    platform.fromCube = true;
+  }
+
+  private platformTargets(): NonNullable<SceneLighting['platform']> {
+    if (!this.platform) {
+      const cube = createCubeTarget(this.gl, PLATFORM_CUBE_FACE_PX, this.gl.RGBA16F, 'platform light estimate', 6);
+      this.platform = { cube, shPass: new ShToCubePass(this.gpu), copyPass: null, fromCube: false, lighting: null };
+    }
+    return this.platform;
   }
 
   get hasPlatformLight(): boolean {
-    return this.platform !== null;
+    return this.platform?.lighting != null;
   }
 
   private clearPlatform(): void {
     if (!this.platform) return;
-    this.ibl.release(this.platform.lighting);
+    if (this.platform.lighting) this.ibl.release(this.platform.lighting);
     disposeTarget(this.gl, this.platform.cube);
-    this.platform.pass.dispose();
+    this.platform.shPass.dispose();
+    this.platform.copyPass?.dispose();
     this.platform = null;
+    this.lastSh = null;
   }
 
   /** nowSeconds: the frame clock (the source's media time), which times the cross-fade. */
@@ -108,12 +146,13 @@ export class SceneLighting {
     const staticChoice = { a: staticInput, b: staticInput, mixB: 0, description: 'static neutral environment' };
     if (this.mode === 'static') return { ...staticChoice, description: 'static (chosen)' };
     // The platform's estimate, when there is one, stands in for the static room.
-    const platformInput: LightingInput | null = this.platform ? { lighting: this.platform.lighting, scale: 1 } : null;
-    if (this.mode === 'platform') return platformInput ? { a: platformInput, b: platformInput, mixB: 0, description: 'platform light estimate (chosen)' } : { ...staticChoice, description: 'static: the platform gives no light estimate' };
-    const fallback = platformInput ? { a: platformInput, b: platformInput, mixB: 0, description: 'platform light estimate' } : staticChoice;
+    const platformInput: LightingInput | null = this.platform?.lighting ? { lighting: this.platform.lighting, scale: 1 } : null;
+    const platformName = this.platform?.fromCube ? 'platform reflection cube' : 'platform light estimate';
+    if (this.mode === 'platform') return platformInput ? { a: platformInput, b: platformInput, mixB: 0, description: `${platformName} (chosen)` } : { ...staticChoice, description: 'static: the platform gives no light estimate' };
+    const fallback = platformInput ? { a: platformInput, b: platformInput, mixB: 0, description: platformName } : staticChoice;
     if (!captured) return fallback;
     const lit = new Set(captured.litProbes());
-    if (lit.size === 0) return { ...fallback, description: `${platformInput ? 'platform light estimate' : 'static'}: no probe built yet` };
+    if (lit.size === 0) return { ...fallback, description: `${platformInput ? platformName : 'static'}: no probe built yet` };
     const near = captured.nearestProbes(objectPosition[0]!, objectPosition[2]!, 8).filter((p) => lit.has(p.probe));
     if (near.length === 0) return fallback;
     this.firstCapturedAt ??= nowSeconds;
