@@ -64,7 +64,8 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
     gl.readPixels(0, 0, gl.drawingBufferWidth, gl.drawingBufferHeight, gl.RGBA, gl.UNSIGNED_BYTE, px);
     let objectPixels = 0;
-    for (let i = 3; i < px.length; i += 4) if (px[i]! > 0) objectPixels++;
+    // (its shadow on the floor is black: only the object has colour)
+    for (let i = 0; i < px.length; i += 4) if (px[i + 3]! > 0 && px[i]! + px[i + 1]! + px[i + 2]! > 0) objectPixels++;
     const lightingText = document.getElementById('ar-lighting')!.textContent;
     // In one turn, with no XR frame in between: the probe built from every image kept so
     // far, and Stop recording (the file then holds exactly those kept frames, and context).
@@ -75,7 +76,7 @@ test('live AR under IWER: camera frames are captured, a probe is built, the plac
     return { probe, faces, objectPixels, anchor: l.state().anchor, lighting: lightingText, kept: status.kept, readyCones: status.readyCones };
   });
   console.log(`live: probe ${live.probe} built from ${live.kept} kept images (${live.readyCones} ready cones); object at ${live.anchor?.map((v) => v.toFixed(2))}, ${live.objectPixels} object pixels; ${live.lighting}`);
-  // The object is drawn (alpha > 0 only where it is: the XR layer is cleared transparent).
+  // The object is drawn (colour only where it is: the XR layer is cleared transparent, the shadow is black).
   // How much of it is in view depends on when the first build lets the test place it
   // (about 4 s into the look-around since the first build no longer waits for 4 ready
   // cones) and where the look-around has turned since: 50 pixels were seen, 20 is no stray edge.

@@ -63,11 +63,13 @@ export interface AppSettings {
   /** Diffuse from the irradiance cube (default) or SH9 (?diffuse=sh9). */
   diffuse: DiffuseSource;
   lightingMode: LightingMode;
+  /** The object's shadow on the floor, from the light it is lit by (?shadow=off: none). */
+  groundShadow: boolean;
   /** Keep a replayed session's probes on the device for the next visit (captureStore.ts; ?keep=0: not). */
   keepCaptures: boolean;
 }
 
-export const DEFAULT_SETTINGS: AppSettings = { capture: {}, captureEnabled: true, splitView: false, showPreview: true, diffuse: 'irradiance-cube', lightingMode: 'captured', keepCaptures: true };
+export const DEFAULT_SETTINGS: AppSettings = { capture: {}, captureEnabled: true, splitView: false, showPreview: true, diffuse: 'irradiance-cube', lightingMode: 'captured', groundShadow: true, keepCaptures: true };
 
 export type AppEvent = 'frame' | 'build' | 'gpu-lost' | 'gpu-restored';
 
@@ -302,6 +304,10 @@ export class AppController {
     return { name: this.modelName, warnings: this.model.warnings, animation: this.animation ? { clip: this.animation.clipName, playing: this.animation.playing } : null };
   }
 
+  /** The clip time and the renderer's geometry version of the last pose set (poseObject). */
+  private posedAtSeconds = Number.NaN;
+  private posedModel = -1;
+
   /** Plays or pauses the object's animation (it loops; nothing happens without one). */
   setAnimationPlaying(on: boolean): void {
     this.animation?.setPlaying(on, performance.now());
@@ -309,7 +315,14 @@ export class AppController {
 
   // The object's pose for the frame about to be drawn (its animation, if it has one).
   private poseObject(): void {
-    if (this.animation) this.scene.objects.setPose(this.animation.poseAt(performance.now()));
+    if (!this.animation) return;
+    const now = performance.now();
+    const seconds = this.animation.seconds(now);
+    // A paused clip keeps its pose: setting it again would make the ground shadow again every frame.
+    if (seconds === this.posedAtSeconds && this.posedModel === this.scene.objects.geometryVersion) return;
+    this.scene.objects.setPose(this.animation.poseAt(now));
+    this.posedAtSeconds = seconds;
+    this.posedModel = this.scene.objects.geometryVersion;
   }
 
   // ---- sources ----
@@ -594,6 +607,7 @@ export class AppController {
       splitView: this.settings.splitView,
       groundTruth: this.groundTruth,
       diffuse: this.settings.diffuse,
+      groundShadow: this.settings.groundShadow,
       preview: radiance ? { radiance: radiance.texture, exposure: this.previewExposure.get(probe) ?? 1, clip: clipped && clipped.clippedTexels > 0 ? { flags: clipped.flags, faceSize: radiance.size } : null } : null,
     };
   }

@@ -176,9 +176,11 @@ async function main(): Promise<void> {
   if (budgetParam !== null && !(budgetMb >= 8 && budgetMb <= 4096)) showError(`URL parameter budget=${budgetParam} must be a number of MB in 8..4096; using the default`);
   const memoryBudget = budgetMb >= 8 && budgetMb <= 4096 ? { memoryBudgetBytes: budgetMb * 2 ** 20 } : {};
   // A replayed session's probes kept for the next visit (default), or not (?keep=0).
+  const shadowParam = params.get('shadow') ?? 'on';
+  if (shadowParam !== 'on' && shadowParam !== 'off') showError(`URL parameter shadow=${shadowParam} must be on or off; using on`);
   const keepParam = params.get('keep') ?? '1';
   if (keepParam !== '0' && keepParam !== '1') showError(`URL parameter keep=${keepParam} must be 0 or 1; keeping`);
-  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, radiometryThread, cpuCopyReadback, extractionReadback, clippedSources, driftCorrection, driftModel, platformEstimate, ...memoryBudget }, captureEnabled: captureParam !== 'off', keepCaptures: keepParam !== '0' });
+  const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, radiometryThread, cpuCopyReadback, extractionReadback, clippedSources, driftCorrection, driftModel, platformEstimate, ...memoryBudget }, captureEnabled: captureParam !== 'off', groundShadow: shadowParam !== 'off', keepCaptures: keepParam !== '0' });
   const models: Record<string, string> = {
     lantern: 'data/models/Lantern/glTF/Lantern.gltf',
     waterbottle: 'data/models/KhronosSampleModels/SpecGlossVsMetalRough/glTF/SpecGlossVsMetalRough.gltf',

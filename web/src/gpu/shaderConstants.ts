@@ -3,6 +3,7 @@
 // own (for example the core's enum values: the object renderer passes AlphaMode).
 import { CUBE_FACE_AXES } from '../common/cubeFaces';
 import { COMPACT_SOURCE_COUNT, COMPACT_SOURCE_MAX_SPREAD_TEXELS, COMPACT_SOURCE_POINT_WIDENING, COMPACT_SOURCE_SIGMA_POINT_LIMIT, COMPACT_SOURCE_SPREAD_WIDENING, COMPACT_SOURCE_THRESHOLD_OVER_MEAN, COMPACT_SOURCE_TILES, LOBE_NORMALISATION_SAMPLES, LOBE_NORMALISATION_TABLE } from '../common/compactSources';
+import { GROUND_SHADOW_DIRECTIONS, GROUND_SHADOW_DISPLAY_GAMMA, groundShadowDirections } from '../common/groundShadow';
 import { LUMINANCE_WEIGHTS } from '../common/luminance';
 import { LOBE_SPREAD_SAMPLES, LOBE_SPREAD_TABLE } from '../common/specularLod';
 
@@ -36,4 +37,7 @@ export const SHADER_CONSTANTS: ShaderDefines = {
   COMPACT_SOURCE_POINT_WIDENING: COMPACT_SOURCE_POINT_WIDENING.toFixed(4),
   LOBE_NORMALISATION_SAMPLES,
   LOBE_NORMALISATION_TABLE: `float[${LOBE_NORMALISATION_SAMPLES}](${LOBE_NORMALISATION_TABLE.map((v) => v.toExponential(8)).join(', ')})`,
+  GROUND_SHADOW_DIRECTIONS,
+  GROUND_SHADOW_DIRECTION_TABLE: `vec3[${GROUND_SHADOW_DIRECTIONS}](${groundShadowDirections().map((d) => `vec3(${d.map((x) => x.toExponential(8)).join(', ')})`).join(', ')})`,
+  GROUND_SHADOW_DISPLAY_GAMMA: GROUND_SHADOW_DISPLAY_GAMMA.toFixed(2),
 };

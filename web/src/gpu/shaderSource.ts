@@ -13,12 +13,13 @@ import hash from '../../../shaders/chunks/hash.glsl?raw';
 import quat from '../../../shaders/chunks/quat.glsl?raw';
 import radiometry from '../../../shaders/chunks/radiometry.glsl?raw';
 import response from '../../../shaders/chunks/response.glsl?raw';
+import shadowSpace from '../../../shaders/chunks/shadowSpace.glsl?raw';
 import sh9 from '../../../shaders/chunks/sh9.glsl?raw';
 import specularRead from '../../../shaders/chunks/specularRead.glsl?raw';
 import { SHADER_CONSTANTS, type ShaderDefines } from './shaderConstants';
 
 const CHUNKS: ReadonlyMap<string, string> = new Map(
-  Object.entries({ camera, compactSources, cubeFace, equirect, fillPrior, ggx, hash, quat, radiometry, response, sh9, specularRead }).map(([name, src]) => [`${name}.glsl`, src]),
+  Object.entries({ camera, compactSources, cubeFace, equirect, fillPrior, ggx, hash, quat, radiometry, response, shadowSpace, sh9, specularRead }).map(([name, src]) => [`${name}.glsl`, src]),
 );
 
 export function expandIncludes(source: string, depth = 0): string {

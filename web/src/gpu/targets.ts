@@ -164,6 +164,27 @@ export function createFloatTarget2D(gl: WebGL2RenderingContext, width: number, h
   return { texture, framebuffer };
 }
 
+/**
+ * A 2D array of depth layers for shadow maps (DEPTH_COMPONENT24, comparison sampling with
+ * LINEAR: 2 x 2 filtering), a depth-only framebuffer per layer.
+ */
+export function createShadowMapArray(gl: WebGL2RenderingContext, size: number, layers: number, label: string): { texture: WebGLTexture; framebuffers: WebGLFramebuffer[]; size: number; layers: number } {
+  const texture = gl.createTexture()!;
+  withTexture(gl, gl.TEXTURE_2D_ARRAY, gl.TEXTURE_BINDING_2D_ARRAY, texture, () => {
+    gl.texStorage3D(gl.TEXTURE_2D_ARRAY, 1, gl.DEPTH_COMPONENT24, size, size, layers);
+    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_COMPARE_MODE, gl.COMPARE_REF_TO_TEXTURE);
+    gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_COMPARE_FUNC, gl.LEQUAL);
+  });
+  const framebuffers = Array.from({ length: layers }, (_, layer) =>
+    framebufferFor(gl, () => gl.framebufferTextureLayer(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, texture, 0, layer), `${label} layer ${layer}`, 'depth array layer'),
+  );
+  return { texture, framebuffers, size, layers };
+}
+
 /** A cube with a mip chain and a framebuffer per level and face (the hole fill's push). */
 export interface MipChainTarget {
   texture: WebGLTexture;

@@ -40,6 +40,8 @@ export interface ProbeLighting {
    */
   irradiance: LayeredTarget;
   bytes: number;
+  /** Counts the (re)computations of this lighting (start()): whoever caches from it (the ground shadow) compares. */
+  generation: number;
 }
 
 export const IRRADIANCE_SIZE = 16;
@@ -165,8 +167,9 @@ export class IblProcessor {
       const irradiance = createCubeTarget(gl, IRRADIANCE_SIZE, gl.RGBA16F, 'irradiance');
       const residual = withSources ? createCubeTarget(gl, radiance.size, gl.RGBA16F, 'residual radiance', Math.log2(radiance.size) + 1) : null;
       if (residual) bytes += residual.bytes;
-      lighting = { mirror: radiance.texture, residual, sources: createCompactSources(gl), specular, levels, size, sh9: this.sh.createTarget(), irradiance, bytes };
+      lighting = { mirror: radiance.texture, residual, sources: createCompactSources(gl), specular, levels, size, sh9: this.sh.createTarget(), irradiance, bytes, generation: 0 };
     }
+    lighting.generation++;
     const prefilterSource = this.takeSources(radiance, lighting);
     // SH9 from the 64-texel (or smaller) mip: a sun moved to the centre of a 16-px texel
     // (up to 2.8 degrees) shifted rooitou_park's band-2 coefficients by 7% of the DC term,

@@ -137,6 +137,8 @@ export class ObjectRenderer {
   private mask: { program: Program; framebuffer: WebGLFramebuffer; renderbuffer: WebGLRenderbuffer; width: number; height: number; pixels: Uint8Array } | null = null;
   boundsMin: number[] = [0, 0, 0];
   boundsMax: number[] = [0, 0, 0];
+  /** Counts changes of the drawn geometry (a model, a pose): whoever caches a view of it (the ground shadow) compares. */
+  geometryVersion = 0;
 
   constructor(gpu: GpuContext) {
     const gl = gpu.gl;
@@ -212,6 +214,7 @@ export class ObjectRenderer {
     }
     this.boundsMin = [...scene.boundsMin];
     this.boundsMax = [...scene.boundsMax];
+    this.geometryVersion++;
     // Upload every texture now, on a scratch unit: creating one lazily inside draw()
     // would rebind whatever unit happened to be active (we lost the response lookup so).
     gl.activeTexture(gl.TEXTURE15);
@@ -304,6 +307,7 @@ export class ObjectRenderer {
    */
   setPose(pose: PrimitivePose): void {
     const gl = this.gl;
+    this.geometryVersion++;
     this.primitives.forEach((prim, i) => {
       prim.worldFromModel = pose.worldFromModel[i] ?? prim.worldFromModel;
       const update = (buffer: number, data: Float32Array | null | undefined) => {
@@ -414,6 +418,19 @@ export class ObjectRenderer {
     }
     gl.bindBufferBase(gl.UNIFORM_BUFFER, 0, null);
     gl.bindBufferBase(gl.UNIFORM_BUFFER, 1, null);
+  }
+
+  /**
+   * The triangles alone with `program` (in use, its state set by the caller): its
+   * uWorldFromModel set per primitive. Every material casts a full shadow (alpha is not read).
+   */
+  drawGeometry(program: Program, worldFromObject: Mat4): void {
+    const gl = this.gl;
+    for (const prim of this.primitives) {
+      gl.uniformMatrix4fv(program.uniform('uWorldFromModel'), false, multiply(worldFromObject, prim.worldFromModel));
+      gl.bindVertexArray(prim.vao);
+      gl.drawElements(gl.TRIANGLES, prim.count, gl.UNSIGNED_INT, 0);
+    }
   }
 
   /**

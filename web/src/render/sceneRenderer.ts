@@ -1,7 +1,8 @@
 // The view: draws one frame from the scene's state, and nothing else. For a replayed or
 // synthetic frame: the camera image (letterboxed), the placed object lit by the light
-// chosen for its place, optionally a second copy under the ground truth (split view),
-// and the current probe's map as a debug cross. For live AR the caller binds the XR
+// chosen for its place with its shadow on the floor (groundShadow.ts), optionally a
+// second copy under the ground truth (split view), and the current probe's map as a
+// debug cross. For live AR the caller binds the XR
 // layer and draws only the object, once per XR view (drawObject).
 import type { Frame } from '../sources/frame';
 import type { CameraResponse } from '../sources/sessionSchema';
@@ -12,6 +13,7 @@ import { type ClipFlagsView, CubePreviewPass } from '../gpu/passes/cubePreview';
 import type { IblProcessor, ProbeLighting } from '../ibl/iblProcessor';
 import type { ProbePipeline } from '../ibl/probePipeline';
 import { type Mat4, cameraFromWorld, clipFromCamera, multiply } from './cameraMatrices';
+import { GroundShadow } from './groundShadow';
 import { type DiffuseSource, ObjectRenderer } from './objectRenderer';
 import { type FloorPlacement, besideAnchor, standingTransform } from './placement';
 import { SceneLighting } from './sceneLighting';
@@ -35,6 +37,8 @@ export interface SceneState {
   splitView: boolean;
   groundTruth: GroundTruthLighting | null;
   diffuse: DiffuseSource;
+  /** The object's shadow on the floor, from its light (?shadow=off: none). */
+  groundShadow: boolean;
   /** The debug cross: a probe's radiance map and the exposure it is shown at (null: none). */
   preview: { radiance: WebGLTexture; exposure: number; clip: ClipFlagsView | null } | null;
 }
@@ -47,6 +51,8 @@ export interface CameraView {
 export class SceneRenderer {
   readonly objects: ObjectRenderer;
   readonly lighting: SceneLighting;
+  /** The object's shadow, and the split view's second copy's (each from its own light). */
+  readonly shadows: [GroundShadow, GroundShadow];
   private readonly backdrop: CameraBackdropPass;
   private readonly previewPass: CubePreviewPass;
   private forwardResponse: WebGLTexture;
@@ -59,6 +65,7 @@ export class SceneRenderer {
   ) {
     this.objects = new ObjectRenderer(gpu);
     this.lighting = new SceneLighting(gpu, ibl);
+    this.shadows = [new GroundShadow(gpu), new GroundShadow(gpu)];
     this.backdrop = new CameraBackdropPass(gpu);
     this.previewPass = new CubePreviewPass(gpu);
     this.forwardResponse = createForwardResponseTexture(gpu.gl, null);
@@ -82,13 +89,24 @@ export class SceneRenderer {
     const anchor = state.placement.anchor;
     const choice = this.lighting.choose(state.pipeline, anchor, exposureSeconds, nowSeconds);
     const common = { ...view, brdfLut: this.lighting.brdfLut, forwardResponse: this.forwardResponse, exposureSeconds, diffuse: state.diffuse };
-    this.objects.draw({ ...common, worldFromObject: standingTransform(bounds, anchor), a: choice.a, b: choice.b, mixB: choice.mixB });
+    const first = { worldFromObject: standingTransform(bounds, anchor), a: choice.a, b: choice.b, mixB: choice.mixB };
     const truth = state.splitView ? state.groundTruth : null;
-    if (!truth) return choice.description;
     // The same object 1.5 object-heights to the right, under the true light of the scene.
-    const t = { lighting: truth.lighting, scale: truth.scale };
-    this.objects.draw({ ...common, worldFromObject: standingTransform(bounds, besideAnchor(state.placement)), a: t, b: t, mixB: 0, keepDepth: true });
-    return `left: ${choice.description}; right: ground truth (${truth.name})`;
+    const t = truth ? { lighting: truth.lighting, scale: truth.scale } : null;
+    const second = t ? { worldFromObject: standingTransform(bounds, besideAnchor(state.placement)), a: t, b: t, mixB: 0 } : null;
+    // Both shadows before either object: a square may reach under the other copy.
+    if (state.groundShadow) {
+      [first, second].forEach((copy, i) => {
+        if (!copy) return;
+        const shadow = this.shadows[i]!;
+        shadow.update({ objects: this.objects, worldFromObject: copy.worldFromObject, bounds, floorY: anchor[1]! }, (copy.mixB < 0.5 ? copy.a : copy.b).lighting);
+        shadow.draw(view.clipFromWorld);
+      });
+    }
+    this.objects.draw({ ...common, ...first });
+    if (!second) return choice.description;
+    this.objects.draw({ ...common, ...second, keepDepth: true });
+    return `left: ${choice.description}; right: ground truth (${truth!.name})`;
   }
 
   /**
@@ -118,6 +136,7 @@ export class SceneRenderer {
   dispose(): void {
     this.objects.dispose();
     this.lighting.dispose();
+    for (const shadow of this.shadows) shadow.dispose();
     this.backdrop.dispose();
     this.previewPass.dispose();
     this.gpu.gl.deleteTexture(this.forwardResponse);
