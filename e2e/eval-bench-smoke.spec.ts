@@ -99,6 +99,7 @@ test('bench smoke: every figure measured, both sides decide and align alike, the
   expect(r.replay.onSyncReadback.frames).toBe(60);
   expect(r.replay.onDriftOff.frames).toBe(60);
   expect(r.replay.onDriftOff.registered).toBe(0);
+  for (const x of [r.replay.shadow.on, r.replay.shadow.off]) expect(x.frames).toBe(60);
   // The phone replays: the same frames without exposure times, solved from the pixels; the
   // main thread's core calls OpenCV only when the solves are put there (?solves=main).
   for (const x of [r.replay.phone, r.replay.phoneMainSolves]) expect(x.frames).toBe(60);

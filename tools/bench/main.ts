@@ -36,17 +36,19 @@ try {
     const rows = await comparePrefilters(page, options, (s) => console.log(`  ${s}`));
     for (const line of [...prefilterLines(rows), '', ...prefilterErrorTable(rows)]) console.log(line);
   } else if (values.only === 'replay') {
-    // The replay's frame times alone, printed: capture off, on, and on without the drift correction.
+    // The replay's frame times alone, printed: capture off, on, and on without the drift correction or the shadow.
     const r = await compareReplays(page, options);
     const row = (name: string, x: typeof r.on) => console.log(`${name}: mean ${x.meanFrameMs.toFixed(2)} ms, median ${x.medianFrameMs.toFixed(2)} ms, longest ${x.longestFrameMs.toFixed(1)} ms over ${x.frames} frames; ${x.registered} images registered, ${x.refused} refused`);
     row('capture off', r.off);
     row('capture on, drift correction on', r.on);
     row('capture on, drift correction off', r.onDriftOff);
+    row('capture on, nothing kept, shadow on the floor', r.shadow.on);
+    row('capture on, nothing kept, no shadow', r.shadow.off);
     for (const [name, x] of [["as a phone's camera, capture on, solves in the worker", r.phone], ["as a phone's camera, capture on, solves on the main thread", r.phoneMainSolves]] as const) {
       row(name, x);
       console.log(`  ${x.radiometrySolves} radiometry solves; the main thread's OpenCV calls during the replay: ${x.mainThreadOpenCvCalls}`);
     }
-    console.log(`ratios: on / off mean ${(r.on.meanFrameMs / r.off.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.off.medianFrameMs).toFixed(2)}x; drift on / off mean ${(r.on.meanFrameMs / r.onDriftOff.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.onDriftOff.medianFrameMs).toFixed(2)}x`);
+    console.log(`ratios: on / off mean ${(r.on.meanFrameMs / r.off.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.off.medianFrameMs).toFixed(2)}x; drift on / off mean ${(r.on.meanFrameMs / r.onDriftOff.meanFrameMs).toFixed(2)}x, median ${(r.on.medianFrameMs / r.onDriftOff.medianFrameMs).toFixed(2)}x; shadow on / off mean ${(r.shadow.on.meanFrameMs / r.shadow.off.meanFrameMs).toFixed(2)}x, median ${(r.shadow.on.medianFrameMs / r.shadow.off.medianFrameMs).toFixed(2)}x`);
   } else if (values.only === 'copies') {
     // The read-backs alone: the capture-on replay as the app runs it, with synchronous map copies, and with synchronous extraction reads.
     const r = await compareCopies(page, options);

@@ -44,6 +44,9 @@ export function benchLines(r: BenchResult): string[] {
   const noDrift = r.replay.onDriftOff;
   lines.push(`| replay frame time, capture on: drift correction on (${on.registered} images registered in the worker, ${on.refused} refused) vs off (mean) | ${on.meanFrameMs.toFixed(2)} ms | ${noDrift.meanFrameMs.toFixed(2)} ms | ${(on.meanFrameMs / noDrift.meanFrameMs).toFixed(2)}x |`);
   lines.push(`| replay frame time, capture on: drift correction on vs off (median) | ${on.medianFrameMs.toFixed(2)} ms | ${noDrift.medianFrameMs.toFixed(2)} ms | ${(on.medianFrameMs / noDrift.medianFrameMs).toFixed(2)}x |`);
+  const sh = r.replay.shadow;
+  lines.push(`| replay frame time, capture on (nothing kept): shadow on the floor on vs off (mean) | ${sh.on.meanFrameMs.toFixed(2)} ms | ${sh.off.meanFrameMs.toFixed(2)} ms | ${(sh.on.meanFrameMs / sh.off.meanFrameMs).toFixed(2)}x |`);
+  lines.push(`| replay frame time, capture on (nothing kept): shadow on the floor on vs off (median) | ${sh.on.medianFrameMs.toFixed(2)} ms | ${sh.off.medianFrameMs.toFixed(2)} ms | ${(sh.on.medianFrameMs / sh.off.medianFrameMs).toFixed(2)}x |`);
   const sync = r.replay.onSyncReadback;
   lines.push(`| replay longest frame, capture on: asynchronous vs synchronous map copies | ${on.longestFrameMs.toFixed(1)} ms (p99 ${on.p99FrameMs.toFixed(1)}) | ${sync.longestFrameMs.toFixed(1)} ms (p99 ${sync.p99FrameMs.toFixed(1)}) | ${(on.longestFrameMs / sync.longestFrameMs).toFixed(2)}x |`);
   lines.push(`| replay, capture on: the longest a frame spent copying built maps to the CPU, asynchronous vs synchronous | ${on.longestCopyMs.toFixed(2)} ms | ${sync.longestCopyMs.toFixed(2)} ms | ${(on.longestCopyMs / Math.max(sync.longestCopyMs, 1e-9)).toFixed(3)}x |`);

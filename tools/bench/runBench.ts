@@ -116,7 +116,7 @@ export interface ReplayRow {
 
 export interface BenchResult {
   prefilter: PrefilterRow[];
-  replay: { off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow; onSyncReadback: ReplayRow; onSyncExtraction: ReplayRow; phone: ReplayRow; phoneMainSolves: ReplayRow; meanRatio: number; medianRatio: number };
+  replay: { off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow; shadow: ShadowPair; onSyncReadback: ReplayRow; onSyncExtraction: ReplayRow; phone: ReplayRow; phoneMainSolves: ReplayRow; meanRatio: number; medianRatio: number };
   rebuild: { faceSize: number; images: number; fill: string; medianMs: number; samplesMs: number[]; flatFillMedianMs: number; ratioToPmrem: number | null };
   core: { frames: number; wasmNsPerFrame: number; nativeNsPerFrame: number; ratio: number; keptWasm: number; keptNative: number };
   ecc: { size: number; repetitions: number; wasmMs: number; nativeMs: number; ratio: number; warpDifferencePx: number; correlation: number };
@@ -200,10 +200,23 @@ const RECORD_FRAME_TIMES = `(() => {
 })();`;
 
 /** The app replays the session as fast as it can, capture off or on; frame times from its 'frame' events. */
-async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', readback: 'async' | 'sync' = 'async', drift: 'on' | 'off' = 'on', extraction: 'deferred' | 'sync' = 'deferred', camera: 'recorded' | 'phone' = 'recorded', solves: 'worker' | 'main' = 'worker'): Promise<ReplayRow> {
+interface ReplayVariant {
+  readback?: 'async' | 'sync';
+  drift?: 'on' | 'off';
+  extraction?: 'deferred' | 'sync';
+  camera?: 'recorded' | 'phone';
+  solves?: 'worker' | 'main';
+  /** The object's shadow on the floor (?shadow=). */
+  shadow?: 'on' | 'off';
+  /** '0': nothing kept or restored (?keep=0): two runs with the same capture options would otherwise restore the first's probes. */
+  keep?: '0' | '1';
+}
+
+async function replay(page: Page, o: BenchOptions, capture: 'off' | 'hdr', v: ReplayVariant = {}): Promise<ReplayRow> {
+  const { readback = 'async', drift = 'on', extraction = 'deferred', camera = 'recorded', solves = 'worker', shadow = 'on', keep = '1' } = v;
   await page.addInitScript({ content: RECORD_FRAME_TIMES });
   const query = camera === 'phone' ? o.phoneReplayQuery : o.replayQuery;
-  await page.goto(`/?${query}&speed=max&model=lantern&capture=${capture}&readback=${readback}&drift=${drift}&extraction=${extraction}&solves=${solves}`);
+  await page.goto(`/?${query}&speed=max&model=lantern&capture=${capture}&readback=${readback}&drift=${drift}&extraction=${extraction}&solves=${solves}&shadow=${shadow}&keep=${keep}`);
   await page.waitForFunction(() => document.body.dataset.ready === 'true');
   await page.waitForFunction(() => document.body.dataset.playback === 'ended' || !!document.body.dataset.error, null, { timeout: 600000 });
   const r = await page.evaluate(() => {
@@ -335,12 +348,23 @@ export async function comparePrefilters(page: Page, o: BenchOptions, log: (s: st
 }
 
 /** The replay with capture off, on, and on without the drift correction (`npm run bench -- --only replay`). */
-export async function compareReplays(page: Page, o: BenchOptions): Promise<{ off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow; phone: ReplayRow; phoneMainSolves: ReplayRow }> {
+export async function compareReplays(page: Page, o: BenchOptions): Promise<{ off: ReplayRow; on: ReplayRow; onDriftOff: ReplayRow; shadow: ShadowPair; phone: ReplayRow; phoneMainSolves: ReplayRow }> {
   const off = await replay(page, o, 'off');
   const on = await replay(page, o, 'hdr');
-  const onDriftOff = await replay(page, o, 'hdr', 'async', 'off');
+  const onDriftOff = await replay(page, o, 'hdr', { drift: 'off' });
+  const shadow = await compareShadow(page, o);
   const { phone, phoneMainSolves } = await comparePhoneReplays(page, o);
-  return { off, on, onDriftOff, phone, phoneMainSolves };
+  return { off, on, onDriftOff, shadow, phone, phoneMainSolves };
+}
+
+export interface ShadowPair {
+  on: ReplayRow;
+  off: ReplayRow;
+}
+
+/** Capture on, with and without the object's shadow on the floor, neither keeping probes (the same capture options twice). */
+async function compareShadow(page: Page, o: BenchOptions): Promise<ShadowPair> {
+  return { on: await replay(page, o, 'hdr', { keep: '0' }), off: await replay(page, o, 'hdr', { keep: '0', shadow: 'off' }) };
 }
 
 /**
@@ -349,7 +373,7 @@ export async function compareReplays(page: Page, o: BenchOptions): Promise<{ off
  * default) and on the main thread (the first version).
  */
 async function comparePhoneReplays(page: Page, o: BenchOptions): Promise<{ phone: ReplayRow; phoneMainSolves: ReplayRow }> {
-  return { phone: await replay(page, o, 'hdr', 'async', 'on', 'deferred', 'phone', 'worker'), phoneMainSolves: await replay(page, o, 'hdr', 'async', 'on', 'deferred', 'phone', 'main') };
+  return { phone: await replay(page, o, 'hdr', { camera: 'phone', solves: 'worker' }), phoneMainSolves: await replay(page, o, 'hdr', { camera: 'phone', solves: 'main' }) };
 }
 
 /**
@@ -358,7 +382,7 @@ async function comparePhoneReplays(page: Page, o: BenchOptions): Promise<{ phone
  * (`npm run bench -- --only copies`).
  */
 export async function compareCopies(page: Page, o: BenchOptions): Promise<{ async: ReplayRow; sync: ReplayRow; syncExtraction: ReplayRow }> {
-  return { async: await replay(page, o, 'hdr', 'async'), sync: await replay(page, o, 'hdr', 'sync'), syncExtraction: await replay(page, o, 'hdr', 'async', 'on', 'sync') };
+  return { async: await replay(page, o, 'hdr', { readback: 'async' }), sync: await replay(page, o, 'hdr', { readback: 'sync' }), syncExtraction: await replay(page, o, 'hdr', { extraction: 'sync' }) };
 }
 
 export async function runBench(page: Page, o: BenchOptions, log: (s: string) => void = console.log): Promise<BenchResult> {
@@ -368,11 +392,13 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   log(`replay, capture off: ${off.meanFrameMs.toFixed(1)} ms/frame`);
   const on = await replay(page, o, 'hdr');
   log(`replay, capture on: ${on.meanFrameMs.toFixed(1)} ms/frame, longest ${on.longestFrameMs.toFixed(0)} ms`);
-  const onDriftOff = await replay(page, o, 'hdr', 'async', 'off');
+  const onDriftOff = await replay(page, o, 'hdr', { drift: 'off' });
   log(`replay, capture on, drift correction off: ${onDriftOff.meanFrameMs.toFixed(1)} ms/frame (on: ${on.meanFrameMs.toFixed(1)} ms/frame, ${on.registered} images registered in the worker, ${on.refused} refused)`);
-  const onSyncReadback = await replay(page, o, 'hdr', 'sync');
+  const shadow = await compareShadow(page, o);
+  log(`replay, capture on, nothing kept: shadow on the floor ${shadow.on.meanFrameMs.toFixed(1)} ms/frame, without it ${shadow.off.meanFrameMs.toFixed(1)} ms/frame`);
+  const onSyncReadback = await replay(page, o, 'hdr', { readback: 'sync' });
   log(`replay, capture on, synchronous map copies: longest frame ${onSyncReadback.longestFrameMs.toFixed(0)} ms; map copies at most ${onSyncReadback.longestCopyMs.toFixed(1)} ms of a frame (async: ${on.longestCopyMs.toFixed(1)} ms)`);
-  const onSyncExtraction = await replay(page, o, 'hdr', 'async', 'on', 'sync');
+  const onSyncExtraction = await replay(page, o, 'hdr', { extraction: 'sync' });
   log(`replay, capture on, synchronous extraction reads: longest of ${onSyncExtraction.extractionFrames} build frames ${onSyncExtraction.longestExtractionFrameMs.toFixed(0)} ms (deferred: ${on.longestExtractionFrameMs.toFixed(0)} ms of ${on.extractionFrames})`);
   const { phone, phoneMainSolves } = await comparePhoneReplays(page, o);
   log(`replay as a phone's camera, capture on: solves in the worker ${phone.meanFrameMs.toFixed(1)} ms/frame (${phone.radiometrySolves} solves, main thread's OpenCV calls ${phone.mainThreadOpenCvCalls}); on the main thread ${phoneMainSolves.meanFrameMs.toFixed(1)} ms/frame (${phoneMainSolves.radiometrySolves} solves, ${phoneMainSolves.mainThreadOpenCvCalls} calls)`);
@@ -386,7 +412,7 @@ export async function runBench(page: Page, o: BenchOptions, log: (s: string) => 
   const download = downloadSizes(o.download);
   return {
     prefilter,
-    replay: { off, on, onDriftOff, onSyncReadback, onSyncExtraction, phone, phoneMainSolves, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
+    replay: { off, on, onDriftOff, shadow, onSyncReadback, onSyncExtraction, phone, phoneMainSolves, meanRatio: on.meanFrameMs / off.meanFrameMs, medianRatio: on.medianFrameMs / off.medianFrameMs },
     rebuild: { ...rb, ratioToPmrem: pmremAtSize ? rb.medianMs / pmremAtSize.pmremMs : null },
     core, ecc, download,
   };

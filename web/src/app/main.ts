@@ -175,9 +175,10 @@ async function main(): Promise<void> {
   const budgetMb = budgetParam === null ? NaN : Number(budgetParam);
   if (budgetParam !== null && !(budgetMb >= 8 && budgetMb <= 4096)) showError(`URL parameter budget=${budgetParam} must be a number of MB in 8..4096; using the default`);
   const memoryBudget = budgetMb >= 8 && budgetMb <= 4096 ? { memoryBudgetBytes: budgetMb * 2 ** 20 } : {};
-  // A replayed session's probes kept for the next visit (default), or not (?keep=0).
+  // The object's shadow on the floor, from the light it is lit by (default), or none.
   const shadowParam = params.get('shadow') ?? 'on';
   if (shadowParam !== 'on' && shadowParam !== 'off') showError(`URL parameter shadow=${shadowParam} must be on or off; using on`);
+  // A replayed session's probes kept for the next visit (default), or not (?keep=0).
   const keepParam = params.get('keep') ?? '1';
   if (keepParam !== '0' && keepParam !== '1') showError(`URL parameter keep=${keepParam} must be 0 or 1; keeping`);
   const app = new AppController(gl, core.module, view, { capture: { mode, faceSize: Number.isFinite(faceSize) ? faceSize : 128, radiometry, radiometryThread, cpuCopyReadback, extractionReadback, clippedSources, driftCorrection, driftModel, platformEstimate, ...memoryBudget }, captureEnabled: captureParam !== 'off', groundShadow: shadowParam !== 'off', keepCaptures: keepParam !== '0' });
