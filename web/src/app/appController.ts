@@ -268,9 +268,10 @@ export class AppController {
    * cube map when it changed (a texture of this context; copied now), else null.
    */
   setPlatformLight(estimate: LiveLightEstimate, reflection: WebGLTexture | null): void {
-    this.setPlatformSh(estimate.sh);
-    // The cube lights the object before the first probe too, unless ?platform= says SH only.
+    // The cube lights the object before the first probe too, unless ?platform= says SH only;
+    // taken before the SH so a first cube is prefiltered once (the SH then waits behind it).
     if (reflection && (this.settings.capture.platformEstimate ?? DEFAULT_CAPTURE.platformEstimate) === 'reflection') this.scene.lighting.setPlatformReflection(reflection, estimate.probeFromCapture);
+    this.setPlatformSh(estimate.sh);
     const capture = this.pipeline?.capture;
     if (!capture) return;
     capture.setPlatformMainLight(estimate.mainLight);
