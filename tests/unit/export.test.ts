@@ -2,7 +2,7 @@
 // from, and each file read back by an independent reader (three.js's HDRLoader and
 // EXRLoader, ktx-parse's reader) within the format's stated precision.
 import { read as readKtx2, VK_FORMAT_R16G16B16A16_SFLOAT } from 'ktx-parse';
-import { DataUtils, FloatType } from 'three';
+import { DataUtils, FloatType, SphericalHarmonics3, Vector3 } from 'three';
 import { EXRLoader } from 'three/examples/jsm/loaders/EXRLoader.js';
 import { HDRLoader } from 'three/examples/jsm/loaders/HDRLoader.js';
 import { describe, expect, it } from 'vitest';
@@ -11,6 +11,8 @@ import { floatToHalf, halfToFloat, halvesToFloats } from '../../web/src/common/h
 import { cubeToEquirect } from '../../web/src/export/equirect';
 import { encodeExr } from '../../web/src/export/exrFile';
 import { encodeKtx2Cube } from '../../web/src/export/ktx2Cube';
+import { sidecarOf } from '../../web/src/export/probeExport';
+import type { ProbeSnapshot } from '../../web/src/export/probeSnapshot';
 import { encodeRadianceHdr } from '../../web/src/export/radianceHdr';
 import { SplitMix64 } from '../../web/src/common/rng';
 
@@ -111,6 +113,35 @@ describe('OpenEXR', () => {
     }
     // binary16 rounding to nearest: half an ulp, 2^-11 of the value (normal range).
     expect(worst).toBeLessThanOrEqual(2 ** -11 * (1 + 1e-6));
+  });
+});
+
+describe("the sidecar's SH9", () => {
+  // The field above is linear per channel, L = a + b.d (R: b along x, G: y, B: -z), whose
+  // irradiance is exact in SH9: E(n) = pi a + 2 pi / 3 b.n. Read by three.js's own
+  // SphericalHarmonics3 (what a LightProbe shades with): a swapped axis, a missing solid
+  // angle or another coefficient order would be off by tens of percent.
+  it("lights a three.js LightProbe with the field's exact irradiance", () => {
+    const n = 32;
+    const faces = fieldCube(n);
+    const snapshot: ProbeSnapshot = { probe: 0, centreMetres: [0, 0, 0], builds: 1, faceSize: n, radiance: faces, specular: [], specularRoughness: [], seenFraction: 1, meanCoverage: 1, exposure: { scale: 'measured', lastFrameSeconds: 0.01 } };
+    const side = JSON.parse(JSON.stringify(sidecarOf(snapshot))) as ReturnType<typeof sidecarOf>;
+    expect(side.sh9.coefficients).toHaveLength(27);
+    const sh = new SphericalHarmonics3().fromArray(side.sh9.coefficients);
+    const b = [[0.4, 0, 0], [0, 0.3, 0], [0, 0, -0.2]];
+    let worst = 0;
+    for (let k = 0; k < 200; k++) {
+      const t = Math.acos(1 - (2 * (k + 0.5)) / 200);
+      const p = k * Math.PI * (3 - Math.sqrt(5));
+      const d = [Math.sin(t) * Math.cos(p), Math.cos(t), Math.sin(t) * Math.sin(p)];
+      const e = sh.getIrradianceAt(new Vector3(d[0], d[1], d[2]), new Vector3());
+      [e.x, e.y, e.z].forEach((v, c) => {
+        const want = Math.PI * 0.5 + ((2 * Math.PI) / 3) * (b[c]![0]! * d[0]! + b[c]![1]! * d[1]! + b[c]![2]! * d[2]!);
+        worst = Math.max(worst, Math.abs(v / want - 1));
+      });
+    }
+    // Texel-centre sums of a linear field at 32 px, and three.js's 6-digit constants: 1e-3.
+    expect(worst).toBeLessThan(1e-3);
   });
 });
 

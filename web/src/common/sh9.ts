@@ -1,10 +1,33 @@
 // SH9 basis on the CPU (shaders/chunks/sh9.glsl on the GPU; the order WebXR light
 // estimation and three.js use: 1, y, z, x, xy, yz, 3z^2 - 1, xz, x^2 - y^2), and the
-// rotation of SH9 radiance from one frame into another.
+// rotation of SH9 radiance from one frame into another, and the projection of a cube map.
+import { faceSolidAngles, texelDirection } from './cubeMath';
 
 export function sh9Basis(d: readonly number[]): number[] {
   const [x, y, z] = d as [number, number, number];
   return [0.282094791773878, 0.48860251190292 * y, 0.48860251190292 * z, 0.48860251190292 * x, 1.092548430592079 * x * y, 1.092548430592079 * y * z, 0.31539156525252 * (3 * z * z - 1), 1.092548430592079 * x * z, 0.54627421529604 * (x * x - y * y)];
+}
+
+/**
+ * A cube map (six RGBA float faces, GL order) projected onto SH9 over every texel with its
+ * exact solid angle: c_k = sum L Y_k dOmega, 9 x RGB (three.js's SphericalHarmonics3 and
+ * WebXR's sphericalHarmonicsCoefficients hold these). The export's sidecar, and the
+ * reference the GPU's projection is tested against (ibl/reference/shReference.ts).
+ */
+export function projectSh9(faces: readonly Float32Array[], size: number): number[][] {
+  const omega = faceSolidAngles(size);
+  const out = Array.from({ length: 9 }, () => [0, 0, 0]);
+  for (let f = 0; f < 6; f++) {
+    for (let j = 0; j < size; j++) {
+      for (let i = 0; i < size; i++) {
+        const y = sh9Basis(texelDirection(f, i, j, size));
+        const w = omega[j * size + i]!;
+        const k = (j * size + i) * 4;
+        for (let b = 0; b < 9; b++) for (let c = 0; c < 3; c++) out[b]![c] = out[b]![c]! + faces[f]![k + c]! * y[b]! * w;
+      }
+    }
+  }
+  return out;
 }
 
 /** 64 directions spread over the sphere (a Fibonacci lattice): more than enough to fit 9 coefficients exactly. */

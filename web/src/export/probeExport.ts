@@ -6,9 +6,10 @@
 //                    level l >= 1 the GGX-prefiltered specular cube of that size, its
 //                    roughness per level in the key/value data ("lumicap.roughness");
 //   probe-<id>.json  the sidecar: units and exposure scale, coverage, roughness per level,
-//                    where the probe is.
+//                    where the probe is, and the radiance's SH9 (three.js LightProbe, diffuse).
 // A session's probes go into one zip (fflate) with an index, session.json.
 import { zipSync } from 'fflate';
+import { projectSh9 } from '../common/sh9';
 import { cubeToEquirect } from './equirect';
 import { encodeExr } from './exrFile';
 import { type CubeLevel, encodeKtx2Cube } from './ktx2Cube';
@@ -55,10 +56,17 @@ export interface ProbeSidecar {
   panorama: { width: number; height: number; convention: string };
   ktx2: { faceSize: number; levels: number; roughnessPerLevel: number[] };
   precision: Record<ExportFormat, string>;
+  /** The radiance (the map as exported, sources included) projected onto SH9. */
+  sh9: { convention: string; coefficients: number[] };
 }
+
+/** The sidecar's SH9 per snapshot: the projection visits every texel, and a probe's files ask more than once. */
+const sh9Of = new WeakMap<ProbeSnapshot, number[]>();
 
 export function sidecarOf(s: ProbeSnapshot): ProbeSidecar {
   const { roughness } = ktx2Levels(s);
+  let sh9 = sh9Of.get(s);
+  if (!sh9) sh9Of.set(s, (sh9 = projectSh9(s.radiance, s.faceSize).flat()));
   return {
     lumicapExport: EXPORT_FORMAT_VERSION,
     probe: s.probe,
@@ -76,6 +84,11 @@ export function sidecarOf(s: ProbeSnapshot): ProbeSidecar {
       hdr: 'RGBE: each channel within 2^-8 of the largest channel (8-bit mantissas rounded to nearest, shared exponent; three.js HDRLoader reads 256/255 high, it divides by 255 where Radiance divides by 256)',
       exr: 'half float: relative 2^-11 (from 6.1e-5 to 65504), plus the panorama resampling',
       ktx2: 'half float: the probe texels bit for bit (the maps are RGBA16F)',
+    },
+    sh9: {
+      convention:
+        "radiance projected onto the real SH basis over every texel (c_k = sum L Y_k dOmega), 9 coefficients x RGB, coefficient-major (27 floats), order 1, y, z, x, xy, yz, 3z^2 - 1, xz, x^2 - y^2 with three.js SphericalHarmonics3's constants, WebXR axes (y up), the maps' units: three.js new LightProbe(new SphericalHarmonics3().fromArray(coefficients)); irradiance E(n) = sum A_l c_k Y_k(n), A = pi, 2 pi / 3, pi / 4",
+      coefficients: sh9,
     },
   };
 }

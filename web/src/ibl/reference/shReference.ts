@@ -1,7 +1,6 @@
 // CPU references for the SH9 and irradiance passes: the exact projection of a cube map
 // onto SH9 and brute-force hemisphere integration of irradiance, over every texel.
 import { faceSolidAngles, texelDirection } from '../../common/cubeMath';
-import { sh9Basis } from '../../common/sh9';
 
 /** Brute-force irradiance E(n) = sum over texels L max(n.w, 0) dOmega: the reference. */
 export function bruteForceIrradiance(faces: Float32Array[], size: number, n: readonly number[]): [number, number, number] {
@@ -24,19 +23,5 @@ export function bruteForceIrradiance(faces: Float32Array[], size: number, n: rea
   return out;
 }
 
-/** Projects a cube map (six float RGBA faces) onto SH9: 9 x RGB coefficients. */
-export function projectSh9(faces: Float32Array[], size: number): number[][] {
-  const omega = faceSolidAngles(size);
-  const out = Array.from({ length: 9 }, () => [0, 0, 0]);
-  for (let f = 0; f < 6; f++) {
-    for (let j = 0; j < size; j++) {
-      for (let i = 0; i < size; i++) {
-        const y = sh9Basis(texelDirection(f, i, j, size));
-        const w = omega[j * size + i]!;
-        const k = (j * size + i) * 4;
-        for (let b = 0; b < 9; b++) for (let c = 0; c < 3; c++) out[b]![c] = out[b]![c]! + faces[f]![k + c]! * y[b]! * w;
-      }
-    }
-  }
-  return out;
-}
+/** Projects a cube map (six float RGBA faces) onto SH9: 9 x RGB coefficients (common/sh9.ts: the export uses it too). */
+export { projectSh9 } from '../../common/sh9';
